@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.20)
+project(rayfilm VERSION 0.1 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+option(RAYFILM_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(RAYFILM_TESTS "Build the tests" ON)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
+if(RAYFILM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(OpenCL REQUIRED)
+find_package(OpenEXR REQUIRED CONFIG)
+find_package(PNG REQUIRED)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(Threads REQUIRED)
+
+# Kernel sources are embedded into the binary (STYLE 3).
+file(GLOB RF_KERNEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/shared/*.h ${CMAKE_SOURCE_DIR}/src/kernels/*.cl)
+set(RF_EMBEDDED ${CMAKE_BINARY_DIR}/generated/embedded_sources.cpp)
+string(REPLACE ";" "|" RF_KERNEL_SOURCES_ARG "${RF_KERNEL_SOURCES}")
+add_custom_command(
+  OUTPUT ${RF_EMBEDDED}
+  COMMAND ${CMAKE_COMMAND} "-DINPUTS=${RF_KERNEL_SOURCES_ARG}" -DOUTPUT=${RF_EMBEDDED} -P ${CMAKE_SOURCE_DIR}/cmake/embed_sources.cmake
+  DEPENDS ${RF_KERNEL_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/embed_sources.cmake
+  COMMENT "Embedding kernel sources"
+  VERBATIM)
+
+add_library(rayfilm_core STATIC
+  src/device/cl_check.cpp
+  src/device/device.cpp
+  src/device/program.cpp
+  src/device/layout_check.cpp
+  src/scene/scene.cpp
+  src/scene/bvh.cpp
+  src/scene/builtin.cpp
+  src/film/film.cpp
+  src/film/output.cpp
+  src/render/device_scene.cpp
+  src/render/record_pipeline.cpp
+  src/render/render.cpp
+  src/render/progress.cpp
+  src/app/summary.cpp
+  ${RF_EMBEDDED})
+target_include_directories(rayfilm_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_compile_definitions(rayfilm_core PUBLIC CL_TARGET_OPENCL_VERSION=120)
+target_link_libraries(rayfilm_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXR PNG::PNG Threads::Threads)
+
+add_executable(rayfilm src/app/main.cpp)
+target_link_libraries(rayfilm PRIVATE rayfilm_core CLI11::CLI11)
+
+if(RAYFILM_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+find_package(benchmark CONFIG QUIET)
+if(benchmark_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,32 @@
+# rayfilm: the two commands a new user needs.
+#   make demo   installs what is missing, builds (Release) and renders the teapot Cornell box to out/
+#   make test   installs what is missing, builds and runs the whole test suite
+BUILD ?= build
+JOBS ?= $(shell nproc)
+DEMO_ARGS ?= --scene cornell-teapot --res 512x512 --spp 64 --max-depth 6
+
+.PHONY: all deps build demo test bench clean
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+$(BUILD)/CMakeCache.txt:
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+
+build: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	@mkdir -p out
+	$(BUILD)/rayfilm render $(DEMO_ARGS) -o out/cornell-teapot.exr --png out/cornell-teapot.png
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j 2
+
+bench: build
+	bash bench/run.sh
+
+clean:
+	rm -rf $(BUILD)

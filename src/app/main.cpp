@@ -1,0 +1,245 @@
+// main.cpp: the rayfilm command: `render`, `devices`.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <string>
+#include <sys/stat.h>
+
+#include "app/summary.h"
+#include "device/device.h"
+#include "film/output.h"
+#include "render/render.h"
+#include "scene/builtin.h"
+
+namespace {
+
+constexpr int kExitUsage = 2;
+constexpr int kExitNoOpenCL = 3;
+constexpr int kExitDevice = 4;
+
+[[noreturn]] void fail(int code, const std::string& msg) {
+  std::fprintf(stderr, "rayfilm: error: %s\n", msg.c_str());
+  std::exit(code);
+}
+
+struct Resolution {
+  int w = 0, h = 0;
+};
+
+Resolution parse_resolution(const std::string& s) {
+  size_t x = s.find_first_of("xX");
+  auto bad = [&](const std::string& why) -> Resolution {
+    throw std::invalid_argument("--res " + s + ": " + why);
+  };
+  if (x == std::string::npos || x == 0 || x + 1 >= s.size()) return bad("expected WxH, e.g. 512x512");
+  auto num = [&](const std::string& t) -> long {
+    if (t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos) bad("expected WxH with whole numbers");
+    return std::stol(t);
+  };
+  long w = num(s.substr(0, x)), h = num(s.substr(x + 1));
+  if (w < 1 || h < 1 || w > RF_MAX_IMAGE_DIM || h > RF_MAX_IMAGE_DIM)
+    bad("width and height must be between 1 and 65535 (the record format's 16-bit coordinates)");
+  return Resolution{static_cast<int>(w), static_cast<int>(h)};
+}
+
+int cmd_devices() {
+  auto devices = rf::list_devices();
+  auto def = rf::select_device(devices, "");
+  for (const auto& d : devices) {
+    std::printf("[%d]%s %s\n     platform: %s\n     type %s, %u compute units, %.1f GiB memory, max buffer %.1f GiB, %s, "
+                "driver %s%s\n",
+                d.index, d.index == def.index ? " (default)" : "", d.name.c_str(), d.platform_name.c_str(),
+                d.type.c_str(), d.compute_units, d.global_mem / 1073741824.0, d.max_alloc / 1073741824.0,
+                d.version.c_str(), d.driver.c_str(), d.host_unified_memory ? ", memory shared with the host" : "");
+  }
+  return 0;
+}
+
+struct RenderArgs {
+  std::string scene_file;
+  std::string scene_name;
+  std::string integrator = "pt";
+  uint64_t spp = 0, samples = 0;
+  std::string res;
+  int max_depth = 6;
+  int rr_depth = -1;
+  std::string device;
+  std::string output;
+  std::string png;
+  bool no_output = false;
+  uint32_t seed = 0;
+  std::string film = "host";
+  std::string transfer = "auto";
+  std::string image_sampler = "sobol";
+  bool no_morton = false;
+  bool no_huge_pages = false;
+  int staging = 3;
+  uint32_t batch = 0;
+  float exposure = 0.0f;
+  bool quiet = false;
+};
+
+int cmd_render(const RenderArgs& a, const CLI::App& sub) {
+  // ---- validate everything that can be validated before any work
+  if (!a.scene_file.empty() && !a.scene_name.empty())
+    throw std::invalid_argument("give either a SCENE_FILE or --scene, not both");
+  if (!a.scene_file.empty()) {
+    struct stat sb;
+    if (stat(a.scene_file.c_str(), &sb) != 0) throw std::invalid_argument("scene file " + a.scene_file + " does not exist");
+    if (!std::ifstream(a.scene_file)) throw std::invalid_argument("scene file " + a.scene_file + " cannot be read");
+    throw std::invalid_argument("scene file " + a.scene_file +
+                                ": loading scene files is not implemented yet; use --scene NAME (see --help)");
+  }
+  rf::Scene scene = rf::builtin_scene(a.scene_name.empty() ? "cornell-teapot" : a.scene_name);
+  if (a.integrator != "pt")
+    throw std::invalid_argument("--integrator " + a.integrator + ": unknown integrator (available: pt)");
+  Resolution r{scene.default_width, scene.default_height};
+  if (!a.res.empty()) r = parse_resolution(a.res);
+  if (sub.count("--spp") && sub.count("--samples")) throw std::invalid_argument("give --spp or --samples, not both");
+  if (sub.count("--spp") && a.spp == 0) throw std::invalid_argument("--spp must be at least 1");
+  if (sub.count("--samples") && a.samples == 0) throw std::invalid_argument("--samples must be at least 1");
+  uint64_t spp = sub.count("--spp") ? a.spp : 16;
+  uint64_t samples = sub.count("--samples") ? a.samples : spp * static_cast<uint64_t>(r.w) * r.h;
+  if (a.max_depth < 1 || a.max_depth > 1024) throw std::invalid_argument("--max-depth must be between 1 and 1024");
+  rf::RenderSettings s;
+  s.integrator = a.integrator;
+  s.samples = samples;
+  s.max_depth = a.max_depth;
+  s.rr_depth = a.rr_depth < 0 ? (1 << 30) : a.rr_depth;
+  s.seed = a.seed;
+  static const std::map<std::string, rf::FilmMode> films = {
+      {"host", rf::FilmMode::Host}, {"device", rf::FilmMode::Device}, {"discard", rf::FilmMode::Discard}};
+  static const std::map<std::string, rf::TransferMode> transfers = {
+      {"auto", rf::TransferMode::Auto}, {"copy", rf::TransferMode::Copy}, {"map", rf::TransferMode::Map}};
+  if (!films.count(a.film)) throw std::invalid_argument("--film " + a.film + ": expected host, device or discard");
+  if (!transfers.count(a.transfer)) throw std::invalid_argument("--transfer " + a.transfer + ": expected auto, copy or map");
+  if (a.image_sampler != "sobol" && a.image_sampler != "random")
+    throw std::invalid_argument("--image-sampler " + a.image_sampler + ": expected sobol or random");
+  s.film = films.at(a.film);
+  s.transfer = transfers.at(a.transfer);
+  s.random_image = a.image_sampler == "random";
+  s.morton = !a.no_morton;
+  s.staging_buffers = a.staging;
+  if (a.staging < 1 || a.staging > 8) throw std::invalid_argument("--staging-buffers must be between 1 and 8");
+  if (sub.count("--batch") && a.batch == 0) throw std::invalid_argument("--batch must be at least 1");
+  s.batch = a.batch;
+  s.quiet = a.quiet;
+
+  std::string output = a.output;
+  if (s.film == rf::FilmMode::Discard && (!a.output.empty() || !a.png.empty()))
+    throw std::invalid_argument("--film discard keeps no image; drop -o/--png (or use --no-output)");
+  if (a.no_output && (!a.output.empty() || !a.png.empty()))
+    throw std::invalid_argument("--no-output contradicts -o/--png");
+  bool write = !a.no_output && s.film != rf::FilmMode::Discard;
+  if (write && output.empty()) output = scene.name + ".exr";
+  if (write) rf::check_output_path(output, "-o");
+  if (write && !a.png.empty()) {
+    if (rf::image_format_for(a.png, "--png") != rf::ImageFormat::Png)
+      throw std::invalid_argument("--png " + a.png + ": the file name must end in .png");
+    rf::check_output_path(a.png, "--png");
+  }
+
+  auto devices = rf::list_devices();
+  rf::DeviceInfo dev = rf::select_device(devices, a.device);
+  rf::CompiledScene cs = rf::compile_scene(scene);
+  RfCamera cam = rf::make_camera(scene.camera, r.w, r.h);
+  rf::Film film(r.w, r.h, !a.no_huge_pages);
+  rf::DeviceContext ctx(dev);
+  if (!a.quiet)
+    std::fprintf(stderr, "rayfilm: rendering %s (%zu triangles, %zu emitters) at %dx%d, %llu samples on %s\n",
+                 scene.name.c_str(), cs.tris.size(), cs.lights.size(), r.w, r.h,
+                 static_cast<unsigned long long>(samples), dev.name.c_str());
+  rf::RenderStats st = rf::render(ctx, cs, cam, s, film);
+
+  if (write) {
+    rf::OutputOptions opt;
+    opt.exposure = a.exposure;
+    opt.metadata["rayfilm:integrator"] = s.integrator;
+    opt.metadata["rayfilm:samples"] = std::to_string(samples);
+    opt.metadata["rayfilm:spp"] = std::to_string(static_cast<double>(samples) / (static_cast<double>(r.w) * r.h));
+    opt.metadata["rayfilm:max_depth"] = std::to_string(s.max_depth);
+    opt.metadata["rayfilm:seconds"] = std::to_string(st.seconds);
+    opt.metadata["rayfilm:device"] = dev.name;
+    opt.metadata["rayfilm:scene"] = scene.name;
+    rf::write_image(film, output, opt);
+    if (!a.png.empty()) rf::write_image(film, a.png, opt);
+  }
+  rf::print_summary(stdout, dev.name + " (" + dev.platform_name + ")", s, st, r.w, r.h);
+  if (write) std::printf("  output          %s%s%s\n", output.c_str(), a.png.empty() ? "" : ", ", a.png.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "rayfilm: physically based rendering on any OpenCL device, with the image in host memory.\n"
+      "Integrators write (color, pixel) records that stream to a film in host RAM, so any sample may\n"
+      "land on any pixel and the image may be far larger than device memory (up to 65535x65535)."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "rayfilm 0.1");
+
+  CLI::App* devices = app.add_subcommand("devices", "List OpenCL platforms and devices");
+
+  RenderArgs a;
+  CLI::App* render = app.add_subcommand("render", "Render a scene");
+  render->add_option("SCENE_FILE", a.scene_file, "Scene file to render (not implemented yet: use --scene)");
+  std::string scene_help = "Built-in scene:";
+  for (const auto& n : rf::builtin_scene_names()) scene_help += " " + n;
+  scene_help += " (default cornell-teapot)";
+  render->add_option("--scene", a.scene_name, scene_help);
+  render->add_option("--integrator", a.integrator, "Integrator: pt (path tracing)")->capture_default_str();
+  render->add_option("--spp", a.spp, "Samples per pixel, on average over the image (default 16)");
+  render->add_option("--samples", a.samples, "Total camera samples over the whole image (instead of --spp)");
+  render->add_option("--res", a.res, "Image size WxH, 1..65535 each (default 512x512)");
+  render->add_option("--max-depth", a.max_depth, "Maximum path segments (1 = emitters seen directly)")
+      ->capture_default_str();
+  render->add_option("--rr-depth", a.rr_depth, "Russian roulette from this depth on (default: off)");
+  render->add_option("--device", a.device, "Device index or name substring (default: first GPU, else first device)");
+  render->add_option("-o,--output", a.output, "Output image: .exr (float32, with metadata), .pfm or .png (default SCENE.exr)");
+  render->add_option("--png", a.png, "Also write a tone-mapped sRGB PNG here");
+  render->add_flag("--no-output", a.no_output, "Write no image (benchmarks)");
+  render->add_option("--exposure", a.exposure, "PNG exposure in stops")->capture_default_str();
+  render->add_option("--seed", a.seed, "Scrambling seed of the sample sequence")->capture_default_str();
+  render->add_option("--film", a.film, "Where records are added: host (the design), device (atomic baseline), discard")
+      ->capture_default_str();
+  render->add_option("--transfer", a.transfer, "Record transfer: auto, copy (second queue), map (shared memory)")
+      ->capture_default_str();
+  render->add_option("--image-sampler", a.image_sampler, "Image positions: sobol, or random (baseline)")
+      ->capture_default_str();
+  render->add_flag("--no-morton", a.no_morton, "Do not sort camera samples by Morton order (baseline)");
+  render->add_flag("--no-huge-pages", a.no_huge_pages, "Back the host film with 4 KB pages (baseline)");
+  render->add_option("--staging-buffers", a.staging, "Staging buffers in the record ring (1..8)")->capture_default_str();
+  render->add_option("--batch", a.batch, "Samples per batch (default: chosen for the device)");
+  render->add_flag("-q,--quiet", a.quiet, "No progress output");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    fail(kExitUsage, std::string(e.what()) + " (see rayfilm --help)");
+  }
+
+  try {
+    if (devices->parsed()) return cmd_devices();
+    if (render->parsed()) return cmd_render(a, *render);
+  } catch (const rf::NoOpenCLError& e) {
+    fail(kExitNoOpenCL, e.what());
+  } catch (const std::invalid_argument& e) {
+    fail(kExitUsage, e.what());
+  } catch (const rf::DeviceError& e) {
+    fail(kExitDevice, e.what());
+  } catch (const std::bad_alloc&) {
+    fail(1, "out of host memory");
+  } catch (const std::exception& e) {
+    fail(1, e.what());
+  }
+  return 0;
+}

@@ -1,0 +1,37 @@
+#include "app/summary.h"
+
+namespace rf {
+
+static double mib(size_t b) { return static_cast<double>(b) / (1024.0 * 1024.0); }
+
+void print_summary(FILE* out, const std::string& device, const RenderSettings& s, const RenderStats& st, int width,
+                   int height) {
+  const PipelineStats& p = st.pipeline;
+  const double sec = st.seconds > 0 ? st.seconds : 1e-9;
+  std::fprintf(out, "rayfilm summary\n");
+  std::fprintf(out, "  device          %s\n", device.c_str());
+  std::fprintf(out, "  integrator      %s, max depth %d, %dx%d, film %s, transfer %s, morton %s, image sampler %s\n",
+               s.integrator.c_str(), s.max_depth, width, height, film_mode_name(s.film), transfer_mode_name(st.transfer),
+               s.morton ? "on" : "off", s.random_image ? "random" : "sobol");
+  std::fprintf(out, "  samples         %llu in %llu batches of %u\n", static_cast<unsigned long long>(st.samples),
+               static_cast<unsigned long long>(st.batches), st.batch);
+  std::fprintf(out, "  time            %.3f s render, %.3f s setup (kernels %s in %.3f s)\n", st.seconds,
+               st.setup_seconds, st.kernels_from_cache ? "from cache" : "built", st.kernel_build_seconds);
+  std::fprintf(out, "  throughput      %.3f M samples/s, %.3f M records/s\n", st.samples / sec * 1e-6,
+               p.records / sec * 1e-6);
+  std::fprintf(out, "  time split      device compute %.3f s, record copy %.3f s, host contribution %.3f s, waits %.3f s\n",
+               p.device_seconds, p.copy_seconds, p.contribute_seconds, p.wait_seconds);
+  std::fprintf(out, "  records         %llu slots: %llu added, %llu empty, %llu zero, %llu rejected (%llu outside, %llu non-finite)\n",
+               static_cast<unsigned long long>(p.records), static_cast<unsigned long long>(p.film.added),
+               static_cast<unsigned long long>(p.film.empty), static_cast<unsigned long long>(p.film.zero),
+               static_cast<unsigned long long>(p.film.rejected_coords + p.film.rejected_nonfinite),
+               static_cast<unsigned long long>(p.film.rejected_coords),
+               static_cast<unsigned long long>(p.film.rejected_nonfinite));
+  std::fprintf(out, "  device memory   staging %.2f MiB, sampling %.2f MiB, scene %.2f MiB", mib(st.staging_bytes),
+               mib(st.sampling_bytes), mib(st.scene_bytes));
+  if (st.device_film_bytes) std::fprintf(out, ", device film %.2f MiB", mib(st.device_film_bytes));
+  std::fprintf(out, "\n  host memory     film %.2f MiB\n", mib(st.host_film_bytes));
+  std::fflush(out);
+}
+
+}  // namespace rf

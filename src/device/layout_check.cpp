@@ -1,0 +1,14 @@
+// layout_check.cpp: compile-time checks that the structs crossing the device boundary have
+// the layout OpenCL C gives them (tests/test_device.cpp asks the device for the same).
+#include <cstddef>
+
+#include "shared/rf_types.h"
+
+static_assert(sizeof(RfBvhNode) == 32 && offsetof(RfBvhNode, offset) == 12 && offsetof(RfBvhNode, count) == 28);
+static_assert(sizeof(RfTriangle) == 48 && offsetof(RfTriangle, e2) == 32);
+static_assert(sizeof(RfTriNormals) == 48);
+static_assert(sizeof(RfMaterial) == 32 && offsetof(RfMaterial, type) == 16 && offsetof(RfMaterial, ior) == 20);
+static_assert(sizeof(RfLight) == 32 && offsetof(RfLight, tri) == 16 && offsetof(RfLight, cdf) == 28);
+static_assert(sizeof(RfCamera) == 80 && offsetof(RfCamera, tan_x) == 64 && offsetof(RfCamera, height) == 76);
+static_assert(sizeof(RfBatchParams) == 48 && offsetof(RfBatchParams, count) == 8 &&
+              offsetof(RfBatchParams, scene_epsilon) == 36);

@@ -1,0 +1,30 @@
+// output.h: writing a film as OpenEXR (linear float32 RGB with metadata), PFM or PNG
+// (sRGB, tone mapped by exposure). Every writer goes through a temporary file renamed into
+// place, so an error never leaves a half-written image behind.
+#pragma once
+#include <map>
+#include <string>
+
+#include "film/film.h"
+
+namespace rf {
+
+enum class ImageFormat { Exr, Pfm, Png };
+
+// The format from the file name's extension; throws std::invalid_argument naming `flag`.
+ImageFormat image_format_for(const std::string& path, const std::string& flag);
+// Throws std::invalid_argument naming `flag` when the file's directory is missing or not
+// writable: checked before rendering, so no render is lost to it.
+void check_output_path(const std::string& path, const std::string& flag);
+
+struct OutputOptions {
+  float exposure = 0.0f;  // PNG: multiply by 2^exposure before tone mapping
+  std::map<std::string, std::string> metadata;  // EXR string attributes
+};
+
+void write_image(const Film& film, const std::string& path, const OutputOptions& opt);
+
+// Linear to sRGB-encoded 8 bits (IEC 61966-2-1), clamped.
+unsigned char srgb_encode(float linear);
+
+}  // namespace rf

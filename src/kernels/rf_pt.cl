@@ -1,0 +1,32 @@
+/* rf_pt.cl: the path tracer's entry point: one camera path per work-item, in Morton order,
+   one record per path written after its last bounce (DESIGN section 6). */
+#include "rf_camera.h"
+#include "rf_pt.h"
+#include "rf_record.h"
+
+__kernel void pt_trace(__global const RfBvhNode* nodes, __global const RfTriangle* tris,
+                       __global const RfTriNormals* normals, __global const RfMaterial* materials,
+                       __global const RfLight* lights, RfCamera cam, RfBatchParams bp,
+                       __global const uint* order, __global float4* records) {
+  uint j = get_global_id(0);
+  if (j >= bp.count) return;
+  RfSceneView sc;
+  sc.nodes = nodes;
+  sc.tris = tris;
+  sc.normals = normals;
+  sc.materials = materials;
+  sc.lights = lights;
+  sc.num_lights = bp.num_lights;
+  sc.epsilon = bp.scene_epsilon;
+
+  uint local_index = bp.sorted ? order[j] : j;
+  ulong index = bp.index_base + local_index;
+  float2 pos = image_position(index, bp.seed, bp.random_image, cam.width, cam.height);
+  RfSampler smp = sampler_make(index, bp.seed, RF_PT_FIRST_DIM);
+  float3 d = camera_direction(cam, pos.x, pos.y);
+  float3 L = pt_radiance(&sc, f4_xyz(cam.pos), d, &smp, bp.max_depth, bp.rr_depth);
+  if (L.x == 0.0f && L.y == 0.0f && L.z == 0.0f)
+    records[j] = record_empty();
+  else
+    records[j] = record_make(L, image_pixel(pos.x, cam.width), image_pixel(pos.y, cam.height));
+}

@@ -1,0 +1,58 @@
+// render.h: running an integrator over a sample-index range into a film.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "device/device.h"
+#include "film/film.h"
+#include "render/record_pipeline.h"
+#include "scene/scene.h"
+
+namespace rf {
+
+struct RenderSettings {
+  std::string integrator = "pt";
+  uint64_t samples = 0;        // camera samples (paths) over the whole image
+  uint64_t first_index = 0;    // global index of the first sample (resume / split by range)
+  int max_depth = 6;
+  int rr_depth = 1 << 30;      // Russian roulette from this depth; default off
+  uint32_t seed = 0;
+  FilmMode film = FilmMode::Host;
+  TransferMode transfer = TransferMode::Auto;
+  bool morton = true;
+  bool random_image = false;
+  int staging_buffers = 3;
+  uint32_t batch = 0;          // 0: chosen for the device
+  bool quiet = false;          // no progress output
+};
+
+// The most staging memory the ring may use (the paper's 8-16 MB).
+constexpr size_t kMaxStagingBytes = size_t{16} << 20;
+
+struct RenderStats {
+  double seconds = 0;        // the render loop, to the last record in the film
+  double setup_seconds = 0;  // kernel build, scene upload, buffers
+  double kernel_build_seconds = 0;
+  bool kernels_from_cache = false;
+  uint64_t samples = 0;
+  uint32_t batch = 0;
+  uint64_t batches = 0;
+  PipelineStats pipeline;
+  TransferMode transfer = TransferMode::Auto;
+  size_t staging_bytes = 0;  // the record ring
+  size_t sampling_bytes = 0; // sort keys/values and histograms
+  size_t scene_bytes = 0;
+  size_t device_film_bytes = 0;
+  size_t host_film_bytes = 0;
+};
+
+// Batch size for a device: enough work items to fill it, a power of two (Sobol blocks),
+// and small enough that `slots` staging buffers fit in kMaxStagingBytes.
+uint32_t choose_batch(const DeviceInfo& dev, int slots);
+
+// Renders settings.samples camera paths into `film` (adds to what it holds).
+// Throws std::invalid_argument for settings that cannot work on this device.
+RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
+                   Film& film);
+
+}  // namespace rf

@@ -1,0 +1,177 @@
+#include "scene/builtin.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "shared/rf_math.h"
+
+namespace rf {
+namespace {
+
+#include "scene/teapot_data.inc"
+
+Vec3 v3(float x, float y, float z) { return Vec3{x, y, z}; }
+
+// Quad p0 p1 p2 p3 (counter-clockwise seen from the front, where the normal points).
+void add_quad(Mesh& m, Vec3 p0, Vec3 p1, Vec3 p2, Vec3 p3) {
+  uint32_t b = static_cast<uint32_t>(m.positions.size());
+  m.positions.insert(m.positions.end(), {p0, p1, p2, p3});
+  m.indices.insert(m.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
+}
+
+// An axis-aligned box of half-size (hx, hy, hz) rotated by `deg` about y, centred at c.
+Mesh make_box(Vec3 c, float hx, float hy, float hz, float deg, int material) {
+  float a = deg * RF_PI / 180.0f, ca = std::cos(a), sa = std::sin(a);
+  auto P = [&](float x, float y, float z) { return v3(c.x + ca * x + sa * z, c.y + y, c.z - sa * x + ca * z); };
+  Mesh m;
+  m.material = material;
+  add_quad(m, P(-hx, hy, -hz), P(-hx, hy, hz), P(hx, hy, hz), P(hx, hy, -hz));      // top (+y)
+  add_quad(m, P(-hx, -hy, -hz), P(hx, -hy, -hz), P(hx, -hy, hz), P(-hx, -hy, hz));  // bottom
+  add_quad(m, P(-hx, -hy, hz), P(hx, -hy, hz), P(hx, hy, hz), P(-hx, hy, hz));      // +z
+  add_quad(m, P(hx, -hy, -hz), P(-hx, -hy, -hz), P(-hx, hy, -hz), P(hx, hy, -hz));  // -z
+  add_quad(m, P(hx, -hy, hz), P(hx, -hy, -hz), P(hx, hy, -hz), P(hx, hy, hz));      // +x
+  add_quad(m, P(-hx, -hy, -hz), P(-hx, -hy, hz), P(-hx, hy, hz), P(-hx, hy, -hz));  // -x
+  return m;
+}
+
+// The Cornell box shell: floor y=0, ceiling y=2, back z=-1, red left, green right, open
+// front; the light a small quad under the ceiling. Reflectances are the measured ones used by
+// Mitsuba's and pbrt's Cornell box scenes.
+Scene cornell_shell(const std::string& name) {
+  Scene s;
+  s.name = name;
+  s.materials = {
+      {RF_MAT_DIFFUSE, v3(0.725f, 0.71f, 0.68f), 1.5f},   // 0 white
+      {RF_MAT_DIFFUSE, v3(0.63f, 0.065f, 0.05f), 1.5f},   // 1 red
+      {RF_MAT_DIFFUSE, v3(0.14f, 0.45f, 0.091f), 1.5f},   // 2 green
+      {RF_MAT_DIFFUSE, v3(0.78f, 0.78f, 0.78f), 1.5f},    // 3 light housing
+  };
+  Mesh white;
+  white.material = 0;
+  add_quad(white, v3(-1, 0, 1), v3(1, 0, 1), v3(1, 0, -1), v3(-1, 0, -1));     // floor, up
+  add_quad(white, v3(-1, 2, -1), v3(1, 2, -1), v3(1, 2, 1), v3(-1, 2, 1));     // ceiling, down
+  add_quad(white, v3(-1, 0, -1), v3(1, 0, -1), v3(1, 2, -1), v3(-1, 2, -1));   // back, +z
+  Mesh red;
+  red.material = 1;
+  add_quad(red, v3(-1, 0, 1), v3(-1, 0, -1), v3(-1, 2, -1), v3(-1, 2, 1));
+  Mesh green;
+  green.material = 2;
+  add_quad(green, v3(1, 0, -1), v3(1, 0, 1), v3(1, 2, 1), v3(1, 2, -1));
+  Mesh light;
+  light.material = 3;
+  light.emission = v3(17.0f, 12.0f, 4.0f);
+  add_quad(light, v3(-0.24f, 1.98f, -0.19f), v3(0.24f, 1.98f, -0.19f), v3(0.24f, 1.98f, 0.19f),
+           v3(-0.24f, 1.98f, 0.19f));  // faces down
+  s.meshes = {white, red, green, light};
+  s.camera.eye = v3(0.0f, 1.0f, 3.9f);
+  s.camera.target = v3(0.0f, 1.0f, 0.0f);
+  s.camera.up = v3(0.0f, 1.0f, 0.0f);
+  s.camera.fov_x_degrees = 39.3077f;
+  return s;
+}
+
+Vec3 bezier3(const Vec3 p[4], float t, Vec3* deriv) {
+  float s = 1.0f - t;
+  float b[4] = {s * s * s, 3 * t * s * s, 3 * t * t * s, t * t * t};
+  float db[4] = {-3 * s * s, 3 * s * s - 6 * t * s, 6 * t * s - 3 * t * t, 3 * t * t};
+  Vec3 r{}, d{};
+  for (int i = 0; i < 4; ++i) {
+    r.x += b[i] * p[i].x, r.y += b[i] * p[i].y, r.z += b[i] * p[i].z;
+    d.x += db[i] * p[i].x, d.y += db[i] * p[i].y, d.z += db[i] * p[i].z;
+  }
+  if (deriv) *deriv = d;
+  return r;
+}
+
+}  // namespace
+
+Mesh tessellate_teapot(int n) {
+  Mesh m;
+  for (int pi = 0; pi < 32; ++pi) {
+    Vec3 cp[4][4];
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        const float* p = k_teapot_points[k_teapot_patches[pi][4 * i + j] - 1];
+        cp[i][j] = v3(p[0], p[1], p[2]);
+      }
+    uint32_t base = static_cast<uint32_t>(m.positions.size());
+    for (int a = 0; a <= n; ++a) {
+      for (int b = 0; b <= n; ++b) {
+        float u = static_cast<float>(a) / n, v = static_cast<float>(b) / n;
+        Vec3 rows[4], drows[4];
+        for (int i = 0; i < 4; ++i) rows[i] = bezier3(cp[i], v, &drows[i]);
+        Vec3 dv_;
+        Vec3 du;
+        Vec3 pos = bezier3(rows, u, &du);
+        bezier3(drows, u, &dv_);
+        float3 nn = cross(make_float3(du.x, du.y, du.z), make_float3(dv_.x, dv_.y, dv_.z));
+        float len = length(nn);
+        if (!(len > 1e-6f)) {
+          // Degenerate corner (the lid's knob and the bottom's centre): the surface is flat
+          // there, facing straight up or down.
+          nn = make_float3(0.0f, 0.0f, pos.z > 1.5f ? 1.0f : -1.0f);
+          len = 1.0f;
+        }
+        m.positions.push_back(pos);
+        m.normals.push_back(v3(nn.x / len, nn.y / len, nn.z / len));
+      }
+    }
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) {
+        uint32_t i0 = base + a * (n + 1) + b, i1 = i0 + 1, i2 = i0 + (n + 1), i3 = i2 + 1;
+        m.indices.insert(m.indices.end(), {i0, i2, i3, i0, i3, i1});
+      }
+  }
+  return m;
+}
+
+std::vector<std::string> builtin_scene_names() { return {"cornell-box", "cornell-teapot", "furnace"}; }
+
+Scene builtin_scene(const std::string& name) {
+  if (name == "cornell-box") {
+    Scene s = cornell_shell(name);
+    s.meshes.push_back(make_box(v3(0.33f, 0.3f, 0.37f), 0.3f, 0.3f, 0.3f, -17.0f, 0));
+    s.meshes.push_back(make_box(v3(-0.335f, 0.6f, -0.29f), 0.3f, 0.6f, 0.3f, 17.0f, 0));
+    return s;
+  }
+  if (name == "cornell-teapot") {
+    Scene s = cornell_shell(name);
+    s.materials.push_back({RF_MAT_DIFFUSE, v3(0.8f, 0.8f, 0.8f), 1.5f});
+    Mesh t = tessellate_teapot(12);
+    // z-up to y-up (a rotation about x), scaled to the box, turned 30 degrees to show the spout.
+    const float scale = 0.24f, a = 30.0f * RF_PI / 180.0f, ca = std::cos(a), sa = std::sin(a);
+    for (size_t i = 0; i < t.positions.size(); ++i) {
+      Vec3 p = t.positions[i], n = t.normals[i];
+      Vec3 q = v3((p.x - 0.26f) * scale, p.z * scale, -p.y * scale);
+      Vec3 nq = v3(n.x, n.z, -n.y);
+      t.positions[i] = v3(ca * q.x + sa * q.z, q.y, -sa * q.x + ca * q.z - 0.1f);
+      t.normals[i] = v3(ca * nq.x + sa * nq.z, nq.y, -sa * nq.x + ca * nq.z);
+    }
+    t.material = static_cast<int>(s.materials.size()) - 1;
+    s.meshes.push_back(t);
+    return s;
+  }
+  if (name == "furnace") return furnace_scene(0.5f, 1.0f);
+  std::string list;
+  for (const auto& n : builtin_scene_names()) list += (list.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("--scene " + name + ": unknown built-in scene (known: " + list + ")");
+}
+
+Scene furnace_scene(float albedo, float radiance) {
+  Scene s;
+  s.name = "furnace";
+  s.materials = {{RF_MAT_DIFFUSE, v3(albedo, albedo, albedo), 1.5f}};
+  // make_box winds its faces outward; reversing every triangle makes them all face (and
+  // emit) into the box.
+  Mesh box = make_box(v3(0, 0, 0), 1, 1, 1, 0.0f, 0);
+  for (size_t i = 0; i < box.indices.size(); i += 3) std::swap(box.indices[i + 1], box.indices[i + 2]);
+  box.emission = v3(radiance, radiance, radiance);
+  s.meshes = {box};
+  s.camera.eye = v3(0.0f, 0.0f, 0.5f);
+  s.camera.target = v3(0.0f, 0.0f, -1.0f);
+  s.camera.fov_x_degrees = 60.0f;
+  return s;
+}
+
+}  // namespace rf

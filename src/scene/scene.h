@@ -1,0 +1,62 @@
+// scene.h: the host scene description (what loaders produce) and the compiled scene (flat
+// arrays and a BVH, what the device receives).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "shared/rf_types.h"
+
+namespace rf {
+
+struct Vec3 {
+  float x = 0, y = 0, z = 0;
+};
+
+struct MaterialDesc {
+  int type = RF_MAT_DIFFUSE;
+  Vec3 albedo{0.5f, 0.5f, 0.5f};
+  float ior = 1.5f;
+};
+
+struct Mesh {
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;  // per vertex, optional (empty: flat shading)
+  std::vector<uint32_t> indices;
+  int material = 0;
+  Vec3 emission;  // uniform radiance on the front side; zero: not an emitter
+};
+
+struct CameraDesc {
+  Vec3 eye{0, 0, 5};
+  Vec3 target{0, 0, 0};
+  Vec3 up{0, 1, 0};
+  float fov_x_degrees = 40.0f;  // horizontal field of view, as Mitsuba's default fov_axis
+};
+
+struct Scene {
+  std::string name;
+  std::vector<MaterialDesc> materials;
+  std::vector<Mesh> meshes;
+  CameraDesc camera;
+  int default_width = 512;
+  int default_height = 512;
+};
+
+struct CompiledScene {
+  std::vector<RfBvhNode> nodes;
+  std::vector<RfTriangle> tris;
+  std::vector<RfTriNormals> normals;
+  std::vector<RfMaterial> materials;
+  std::vector<RfLight> lights;
+  float epsilon = 1e-4f;
+  int bvh_depth = 0;
+  size_t device_bytes() const;
+};
+
+// Flattens meshes, validates, builds the BVH (binned SAH) and the emitter table.
+// Throws std::invalid_argument for an unusable scene (no triangles, bad indices).
+CompiledScene compile_scene(const Scene& scene);
+
+RfCamera make_camera(const CameraDesc& desc, int width, int height);
+
+}  // namespace rf

@@ -1,0 +1,44 @@
+/* rf_light.h: emitters. For now: triangles with uniform radiance on their front side,
+   chosen in proportion to their power (area x luminance of radiance). */
+#ifndef RF_LIGHT_H
+#define RF_LIGHT_H
+#include "rf_sampling.h"
+#include "rf_scene_view.h"
+
+typedef struct {
+  float3 p;        /* point on the emitter */
+  float3 n;        /* its geometric (front) normal */
+  float3 radiance; /* emitted radiance toward the front */
+  float pdf_area;  /* selection probability / area */
+} RfLightSample;
+
+RF_FN float3 tri_geometric_normal(RfTriangle t) {
+  return f3_normalize(cross(f4_xyz(t.e1), f4_xyz(t.e2)));
+}
+
+RF_FN RfLightSample light_sample(const RfSceneView* sc, float u_select, float u1, float u2) {
+  RfLightSample ls;
+  int li = sample_cdf(&sc->lights[0].cdf, (int)(sizeof(RfLight) / sizeof(float)), sc->num_lights, u_select);
+  RfLight l = sc->lights[li];
+  RfTriangle t = sc->tris[l.tri];
+  float2 b = sample_triangle_barycentrics(u1, u2);
+  ls.p = f4_xyz(t.v0) + f4_xyz(t.e1) * b.x + f4_xyz(t.e2) * b.y;
+  ls.n = tri_geometric_normal(t);
+  ls.radiance = f4_xyz(l.radiance);
+  ls.pdf_area = l.pdf_select / l.area;
+  return ls;
+}
+
+/* Area-measure pdf of choosing point on emitter `li` by light_sample(). */
+RF_FN float light_pdf_area(const RfSceneView* sc, int li) {
+  RfLight l = sc->lights[li];
+  return l.pdf_select / l.area;
+}
+
+/* Converts an area-measure pdf at a point seen at distance^2 `dist2` under cosine `cos_l`
+   to solid angle at the viewer. */
+RF_FN float pdf_area_to_solid_angle(float pdf_area, float dist2, float cos_l) {
+  return cos_l > 0.0f ? pdf_area * dist2 / cos_l : 0.0f;
+}
+
+#endif

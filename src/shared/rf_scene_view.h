@@ -1,0 +1,20 @@
+/* rf_scene_view.h: the device-side view of a compiled scene: the buffers a kernel receives,
+   gathered into one private struct so that shared functions take a single argument. */
+#ifndef RF_SCENE_VIEW_H
+#define RF_SCENE_VIEW_H
+#include "rf_types.h"
+
+typedef struct {
+  RF_GLOBAL const RfBvhNode* nodes;
+  RF_GLOBAL const RfTriangle* tris;
+  RF_GLOBAL const RfTriNormals* normals;
+  RF_GLOBAL const RfMaterial* materials;
+  RF_GLOBAL const RfLight* lights;
+  int num_lights;
+  float epsilon;
+} RfSceneView;
+
+RF_FN int tri_material(RfTriangle t) { return as_int(t.v0.w); }
+RF_FN int tri_light(RfTriangle t) { return as_int(t.e1.w); }
+
+#endif

@@ -1,0 +1,84 @@
+/* rf_types.h: every struct that crosses the host/device boundary, defined once.
+ *
+ * Layout rules: 16-byte vectors are float4; scalars are 4 bytes; no float3; explicit padding
+ * so that OpenCL C and the host agree. src/device/layout_check.cpp static_asserts the sizes
+ * and offsets on the host, and tests/test_device_parity.cpp asks the device for the same.
+ */
+#ifndef RF_TYPES_H
+#define RF_TYPES_H
+#include "rf_platform.h"
+
+/* BVH node, 32 bytes. Leaf: count > 0 primitives from `offset`. Interior: count = -(axis+1),
+   the first child follows the node, the second child is at `offset`. */
+typedef struct {
+  float bmin[3];
+  int offset;
+  float bmax[3];
+  int count;
+} RfBvhNode;
+
+/* A triangle as Moller-Trumbore wants it: v0 and the edges. v0.w = material index,
+   e1.w = emitter index or -1, e2.w = unused (all as int bits). */
+typedef struct {
+  float4 v0;
+  float4 e1;
+  float4 e2;
+} RfTriangle;
+
+/* Shading normals at the three vertices (.w unused). */
+typedef struct {
+  float4 n0;
+  float4 n1;
+  float4 n2;
+} RfTriNormals;
+
+#define RF_MAT_DIFFUSE 0
+#define RF_MAT_MIRROR 1
+#define RF_MAT_GLASS 2
+
+typedef struct {
+  float4 albedo;   /* diffuse reflectance, or specular reflectance/transmittance */
+  int type;        /* RF_MAT_* */
+  float ior;       /* interior / exterior index of refraction (glass) */
+  int pad0;
+  int pad1;
+} RfMaterial;
+
+/* An emitting triangle with uniform radiance on its front side, chosen by power. */
+typedef struct {
+  float4 radiance;
+  int tri;
+  float area;
+  float pdf_select; /* probability of choosing this emitter */
+  float cdf;        /* inclusive cumulative selection probability */
+} RfLight;
+
+/* Pinhole camera. A film position (x, y) in pixels maps to the direction
+   w + (2x/W - 1) * tan_x * u + (1 - 2y/H) * tan_y * v. */
+typedef struct {
+  float4 pos;
+  float4 u;
+  float4 v;
+  float4 w;
+  float tan_x;
+  float tan_y;
+  int width;
+  int height;
+} RfCamera;
+
+/* Per-batch parameters of the camera-sample kernels. */
+typedef struct {
+  rf_u64 index_base; /* global index of the batch's first sample */
+  uint count;        /* samples in the batch */
+  uint seed;
+  int max_depth;     /* maximum number of path segments (Mitsuba's max_depth) */
+  int rr_depth;      /* Russian roulette from this depth on; >= max_depth disables it */
+  int random_image;  /* 1: pseudo-random image positions (baseline) */
+  int sorted;        /* 1: camera samples are in Morton order via the order buffer */
+  int num_lights;
+  float scene_epsilon; /* ray offset scale */
+  int pad0;
+  int pad1;
+} RfBatchParams;
+
+#endif
