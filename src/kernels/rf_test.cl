@@ -1,0 +1,78 @@
+/* rf_test.cl: entry points that run shared functions on the device so that tests can
+   compare them with the same functions compiled for the host (device parity). */
+#include "rf_bsdf.h"
+#include "rf_bvh.h"
+#include "rf_morton.h"
+#include "rf_pt.h"
+#include "rf_record.h"
+#include "rf_sobol.h"
+
+#ifndef offsetof
+#define offsetof(t, m) __builtin_offsetof(t, m)
+#endif
+
+/* sizeof and offsets of the boundary structs, in the order tests/test_device.cpp expects */
+__kernel void layout_probe(__global uint* out) {
+  uint i = 0;
+  out[i++] = sizeof(RfBvhNode);
+  out[i++] = offsetof(RfBvhNode, offset);
+  out[i++] = offsetof(RfBvhNode, count);
+  out[i++] = sizeof(RfTriangle);
+  out[i++] = offsetof(RfTriangle, e2);
+  out[i++] = sizeof(RfTriNormals);
+  out[i++] = sizeof(RfMaterial);
+  out[i++] = offsetof(RfMaterial, type);
+  out[i++] = offsetof(RfMaterial, ior);
+  out[i++] = sizeof(RfLight);
+  out[i++] = offsetof(RfLight, tri);
+  out[i++] = offsetof(RfLight, cdf);
+  out[i++] = sizeof(RfCamera);
+  out[i++] = offsetof(RfCamera, tan_x);
+  out[i++] = offsetof(RfCamera, height);
+  out[i++] = sizeof(RfBatchParams);
+  out[i++] = offsetof(RfBatchParams, count);
+  out[i++] = offsetof(RfBatchParams, scene_epsilon);
+}
+
+__kernel void sobol_probe(__global const ulong* index, __global const uint* dim, uint seed, __global float* out,
+                          __global uint* bits) {
+  uint j = get_global_id(0);
+  out[j] = sobol_sample(index[j], dim[j], seed);
+  bits[j] = sobol_bits((uint)index[j], dim[j] % RF_SOBOL_DIMS);
+}
+
+__kernel void morton_record_probe(__global const uint* xy, __global uint* morton, __global float4* rec) {
+  uint j = get_global_id(0);
+  uint x = xy[2 * j], y = xy[2 * j + 1];
+  morton[j] = morton_encode(x, y);
+  rec[j] = record_make((float3)(1.0f, 2.0f, 3.0f), x, y);
+}
+
+/* in: wo.xyz, u.xyz per item; out: wi.xyz + pdf, weight.xyz + delta */
+__kernel void bsdf_probe(RfMaterial m, __global const float4* wo, __global const float4* u, __global float4* out) {
+  uint j = get_global_id(0);
+  float3 w = (float3)(wo[j].x, wo[j].y, wo[j].z);
+  RfBsdfSample s = bsdf_sample(m, w, u[j].x, u[j].y, u[j].z);
+  float3 e = bsdf_eval(m, w, s.wi);
+  out[3 * j + 0] = (float4)(s.wi.x, s.wi.y, s.wi.z, s.pdf);
+  out[3 * j + 1] = (float4)(s.weight.x, s.weight.y, s.weight.z, (float)s.is_delta);
+  out[3 * j + 2] = (float4)(e.x, e.y, e.z, bsdf_pdf(m, w, s.wi));
+}
+
+/* closest hit of rays (o, d) against a scene */
+__kernel void intersect_probe(__global const RfBvhNode* nodes, __global const RfTriangle* tris,
+                              __global const float4* rays, __global float4* out) {
+  uint j = get_global_id(0);
+  RfSceneView sc;
+  sc.nodes = nodes;
+  sc.tris = tris;
+  sc.normals = 0;
+  sc.materials = 0;
+  sc.lights = 0;
+  sc.num_lights = 0;
+  sc.epsilon = 0.0f;
+  float3 o = (float3)(rays[2 * j].x, rays[2 * j].y, rays[2 * j].z);
+  float3 d = (float3)(rays[2 * j + 1].x, rays[2 * j + 1].y, rays[2 * j + 1].z);
+  RfHit h = scene_intersect(&sc, o, d);
+  out[j] = (float4)(h.t, h.b1, h.b2, as_float(h.tri));
+}

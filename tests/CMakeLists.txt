@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(rayfilm_tests
+  test_sampling.cpp
+  test_geometry.cpp
+  test_bsdf.cpp
+  test_film.cpp
+  test_device.cpp
+  test_render.cpp)
+target_link_libraries(rayfilm_tests PRIVATE rayfilm_core GTest::gtest_main OpenEXR::OpenEXR)
+target_include_directories(rayfilm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(rayfilm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+add_executable(sobol_dump sobol_dump.cpp)
+target_include_directories(sobol_dump PRIVATE ${CMAKE_SOURCE_DIR}/src)
+
+# `python3` from PATH: the interpreter scripts/install-deps.sh installed SciPy for.
+add_test(NAME Sobol.EqualsScipyJoeKuo COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_sobol_scipy.py $<TARGET_FILE:sobol_dump>)
+add_test(NAME Cli.BadInputAndOutputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rayfilm>)
+set_tests_properties(Cli.BadInputAndOutputs PROPERTIES TIMEOUT 600)

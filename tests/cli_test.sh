@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# The rayfilm command as a user meets it: help, devices, a small render to each format, and
+# bad input, which must give exactly one line on stderr, a non-zero exit, no crash and no
+# output file. Usage: cli_test.sh PATH_TO_rayfilm
+set -u
+RF=$1
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+
+# expect_error NAME ARGS... : one stderr line starting "rayfilm: error:", exit in 1..125, no file in $T/out
+expect_error() {
+  local name=$1
+  shift
+  rm -rf "$T/out"
+  mkdir -p "$T/out"
+  "$RF" "$@" >"$T/stdout" 2>"$T/stderr"
+  local rc=$?
+  local lines
+  lines=$(wc -l <"$T/stderr")
+  if [ "$rc" -eq 0 ] || [ "$rc" -gt 125 ]; then bad "$name: exit code $rc"; return; fi
+  if [ "$lines" -ne 1 ]; then bad "$name: $lines stderr lines:"; cat "$T/stderr"; return; fi
+  if ! grep -q '^rayfilm: error: ' "$T/stderr"; then bad "$name: stderr is not an error line: $(cat "$T/stderr")"; return; fi
+  if [ -n "$(ls -A "$T/out")" ]; then bad "$name: left files: $(ls "$T/out")"; return; fi
+  ok
+}
+
+R="render --scene cornell-box --res 32x32 --spp 1 -q"
+expect_error "missing scene file" render "$T/nope.xml" -o "$T/out/a.exr"
+expect_error "unknown --scene" render --scene nosuch -o "$T/out/a.exr"
+expect_error "--res 0x0" $R --res 0x0 -o "$T/out/a.exr"
+expect_error "--res 70000x10" $R --res 70000x10 -o "$T/out/a.exr"
+expect_error "--res 65536x1" $R --res 65536x1 -o "$T/out/a.exr"
+expect_error "--res garbage" $R --res 12by5 -o "$T/out/a.exr"
+expect_error "--res negative" $R --res -5x5 -o "$T/out/a.exr"
+expect_error "--spp 0" $R --spp 0 -o "$T/out/a.exr"
+expect_error "--samples 0" render --scene cornell-box --samples 0 -o "$T/out/a.exr"
+expect_error "--spp and --samples" render --scene cornell-box --spp 1 --samples 10 -o "$T/out/a.exr"
+expect_error "--spp not a number" $R --spp many -o "$T/out/a.exr"
+expect_error "unknown device" $R --device 99 -o "$T/out/a.exr"
+expect_error "unknown device name" $R --device no-such-gpu -o "$T/out/a.exr"
+expect_error "output dir missing" $R -o "$T/out/missing/a.exr"
+expect_error "png dir missing" $R -o "$T/out/a.exr" --png "$T/out/missing/a.png"
+expect_error "unknown output format" $R -o "$T/out/a.tiff"
+expect_error "unknown integrator" $R --integrator magic -o "$T/out/a.exr"
+expect_error "unknown film" $R --film gpu -o "$T/out/a.exr"
+expect_error "discard with output" $R --film discard -o "$T/out/a.exr"
+expect_error "max depth 0" $R --max-depth 0 -o "$T/out/a.exr"
+expect_error "staging 0" $R --staging-buffers 0 -o "$T/out/a.exr"
+expect_error "batch too large" $R --batch 100000000 -o "$T/out/a.exr"
+expect_error "unknown flag" $R --frobnicate -o "$T/out/a.exr"
+expect_error "no subcommand"
+expect_error "device film too large" render --scene cornell-box --res 65535x65535 --samples 10 --film device -q -o "$T/out/a.exr"
+
+# A good render writes each format, atomically (no partial files left beside them).
+mkdir -p "$T/good"
+if "$RF" $R -o "$T/good/a.exr" --png "$T/good/a.png" >"$T/stdout" 2>"$T/stderr" && [ -s "$T/good/a.exr" ] && [ -s "$T/good/a.png" ]; then ok; else bad "render to exr+png"; cat "$T/stderr"; fi
+if "$RF" $R -o "$T/good/a.pfm" >/dev/null 2>&1 && head -c 2 "$T/good/a.pfm" | grep -q PF; then ok; else bad "render to pfm"; fi
+if [ "$(ls "$T/good" | grep -c partial)" -eq 0 ]; then ok; else bad "partial files left"; fi
+if grep -q "M samples/s" "$T/stdout" && grep -q "time split" "$T/stdout" && grep -q "device memory" "$T/stdout"; then ok; else bad "summary lacks throughput/time split/memory"; cat "$T/stdout"; fi
+
+# Progress goes to stderr as plain lines when it is not a terminal.
+"$RF" render --scene cornell-box --res 32x32 --spp 1 --no-output 2>"$T/stderr" >/dev/null
+if grep -q "^progress: 100.0%" "$T/stderr"; then ok; else bad "no plain progress line"; cat "$T/stderr"; fi
+
+# Help and devices.
+if "$RF" --help | grep -q "render" && "$RF" render --help | grep -q -- "--film"; then ok; else bad "help"; fi
+if "$RF" devices | grep -q "compute units"; then ok; else bad "devices listing"; fi
+
+# The staging memory does not depend on the resolution, up to 16384x16384.
+s1=$("$RF" render --scene cornell-box --res 512x512 --samples 1000000 --max-depth 1 --no-output -q | grep "device memory")
+s2=$("$RF" render --scene cornell-box --res 16384x16384 --samples 1000000 --max-depth 1 --no-output -q | grep "device memory")
+if [ -n "$s1" ] && [ "$s1" = "$s2" ]; then ok; else bad "staging memory differs: '$s1' vs '$s2'"; fi
+
+echo "cli: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -1,0 +1,217 @@
+// Rendering end to end on the device: pipeline accounting, film modes, the furnace's
+// analytic answer, and the image-sampling claims.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "shared/rf_camera.h"
+#include "shared/rf_pt.h"
+#include "test_util.h"
+
+using namespace rf;
+using rf::test::mean_value;
+using rf::test::render_scene;
+
+namespace {
+
+// Standard error of the image mean, estimated from the spread of pixel values (pixels are
+// independent estimates), and the mean itself.
+struct MeanAndError {
+  double mean, stderr_;
+};
+MeanAndError image_mean(const Film& f) {
+  double s = 0, s2 = 0;
+  const double n = static_cast<double>(f.width()) * f.height();
+  for (int y = 0; y < f.height(); ++y)
+    for (int x = 0; x < f.width(); ++x) {
+      float3 v = f.value(x, y);
+      double m = (v.x + v.y + v.z) / 3.0;
+      s += m, s2 += m * m;
+    }
+  double mean = s / n, var = std::max(0.0, s2 / n - mean * mean);
+  return {mean, std::sqrt(var / n)};
+}
+
+double mse(const Film& a, const Film& b) {
+  double acc = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      float3 p = a.value(x, y), q = b.value(x, y);
+      acc += (p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y) + (p.z - q.z) * (p.z - q.z);
+    }
+  return acc / (3.0 * a.width() * a.height());
+}
+
+double max_rel_diff(const Film& a, const Film& b) {
+  double m = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      float4 p = a.sum(x, y), q = b.sum(x, y);
+      for (float d : {p.x - q.x, p.y - q.y, p.z - q.z}) m = std::max(m, std::fabs(d) / (1e-3 + std::fabs(p.x + p.y + p.z)));
+    }
+  return m;
+}
+
+}  // namespace
+
+// Every sample is accounted for exactly once, whatever the ring size, the batch size (also
+// sizes that do not divide the count) and the transfer mode.
+TEST(Pipeline, EverySampleIsCountedOnce) {
+  Scene scene = builtin_scene("cornell-box");
+  const uint64_t samples = 100003;
+  for (TransferMode tm : {TransferMode::Map, TransferMode::Copy})
+    for (int slots : {1, 2, 3})
+      for (uint32_t batch : {999u, 4096u, 65536u}) {
+        RenderSettings s;
+        s.samples = samples;
+        s.batch = batch;
+        s.staging_buffers = slots;
+        s.transfer = tm;
+        s.max_depth = 2;
+        auto r = render_scene(scene, 40, 30, s);
+        const PipelineStats& p = r.stats.pipeline;
+        SCOPED_TRACE(std::string(transfer_mode_name(tm)) + " slots " + std::to_string(slots) + " batch " +
+                     std::to_string(batch));
+        EXPECT_EQ(r.film->paths(Estimator::Camera), samples);
+        EXPECT_EQ(p.records, samples);
+        EXPECT_EQ(p.film.added + p.film.empty + p.film.zero + p.film.rejected_coords + p.film.rejected_nonfinite,
+                  samples);
+        EXPECT_EQ(p.film.rejected_coords + p.film.rejected_nonfinite, 0u);
+        EXPECT_EQ(r.stats.batches, (samples + std::min<uint64_t>(batch, samples) - 1) / std::min<uint64_t>(batch, samples));
+        EXPECT_GT(p.film.added, samples / 2);
+      }
+}
+
+TEST(Pipeline, CopyAndMapTransfersGiveTheSameImage) {
+  Scene scene = builtin_scene("cornell-box");
+  RenderSettings s;
+  s.samples = 64 * 64 * 8;
+  s.batch = 5000;
+  s.transfer = TransferMode::Map;
+  auto a = render_scene(scene, 64, 64, s);
+  s.transfer = TransferMode::Copy;
+  auto b = render_scene(scene, 64, 64, s);
+  EXPECT_EQ(max_rel_diff(*a.film, *b.film), 0.0);  // same records, same order: identical sums
+}
+
+TEST(Pipeline, HostDeviceAndDiscardFilmsAgree) {
+  Scene scene = builtin_scene("cornell-box");
+  RenderSettings s;
+  s.samples = 64 * 64 * 8;
+  s.batch = 8192;
+  s.film = FilmMode::Host;
+  auto host = render_scene(scene, 64, 64, s);
+  s.film = FilmMode::Device;
+  auto dev = render_scene(scene, 64, 64, s);
+  s.film = FilmMode::Discard;
+  auto dis = render_scene(scene, 64, 64, s);
+  // The device adds with atomics in any order: equal up to float rounding of the sums.
+  EXPECT_LT(max_rel_diff(*host.film, *dev.film), 1e-4);
+  EXPECT_GT(mean_value(*host.film), 0.01);
+  EXPECT_EQ(dev.film->paths(Estimator::Camera), s.samples);
+  EXPECT_EQ(dis.film->paths(Estimator::Camera), s.samples);
+  EXPECT_EQ(mean_value(*dis.film), 0.0);
+  EXPECT_GT(dev.stats.device_film_bytes, 0u);
+}
+
+TEST(Pipeline, MortonOrderChangesOnlyTheOrderOfAdditions) {
+  Scene scene = builtin_scene("cornell-teapot");
+  RenderSettings s;
+  s.samples = 48 * 48 * 8;
+  s.morton = true;
+  auto sorted = render_scene(scene, 48, 48, s);
+  s.morton = false;
+  auto plain = render_scene(scene, 48, 48, s);
+  EXPECT_LT(max_rel_diff(*sorted.film, *plain.film), 1e-4);
+}
+
+TEST(Pipeline, StagingMemoryDoesNotGrowWithResolution) {
+  Scene scene = builtin_scene("cornell-box");
+  RenderSettings s;
+  s.samples = 300000;
+  s.max_depth = 1;
+  auto small = render_scene(scene, 64, 64, s);
+  auto large = render_scene(scene, 8192, 8192, s);
+  EXPECT_EQ(small.stats.staging_bytes, large.stats.staging_bytes);
+  EXPECT_EQ(small.stats.sampling_bytes, large.stats.sampling_bytes);
+  EXPECT_LE(small.stats.staging_bytes, kMaxStagingBytes);
+  EXPECT_EQ(large.film->paths(Estimator::Camera), s.samples);
+}
+
+// A closed box, every surface diffuse with albedo a and emitting Le: the radiance everywhere
+// is Le * (1 + a + ... + a^(D-1)) for paths of at most D segments, Le / (1 - a) without limit.
+TEST(Physics, FurnaceMatchesTheAnalyticRadiance) {
+  const float a = 0.5f, le = 1.0f;
+  Scene scene = furnace_scene(a, le);
+  for (int depth : {1, 2, 6}) {
+    RenderSettings s;
+    s.samples = 64 * 64 * 16;
+    s.max_depth = depth;
+    auto r = render_scene(scene, 64, 64, s);
+    MeanAndError m = image_mean(*r.film);
+    double expect = le * (1.0 - std::pow(a, depth)) / (1.0 - a);
+    // 5 standard errors plus float slack; a missing or doubled strategy is off by >= a^k.
+    EXPECT_NEAR(m.mean, expect, 5.0 * m.stderr_ + 1e-4) << "depth " << depth;
+  }
+  RenderSettings s;
+  s.samples = 64 * 64 * 16;
+  s.max_depth = 1000;
+  s.rr_depth = 2;  // Russian roulette keeps the infinite sum unbiased
+  auto r = render_scene(scene, 64, 64, s);
+  MeanAndError m = image_mean(*r.film);
+  EXPECT_NEAR(m.mean, le / (1.0 - a), 5.0 * m.stderr_ + 1e-4);
+}
+
+TEST(Physics, DeviceMatchesTheHostReferenceIntegrator) {
+  Scene scene = builtin_scene("cornell-teapot");
+  const int w = 32, h = 32;
+  RenderSettings s;
+  s.samples = w * h * 16;
+  s.seed = 3;
+  auto dev = render_scene(scene, w, h, s);
+  // The same samples through the same shared code compiled for the host.
+  CompiledScene cs = compile_scene(scene);
+  RfCamera cam = make_camera(scene.camera, w, h);
+  RfSceneView sc{cs.nodes.data(), cs.tris.data(), cs.normals.data(), cs.materials.data(), cs.lights.data(),
+                 static_cast<int>(cs.lights.size()), cs.epsilon};
+  Film host(w, h);
+  for (uint64_t i = 0; i < s.samples; ++i) {
+    float2 p = image_position(i, s.seed, 0, w, h);
+    RfSampler smp = sampler_make(i, s.seed, RF_PT_FIRST_DIM);
+    float3 L = pt_radiance(&sc, f4_xyz(cam.pos), camera_direction(cam, p.x, p.y), &smp, s.max_depth, s.rr_depth);
+    float4 rec = record_make(L, image_pixel(p.x, w), image_pixel(p.y, h));
+    host.contribute(&rec, 1);
+  }
+  host.add_paths(Estimator::Camera, s.samples);
+  // Float differences (FMA, sqrt) can send a rare path elsewhere; the images must agree to
+  // well below their noise.
+  double diff = mse(host, *dev.film), level = mean_value(host);
+  EXPECT_LT(diff, 1e-4 * level * level) << "mse " << diff << " level " << level;
+}
+
+// DESIGN M2: quasi-random image positions give a lower error than pseudo-random ones at
+// equal sample counts (the pixel counts no longer fluctuate).
+TEST(Sampling, SobolImagePositionsBeatRandomOnesAtEqualSamples) {
+  Scene scene = builtin_scene("cornell-box");
+  const int w = 64, h = 64;
+  RenderSettings ref;
+  ref.samples = static_cast<uint64_t>(w) * h * 512;
+  ref.seed = 1000;
+  ref.max_depth = 4;
+  auto reference = render_scene(scene, w, h, ref);
+  int wins = 0;
+  for (uint32_t seed : {1u, 2u, 3u}) {
+    RenderSettings s = ref;
+    s.samples = static_cast<uint64_t>(w) * h * 8;
+    s.seed = seed;
+    auto sobol = render_scene(scene, w, h, s);
+    s.random_image = true;
+    auto random = render_scene(scene, w, h, s);
+    double es = mse(*sobol.film, *reference.film), er = mse(*random.film, *reference.film);
+    wins += es < er;
+    RecordProperty("mse_ratio_random_over_sobol_seed" + std::to_string(seed), std::to_string(er / es));
+    EXPECT_LT(es, 0.9 * er) << "seed " << seed << ": sobol " << es << " random " << er;
+  }
+  EXPECT_EQ(wins, 3);
+}

@@ -1,0 +1,123 @@
+// Sobol, Owen scrambling, Morton codes and record packing: host unit tests.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+#include <vector>
+
+#include "shared/rf_morton.h"
+#include "shared/rf_record.h"
+#include "shared/rf_sobol.h"
+
+// The unscrambled first dimensions of Sobol's sequence are known in closed form:
+// dimension 0 is the van der Corput sequence (bit reversal of the index); dimension 1
+// (polynomial x + 1, m_k = 1) gives V_k = sum of 2^(32-j) for j <= k with binomial parity.
+TEST(Sobol, DimensionZeroIsVanDerCorput) {
+  for (uint i = 0; i < 4096; ++i) EXPECT_EQ(sobol_bits(i, 0), reverse_bits_u32(i)) << i;
+}
+
+TEST(Sobol, FirstPointsOfDimensionOne) {
+  // Direct order: index 1 -> 1/2, 2 -> 3/4 (V_2 = 0.11b), 3 -> 1/4, 4 -> 5/8 (V_3 = 0.101b).
+  EXPECT_EQ(sobol_bits(1, 1), 0x80000000u);
+  EXPECT_EQ(sobol_bits(2, 1), 0xC0000000u);
+  EXPECT_EQ(sobol_bits(3, 1), 0x40000000u);
+  EXPECT_EQ(sobol_bits(4, 1), 0xA0000000u);
+}
+
+// Every Sobol dimension is a (0,1)-sequence: the first 2^m points put exactly one point in
+// each interval [k/2^m, (k+1)/2^m). Owen scrambling preserves it.
+TEST(Sobol, EachDimensionIsStratifiedBeforeAndAfterScrambling) {
+  const int m = 10;
+  for (uint dim = 0; dim < RF_SOBOL_DIMS; dim += 7) {
+    std::set<uint> plain, scrambled;
+    for (uint i = 0; i < (1u << m); ++i) {
+      plain.insert(sobol_bits(i, dim) >> (32 - m));
+      scrambled.insert(static_cast<uint>(sobol_sample(i, dim, 1234u) * (1 << m)));
+    }
+    EXPECT_EQ(plain.size(), 1u << m) << "dim " << dim;
+    EXPECT_EQ(scrambled.size(), 1u << m) << "dim " << dim;
+  }
+}
+
+// Dimensions 0 and 1 form a (0,2)-sequence: the first 2^m points are a (0,m,2)-net, one point
+// in every elementary interval of area 2^-m, and Owen scrambling keeps that (DESIGN M2).
+TEST(Sobol, ImagePlaneDimensionsAreAZeroMTwoNet) {
+  const int m = 12;
+  for (uint seed : {0u, 7u, 99u}) {
+    for (int a = 0; a <= m; ++a) {
+      std::set<uint64_t> cells;
+      for (uint i = 0; i < (1u << m); ++i) {
+        uint cx = static_cast<uint>(sobol_sample(i, 0, seed) * (1 << a));
+        uint cy = static_cast<uint>(sobol_sample(i, 1, seed) * (1 << (m - a)));
+        cells.insert((static_cast<uint64_t>(cx) << 32) | cy);
+      }
+      EXPECT_EQ(cells.size(), 1u << m) << "seed " << seed << " a " << a;
+    }
+  }
+}
+
+TEST(Sobol, DifferentSeedsAndIndexBlocksDecorrelate) {
+  // Two seeds (and two 2^32-index blocks) give different scrambles of the same points.
+  int same_seed = 0, same_block = 0;
+  for (uint i = 0; i < 1000; ++i) {
+    same_seed += sobol_sample(i, 3, 1) == sobol_sample(i, 3, 2);
+    same_block += sobol_sample(i, 3, 1) == sobol_sample(i + (1ull << 32), 3, 1);
+  }
+  EXPECT_LT(same_seed, 5);
+  EXPECT_LT(same_block, 5);
+}
+
+TEST(Sobol, ValuesLieInUnitInterval) {
+  for (uint dim = 0; dim < RF_SOBOL_DIMS + 8; ++dim)
+    for (uint64_t i = 0; i < 2000; ++i) {
+      float v = sobol_sample(i * 7919u + (i << 33), dim, 5);
+      ASSERT_GE(v, 0.0f);
+      ASSERT_LT(v, 1.0f);
+    }
+}
+
+TEST(Sobol, PseudoRandomDimensionsBeyondTheTableHaveMeanOneHalf) {
+  // Mean of n uniform values: standard deviation 1/sqrt(12 n); bound at 5 sigma.
+  const int n = 20000;
+  double acc = 0;
+  for (int i = 0; i < n; ++i) acc += sobol_sample(i, RF_SOBOL_DIMS + 3, 11);
+  EXPECT_NEAR(acc / n, 0.5, 5.0 / std::sqrt(12.0 * n));
+}
+
+TEST(Morton, RoundTripsAndInterleaves) {
+  std::mt19937 rng(42);
+  for (int k = 0; k < 10000; ++k) {
+    uint x = rng() & 0xFFFF, y = rng() & 0xFFFF;
+    uint c = morton_encode(x, y);
+    ASSERT_EQ(morton_decode_x(c), x);
+    ASSERT_EQ(morton_decode_y(c), y);
+  }
+  for (uint v : {0u, 1u, 65534u, 65535u}) {
+    EXPECT_EQ(morton_decode_x(morton_encode(v, 0)), v);
+    EXPECT_EQ(morton_decode_y(morton_encode(0, v)), v);
+  }
+  EXPECT_EQ(morton_encode(1, 0), 1u);
+  EXPECT_EQ(morton_encode(0, 1), 2u);
+  EXPECT_EQ(morton_encode(3, 3), 15u);
+  EXPECT_EQ(morton_encode(65535, 65535), 0xFFFFFFFFu);
+}
+
+TEST(Record, PackingRoundTripsAtCornerCoordinates) {
+  const uint vals[] = {0u, 1u, 65534u, 65535u};
+  for (uint x : vals)
+    for (uint y : vals) {
+      float4 r = record_make(make_float3(0.25f, 0.5f, 2.0f), x, y);
+      // The .w float must survive being copied as a float (as the staging copy does).
+      volatile float w = r.w;
+      float4 copy = r;
+      copy.w = w;
+      uint bits = record_bits(copy);
+      EXPECT_EQ(record_pixel_x(bits), x);
+      EXPECT_EQ(record_pixel_y(bits), y);
+      EXPECT_EQ(copy.x, 0.25f);
+      EXPECT_EQ(copy.z, 2.0f);
+    }
+  EXPECT_EQ(record_bits(record_empty()), RF_RECORD_EMPTY_BITS);
+  EXPECT_EQ(record_pack_pixel(65535, 65535), RF_RECORD_EMPTY_BITS);
+}

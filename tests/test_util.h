@@ -1,0 +1,76 @@
+// test_util.h: the device and render helpers shared by the tests.
+#pragma once
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <vector>
+
+#include "device/device.h"
+#include "device/program.h"
+#include "film/film.h"
+#include "render/render.h"
+#include "scene/builtin.h"
+#include "scene/scene.h"
+
+namespace rf::test {
+
+// The default OpenCL device (PoCL in CI). No device is a test failure, never a skip.
+inline DeviceContext& device() {
+  static std::unique_ptr<DeviceContext> ctx = [] {
+    auto devs = list_devices();
+    return std::make_unique<DeviceContext>(select_device(devs, ""));
+  }();
+  return *ctx;
+}
+
+inline cl_program test_program() {
+  static Program p = build_program(device(), "rf_test.cl");
+  return p.get();
+}
+
+template <typename T>
+Mem upload(const std::vector<T>& v) {
+  return device().create_buffer(v.size() * sizeof(T), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.data(), "test input");
+}
+
+template <typename T>
+std::vector<T> download(cl_mem m, size_t n) {
+  std::vector<T> v(n);
+  RF_CL_CHECK(clEnqueueReadBuffer(device().compute(), m, CL_TRUE, 0, n * sizeof(T), v.data(), 0, nullptr, nullptr));
+  return v;
+}
+
+inline void run_kernel(cl_kernel k, size_t n) {
+  RF_CL_CHECK(clEnqueueNDRangeKernel(device().compute(), k, 1, nullptr, &n, nullptr, 0, nullptr, nullptr));
+  RF_CL_CHECK(clFinish(device().compute()));
+}
+
+struct Rendered {
+  std::unique_ptr<Film> film;
+  RenderStats stats;
+};
+
+inline Rendered render_scene(const Scene& scene, int w, int h, RenderSettings s) {
+  CompiledScene cs = compile_scene(scene);
+  RfCamera cam = make_camera(scene.camera, w, h);
+  Rendered r;
+  r.film = std::make_unique<Film>(w, h);
+  s.quiet = true;
+  r.stats = render(device(), cs, cam, s, *r.film);
+  return r;
+}
+
+// Mean of a channel-averaged image over a pixel rectangle.
+inline double mean_value(const Film& f, int x0 = 0, int y0 = 0, int x1 = -1, int y1 = -1) {
+  if (x1 < 0) x1 = f.width();
+  if (y1 < 0) y1 = f.height();
+  double acc = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      float3 v = f.value(x, y);
+      acc += (v.x + v.y + v.z) / 3.0;
+    }
+  return acc / (static_cast<double>(x1 - x0) * (y1 - y0));
+}
+
+}  // namespace rf::test
