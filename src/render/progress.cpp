@@ -25,7 +25,7 @@ double Progress::elapsed() const {
 
 void Progress::update(uint64_t done) {
   m_done = std::min(done, m_total);
-  if (m_quiet) return;
+  if (m_quiet || m_done == m_total) return;  // finish() prints the last line
   auto now = std::chrono::steady_clock::now();
   double since = std::chrono::duration<double>(now - m_last).count();
   if (since < (m_tty ? 0.25 : 5.0)) return;
