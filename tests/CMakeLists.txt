@@ -7,7 +7,8 @@ add_executable(rayfilm_tests
   test_bsdf.cpp
   test_film.cpp
   test_device.cpp
-  test_render.cpp)
+  test_render.cpp
+  test_integrators.cpp)
 target_link_libraries(rayfilm_tests PRIVATE rayfilm_core GTest::gtest_main OpenEXR::OpenEXR)
 target_include_directories(rayfilm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(rayfilm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

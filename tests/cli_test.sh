@@ -47,6 +47,8 @@ expect_error "png dir missing" $R -o "$T/out/a.exr" --png "$T/out/missing/a.png"
 expect_error "unknown output format" $R -o "$T/out/a.tiff"
 expect_error "unknown integrator" $R --integrator magic -o "$T/out/a.exr"
 expect_error "unknown film" $R --film gpu -o "$T/out/a.exr"
+expect_error "lt with --no-morton" $R --integrator lt --no-morton -o "$T/out/a.exr"
+expect_error "lt with --image-sampler" $R --integrator lt --image-sampler random -o "$T/out/a.exr"
 expect_error "discard with output" $R --film discard -o "$T/out/a.exr"
 expect_error "max depth 0" $R --max-depth 0 -o "$T/out/a.exr"
 expect_error "staging 0" $R --staging-buffers 0 -o "$T/out/a.exr"
@@ -59,6 +61,9 @@ expect_error "device film too large" render --scene cornell-box --res 65535x6553
 mkdir -p "$T/good"
 if "$RF" $R -o "$T/good/a.exr" --png "$T/good/a.png" >"$T/stdout" 2>"$T/stderr" && [ -s "$T/good/a.exr" ] && [ -s "$T/good/a.png" ]; then ok; else bad "render to exr+png"; cat "$T/stderr"; fi
 if "$RF" $R -o "$T/good/a.pfm" >/dev/null 2>&1 && head -c 2 "$T/good/a.pfm" | grep -q PF; then ok; else bad "render to pfm"; fi
+for integ in lt ibpt; do
+  if "$RF" $R --integrator $integ -o "$T/good/$integ.exr" >/dev/null 2>&1 && [ -s "$T/good/$integ.exr" ]; then ok; else bad "render with $integ"; fi
+done
 if [ "$(ls "$T/good" | grep -c partial)" -eq 0 ]; then ok; else bad "partial files left"; fi
 if grep -q "M samples/s" "$T/stdout" && grep -q "time split" "$T/stdout" && grep -q "device memory" "$T/stdout"; then ok; else bad "summary lacks throughput/time split/memory"; cat "$T/stdout"; fi
 

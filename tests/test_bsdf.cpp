@@ -28,7 +28,7 @@ TEST(Bsdf, DiffuseSamplerFitsItsPdf) {
     float3 wo = dir_from(theta, 0.3f);
     auto res = rf::test::chi2_test(
         [&](float u1, float u2, float3& d) {
-          RfBsdfSample s = bsdf_sample(m, wo, 0.5f, u1, u2);
+          RfBsdfSample s = bsdf_sample(m, wo, 0.5f, u1, u2, RF_RADIANCE);
           d = s.wi;
           return s.pdf > 0.0f;
         },
@@ -55,7 +55,7 @@ TEST(Bsdf, DiffuseWeightEqualsEvalOverPdfAndIsReciprocal) {
   for (int i = 0; i < 1000; ++i) {
     float3 wo = sample_cosine_hemisphere(U(rng), U(rng));
     if (wo.z < 1e-3f) continue;
-    RfBsdfSample s = bsdf_sample(m, wo, U(rng), U(rng), U(rng));
+    RfBsdfSample s = bsdf_sample(m, wo, U(rng), U(rng), U(rng), RF_RADIANCE);
     if (s.pdf < 1e-4f) continue;
     float3 f = bsdf_eval(m, wo, s.wi);
     EXPECT_NEAR(s.weight.x, f.x / s.pdf, 1e-4f);
@@ -88,7 +88,7 @@ TEST(Bsdf, DiffuseAlbedoIsTheReflectance) {
 TEST(Bsdf, MirrorReflectsAboutTheNormal) {
   RfMaterial m = material(RF_MAT_MIRROR, 0.9f, 0.9f, 0.9f);
   float3 wo = f3_normalize(make_float3(0.3f, -0.4f, 0.8f));
-  RfBsdfSample s = bsdf_sample(m, wo, 0.3f, 0.1f, 0.7f);
+  RfBsdfSample s = bsdf_sample(m, wo, 0.3f, 0.1f, 0.7f, RF_RADIANCE);
   EXPECT_TRUE(s.is_delta);
   EXPECT_FLOAT_EQ(s.wi.x, -wo.x);
   EXPECT_FLOAT_EQ(s.wi.y, -wo.y);
@@ -107,10 +107,10 @@ TEST(Bsdf, GlassObeysSnellAndConservesEnergy) {
       float F = fresnel_dielectric(wo.z, 1.5f, &cos_t);
       ASSERT_GE(F, 0.0f);
       ASSERT_LE(F, 1.0f);
-      RfBsdfSample r = bsdf_sample(m, wo, 0.0f, 0.5f, 0.5f);  // u_lobe 0: reflection
+      RfBsdfSample r = bsdf_sample(m, wo, 0.0f, 0.5f, 0.5f, RF_RADIANCE);  // u_lobe 0: reflection
       EXPECT_NEAR(r.pdf, F, 1e-6f);
       if (F < 1.0f) {
-        RfBsdfSample t = bsdf_sample(m, wo, 0.9999999f, 0.5f, 0.5f);
+        RfBsdfSample t = bsdf_sample(m, wo, 0.9999999f, 0.5f, 0.5f, RF_RADIANCE);
         ASSERT_TRUE(t.transmitted);
         EXPECT_NEAR(t.pdf, 1.0f - F, 1e-6f);
         EXPECT_NEAR(dot(t.wi, t.wi), 1.0f, 1e-5f);
@@ -118,8 +118,12 @@ TEST(Bsdf, GlassObeysSnellAndConservesEnergy) {
         float eta_o = side > 0 ? 1.0f : 1.5f, eta_i = side > 0 ? 1.5f : 1.0f;
         float sin_o = std::sqrt(std::max(0.0f, 1 - wo.z * wo.z)), sin_i = std::sqrt(std::max(0.0f, 1 - t.wi.z * t.wi.z));
         EXPECT_NEAR(eta_o * sin_o, eta_i * sin_i, 1e-5f);
-        // radiance scaling (eta_o / eta_i)^2 across the interface
+        // radiance scaling (eta_o / eta_i)^2 across the interface; none for importance
         EXPECT_NEAR(t.weight.x, (eta_o / eta_i) * (eta_o / eta_i), 1e-5f);
+        EXPECT_NEAR(bsdf_sample(m, wo, 0.9999999f, 0.5f, 0.5f, RF_IMPORTANCE).weight.x, 1.0f, 1e-6f);
+        // both directions of a delta vertex share the lobe probability
+        EXPECT_NEAR(bsdf_delta_lobe_prob(m, wo, t.wi), 1.0f - F, 1e-6f);
+        EXPECT_NEAR(bsdf_delta_lobe_prob(m, t.wi, wo), 1.0f - F, 1e-4f);
       }
     }
   }

@@ -100,7 +100,7 @@ TEST(Device, BsdfSamplingMatchesHost) {
     test::run_kernel(k.get(), n);
     auto out = download<float4>(c, 3 * n);
     for (size_t i = 0; i < n; ++i) {
-      RfBsdfSample s = bsdf_sample(m, f4_xyz(wo[i]), u[i].x, u[i].y, u[i].z);
+      RfBsdfSample s = bsdf_sample(m, f4_xyz(wo[i]), u[i].x, u[i].y, u[i].z, RF_RADIANCE);
       // Device math may differ in the last bits (sqrt, sin/cos, FMA contraction).
       ASSERT_NEAR(out[3 * i].x, s.wi.x, 1e-4f) << "type " << type << " item " << i;
       ASSERT_NEAR(out[3 * i].z, s.wi.z, 1e-4f);

@@ -179,7 +179,7 @@ TEST(Physics, DeviceMatchesTheHostReferenceIntegrator) {
   for (uint64_t i = 0; i < s.samples; ++i) {
     float2 p = image_position(i, s.seed, 0, w, h);
     RfSampler smp = sampler_make(i, s.seed, RF_PT_FIRST_DIM);
-    float3 L = pt_radiance(&sc, f4_xyz(cam.pos), camera_direction(cam, p.x, p.y), &smp, s.max_depth, s.rr_depth);
+    float3 L = pt_radiance(&sc, cam, f4_xyz(cam.pos), camera_direction(cam, p.x, p.y), &smp, s.max_depth, s.rr_depth, 0);
     float4 rec = record_make(L, image_pixel(p.x, w), image_pixel(p.y, h));
     host.contribute(&rec, 1);
   }

@@ -93,8 +93,14 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
                                 ": loading scene files is not implemented yet; use --scene NAME (see --help)");
   }
   rf::Scene scene = rf::builtin_scene(a.scene_name.empty() ? "cornell-teapot" : a.scene_name);
-  if (a.integrator != "pt")
-    throw std::invalid_argument("--integrator " + a.integrator + ": unknown integrator (available: pt)");
+  if (a.integrator != "pt" && a.integrator != "lt" && a.integrator != "ibpt")
+    throw std::invalid_argument("--integrator " + a.integrator + ": unknown integrator (available: pt, lt, ibpt)");
+  if (a.integrator == "lt") {
+    // Light paths never sample the image plane: the camera-sample options cannot apply.
+    if (a.no_morton) throw std::invalid_argument("--no-morton does not apply to --integrator lt (no camera samples)");
+    if (sub.count("--image-sampler"))
+      throw std::invalid_argument("--image-sampler does not apply to --integrator lt (no camera samples)");
+  }
   Resolution r{scene.default_width, scene.default_height};
   if (!a.res.empty()) r = parse_resolution(a.res);
   if (sub.count("--spp") && sub.count("--samples")) throw std::invalid_argument("give --spp or --samples, not both");
@@ -190,9 +196,13 @@ int main(int argc, char** argv) {
   for (const auto& n : rf::builtin_scene_names()) scene_help += " " + n;
   scene_help += " (default cornell-teapot)";
   render->add_option("--scene", a.scene_name, scene_help);
-  render->add_option("--integrator", a.integrator, "Integrator: pt (path tracing)")->capture_default_str();
-  render->add_option("--spp", a.spp, "Samples per pixel, on average over the image (default 16)");
-  render->add_option("--samples", a.samples, "Total camera samples over the whole image (instead of --spp)");
+  render->add_option("--integrator", a.integrator,
+                    "Integrator: pt (path tracing), lt (light tracing), ibpt (instant bidirectional path tracing)")
+      ->capture_default_str();
+  render->add_option("--spp", a.spp,
+                     "Samples per pixel, on average over the image (default 16); lt: light paths per pixel; ibpt: "
+                     "one camera and one light path each");
+  render->add_option("--samples", a.samples, "Total samples (paths) over the whole image (instead of --spp)");
   render->add_option("--res", a.res, "Image size WxH, 1..65535 each (default 512x512)");
   render->add_option("--max-depth", a.max_depth, "Maximum path segments (1 = emitters seen directly)")
       ->capture_default_str();

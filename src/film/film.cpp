@@ -71,8 +71,9 @@ void Film::merge(const Film& o) {
 }
 
 double Film::scale() const {
-  // Camera and light records share the film; each kind of path is normalized by its own
-  // count. With both present (IBPT) the counts are equal by construction.
+  // Camera and light records share one film and one factor (DESIGN section 4): a film holds
+  // either kind alone, or both in equal numbers (IBPT traces one light path per camera path,
+  // and its MIS weights split the work between them).
   uint64_t n = m_paths[0] > 0 ? m_paths[0] : m_paths[1];
   return n > 0 ? static_cast<double>(m_width) * static_cast<double>(m_height) / static_cast<double>(n) : 0.0;
 }

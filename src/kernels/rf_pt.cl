@@ -1,5 +1,6 @@
-/* rf_pt.cl: the path tracer's entry point: one camera path per work-item, in Morton order,
-   one record per path written after its last bounce (DESIGN section 6). */
+/* rf_pt.cl: the path tracer's entry point (and IBPT's camera pass, bp.mis = 1): one camera
+   path per work-item, in Morton order, one record per path written after its last bounce
+   (DESIGN section 6). */
 #include "rf_camera.h"
 #include "rf_pt.h"
 #include "rf_record.h"
@@ -24,7 +25,7 @@ __kernel void pt_trace(__global const RfBvhNode* nodes, __global const RfTriangl
   float2 pos = image_position(index, bp.seed, bp.random_image, cam.width, cam.height);
   RfSampler smp = sampler_make(index, bp.seed, RF_PT_FIRST_DIM);
   float3 d = camera_direction(cam, pos.x, pos.y);
-  float3 L = pt_radiance(&sc, f4_xyz(cam.pos), d, &smp, bp.max_depth, bp.rr_depth);
+  float3 L = pt_radiance(&sc, cam, f4_xyz(cam.pos), d, &smp, bp.max_depth, bp.rr_depth, bp.mis);
   if (L.x == 0.0f && L.y == 0.0f && L.z == 0.0f)
     records[j] = record_empty();
   else

@@ -2,4 +2,5 @@
    device-film baseline. */
 #include "rf_sort.cl"
 #include "rf_pt.cl"
+#include "rf_lt.cl"
 #include "rf_film_device.cl"

@@ -52,7 +52,7 @@ __kernel void morton_record_probe(__global const uint* xy, __global uint* morton
 __kernel void bsdf_probe(RfMaterial m, __global const float4* wo, __global const float4* u, __global float4* out) {
   uint j = get_global_id(0);
   float3 w = (float3)(wo[j].x, wo[j].y, wo[j].z);
-  RfBsdfSample s = bsdf_sample(m, w, u[j].x, u[j].y, u[j].z);
+  RfBsdfSample s = bsdf_sample(m, w, u[j].x, u[j].y, u[j].z, RF_RADIANCE);
   float3 e = bsdf_eval(m, w, s.wi);
   out[3 * j + 0] = (float4)(s.wi.x, s.wi.y, s.wi.z, s.pdf);
   out[3 * j + 1] = (float4)(s.weight.x, s.weight.y, s.weight.z, (float)s.is_delta);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -110,7 +111,10 @@ uint32_t choose_batch(const DeviceInfo& dev, int slots) {
 
 RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
                    Film& film) {
-  if (s.integrator != "pt") throw std::invalid_argument("--integrator " + s.integrator + ": not available");
+  const bool do_camera = s.integrator == "pt" || s.integrator == "ibpt";
+  const bool do_light = s.integrator == "lt" || s.integrator == "ibpt";
+  if (!do_camera && !do_light)
+    throw std::invalid_argument("--integrator " + s.integrator + ": unknown integrator (available: pt, lt, ibpt)");
   if (s.staging_buffers < 1 || s.staging_buffers > 8)
     throw std::invalid_argument("--staging-buffers must be between 1 and 8");
   if (s.max_depth < 1) throw std::invalid_argument("--max-depth must be at least 1");
@@ -150,10 +154,21 @@ RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamer
   RecordPipeline pipe(ctx, s.staging_buffers, batch, s.film, s.transfer, &film, device_image.get(), prog.get());
   st.transfer = pipe.transfer();
   st.staging_bytes = pipe.staging_bytes();
-  MortonSorter sorter(ctx, prog.get(), batch, camera.width, camera.height);
-  st.sampling_bytes = sorter.bytes();
+  std::unique_ptr<MortonSorter> sorter;
+  if (do_camera && s.morton) {
+    sorter = std::make_unique<MortonSorter>(ctx, prog.get(), batch, camera.width, camera.height);
+    st.sampling_bytes = sorter->bytes();
+  }
   Mem dummy_order = ctx.create_buffer(16, CL_MEM_READ_ONLY, nullptr, "order placeholder");
   Kernel trace = create_kernel(prog.get(), "pt_trace");
+  Kernel lt_start = create_kernel(prog.get(), "lt_start_kernel");
+  Kernel lt_bounce = create_kernel(prog.get(), "lt_bounce_kernel");
+  Mem light_paths;
+  if (do_light) {
+    light_paths = ctx.create_buffer(static_cast<size_t>(batch) * sizeof(RfLightPath), CL_MEM_READ_WRITE, nullptr,
+                                    "light path state");
+    st.sampling_bytes += static_cast<size_t>(batch) * sizeof(RfLightPath);
+  }
 
   RfBatchParams bp{};
   bp.seed = s.seed;
@@ -163,26 +178,47 @@ RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamer
   bp.sorted = s.morton ? 1 : 0;
   bp.num_lights = dscene.num_lights;
   bp.scene_epsilon = dscene.epsilon;
+  bp.mis = s.integrator == "ibpt" ? 1 : 0;
 
-  Progress progress(s.samples, "samples", s.quiet);
+  Progress progress(s.samples, s.integrator == "lt" ? "light paths" : "samples", s.quiet);
   auto t_loop = std::chrono::steady_clock::now();
   cl_mem nodes = dscene.nodes.get(), tris = dscene.tris.get(), normals = dscene.normals.get(),
          mats = dscene.materials.get(), lights = dscene.lights.get();
-  for (uint64_t done = 0; done < s.samples;) {
-    const uint32_t n = static_cast<uint32_t>(std::min<uint64_t>(batch, s.samples - done));
-    RecordPipeline::Slot& slot = pipe.acquire();
-    std::vector<Event> events;
-    bp.index_base = s.first_index + done;
-    bp.count = n;
-    cl_mem order = dummy_order.get();
-    if (s.morton) order = sorter.sort(bp.index_base, n, s.seed, bp.random_image, camera.width, camera.height, events);
-    cl_mem rec = slot.dev.get();
-    set_args(trace.get(), nodes, tris, normals, mats, lights, camera, bp, order, rec);
+  auto enqueue = [&](cl_kernel k, uint32_t n, std::vector<Event>& events) {
     size_t global = n;
     Event e;
-    RF_CL_CHECK(clEnqueueNDRangeKernel(ctx.compute(), trace.get(), 1, nullptr, &global, nullptr, 0, nullptr, e.out()));
+    RF_CL_CHECK(clEnqueueNDRangeKernel(ctx.compute(), k, 1, nullptr, &global, nullptr, 0, nullptr, e.out()));
     events.push_back(std::move(e));
-    pipe.submit(slot, n, std::move(events), Estimator::Camera, n);
+  };
+  for (uint64_t done = 0; done < s.samples;) {
+    const uint32_t n = static_cast<uint32_t>(std::min<uint64_t>(batch, s.samples - done));
+    bp.index_base = s.first_index + done;
+    bp.count = n;
+    if (do_camera) {
+      // Camera pass (figure 3 of the paper): sort, trace whole paths, one record each.
+      RecordPipeline::Slot& slot = pipe.acquire();
+      std::vector<Event> events;
+      cl_mem order = dummy_order.get();
+      if (sorter) order = sorter->sort(bp.index_base, n, s.seed, bp.random_image, camera.width, camera.height, events);
+      cl_mem rec = slot.dev.get();
+      set_args(trace.get(), nodes, tris, normals, mats, lights, camera, bp, order, rec);
+      enqueue(trace.get(), n, events);
+      pipe.submit(slot, n, std::move(events), Estimator::Camera, n);
+    }
+    if (do_light) {
+      // Light pass (figure 4): one kernel per bounce, each bounce's records in their own
+      // slot, so the records of bounce k are moved while bounce k+1 computes.
+      cl_mem paths = light_paths.get();
+      for (int b = 0; b < s.max_depth; ++b) {
+        RecordPipeline::Slot& slot = pipe.acquire();
+        std::vector<Event> events;
+        cl_mem rec = slot.dev.get();
+        cl_kernel k = b == 0 ? lt_start.get() : lt_bounce.get();
+        set_args(k, nodes, tris, normals, mats, lights, camera, bp, paths, rec);
+        enqueue(k, n, events);
+        pipe.submit(slot, n, std::move(events), Estimator::Light, b == 0 ? n : 0);
+      }
+    }
     done += n;
     st.batches += 1;
     progress.update(done);
@@ -197,7 +233,10 @@ RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamer
     film.add_image(img.data());
     st.pipeline.copy_seconds += seconds_since(tc);
   }
-  if (s.film != FilmMode::Host) film.add_paths(Estimator::Camera, pipe.paths_submitted(Estimator::Camera));
+  if (s.film != FilmMode::Host) {
+    film.add_paths(Estimator::Camera, pipe.paths_submitted(Estimator::Camera));
+    film.add_paths(Estimator::Light, pipe.paths_submitted(Estimator::Light));
+  }
   progress.finish();
   double copy_extra = st.pipeline.copy_seconds;
   st.pipeline = pipe.stats();

@@ -84,6 +84,28 @@ Vec3 bezier3(const Vec3 p[4], float t, Vec3* deriv) {
   return r;
 }
 
+// A UV sphere with smooth normals, outward.
+Mesh make_sphere(Vec3 c, float r, int rings, int segments, int material) {
+  Mesh m;
+  m.material = material;
+  for (int i = 0; i <= rings; ++i) {
+    float th = RF_PI * static_cast<float>(i) / rings;
+    for (int j = 0; j <= segments; ++j) {
+      float ph = 2.0f * RF_PI * static_cast<float>(j) / segments;
+      Vec3 n = v3(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+      m.positions.push_back(v3(c.x + r * n.x, c.y + r * n.y, c.z + r * n.z));
+      m.normals.push_back(n);
+    }
+  }
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      uint32_t a = i * (segments + 1) + j, b = a + segments + 1;
+      // counter-clockwise seen from outside
+      m.indices.insert(m.indices.end(), {a, a + 1, b, a + 1, b + 1, b});
+    }
+  return m;
+}
+
 }  // namespace
 
 Mesh tessellate_teapot(int n) {
@@ -126,7 +148,7 @@ Mesh tessellate_teapot(int n) {
   return m;
 }
 
-std::vector<std::string> builtin_scene_names() { return {"cornell-box", "cornell-teapot", "furnace"}; }
+std::vector<std::string> builtin_scene_names() { return {"cornell-box", "cornell-teapot", "cornell-glass", "furnace"}; }
 
 Scene builtin_scene(const std::string& name) {
   if (name == "cornell-box") {
@@ -150,6 +172,17 @@ Scene builtin_scene(const std::string& name) {
     }
     t.material = static_cast<int>(s.materials.size()) - 1;
     s.meshes.push_back(t);
+    return s;
+  }
+  if (name == "cornell-glass") {
+    // A glass sphere over the diffuse floor under a small light: the caustic below the sphere
+    // is reached by light paths, hardly by camera paths.
+    Scene s = cornell_shell(name);
+    Mesh& light = s.meshes[3];
+    light.positions = {v3(-0.1f, 1.98f, -0.1f), v3(0.1f, 1.98f, -0.1f), v3(0.1f, 1.98f, 0.1f), v3(-0.1f, 1.98f, 0.1f)};
+    light.emission = v3(17.0f * 4.56f, 12.0f * 4.56f, 4.0f * 4.56f);  // the classic light's power on 1/4.56 of its area
+    s.materials.push_back({RF_MAT_GLASS, v3(1.0f, 1.0f, 1.0f), 1.5f});
+    s.meshes.push_back(make_sphere(v3(0.0f, 0.55f, 0.0f), 0.4f, 48, 96, static_cast<int>(s.materials.size()) - 1));
     return s;
   }
   if (name == "furnace") return furnace_scene(0.5f, 1.0f);

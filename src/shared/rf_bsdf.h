@@ -38,6 +38,15 @@ RF_FN float fresnel_dielectric(float cos_i, float eta, float* cos_t_out) {
   return 0.5f * (rs * rs + rp * rp);
 }
 
+/* Probability of the lobe a delta BSDF follows from wo to wi, which MIS uses in place of a
+   density (both directions of a delta vertex share it: Fresnel is symmetric). 1 otherwise. */
+RF_FN float bsdf_delta_lobe_prob(RfMaterial m, float3 wo, float3 wi) {
+  if (m.type != RF_MAT_GLASS) return 1.0f;
+  float cos_t;
+  float F = fresnel_dielectric(wo.z, m.ior, &cos_t);
+  return wo.z * wi.z > 0.0f ? F : 1.0f - F;
+}
+
 RF_FN float3 bsdf_eval(RfMaterial m, float3 wo, float3 wi) {
   if (m.type == RF_MAT_DIFFUSE) {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return f3_splat(0.0f);
@@ -54,8 +63,13 @@ RF_FN float bsdf_pdf(RfMaterial m, float3 wo, float3 wi) {
   return 0.0f;
 }
 
+/* Which quantity a path carries: radiance (camera paths) or importance (light paths). Only
+   refraction differs: radiance is scaled by (eta_wo / eta_wi)^2, importance is not (Veach 5.2). */
+#define RF_RADIANCE 0
+#define RF_IMPORTANCE 1
+
 /* u_lobe chooses reflection or transmission (glass); (u1, u2) the direction. */
-RF_FN RfBsdfSample bsdf_sample(RfMaterial m, float3 wo, float u_lobe, float u1, float u2) {
+RF_FN RfBsdfSample bsdf_sample(RfMaterial m, float3 wo, float u_lobe, float u1, float u2, int mode) {
   RfBsdfSample s;
   s.wi = make_float3(0.0f, 0.0f, 1.0f);
   s.weight = f3_splat(0.0f);
@@ -93,7 +107,7 @@ RF_FN RfBsdfSample bsdf_sample(RfMaterial m, float3 wo, float u_lobe, float u1, 
         s.pdf = 1.0f - F;
         s.transmitted = 1;
         /* radiance is scaled by (eta_wo / eta_wi)^2 across the interface (Veach 5.2) */
-        s.weight = f4_xyz(m.albedo) * (inv * inv);
+        s.weight = mode == RF_RADIANCE ? f4_xyz(m.albedo) * (inv * inv) : f4_xyz(m.albedo);
       }
       break;
     }

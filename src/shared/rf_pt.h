@@ -12,6 +12,7 @@
 #define RF_PT_H
 #include "rf_bsdf.h"
 #include "rf_bvh.h"
+#include "rf_camera.h"
 #include "rf_light.h"
 #include "rf_sobol.h"
 
@@ -53,37 +54,59 @@ RF_FN float3 offset_origin(float3 p, float3 ng, float3 d, float eps) {
   return p + ng * (dot(d, ng) > 0.0f ? scale : -scale);
 }
 
-/* Radiance arriving at the camera along (o, d) for the sample `s`. */
-RF_FN float3 pt_radiance(const RfSceneView* sc, float3 o, float3 d, RfSampler* smp, int max_depth, int rr_depth) {
+/* Radiance arriving at the camera along (o, d) for the sample `smp`.
+ *
+ * with_lt = 0: path tracing, BSDF sampling and NEE combined by the power heuristic.
+ * with_lt = 1: the camera pass of IBPT: the same two strategies, each weighted also against
+ * the light path that would connect the path's first vertex to the camera (the third
+ * strategy, traced by rf_lt.h). The running ratios S and T are those of docs/estimators.md,
+ * section "IBPT"; `cam` is only read for them. */
+RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d, RfSampler* smp, int max_depth,
+                         int rr_depth, int with_lt) {
   float3 L = f3_splat(0.0f);
   float3 beta = f3_splat(1.0f);
-  int prev_delta = 1;     /* the camera vertex counts as specular: no MIS on direct hits */
-  float prev_pdf = 0.0f;  /* solid-angle pdf of the last BSDF sample */
-  float3 prev_p = o;
+  int prev_delta = 1;     /* the camera vertex counts as specular: no NEE from the pinhole */
+  float prev_pdf = 0.0f;  /* solid-angle pdf (delta: lobe probability) of the last direction sampled */
+  float T_prev = 0.0f;    /* IBPT: T_j of the vertex the ray left */
+  float cos_prev_out = 1.0f; /* |cos| of the last sampled direction at its vertex's geometric normal */
+  float S = 0.0f;         /* IBPT: S_j of the current vertex */
+  float3 dir_cam = d;
   for (int depth = 0; depth < max_depth; ++depth) {
     RfHit h = scene_intersect(sc, o, d);
     if (h.tri < 0) break;
     RfSurface surf = surface_at(sc, h, o, d);
+    RfMaterial m = sc->materials[surf.material];
+    int delta = bsdf_is_delta(m.type);
+    float t2 = h.t * h.t;
+    float cos_in = fabs(dot(d, surf.ng));
+    /* area pdf with which the camera side reached this vertex (x_(depth+1)) */
+    float r_area = depth == 0 ? camera_pdf_dir(cam, dot(dir_cam, f4_xyz(cam.w))) * cos_in / t2 : prev_pdf * cos_in / t2;
 
-    /* Emission found by BSDF sampling (or seen directly), weighted against NEE. */
+    /* Emission found by BSDF sampling (or seen directly), weighted against NEE (and LT). */
     if (surf.light >= 0 && surf.front) {
       float3 Le = f4_xyz(sc->lights[surf.light].radiance);
-      if (prev_delta) {
-        L += beta * Le;
+      float pl = light_pdf_area(sc, surf.light);
+      float w = 1.0f;
+      if (depth == 0) {
+        if (with_lt) w = mis_power(r_area, pl);
       } else {
-        float3 dd = surf.p - prev_p;
-        float dist2 = dot(dd, dd);
-        float pdf_light = pdf_area_to_solid_angle(light_pdf_area(sc, surf.light), dist2, dot(surf.ng, -d));
-        L += beta * Le * mis_power(prev_pdf, pdf_light);
+        float pb_pa = prev_delta ? 0.0f : pl / r_area;
+        float pc_pa = 0.0f;
+        if (with_lt) {
+          float p_dir_l = dot(surf.ng, -d) * RF_INV_PI * cos_prev_out / t2;
+          pc_pa = pl * p_dir_l * T_prev / r_area;
+        }
+        w = 1.0f / (1.0f + pb_pa * pb_pa + pc_pa * pc_pa);
       }
+      L += beta * Le * w;
     }
     if (depth + 1 >= max_depth) break;
 
-    RfMaterial m = sc->materials[surf.material];
+    /* S_j for this vertex; a specular first vertex cannot be connected to the camera */
+    if (with_lt) S = depth == 0 ? (delta ? 0.0f : 1.0f / r_area) : T_prev / r_area;
     RfFrame fr = frame_from_normal(surf.ns);
     float3 wo = frame_to_local(fr, -d);
     uint dim = RF_PT_FIRST_DIM + RF_PT_DIMS_PER_BOUNCE * (uint)depth;
-    int delta = bsdf_is_delta(m.type);
 
     /* Next-event estimation: one point on one emitter. */
     if (!delta && sc->num_lights > 0) {
@@ -93,7 +116,8 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, float3 o, float3 d, RfSampler* s
       float dist = sqrt(dist2);
       float3 wi_w = to * (1.0f / dist);
       float cos_l = -dot(wi_w, ls.n);
-      if (cos_l > 0.0f && dot(wi_w, surf.ng) > 0.0f) {
+      float cos_x = dot(wi_w, surf.ng);
+      if (cos_l > 0.0f && cos_x > 0.0f) {
         float3 wi = frame_to_local(fr, wi_w);
         float3 f = bsdf_eval(m, wo, wi);
         if (!f3_is_zero(f)) {
@@ -103,7 +127,13 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, float3 o, float3 d, RfSampler* s
           float3 seg = tgt - org;
           float seg_len = sqrt(dot(seg, seg));
           if (!scene_occluded(sc, org, seg * (1.0f / seg_len), seg_len)) {
-            float w = mis_power(pdf_l, bsdf_pdf(m, wo, wi));
+            float pa_pb = bsdf_pdf(m, wo, wi) / pdf_l;
+            float pc_pb = 0.0f;
+            if (with_lt) {
+              float q = depth == 0 ? 1.0f : bsdf_pdf(m, wi, wo) * cos_prev_out / t2;
+              pc_pb = cos_l * RF_INV_PI * cos_x / dist2 * S * q;
+            }
+            float w = 1.0f / (1.0f + pa_pb * pa_pb + pc_pb * pc_pb);
             L += beta * f * ls.radiance * (w / pdf_l);
           }
         }
@@ -111,16 +141,23 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, float3 o, float3 d, RfSampler* s
     }
 
     /* Continue the path by sampling the BSDF. */
-    RfBsdfSample bs = bsdf_sample(m, wo, sampler_get(smp, dim + 3u), sampler_get(smp, dim + 4u), sampler_get(smp, dim + 5u));
+    RfBsdfSample bs = bsdf_sample(m, wo, sampler_get(smp, dim + 3u), sampler_get(smp, dim + 4u),
+                                  sampler_get(smp, dim + 5u), RF_RADIANCE);
     if (bs.pdf <= 0.0f || f3_is_zero(bs.weight)) break;
     float3 wi_w = frame_to_world(fr, bs.wi);
     /* reject samples that cross the geometric surface on the wrong side (shading normals) */
     int below = dot(wi_w, surf.ng) < 0.0f;
     if (below != bs.transmitted) break;
+    if (with_lt) {
+      /* T_j = S_j q_j: q_j is the light side's pdf at this vertex toward the previous one */
+      float q = depth == 0 ? 1.0f
+                           : (delta ? bsdf_delta_lobe_prob(m, bs.wi, wo) : bsdf_pdf(m, bs.wi, wo)) * cos_prev_out / t2;
+      T_prev = S * q;
+    }
     beta *= bs.weight;
     prev_delta = bs.is_delta;
-    prev_pdf = bs.pdf;
-    prev_p = surf.p;
+    prev_pdf = delta ? bsdf_delta_lobe_prob(m, wo, bs.wi) : bs.pdf;
+    cos_prev_out = fabs(dot(wi_w, surf.ng));
     o = offset_origin(surf.p, surf.ng, wi_w, sc->epsilon);
     d = wi_w;
 

@@ -77,8 +77,20 @@ typedef struct {
   int sorted;        /* 1: camera samples are in Morton order via the order buffer */
   int num_lights;
   float scene_epsilon; /* ray offset scale */
-  int pad0;
+  int mis;             /* 1: IBPT, weight each strategy against all three (docs/estimators.md) */
   int pad1;
 } RfBatchParams;
+
+/* The state of a light path between bounce kernels (light tracing and IBPT's light pass).
+   The ray to trace next leaves vertex y_n (n = depth). */
+typedef struct {
+  float4 o;    /* xyz: origin of the next ray; w: solid-angle pdf (or delta lobe probability) of its direction */
+  float4 d;    /* xyz: its direction; w: |cos| of that direction at y_n's geometric normal */
+  float4 beta; /* xyz: throughput; w: MIS running ratio A_n (docs/estimators.md, "IBPT") */
+  float4 mis;  /* x: r(y_1); y: area pdf of light sampling at y_0; z: 1 if y_1 is specular; w: unused */
+  rf_u64 index;
+  int depth;
+  int alive;
+} RfLightPath;
 
 #endif

@@ -1,0 +1,38 @@
+/* rf_lt.cl: light tracing's entry points (and IBPT's light pass, bp.mis = 1): one light path
+   per work-item, one kernel per bounce, each writing at most one record per path into that
+   bounce's staging slot. */
+#include "rf_lt.h"
+
+#define RF_SCENE_ARGS                                                                              \
+  __global const RfBvhNode *nodes, __global const RfTriangle *tris, __global const RfTriNormals *normals, \
+      __global const RfMaterial *materials, __global const RfLight *lights
+
+#define RF_SCENE_VIEW(sc, bp)  \
+  RfSceneView sc;              \
+  sc.nodes = nodes;            \
+  sc.tris = tris;              \
+  sc.normals = normals;        \
+  sc.materials = materials;    \
+  sc.lights = lights;          \
+  sc.num_lights = bp.num_lights; \
+  sc.epsilon = bp.scene_epsilon
+
+__kernel void lt_start_kernel(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, __global RfLightPath* paths,
+                              __global float4* records) {
+  uint j = get_global_id(0);
+  if (j >= bp.count) return;
+  RF_SCENE_VIEW(sc, bp);
+  RfLightPath st;
+  records[j] = lt_start(&sc, cam, bp.index_base + j, bp.seed, bp.mis, bp.max_depth, &st);
+  paths[j] = st;
+}
+
+__kernel void lt_bounce_kernel(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, __global RfLightPath* paths,
+                               __global float4* records) {
+  uint j = get_global_id(0);
+  if (j >= bp.count) return;
+  RF_SCENE_VIEW(sc, bp);
+  RfLightPath st = paths[j];
+  records[j] = lt_bounce(&sc, cam, bp.seed, bp.mis, bp.max_depth, bp.rr_depth, &st);
+  paths[j] = st;
+}

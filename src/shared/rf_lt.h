@@ -1,0 +1,187 @@
+/* rf_lt.h: light paths (light tracing, and the light pass of IBPT), one bounce per call so
+ * that the records of bounce k move to the host while bounce k+1 computes (the paper's
+ * figure 4 schedule).
+ *
+ * A light path starts on an emitter (chosen by power, point uniform by area, direction
+ * cosine-weighted) and at every vertex that is not a delta lobe it connects to the pinhole:
+ * one record per path per bounce at most, none when the connection leaves the image or is
+ * blocked. Records carry the contribution with the camera importance normalized over the
+ * whole image (rf_camera.h), so the film's W H / N (N = light paths) gives pixel radiance.
+ * With `mis` the record is weighted against the camera-side strategies of IBPT.
+ *
+ * Dimensions: 0 emitter, 1-2 point, 3-4 direction; then 4 per vertex n >= 1 from
+ * RF_LT_FIRST_BOUNCE_DIM: lobe, direction (2), Russian roulette.
+ */
+#ifndef RF_LT_H
+#define RF_LT_H
+#include "rf_camera.h"
+#include "rf_pt.h"
+#include "rf_record.h"
+
+#define RF_LT_FIRST_BOUNCE_DIM 5u
+#define RF_LT_DIMS_PER_BOUNCE 4u
+/* Light paths use their own scramble so that they do not replay the camera paths' points. */
+#define RF_LT_SEED_SALT 0x4c54u
+
+/* Veach's correction for shading normals in importance transport (thesis 5.3.6): the adjoint
+   BSDF with wl toward the light side and wout the scattered direction. */
+RF_FN float shading_correction(float3 wl, float3 wout, float3 ng, float3 ns) {
+  float den = fabs(dot(wl, ng)) * fabs(dot(wout, ns));
+  return den > 0.0f ? fabs(dot(wl, ns)) * fabs(dot(wout, ng)) / den : 0.0f;
+}
+
+/* Starts light path `index`; returns the record of the emitter point seen by the camera. */
+RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint seed, int mis, int max_depth,
+                      RfLightPath* st) {
+  RfSampler smp = sampler_make(index, seed ^ RF_LT_SEED_SALT, 0u);
+  st->index = index;
+  st->depth = 0;
+  st->alive = 0;
+  st->o = make_float4(0.0f, 0.0f, 0.0f, 0.0f);
+  st->d = st->o;
+  st->beta = st->o;
+  st->mis = st->o;
+  float4 rec = record_empty();
+  if (sc->num_lights <= 0) return rec;
+  RfLightSample ls = light_sample(sc, sampler_get(&smp, 0u), sampler_get(&smp, 1u), sampler_get(&smp, 2u));
+
+  /* The emitter point itself, connected to the camera: a path of one segment. */
+  RfCameraConnection cc = camera_connect(cam, ls.p);
+  float cos_l = dot(ls.n, cc.dir);
+  if (cc.valid && cos_l > 0.0f) {
+    float3 org = offset_origin(ls.p, ls.n, cc.dir, sc->epsilon);
+    float3 seg = f4_xyz(cam.pos) - org;
+    float len = f3_length(seg);
+    if (!scene_occluded(sc, org, seg * (1.0f / len), len)) {
+      float g = cos_l * cc.cos_cam / (cc.dist * cc.dist);
+      float3 c = ls.radiance * (g * cc.we / ls.pdf_area);
+      if (mis) {
+        /* the only other strategy: the camera ray hits the emitter */
+        float p_cam = camera_pdf_dir(cam, cc.cos_cam) * cos_l / (cc.dist * cc.dist);
+        float ratio = p_cam / ls.pdf_area;
+        c = c * (1.0f / (1.0f + ratio * ratio));
+      }
+      rec = record_make(c, cc.px, cc.py);
+    }
+  }
+
+  /* Emission: cosine-weighted about the emitter's normal. */
+  RfFrame fr = frame_from_normal(ls.n);
+  float3 dl = sample_cosine_hemisphere(sampler_get(&smp, 3u), sampler_get(&smp, 4u));
+  float pdf_dir = pdf_cosine_hemisphere(dl.z);
+  if (!(pdf_dir > 0.0f) || max_depth < 2) return rec;
+  float3 dir = frame_to_world(fr, dl);
+  float3 beta = ls.radiance * (dl.z / (ls.pdf_area * pdf_dir));
+  st->o = f3_to_f4(offset_origin(ls.p, ls.n, dir, sc->epsilon), pdf_dir);
+  st->d = f3_to_f4(dir, dl.z);
+  st->beta = f3_to_f4(beta, 1.0f);
+  st->mis = make_float4(0.0f, ls.pdf_area, 0.0f, 0.0f);
+  st->alive = 1;
+  return rec;
+}
+
+/* Traces the path's next segment to vertex y_(n+1), connects it to the camera, and samples
+   the direction onward. Returns that vertex's record (or the empty one). */
+RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, int max_depth, int rr_depth,
+                       RfLightPath* st) {
+  float4 rec = record_empty();
+  if (!st->alive) return rec;
+  float3 o = f4_xyz(st->o), d = f4_xyz(st->d);
+  RfHit h = scene_intersect(sc, o, d);
+  if (h.tri < 0) {
+    st->alive = 0;
+    return rec;
+  }
+  RfSurface surf = surface_at(sc, h, o, d);
+  int n = st->depth + 1;
+  float dist2 = h.t * h.t;
+  float cos_in = fabs(dot(d, surf.ng));
+  float cos_prev = st->d.w;
+  float3 beta = f4_xyz(st->beta);
+  /* A_n: divide by the area pdf with which the light path reached this vertex */
+  float A = st->beta.w / (st->o.w * cos_in / dist2);
+  float r1 = st->mis.x, p_l0 = st->mis.y;
+  int spec1 = st->mis.z != 0.0f;
+
+  RfMaterial m = sc->materials[surf.material];
+  int delta = bsdf_is_delta(m.type);
+  RfFrame fr = frame_from_normal(surf.ns);
+  float3 wl_w = -d;
+  float3 wl = frame_to_local(fr, wl_w);
+
+  /* Connect to the camera: a path of n + 1 segments. */
+  if (!delta && n + 1 <= max_depth) {
+    RfCameraConnection cc = camera_connect(cam, surf.p);
+    if (cc.valid && dot(cc.dir, surf.ng) > 0.0f) {
+      float3 wc = frame_to_local(fr, cc.dir);
+      float3 f = bsdf_eval(m, wl, wc) * shading_correction(wl_w, cc.dir, surf.ng, surf.ns);
+      if (!f3_is_zero(f)) {
+        float3 org = offset_origin(surf.p, surf.ng, cc.dir, sc->epsilon);
+        float3 seg = f4_xyz(cam.pos) - org;
+        float len = f3_length(seg);
+        if (!scene_occluded(sc, org, seg * (1.0f / len), len)) {
+          float3 c = beta * f * (cc.we * cc.cos_cam / (cc.dist * cc.dist));
+          if (mis) {
+            float p_cam = camera_pdf_dir(cam, cc.cos_cam) * dot(cc.dir, surf.ng) / (cc.dist * cc.dist);
+            float r_conn = bsdf_pdf(m, wc, wl) * cos_prev / dist2;
+            float pa, pb;
+            if (n == 1) {
+              pb = p_cam * A;
+              pa = pb * r_conn / p_l0;
+            } else {
+              float x = p_cam * r_conn * A;
+              pb = spec1 ? 0.0f : x;
+              pa = x * r1 / p_l0;
+            }
+            c = c * (1.0f / (1.0f + pa * pa + pb * pb));
+          }
+          rec = record_make(c, cc.px, cc.py);
+        }
+      }
+    }
+  }
+
+  /* Continue only if a vertex further on can still connect within max_depth segments. */
+  if (n + 2 > max_depth) {
+    st->alive = 0;
+    return rec;
+  }
+  RfSampler smp = sampler_make(st->index, seed ^ RF_LT_SEED_SALT, 0u);
+  uint dim = RF_LT_FIRST_BOUNCE_DIM + RF_LT_DIMS_PER_BOUNCE * (uint)(n - 1);
+  RfBsdfSample bs = bsdf_sample(m, wl, sampler_get(&smp, dim), sampler_get(&smp, dim + 1u),
+                                sampler_get(&smp, dim + 2u), RF_IMPORTANCE);
+  float3 wi_w = frame_to_world(fr, bs.wi);
+  int below = dot(wi_w, surf.ng) < 0.0f;
+  if (bs.pdf <= 0.0f || f3_is_zero(bs.weight) || below != bs.transmitted) {
+    st->alive = 0;
+    return rec;
+  }
+  beta = beta * bs.weight * shading_correction(wl_w, wi_w, surf.ng, surf.ns);
+  float pdf_w = delta ? bsdf_delta_lobe_prob(m, wl, bs.wi) : bs.pdf;
+  if (mis) {
+    /* r(y_n): the camera side's pdf of sampling toward y_(n-1), arriving from y_(n+1) */
+    float r_here = (delta ? bsdf_delta_lobe_prob(m, bs.wi, wl) : bsdf_pdf(m, bs.wi, wl)) * cos_prev / dist2;
+    if (n == 1) {
+      r1 = r_here;
+      spec1 = delta;
+    } else {
+      A *= r_here;
+    }
+  }
+  if (n >= rr_depth) {
+    float q = fmax(0.0f, 1.0f - f3_max_component(beta));
+    if (sampler_get(&smp, dim + 3u) < q) {
+      st->alive = 0;
+      return rec;
+    }
+    beta = beta * (1.0f / (1.0f - q));
+  }
+  st->o = f3_to_f4(offset_origin(surf.p, surf.ng, wi_w, sc->epsilon), pdf_w);
+  st->d = f3_to_f4(wi_w, fabs(dot(wi_w, surf.ng)));
+  st->beta = f3_to_f4(beta, A);
+  st->mis = make_float4(r1, p_l0, spec1 ? 1.0f : 0.0f, 0.0f);
+  st->depth = n;
+  return rec;
+}
+
+#endif

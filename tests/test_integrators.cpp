@@ -1,0 +1,212 @@
+// Light tracing and IBPT against path tracing, the furnace, a caustic, and accounting.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "chi2.h"
+#include "shared/rf_lt.h"
+#include "test_util.h"
+
+using namespace rf;
+using rf::test::render_scene;
+
+namespace {
+
+constexpr int kRes = 32, kBlock = 8, kBlocks = (kRes / kBlock) * (kRes / kBlock);
+
+// Block means (channel-averaged) of a film.
+std::vector<double> blocks(const Film& f) {
+  std::vector<double> b(kBlocks, 0.0);
+  for (int y = 0; y < f.height(); ++y)
+    for (int x = 0; x < f.width(); ++x) {
+      float3 v = f.value(x, y);
+      b[(y / kBlock) * (kRes / kBlock) + x / kBlock] += (v.x + v.y + v.z) / (3.0 * kBlock * kBlock);
+    }
+  return b;
+}
+
+struct Estimate {
+  std::vector<double> mean, var_of_mean;  // per block, over independent seeds
+};
+
+Estimate estimate(const Scene& scene, const std::string& integrator, uint64_t samples, int seeds, int depth) {
+  Estimate e{std::vector<double>(kBlocks, 0.0), std::vector<double>(kBlocks, 0.0)};
+  std::vector<std::vector<double>> runs;
+  for (int s = 0; s < seeds; ++s) {
+    RenderSettings rs;
+    rs.integrator = integrator;
+    rs.samples = samples;
+    rs.seed = 100 + s;
+    rs.max_depth = depth;
+    runs.push_back(blocks(*render_scene(scene, kRes, kRes, rs).film));
+  }
+  for (int b = 0; b < kBlocks; ++b) {
+    for (auto& r : runs) e.mean[b] += r[b] / seeds;
+    double v = 0;
+    for (auto& r : runs) v += (r[b] - e.mean[b]) * (r[b] - e.mean[b]);
+    e.var_of_mean[b] = v / (seeds - 1) / seeds;
+  }
+  return e;
+}
+
+}  // namespace
+
+// PT, LT and IBPT estimate the same image: the differences between each pair shrink as the
+// sample count grows, and at the higher count they are within the noise: the statistic
+// sum over blocks of diff^2 / (var_a + var_b) is below twice the chi-square 0.999 quantile
+// with one degree of freedom per block (twice: the variances come from 8 seeds only).
+TEST(Integrators, PtLtAndIbptConvergeToTheSameImage) {
+  Scene scene = builtin_scene("cornell-box");
+  const int seeds = 8, depth = 4;
+  const uint64_t low = kRes * kRes * 32, high = low * 8;
+  std::map<std::string, Estimate> lo, hi;
+  for (const char* in : {"pt", "lt", "ibpt"}) {
+    lo[in] = estimate(scene, in, low, seeds, depth);
+    hi[in] = estimate(scene, in, high, seeds, depth);
+  }
+  const double threshold = 2.0 * rf::test::chi2_quantile(0.001, kBlocks);
+  for (auto [a, b] : {std::pair{"pt", "lt"}, {"pt", "ibpt"}, {"lt", "ibpt"}}) {
+    double stat = 0, rms_lo = 0, rms_hi = 0;
+    for (int k = 0; k < kBlocks; ++k) {
+      double dl = lo[a].mean[k] - lo[b].mean[k], dh = hi[a].mean[k] - hi[b].mean[k];
+      rms_lo += dl * dl / kBlocks;
+      rms_hi += dh * dh / kBlocks;
+      stat += dh * dh / (hi[a].var_of_mean[k] + hi[b].var_of_mean[k]);
+    }
+    rms_lo = std::sqrt(rms_lo);
+    rms_hi = std::sqrt(rms_hi);
+    EXPECT_LT(stat, threshold) << a << " vs " << b;
+    // 8x the samples: noise falls by sqrt(8) = 2.8; a bias would not fall at all.
+    EXPECT_LT(rms_hi, 0.6 * rms_lo) << a << " vs " << b << ": rms " << rms_lo << " -> " << rms_hi;
+  }
+}
+
+// The furnace's analytic radiance holds for the light tracer and IBPT too.
+TEST(Integrators, FurnaceIsExactForLtAndIbpt) {
+  const float a = 0.5f;
+  Scene scene = furnace_scene(a, 1.0f);
+  for (const char* in : {"lt", "ibpt"})
+    for (int depth : {1, 2, 5}) {
+      RenderSettings s;
+      s.integrator = in;
+      s.samples = 64 * 64 * 16;
+      s.max_depth = depth;
+      auto r = render_scene(scene, 64, 64, s);
+      double sum = 0, sum2 = 0;
+      const double n = 64.0 * 64.0;
+      for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) {
+          float3 v = r.film->value(x, y);
+          double m = (v.x + v.y + v.z) / 3.0;
+          sum += m, sum2 += m * m;
+        }
+      double mean = sum / n, se = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
+      double expect = (1.0 - std::pow(a, depth)) / (1.0 - a);
+      EXPECT_NEAR(mean, expect, 5.0 * se + 1e-3) << in << " depth " << depth;
+    }
+}
+
+// A caustic (light -> glass -> diffuse floor -> camera) is what light paths are for: at
+// equal samples IBPT's error there is far below PT's.
+TEST(Integrators, IbptBeatsPtOnTheCaustic) {
+  Scene scene = builtin_scene("cornell-glass");
+  const int w = 64, h = 64;
+  RenderSettings ref;
+  ref.integrator = "ibpt";
+  ref.samples = static_cast<uint64_t>(w) * h * 1024;
+  ref.seed = 999;
+  auto reference = render_scene(scene, w, h, ref);
+  // The caustic: the floor pixels below the sphere (found from the reference: brightest
+  // floor region, rows 50-57, columns 24-40 at 64x64).
+  auto region_mse = [&](const Film& f) {
+    double acc = 0;
+    int n = 0;
+    for (int y = 50; y < 58; ++y)
+      for (int x = 24; x < 40; ++x) {
+        float3 p = f.value(x, y), q = reference.film->value(x, y);
+        acc += ((p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y) + (p.z - q.z) * (p.z - q.z)) / 3.0;
+        ++n;
+      }
+    return acc / n;
+  };
+  double caustic = 0;
+  for (int y = 50; y < 58; ++y)
+    for (int x = 24; x < 40; ++x) caustic += luminance(reference.film->value(x, y)) / (8.0 * 16.0);
+  double floor_lum = 0;
+  for (int y = 50; y < 58; ++y)
+    for (int x = 2; x < 10; ++x) floor_lum += luminance(reference.film->value(x, y)) / 64.0;
+  EXPECT_GT(caustic, 2.0 * floor_lum) << "the region is not the caustic";
+  RenderSettings s;
+  s.samples = static_cast<uint64_t>(w) * h * 32;
+  s.seed = 5;
+  s.integrator = "pt";
+  double e_pt = region_mse(*render_scene(scene, w, h, s).film);
+  s.integrator = "ibpt";
+  double e_ibpt = region_mse(*render_scene(scene, w, h, s).film);
+  RecordProperty("caustic_mse_ratio_pt_over_ibpt", std::to_string(e_pt / e_ibpt));
+  EXPECT_GT(e_pt / e_ibpt, 5.0) << "pt " << e_pt << " ibpt " << e_ibpt;
+}
+
+// Every light path and every record is counted once, for any batch and ring size.
+TEST(Integrators, LightPathAccounting) {
+  Scene scene = builtin_scene("cornell-box");
+  const uint64_t samples = 50001;
+  for (const char* in : {"lt", "ibpt"})
+    for (int slots : {1, 3})
+      for (uint32_t batch : {777u, 65536u}) {
+        RenderSettings s;
+        s.integrator = in;
+        s.samples = samples;
+        s.batch = batch;
+        s.staging_buffers = slots;
+        s.max_depth = 3;
+        auto r = render_scene(scene, 40, 30, s);
+        SCOPED_TRACE(std::string(in) + " slots " + std::to_string(slots) + " batch " + std::to_string(batch));
+        const bool ibpt = std::string(in) == "ibpt";
+        EXPECT_EQ(r.film->paths(Estimator::Light), samples);
+        EXPECT_EQ(r.film->paths(Estimator::Camera), ibpt ? samples : 0u);
+        const PipelineStats& p = r.stats.pipeline;
+        EXPECT_EQ(p.records, samples * (3 + (ibpt ? 1 : 0)));  // a slot per path per bounce (+ camera)
+        EXPECT_EQ(p.film.added + p.film.empty + p.film.zero + p.film.rejected_coords + p.film.rejected_nonfinite,
+                  p.records);
+        EXPECT_EQ(p.film.rejected_coords + p.film.rejected_nonfinite, 0u);  // outside: never written
+        EXPECT_GT(p.film.added, samples / 2);
+      }
+}
+
+// The light pass on the device equals the same shared code run on the host.
+TEST(Integrators, LightTracerDeviceMatchesHost) {
+  Scene scene = builtin_scene("cornell-teapot");
+  const int w = 32, h = 32;
+  RenderSettings s;
+  s.integrator = "lt";
+  s.samples = w * h * 16;
+  s.seed = 4;
+  s.max_depth = 4;
+  auto dev = render_scene(scene, w, h, s);
+  CompiledScene cs = compile_scene(scene);
+  RfCamera cam = make_camera(scene.camera, w, h);
+  RfSceneView sc{cs.nodes.data(), cs.tris.data(), cs.normals.data(), cs.materials.data(), cs.lights.data(),
+                 static_cast<int>(cs.lights.size()), cs.epsilon};
+  Film host(w, h);
+  for (uint64_t i = 0; i < s.samples; ++i) {
+    RfLightPath st;
+    float4 rec = lt_start(&sc, cam, i, s.seed, 0, s.max_depth, &st);
+    host.contribute(&rec, 1);
+    for (int b = 1; b < s.max_depth; ++b) {
+      rec = lt_bounce(&sc, cam, s.seed, 0, s.max_depth, s.rr_depth, &st);
+      host.contribute(&rec, 1);
+    }
+  }
+  host.add_paths(Estimator::Light, s.samples);
+  double diff = 0, level = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      float3 a = host.value(x, y), b = dev.film->value(x, y);
+      diff += (a.x - b.x) * (a.x - b.x) / (w * h);
+      level += a.x / (w * h);
+    }
+  EXPECT_GT(level, 0.01);
+  EXPECT_LT(diff, 1e-4 * level * level) << "mse " << diff;
+}
