@@ -210,3 +210,54 @@ TEST(Integrators, LightTracerDeviceMatchesHost) {
   EXPECT_GT(level, 0.01);
   EXPECT_LT(diff, 1e-4 * level * level) << "mse " << diff;
 }
+
+// Light tracing cannot reach camera paths whose first vertex is specular (the glass sphere
+// seen directly: the pinhole cannot be hit by chance and a delta vertex cannot connect to
+// it). Everywhere else it must agree with IBPT, which has all three strategies.
+TEST(Integrators, LightTracingMissesOnlySpecularFirstVertices) {
+  Scene scene = builtin_scene("cornell-glass");
+  CompiledScene cs = compile_scene(scene);
+  RfCamera cam = make_camera(scene.camera, kRes, kRes);
+  RfSceneView sc{cs.nodes.data(), cs.tris.data(), cs.normals.data(), cs.materials.data(), cs.lights.data(),
+                 static_cast<int>(cs.lights.size()), cs.epsilon};
+  // Blocks any of whose pixels (at 4x4 sub-positions) sees the glass directly.
+  std::vector<int> glass_block(kBlocks, 0);
+  std::vector<int> glass_pixel(kRes * kRes, 0);
+  for (int y = 0; y < kRes; ++y)
+    for (int x = 0; x < kRes; ++x)
+      for (int sy = 0; sy < 4; ++sy)
+        for (int sx = 0; sx < 4; ++sx) {
+          RfHit h = scene_intersect(&sc, f4_xyz(cam.pos), camera_direction(cam, x + (sx + 0.5f) / 4, y + (sy + 0.5f) / 4));
+          if (h.tri >= 0 && cs.materials[tri_material(cs.tris[h.tri])].type == RF_MAT_GLASS) {
+            glass_block[(y / kBlock) * (kRes / kBlock) + x / kBlock] = 1;
+            glass_pixel[y * kRes + x] = 1;
+          }
+        }
+  int free_blocks = 0;
+  for (int g : glass_block) free_blocks += !g;
+  ASSERT_GE(free_blocks, 8);
+  const uint64_t n = kRes * kRes * 256;
+  Estimate lt = estimate(scene, "lt", n, 8, 5), ib = estimate(scene, "ibpt", n, 8, 5);
+  double stat = 0;
+  for (int k = 0; k < kBlocks; ++k)
+    if (!glass_block[k]) {
+      double d = lt.mean[k] - ib.mean[k];
+      stat += d * d / (lt.var_of_mean[k] + ib.var_of_mean[k]);
+    }
+  EXPECT_LT(stat, 2.0 * rf::test::chi2_quantile(0.001, free_blocks));
+  // Where the glass is seen directly, light tracing has only what passes around it.
+  RenderSettings s;
+  s.samples = n;
+  s.max_depth = 5;
+  s.integrator = "lt";
+  auto a = render_scene(scene, kRes, kRes, s);
+  s.integrator = "ibpt";
+  auto b = render_scene(scene, kRes, kRes, s);
+  double sum_lt = 0, sum_ib = 0;
+  for (int i = 0; i < kRes * kRes; ++i)
+    if (glass_pixel[i]) {
+      sum_lt += luminance(a.film->value(i % kRes, i / kRes));
+      sum_ib += luminance(b.film->value(i % kRes, i / kRes));
+    }
+  EXPECT_LT(sum_lt, 0.5 * sum_ib);
+}

@@ -105,7 +105,7 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
 
   RfMaterial m = sc->materials[surf.material];
   int delta = bsdf_is_delta(m.type);
-  RfFrame fr = frame_from_normal(surf.ns);
+  RfFrame fr = frame_from_normal(bsdf_frame_normal(m, surf));
   float3 wl_w = -d;
   float3 wl = frame_to_local(fr, wl_w);
 

@@ -23,6 +23,7 @@ typedef struct {
   float3 p;      /* hit point */
   float3 ng;     /* geometric normal, facing the incoming ray */
   float3 ns;     /* shading normal, same side as ng */
+  float3 ns_front; /* shading normal on the triangle's front side (outside, for a closed mesh) */
   int material;
   int light;     /* emitter index or -1 */
   int front;     /* 1: the ray hit the triangle's front (emitting) side */
@@ -39,14 +40,23 @@ RF_FN RfSurface surface_at(const RfSceneView* sc, RfHit h, float3 o, float3 d) {
   float3 ns = f4_xyz(nn.n0) * b0 + f4_xyz(nn.n1) * h.b1 + f4_xyz(nn.n2) * h.b2;
   float ls = dot(ns, ns);
   ns = ls > 0.0f ? ns * (1.0f / sqrt(ls)) : ng;
-  if (!s.front) ng = -ng;
-  if (dot(ns, ng) < 0.0f) ns = -ns;
+  if (dot(ns, ng) < 0.0f) ns = -ns; /* shading normal on the front side */
+  s.ns_front = ns;
+  if (!s.front) {
+    ng = -ng;
+    ns = -ns;
+  }
   s.ng = ng;
   s.ns = ns;
   s.material = tri_material(t);
   s.light = tri_light(t);
   return s;
 }
+
+/* The normal of the shading frame a material is evaluated in. Diffuse and mirror surfaces are
+   two-sided: the frame faces the arriving ray. A dielectric must know which side is inside:
+   its frame keeps the mesh's front (outward) side, so wo.z < 0 means the ray is in the glass. */
+RF_FN float3 bsdf_frame_normal(RfMaterial m, RfSurface s) { return m.type == RF_MAT_GLASS ? s.ns_front : s.ns; }
 
 /* Offsets a ray origin off the surface, to the side of direction d. */
 RF_FN float3 offset_origin(float3 p, float3 ng, float3 d, float eps) {
@@ -104,7 +114,7 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
 
     /* S_j for this vertex; a specular first vertex cannot be connected to the camera */
     if (with_lt) S = depth == 0 ? (delta ? 0.0f : 1.0f / r_area) : T_prev / r_area;
-    RfFrame fr = frame_from_normal(surf.ns);
+    RfFrame fr = frame_from_normal(bsdf_frame_normal(m, surf));
     float3 wo = frame_to_local(fr, -d);
     uint dim = RF_PT_FIRST_DIM + RF_PT_DIMS_PER_BOUNCE * (uint)depth;
 
