@@ -116,7 +116,8 @@ TEST(Bsdf, GlassObeysSnellAndConservesEnergy) {
         EXPECT_NEAR(dot(t.wi, t.wi), 1.0f, 1e-5f);
         EXPECT_LT(t.wi.z * wo.z, 0.0f);  // crosses the surface
         float eta_o = side > 0 ? 1.0f : 1.5f, eta_i = side > 0 ? 1.5f : 1.0f;
-        float sin_o = std::sqrt(std::max(0.0f, 1 - wo.z * wo.z)), sin_i = std::sqrt(std::max(0.0f, 1 - t.wi.z * t.wi.z));
+        float sin_o = std::sqrt(std::max(0.0f, 1 - wo.z * wo.z)),
+              sin_i = std::sqrt(std::max(0.0f, 1 - t.wi.z * t.wi.z));
         EXPECT_NEAR(eta_o * sin_o, eta_i * sin_i, 1e-5f);
         // radiance scaling (eta_o / eta_i)^2 across the interface; none for importance
         EXPECT_NEAR(t.weight.x, (eta_o / eta_i) * (eta_o / eta_i), 1e-5f);

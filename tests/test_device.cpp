@@ -25,12 +25,13 @@ TEST(Device, StructLayoutMatchesHost) {
   set_args(k.get(), o);
   test::run_kernel(k.get(), 1);
   auto v = download<cl_uint>(o, 18);
-  const size_t expect[] = {sizeof(RfBvhNode),          offsetof(RfBvhNode, offset),   offsetof(RfBvhNode, count),
-                           sizeof(RfTriangle),         offsetof(RfTriangle, e2),      sizeof(RfTriNormals),
-                           sizeof(RfMaterial),         offsetof(RfMaterial, type),    offsetof(RfMaterial, ior),
-                           sizeof(RfLight),            offsetof(RfLight, tri),        offsetof(RfLight, cdf),
-                           sizeof(RfCamera),           offsetof(RfCamera, tan_x),     offsetof(RfCamera, height),
-                           sizeof(RfBatchParams),      offsetof(RfBatchParams, count), offsetof(RfBatchParams, scene_epsilon)};
+  const size_t expect[] = {
+      sizeof(RfBvhNode),     offsetof(RfBvhNode, offset),    offsetof(RfBvhNode, count),
+      sizeof(RfTriangle),    offsetof(RfTriangle, e2),       sizeof(RfTriNormals),
+      sizeof(RfMaterial),    offsetof(RfMaterial, type),     offsetof(RfMaterial, ior),
+      sizeof(RfLight),       offsetof(RfLight, tri),         offsetof(RfLight, cdf),
+      sizeof(RfCamera),      offsetof(RfCamera, tan_x),      offsetof(RfCamera, height),
+      sizeof(RfBatchParams), offsetof(RfBatchParams, count), offsetof(RfBatchParams, scene_epsilon)};
   for (int i = 0; i < 18; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
 }
 
@@ -44,7 +45,8 @@ TEST(Device, SobolMatchesHostBitForBit) {
     dim[i] = static_cast<cl_uint>(rng() % (RF_SOBOL_DIMS + 16));
   }
   Mem bi = upload(idx), bd = upload(dim);
-  Mem bo = device().create_buffer(n * sizeof(float), CL_MEM_WRITE_ONLY), bb = device().create_buffer(n * 4, CL_MEM_WRITE_ONLY);
+  Mem bo = device().create_buffer(n * sizeof(float), CL_MEM_WRITE_ONLY),
+      bb = device().create_buffer(n * 4, CL_MEM_WRITE_ONLY);
   Kernel k = create_kernel(test::test_program(), "sobol_probe");
   cl_mem a = bi.get(), b = bd.get(), c = bo.get(), d = bb.get();
   cl_uint seed = 77;

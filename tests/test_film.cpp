@@ -1,10 +1,9 @@
 // The host film: exact sums, rejection accounting, normalization, merging, output files.
-#include <gtest/gtest.h>
-
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfStringAttribute.h>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -20,8 +19,10 @@
 TEST(Film, ScatterGivesExactSums) {
   rf::Film f(7, 5);
   std::vector<float4> recs = {
-      record_make(make_float3(1, 2, 3), 0, 0), record_make(make_float3(0.5f, 0.25f, 0.125f), 6, 4),
-      record_make(make_float3(1, 1, 1), 0, 0), record_make(make_float3(4, 0, 0), 3, 2),
+      record_make(make_float3(1, 2, 3), 0, 0),
+      record_make(make_float3(0.5f, 0.25f, 0.125f), 6, 4),
+      record_make(make_float3(1, 1, 1), 0, 0),
+      record_make(make_float3(4, 0, 0), 3, 2),
   };
   rf::ContributeStats st = f.contribute(recs.data(), recs.size());
   EXPECT_EQ(st.added, 4u);
@@ -43,12 +44,9 @@ TEST(Film, RejectsAndCountsBadRecords) {
       record_make(make_float3(1, 1, 1), 16, 0),     // x == W
       record_make(make_float3(1, 1, 1), 0, 8),      // y == H
       record_make(make_float3(1, 1, 1), 65534, 3),  // far outside
-      record_make(make_float3(nan, 0, 0), 1, 1),
-      record_make(make_float3(0, inf, 0), 1, 1),
-      record_make(make_float3(0, 0, -inf), 1, 1),
-      record_empty(),
-      record_make(make_float3(0, 0, 0), 2, 2),
-      record_make(make_float3(1, 1, 1), 15, 7),  // the last valid pixel
+      record_make(make_float3(nan, 0, 0), 1, 1),   record_make(make_float3(0, inf, 0), 1, 1),
+      record_make(make_float3(0, 0, -inf), 1, 1),  record_empty(),
+      record_make(make_float3(0, 0, 0), 2, 2),     record_make(make_float3(1, 1, 1), 15, 7),  // the last valid pixel
   };
   rf::ContributeStats st = f.contribute(recs.data(), recs.size());
   EXPECT_EQ(st.rejected_coords, 3u);

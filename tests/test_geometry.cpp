@@ -27,17 +27,12 @@ rf::Scene random_soup(int n, unsigned seed) {
   return s;
 }
 
-RfSceneView view(const rf::CompiledScene& cs) {
-  return RfSceneView{cs.nodes.data(), cs.tris.data(), cs.normals.data(), cs.materials.data(), cs.lights.data(),
-                     static_cast<int>(cs.lights.size()), cs.epsilon};
-}
-
 }  // namespace
 
 TEST(Bvh, ClosestHitEqualsBruteForceOnRandomSoup) {
   for (unsigned seed : {1u, 2u, 3u}) {
     rf::CompiledScene cs = rf::compile_scene(random_soup(2000, seed));
-    RfSceneView sc = view(cs);
+    RfSceneView sc = rf::host_view(cs);
     std::mt19937 rng(seed + 100);
     std::uniform_real_distribution<float> U(-1.5f, 1.5f);
     int hits = 0;

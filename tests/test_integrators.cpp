@@ -187,8 +187,7 @@ TEST(Integrators, LightTracerDeviceMatchesHost) {
   auto dev = render_scene(scene, w, h, s);
   CompiledScene cs = compile_scene(scene);
   RfCamera cam = make_camera(scene.camera, w, h);
-  RfSceneView sc{cs.nodes.data(), cs.tris.data(), cs.normals.data(), cs.materials.data(), cs.lights.data(),
-                 static_cast<int>(cs.lights.size()), cs.epsilon};
+  RfSceneView sc = host_view(cs);
   Film host(w, h);
   for (uint64_t i = 0; i < s.samples; ++i) {
     RfLightPath st;
@@ -218,8 +217,7 @@ TEST(Integrators, LightTracingMissesOnlySpecularFirstVertices) {
   Scene scene = builtin_scene("cornell-glass");
   CompiledScene cs = compile_scene(scene);
   RfCamera cam = make_camera(scene.camera, kRes, kRes);
-  RfSceneView sc{cs.nodes.data(), cs.tris.data(), cs.normals.data(), cs.materials.data(), cs.lights.data(),
-                 static_cast<int>(cs.lights.size()), cs.epsilon};
+  RfSceneView sc = host_view(cs);
   // Blocks any of whose pixels (at 4x4 sub-positions) sees the glass directly.
   std::vector<int> glass_block(kBlocks, 0);
   std::vector<int> glass_pixel(kRes * kRes, 0);
@@ -227,7 +225,8 @@ TEST(Integrators, LightTracingMissesOnlySpecularFirstVertices) {
     for (int x = 0; x < kRes; ++x)
       for (int sy = 0; sy < 4; ++sy)
         for (int sx = 0; sx < 4; ++sx) {
-          RfHit h = scene_intersect(&sc, f4_xyz(cam.pos), camera_direction(cam, x + (sx + 0.5f) / 4, y + (sy + 0.5f) / 4));
+          RfHit h =
+              scene_intersect(&sc, f4_xyz(cam.pos), camera_direction(cam, x + (sx + 0.5f) / 4, y + (sy + 0.5f) / 4));
           if (h.tri >= 0 && cs.materials[tri_material(cs.tris[h.tri])].type == RF_MAT_GLASS) {
             glass_block[(y / kBlock) * (kRes / kBlock) + x / kBlock] = 1;
             glass_pixel[y * kRes + x] = 1;

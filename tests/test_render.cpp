@@ -48,7 +48,8 @@ double max_rel_diff(const Film& a, const Film& b) {
   for (int y = 0; y < a.height(); ++y)
     for (int x = 0; x < a.width(); ++x) {
       float4 p = a.sum(x, y), q = b.sum(x, y);
-      for (float d : {p.x - q.x, p.y - q.y, p.z - q.z}) m = std::max(m, std::fabs(d) / (1e-3 + std::fabs(p.x + p.y + p.z)));
+      for (float d : {p.x - q.x, p.y - q.y, p.z - q.z})
+        m = std::max(m, std::fabs(d) / (1e-3 + std::fabs(p.x + p.y + p.z)));
     }
   return m;
 }
@@ -78,7 +79,8 @@ TEST(Pipeline, EverySampleIsCountedOnce) {
         EXPECT_EQ(p.film.added + p.film.empty + p.film.zero + p.film.rejected_coords + p.film.rejected_nonfinite,
                   samples);
         EXPECT_EQ(p.film.rejected_coords + p.film.rejected_nonfinite, 0u);
-        EXPECT_EQ(r.stats.batches, (samples + std::min<uint64_t>(batch, samples) - 1) / std::min<uint64_t>(batch, samples));
+        EXPECT_EQ(r.stats.batches,
+                  (samples + std::min<uint64_t>(batch, samples) - 1) / std::min<uint64_t>(batch, samples));
         EXPECT_GT(p.film.added, samples / 2);
       }
 }
@@ -173,13 +175,13 @@ TEST(Physics, DeviceMatchesTheHostReferenceIntegrator) {
   // The same samples through the same shared code compiled for the host.
   CompiledScene cs = compile_scene(scene);
   RfCamera cam = make_camera(scene.camera, w, h);
-  RfSceneView sc{cs.nodes.data(), cs.tris.data(), cs.normals.data(), cs.materials.data(), cs.lights.data(),
-                 static_cast<int>(cs.lights.size()), cs.epsilon};
+  RfSceneView sc = host_view(cs);
   Film host(w, h);
   for (uint64_t i = 0; i < s.samples; ++i) {
     float2 p = image_position(i, s.seed, 0, w, h);
     RfSampler smp = sampler_make(i, s.seed, RF_PT_FIRST_DIM);
-    float3 L = pt_radiance(&sc, cam, f4_xyz(cam.pos), camera_direction(cam, p.x, p.y), &smp, s.max_depth, s.rr_depth, 0);
+    float3 L =
+        pt_radiance(&sc, cam, f4_xyz(cam.pos), camera_direction(cam, p.x, p.y), &smp, s.max_depth, s.rr_depth, 0);
     float4 rec = record_make(L, image_pixel(p.x, w), image_pixel(p.y, h));
     host.contribute(&rec, 1);
   }

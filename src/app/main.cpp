@@ -1,11 +1,12 @@
 // main.cpp: the rayfilm command: `render`, `devices`.
+#include <sys/stat.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <string>
-#include <sys/stat.h>
 
 #include "app/summary.h"
 #include "device/device.h"
@@ -30,9 +31,7 @@ struct Resolution {
 
 Resolution parse_resolution(const std::string& s) {
   size_t x = s.find_first_of("xX");
-  auto bad = [&](const std::string& why) -> Resolution {
-    throw std::invalid_argument("--res " + s + ": " + why);
-  };
+  auto bad = [&](const std::string& why) -> Resolution { throw std::invalid_argument("--res " + s + ": " + why); };
   if (x == std::string::npos || x == 0 || x + 1 >= s.size()) return bad("expected WxH, e.g. 512x512");
   auto num = [&](const std::string& t) -> long {
     if (t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos) bad("expected WxH with whole numbers");
@@ -48,11 +47,12 @@ int cmd_devices() {
   auto devices = rf::list_devices();
   auto def = rf::select_device(devices, "");
   for (const auto& d : devices) {
-    std::printf("[%d]%s %s\n     platform: %s\n     type %s, %u compute units, %.1f GiB memory, max buffer %.1f GiB, %s, "
-                "driver %s%s\n",
-                d.index, d.index == def.index ? " (default)" : "", d.name.c_str(), d.platform_name.c_str(),
-                d.type.c_str(), d.compute_units, d.global_mem / 1073741824.0, d.max_alloc / 1073741824.0,
-                d.version.c_str(), d.driver.c_str(), d.host_unified_memory ? ", memory shared with the host" : "");
+    std::printf(
+        "[%d]%s %s\n     platform: %s\n     type %s, %u compute units, %.1f GiB memory, max buffer %.1f GiB, %s, "
+        "driver %s%s\n",
+        d.index, d.index == def.index ? " (default)" : "", d.name.c_str(), d.platform_name.c_str(), d.type.c_str(),
+        d.compute_units, d.global_mem / 1073741824.0, d.max_alloc / 1073741824.0, d.version.c_str(), d.driver.c_str(),
+        d.host_unified_memory ? ", memory shared with the host" : "");
   }
   return 0;
 }
@@ -87,7 +87,8 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     throw std::invalid_argument("give either a SCENE_FILE or --scene, not both");
   if (!a.scene_file.empty()) {
     struct stat sb;
-    if (stat(a.scene_file.c_str(), &sb) != 0) throw std::invalid_argument("scene file " + a.scene_file + " does not exist");
+    if (stat(a.scene_file.c_str(), &sb) != 0)
+      throw std::invalid_argument("scene file " + a.scene_file + " does not exist");
     if (!std::ifstream(a.scene_file)) throw std::invalid_argument("scene file " + a.scene_file + " cannot be read");
     throw std::invalid_argument("scene file " + a.scene_file +
                                 ": loading scene files is not implemented yet; use --scene NAME (see --help)");
@@ -120,7 +121,8 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   static const std::map<std::string, rf::TransferMode> transfers = {
       {"auto", rf::TransferMode::Auto}, {"copy", rf::TransferMode::Copy}, {"map", rf::TransferMode::Map}};
   if (!films.count(a.film)) throw std::invalid_argument("--film " + a.film + ": expected host, device or discard");
-  if (!transfers.count(a.transfer)) throw std::invalid_argument("--transfer " + a.transfer + ": expected auto, copy or map");
+  if (!transfers.count(a.transfer))
+    throw std::invalid_argument("--transfer " + a.transfer + ": expected auto, copy or map");
   if (a.image_sampler != "sobol" && a.image_sampler != "random")
     throw std::invalid_argument("--image-sampler " + a.image_sampler + ": expected sobol or random");
   s.film = films.at(a.film);
@@ -196,8 +198,9 @@ int main(int argc, char** argv) {
   for (const auto& n : rf::builtin_scene_names()) scene_help += " " + n;
   scene_help += " (default cornell-teapot)";
   render->add_option("--scene", a.scene_name, scene_help);
-  render->add_option("--integrator", a.integrator,
-                    "Integrator: pt (path tracing), lt (light tracing), ibpt (instant bidirectional path tracing)")
+  render
+      ->add_option("--integrator", a.integrator,
+                   "Integrator: pt (path tracing), lt (light tracing), ibpt (instant bidirectional path tracing)")
       ->capture_default_str();
   render->add_option("--spp", a.spp,
                      "Samples per pixel, on average over the image (default 16); lt: light paths per pixel; ibpt: "
@@ -208,7 +211,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   render->add_option("--rr-depth", a.rr_depth, "Russian roulette from this depth on (default: off)");
   render->add_option("--device", a.device, "Device index or name substring (default: first GPU, else first device)");
-  render->add_option("-o,--output", a.output, "Output image: .exr (float32, with metadata), .pfm or .png (default SCENE.exr)");
+  render->add_option("-o,--output", a.output,
+                     "Output image: .exr (float32, with metadata), .pfm or .png (default SCENE.exr)");
   render->add_option("--png", a.png, "Also write a tone-mapped sRGB PNG here");
   render->add_flag("--no-output", a.no_output, "Write no image (benchmarks)");
   render->add_option("--exposure", a.exposure, "PNG exposure in stops")->capture_default_str();
@@ -221,7 +225,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   render->add_flag("--no-morton", a.no_morton, "Do not sort camera samples by Morton order (baseline)");
   render->add_flag("--no-huge-pages", a.no_huge_pages, "Back the host film with 4 KB pages (baseline)");
-  render->add_option("--staging-buffers", a.staging, "Staging buffers in the record ring (1..8)")->capture_default_str();
+  render->add_option("--staging-buffers", a.staging, "Staging buffers in the record ring (1..8)")
+      ->capture_default_str();
   render->add_option("--batch", a.batch, "Samples per batch (default: chosen for the device)");
   render->add_flag("-q,--quiet", a.quiet, "No progress output");
 

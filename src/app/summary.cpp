@@ -11,17 +11,26 @@ void print_summary(FILE* out, const std::string& device, const RenderSettings& s
   std::fprintf(out, "rayfilm summary\n");
   std::fprintf(out, "  device          %s\n", device.c_str());
   std::fprintf(out, "  integrator      %s, max depth %d, %dx%d, film %s, transfer %s, morton %s, image sampler %s\n",
-               s.integrator.c_str(), s.max_depth, width, height, film_mode_name(s.film), transfer_mode_name(st.transfer),
-               s.morton ? "on" : "off", s.random_image ? "random" : "sobol");
+               s.integrator.c_str(), s.max_depth, width, height, film_mode_name(s.film),
+               transfer_mode_name(st.transfer), s.morton ? "on" : "off", s.random_image ? "random" : "sobol");
   std::fprintf(out, "  samples         %llu in %llu batches of %u\n", static_cast<unsigned long long>(st.samples),
                static_cast<unsigned long long>(st.batches), st.batch);
   std::fprintf(out, "  time            %.3f s render, %.3f s setup (kernels %s in %.3f s)\n", st.seconds,
                st.setup_seconds, st.kernels_from_cache ? "from cache" : "built", st.kernel_build_seconds);
   std::fprintf(out, "  throughput      %.3f M samples/s, %.3f M records/s\n", st.samples / sec * 1e-6,
                p.records / sec * 1e-6);
-  std::fprintf(out, "  time split      device compute %.3f s, record copy %.3f s, host contribution %.3f s, waits %.3f s\n",
+  std::fprintf(out,
+               "  time split      device compute %.3f s, record copy %.3f s, host contribution %.3f s, waits %.3f s\n",
                p.device_seconds, p.copy_seconds, p.contribute_seconds, p.wait_seconds);
-  std::fprintf(out, "  records         %llu slots: %llu added, %llu empty, %llu zero, %llu rejected (%llu outside, %llu non-finite)\n",
+  if (!p.stage_seconds.empty()) {
+    std::fprintf(out, "  kernels        ");
+    for (size_t i = 0; i < p.stage_seconds.size(); ++i)
+      std::fprintf(out, "%s %s %.3f s", i ? "," : "", p.stage_seconds[i].first.c_str(), p.stage_seconds[i].second);
+    std::fprintf(out, "\n");
+  }
+  std::fprintf(out,
+               "  records         %llu slots: %llu added, %llu empty, %llu zero, %llu rejected (%llu outside, %llu "
+               "non-finite)\n",
                static_cast<unsigned long long>(p.records), static_cast<unsigned long long>(p.film.added),
                static_cast<unsigned long long>(p.film.empty), static_cast<unsigned long long>(p.film.zero),
                static_cast<unsigned long long>(p.film.rejected_coords + p.film.rejected_nonfinite),

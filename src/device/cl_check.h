@@ -20,14 +20,14 @@ const char* cl_error_name(cl_int err);
 
 }  // namespace rf
 
-#define RF_CL_CHECK(call)                                                        \
-  do {                                                                           \
-    cl_int rf_err_ = (call);                                                     \
+#define RF_CL_CHECK(call)                                                                \
+  do {                                                                                   \
+    cl_int rf_err_ = (call);                                                             \
     if (rf_err_ != CL_SUCCESS) ::rf::throw_cl_error(rf_err_, #call, __FILE__, __LINE__); \
   } while (0)
 
 // For the create-style calls that return an object and report through an out-parameter.
-#define RF_CL_CHECK_ERR(err, what)                                                 \
-  do {                                                                             \
+#define RF_CL_CHECK_ERR(err, what)                                                    \
+  do {                                                                                \
     if ((err) != CL_SUCCESS) ::rf::throw_cl_error((err), (what), __FILE__, __LINE__); \
   } while (0)

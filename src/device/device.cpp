@@ -58,7 +58,7 @@ std::vector<DeviceInfo> list_devices() {
       di.driver = device_string(d, CL_DRIVER_VERSION);
       auto type = device_value<cl_device_type>(d, CL_DEVICE_TYPE);
       di.is_gpu = (type & CL_DEVICE_TYPE_GPU) != 0;
-      di.type = di.is_gpu ? "GPU"
+      di.type = di.is_gpu                             ? "GPU"
                 : (type & CL_DEVICE_TYPE_CPU)         ? "CPU"
                 : (type & CL_DEVICE_TYPE_ACCELERATOR) ? "accelerator"
                                                       : "other";
@@ -91,7 +91,8 @@ DeviceInfo select_device(const std::vector<DeviceInfo>& devices, const std::stri
                                 " found; see `rayfilm devices`)");
   }
   for (const auto& d : devices)
-    if (lower(d.name).find(lower(spec)) != std::string::npos || lower(d.platform_name).find(lower(spec)) != std::string::npos)
+    if (lower(d.name).find(lower(spec)) != std::string::npos ||
+        lower(d.platform_name).find(lower(spec)) != std::string::npos)
       return d;
   throw std::invalid_argument("--device " + spec + ": no device name matches (see `rayfilm devices`)");
 }
@@ -123,8 +124,8 @@ Mem DeviceContext::create_buffer(size_t bytes, cl_mem_flags flags, const void* h
   cl_int err = CL_SUCCESS;
   Mem m(clCreateBuffer(m_context.get(), flags, bytes, const_cast<void*>(host), &err));
   if (err != CL_SUCCESS)
-    throw DeviceError(std::string("could not allocate device buffer '") + what + "' of " +
-                      std::to_string(bytes >> 20) + " MiB: " + cl_error_name(err));
+    throw DeviceError(std::string("could not allocate device buffer '") + what + "' of " + std::to_string(bytes >> 20) +
+                      " MiB: " + cl_error_name(err));
   m_bytes += bytes;
   return m;
 }

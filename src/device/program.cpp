@@ -132,8 +132,10 @@ Program build_program(const DeviceContext& ctx, const std::string& name, const s
         std::ofstream out(tmp, std::ios::binary);
         out.write(reinterpret_cast<const char*>(bin.data()), static_cast<std::streamsize>(bin.size()));
         out.close();
-        if (out) std::rename(tmp.c_str(), path.c_str());
-        else std::remove(tmp.c_str());
+        if (out)
+          std::rename(tmp.c_str(), path.c_str());
+        else
+          std::remove(tmp.c_str());
       }
     }
   }

@@ -13,9 +13,9 @@ namespace rf {
 enum class Estimator { Camera = 0, Light = 1 };
 
 struct ContributeStats {
-  uint64_t added = 0;     // records added to a pixel
-  uint64_t empty = 0;     // empty slots (paths that contributed nothing)
-  uint64_t zero = 0;      // records of zero color (skipped, nothing to add)
+  uint64_t added = 0;  // records added to a pixel
+  uint64_t empty = 0;  // empty slots (paths that contributed nothing)
+  uint64_t zero = 0;   // records of zero color (skipped, nothing to add)
   uint64_t rejected_coords = 0;
   uint64_t rejected_nonfinite = 0;
   void merge(const ContributeStats& o) {

@@ -18,7 +18,7 @@ ImageFormat image_format_for(const std::string& path, const std::string& flag);
 void check_output_path(const std::string& path, const std::string& flag);
 
 struct OutputOptions {
-  float exposure = 0.0f;  // PNG: multiply by 2^exposure before tone mapping
+  float exposure = 0.0f;                        // PNG: multiply by 2^exposure before tone mapping
   std::map<std::string, std::string> metadata;  // EXR string attributes
 };
 

@@ -13,8 +13,8 @@ inline void atomic_add_float(volatile __global float* p, float v) {
   } while (old != assumed);
 }
 
-__kernel void film_device_add(__global const float4* records, uint count, int width, int height,
-                              __global float* image, __global uint* rejected) {
+__kernel void film_device_add(__global const float4* records, uint count, int width, int height, __global float* image,
+                              __global uint* rejected) {
   uint j = get_global_id(0);
   if (j >= count) return;
   float4 r = records[j];

@@ -3,17 +3,17 @@
    bounce's staging slot. */
 #include "rf_lt.h"
 
-#define RF_SCENE_ARGS                                                                              \
+#define RF_SCENE_ARGS                                                                                     \
   __global const RfBvhNode *nodes, __global const RfTriangle *tris, __global const RfTriNormals *normals, \
       __global const RfMaterial *materials, __global const RfLight *lights
 
-#define RF_SCENE_VIEW(sc, bp)  \
-  RfSceneView sc;              \
-  sc.nodes = nodes;            \
-  sc.tris = tris;              \
-  sc.normals = normals;        \
-  sc.materials = materials;    \
-  sc.lights = lights;          \
+#define RF_SCENE_VIEW(sc, bp)    \
+  RfSceneView sc;                \
+  sc.nodes = nodes;              \
+  sc.tris = tris;                \
+  sc.normals = normals;          \
+  sc.materials = materials;      \
+  sc.lights = lights;            \
   sc.num_lights = bp.num_lights; \
   sc.epsilon = bp.scene_epsilon
 

@@ -7,8 +7,8 @@
 
 __kernel void pt_trace(__global const RfBvhNode* nodes, __global const RfTriangle* tris,
                        __global const RfTriNormals* normals, __global const RfMaterial* materials,
-                       __global const RfLight* lights, RfCamera cam, RfBatchParams bp,
-                       __global const uint* order, __global float4* records) {
+                       __global const RfLight* lights, RfCamera cam, RfBatchParams bp, __global const uint* order,
+                       __global float4* records) {
   uint j = get_global_id(0);
   if (j >= bp.count) return;
   RfSceneView sc;

@@ -1,6 +1,6 @@
 /* rf_render.cl: the one program a render builds: camera-sample sort, integrators, and the
    device-film baseline. */
-#include "rf_sort.cl"
-#include "rf_pt.cl"
-#include "rf_lt.cl"
 #include "rf_film_device.cl"
+#include "rf_lt.cl"
+#include "rf_pt.cl"
+#include "rf_sort.cl"

@@ -1,5 +1,7 @@
 #include "render/record_pipeline.h"
 
+#include <algorithm>
+
 #include "device/program.h"
 
 namespace rf {
@@ -10,25 +12,36 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 const char* film_mode_name(FilmMode m) {
   switch (m) {
-    case FilmMode::Host: return "host";
-    case FilmMode::Device: return "device";
-    case FilmMode::Discard: return "discard";
+    case FilmMode::Host:
+      return "host";
+    case FilmMode::Device:
+      return "device";
+    case FilmMode::Discard:
+      return "discard";
   }
   return "?";
 }
 const char* transfer_mode_name(TransferMode m) {
   switch (m) {
-    case TransferMode::Auto: return "auto";
-    case TransferMode::Copy: return "copy";
-    case TransferMode::Map: return "map";
+    case TransferMode::Auto:
+      return "auto";
+    case TransferMode::Copy:
+      return "copy";
+    case TransferMode::Map:
+      return "map";
   }
   return "?";
 }
 
-RecordPipeline::RecordPipeline(DeviceContext& ctx, int num_slots, size_t capacity, FilmMode film,
-                               TransferMode transfer, Film* host_film, cl_mem device_image, cl_program film_program)
-    : m_ctx(ctx), m_slots(static_cast<size_t>(num_slots)), m_capacity(capacity), m_film_mode(film),
-      m_transfer(transfer), m_film(host_film), m_device_image(device_image) {
+RecordPipeline::RecordPipeline(DeviceContext& ctx, int num_slots, size_t capacity, FilmMode film, TransferMode transfer,
+                               Film* host_film, cl_mem device_image, cl_program film_program)
+    : m_ctx(ctx),
+      m_slots(static_cast<size_t>(num_slots)),
+      m_capacity(capacity),
+      m_film_mode(film),
+      m_transfer(transfer),
+      m_film(host_film),
+      m_device_image(device_image) {
   if (m_transfer == TransferMode::Auto)
     m_transfer = ctx.info().host_unified_memory ? TransferMode::Map : TransferMode::Copy;
   const size_t bytes = capacity * sizeof(float4);
@@ -38,10 +51,11 @@ RecordPipeline::RecordPipeline(DeviceContext& ctx, int num_slots, size_t capacit
     } else {
       s.dev = ctx.create_buffer(bytes, CL_MEM_READ_WRITE, nullptr, "staging");
       if (film == FilmMode::Host) {
-        s.pinned = ctx.create_buffer(bytes, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, nullptr, "staging (pinned host)");
+        s.pinned =
+            ctx.create_buffer(bytes, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, nullptr, "staging (pinned host)");
         cl_int err = CL_SUCCESS;
-        s.host = static_cast<float4*>(clEnqueueMapBuffer(ctx.transfer(), s.pinned.get(), CL_TRUE, CL_MAP_WRITE | CL_MAP_READ,
-                                                         0, bytes, 0, nullptr, nullptr, &err));
+        s.host = static_cast<float4*>(clEnqueueMapBuffer(
+            ctx.transfer(), s.pinned.get(), CL_TRUE, CL_MAP_WRITE | CL_MAP_READ, 0, bytes, 0, nullptr, nullptr, &err));
         RF_CL_CHECK_ERR(err, "clEnqueueMapBuffer(pinned staging)");
       }
     }
@@ -73,7 +87,7 @@ RecordPipeline::Slot& RecordPipeline::acquire() {
   return *s;
 }
 
-void RecordPipeline::submit(Slot& slot, uint32_t count, std::vector<Event> kernels, Estimator est, uint64_t paths) {
+void RecordPipeline::submit(Slot& slot, uint32_t count, StageEvents kernels, Estimator est, uint64_t paths) {
   Pending p;
   p.slot = &slot;
   p.count = count;
@@ -81,7 +95,7 @@ void RecordPipeline::submit(Slot& slot, uint32_t count, std::vector<Event> kerne
   p.est = est;
   p.paths = paths;
   m_paths[static_cast<int>(est)] += paths;
-  cl_event done = p.kernels.empty() ? nullptr : p.kernels.back().get();
+  cl_event done = p.kernels.empty() ? nullptr : p.kernels.back().event.get();
   const size_t bytes = static_cast<size_t>(count) * sizeof(float4);
   switch (m_film_mode) {
     case FilmMode::Host:
@@ -103,9 +117,9 @@ void RecordPipeline::submit(Slot& slot, uint32_t count, std::vector<Event> kerne
         set_args(m_add_kernel.get(), rec, count, w, h, m_device_image, rej);
         size_t global = count;
         Event e;
-        RF_CL_CHECK(clEnqueueNDRangeKernel(m_ctx.compute(), m_add_kernel.get(), 1, nullptr, &global, nullptr, 0, nullptr,
-                                           e.out()));
-        p.kernels.push_back(std::move(e));
+        RF_CL_CHECK(clEnqueueNDRangeKernel(m_ctx.compute(), m_add_kernel.get(), 1, nullptr, &global, nullptr, 0,
+                                           nullptr, e.out()));
+        p.kernels.push_back({std::move(e), "device film add"});
       }
       break;
     case FilmMode::Discard:
@@ -120,20 +134,31 @@ void RecordPipeline::complete_oldest() {
   Pending p = std::move(m_pending.front());
   m_pending.pop_front();
   auto t0 = std::chrono::steady_clock::now();
-  cl_event wait = p.ready ? p.ready.get() : (p.kernels.empty() ? nullptr : p.kernels.back().get());
+  cl_event wait = p.ready ? p.ready.get() : (p.kernels.empty() ? nullptr : p.kernels.back().event.get());
   if (wait) RF_CL_CHECK(clWaitForEvents(1, &wait));
   m_stats.wait_seconds += seconds_since(t0);
-  for (const Event& e : p.kernels) m_stats.device_seconds += event_seconds(e.get());
+  for (const StageEvent& e : p.kernels) {
+    double t = event_seconds(e.event.get());
+    m_stats.device_seconds += t;
+    auto it = std::find_if(m_stats.stage_seconds.begin(), m_stats.stage_seconds.end(),
+                           [&](const auto& kv) { return kv.first == e.stage; });
+    if (it == m_stats.stage_seconds.end())
+      m_stats.stage_seconds.emplace_back(e.stage, t);
+    else
+      it->second += t;
+  }
   if (p.ready) m_stats.copy_seconds += event_seconds(p.ready.get());
   if (m_film_mode == FilmMode::Host && p.count > 0) {
     const float4* recs = m_transfer == TransferMode::Copy ? p.slot->host : p.mapped;
     auto t1 = std::chrono::steady_clock::now();
     m_stats.film.merge(m_film->contribute(recs, p.count));
     m_stats.contribute_seconds += seconds_since(t1);
-    if (p.mapped) RF_CL_CHECK(clEnqueueUnmapMemObject(m_ctx.compute(), p.slot->dev.get(), p.mapped, 0, nullptr, nullptr));
+    if (p.mapped)
+      RF_CL_CHECK(clEnqueueUnmapMemObject(m_ctx.compute(), p.slot->dev.get(), p.mapped, 0, nullptr, nullptr));
   }
   if (m_film_mode == FilmMode::Host) m_film->add_paths(p.est, p.paths);
   m_stats.records += p.count;
+  m_paths_done += p.paths;
   m_stats.chunks += 1;
   p.slot->busy = false;
 }

@@ -14,6 +14,8 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "device/device.h"
@@ -22,16 +24,24 @@
 namespace rf {
 
 enum class FilmMode { Host, Device, Discard };
+
+// A kernel's completion event with the stage it belongs to, for per-stage device time.
+struct StageEvent {
+  Event event;
+  const char* stage;
+};
+using StageEvents = std::vector<StageEvent>;
 enum class TransferMode { Auto, Copy, Map };
 
 const char* film_mode_name(FilmMode m);
 const char* transfer_mode_name(TransferMode m);
 
 struct PipelineStats {
-  double device_seconds = 0;      // profiled kernel time
-  double copy_seconds = 0;        // profiled record copy (or map) time
-  double contribute_seconds = 0;  // host scatter-add
-  double wait_seconds = 0;        // host blocked on the device
+  double device_seconds = 0;                                  // profiled kernel time
+  std::vector<std::pair<std::string, double>> stage_seconds;  // the same, by stage, in first-seen order
+  double copy_seconds = 0;                                    // profiled record copy (or map) time
+  double contribute_seconds = 0;                              // host scatter-add
+  double wait_seconds = 0;                                    // host blocked on the device
   uint64_t chunks = 0;
   uint64_t records = 0;  // record slots moved (including empty ones)
   ContributeStats film;
@@ -40,9 +50,9 @@ struct PipelineStats {
 class RecordPipeline {
  public:
   struct Slot {
-    Mem dev;                     // what kernels write
-    Mem pinned;                  // copy mode: host-side destination
-    float4* host = nullptr;      // copy mode: mapped pointer of `pinned`
+    Mem dev;                 // what kernels write
+    Mem pinned;              // copy mode: host-side destination
+    float4* host = nullptr;  // copy mode: mapped pointer of `pinned`
     bool busy = false;
   };
 
@@ -59,18 +69,20 @@ class RecordPipeline {
   // `count` records of `slot` become valid when `done` (the last kernel writing them)
   // completes; `kernels` are that chunk's kernel events, summed into device time. The paths
   // they represent are added to the film's count when the chunk is contributed.
-  void submit(Slot& slot, uint32_t count, std::vector<Event> kernels, Estimator est, uint64_t paths);
+  void submit(Slot& slot, uint32_t count, StageEvents kernels, Estimator est, uint64_t paths);
   // Contributes every pending chunk.
   void drain();
   const PipelineStats& stats() const { return m_stats; }
   // Total paths submitted per estimator (for device and discard modes, where no host film counts them).
   uint64_t paths_submitted(Estimator e) const { return m_paths[static_cast<int>(e)]; }
+  // Paths whose records have all reached the film (what progress reports).
+  uint64_t paths_completed() const { return m_paths_done; }
 
  private:
   struct Pending {
     Slot* slot;
     uint32_t count;
-    std::vector<Event> kernels;
+    StageEvents kernels;
     Event ready;  // copy or map finished
     float4* mapped = nullptr;
     Estimator est;
@@ -92,6 +104,7 @@ class RecordPipeline {
   size_t m_next = 0;
   PipelineStats m_stats;
   uint64_t m_paths[2] = {0, 0};
+  uint64_t m_paths_done = 0;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0);

@@ -54,7 +54,7 @@ class MortonSorter {
   // Enqueues key generation and the sort of batch [base, base+count); returns the buffer
   // holding the sample order (local indices in Morton order).
   cl_mem sort(uint64_t base, uint32_t count, uint32_t seed, int random_image, int width, int height,
-              std::vector<Event>& events) {
+              StageEvents& events) {
     cl_command_queue q = m_ctx.compute();
     cl_ulong b = base;
     cl_mem k0 = m_keys[0].get(), v0 = m_vals[0].get();
@@ -77,7 +77,7 @@ class MortonSorter {
       size_t g = m_scan_local;
       Event e;
       RF_CL_CHECK(clEnqueueNDRangeKernel(q, m_scan_k.get(), 1, nullptr, &g, &g, 0, nullptr, e.out()));
-      events.push_back(std::move(e));
+      events.push_back({std::move(e), "morton sort"});
       set_args(m_scatter_k.get(), kin, vin, count, block_size, blocks, sh, hist, kout, vout);
       enqueue(q, m_scatter_k.get(), blocks, events);
       cur = 1 - cur;
@@ -86,10 +86,10 @@ class MortonSorter {
   }
 
  private:
-  static void enqueue(cl_command_queue q, cl_kernel k, size_t n, std::vector<Event>& events) {
+  static void enqueue(cl_command_queue q, cl_kernel k, size_t n, StageEvents& events) {
     Event e;
     RF_CL_CHECK(clEnqueueNDRangeKernel(q, k, 1, nullptr, &n, nullptr, 0, nullptr, e.out()));
-    events.push_back(std::move(e));
+    events.push_back({std::move(e), "morton sort"});
   }
   DeviceContext& m_ctx;
   uint32_t m_capacity;
@@ -147,7 +147,8 @@ RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamer
                                   std::to_string(ctx.info().max_alloc >> 20) + " MiB); use --film host");
     device_image = ctx.create_buffer(bytes, CL_MEM_READ_WRITE, nullptr, "device film");
     const cl_float zero = 0.0f;
-    RF_CL_CHECK(clEnqueueFillBuffer(ctx.compute(), device_image.get(), &zero, sizeof(zero), 0, bytes, 0, nullptr, nullptr));
+    RF_CL_CHECK(
+        clEnqueueFillBuffer(ctx.compute(), device_image.get(), &zero, sizeof(zero), 0, bytes, 0, nullptr, nullptr));
     st.device_film_bytes = bytes;
   }
 
@@ -184,11 +185,11 @@ RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamer
   auto t_loop = std::chrono::steady_clock::now();
   cl_mem nodes = dscene.nodes.get(), tris = dscene.tris.get(), normals = dscene.normals.get(),
          mats = dscene.materials.get(), lights = dscene.lights.get();
-  auto enqueue = [&](cl_kernel k, uint32_t n, std::vector<Event>& events) {
+  auto enqueue = [&](cl_kernel k, uint32_t n, StageEvents& events, const char* stage) {
     size_t global = n;
     Event e;
     RF_CL_CHECK(clEnqueueNDRangeKernel(ctx.compute(), k, 1, nullptr, &global, nullptr, 0, nullptr, e.out()));
-    events.push_back(std::move(e));
+    events.push_back({std::move(e), stage});
   };
   for (uint64_t done = 0; done < s.samples;) {
     const uint32_t n = static_cast<uint32_t>(std::min<uint64_t>(batch, s.samples - done));
@@ -197,12 +198,12 @@ RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamer
     if (do_camera) {
       // Camera pass (figure 3 of the paper): sort, trace whole paths, one record each.
       RecordPipeline::Slot& slot = pipe.acquire();
-      std::vector<Event> events;
+      StageEvents events;
       cl_mem order = dummy_order.get();
       if (sorter) order = sorter->sort(bp.index_base, n, s.seed, bp.random_image, camera.width, camera.height, events);
       cl_mem rec = slot.dev.get();
       set_args(trace.get(), nodes, tris, normals, mats, lights, camera, bp, order, rec);
-      enqueue(trace.get(), n, events);
+      enqueue(trace.get(), n, events, bp.mis ? "ibpt camera paths" : "pt paths");
       pipe.submit(slot, n, std::move(events), Estimator::Camera, n);
     }
     if (do_light) {
@@ -211,17 +212,17 @@ RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamer
       cl_mem paths = light_paths.get();
       for (int b = 0; b < s.max_depth; ++b) {
         RecordPipeline::Slot& slot = pipe.acquire();
-        std::vector<Event> events;
+        StageEvents events;
         cl_mem rec = slot.dev.get();
         cl_kernel k = b == 0 ? lt_start.get() : lt_bounce.get();
         set_args(k, nodes, tris, normals, mats, lights, camera, bp, paths, rec);
-        enqueue(k, n, events);
+        enqueue(k, n, events, b == 0 ? "light path start" : "light path bounces");
         pipe.submit(slot, n, std::move(events), Estimator::Light, b == 0 ? n : 0);
       }
     }
     done += n;
     st.batches += 1;
-    progress.update(done);
+    progress.update(pipe.paths_completed() / (do_camera && do_light ? 2 : 1));
   }
   pipe.drain();
   RF_CL_CHECK(clFinish(ctx.compute()));
@@ -237,6 +238,7 @@ RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamer
     film.add_paths(Estimator::Camera, pipe.paths_submitted(Estimator::Camera));
     film.add_paths(Estimator::Light, pipe.paths_submitted(Estimator::Light));
   }
+  progress.update(pipe.paths_completed() / (do_camera && do_light ? 2 : 1));
   progress.finish();
   double copy_extra = st.pipeline.copy_seconds;
   st.pipeline = pipe.stats();

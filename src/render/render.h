@@ -12,18 +12,18 @@ namespace rf {
 
 struct RenderSettings {
   std::string integrator = "pt";
-  uint64_t samples = 0;        // camera samples (paths) over the whole image
-  uint64_t first_index = 0;    // global index of the first sample (resume / split by range)
+  uint64_t samples = 0;      // camera samples (paths) over the whole image
+  uint64_t first_index = 0;  // global index of the first sample (resume / split by range)
   int max_depth = 6;
-  int rr_depth = 1 << 30;      // Russian roulette from this depth; default off
+  int rr_depth = 1 << 30;  // Russian roulette from this depth; default off
   uint32_t seed = 0;
   FilmMode film = FilmMode::Host;
   TransferMode transfer = TransferMode::Auto;
   bool morton = true;
   bool random_image = false;
   int staging_buffers = 3;
-  uint32_t batch = 0;          // 0: chosen for the device
-  bool quiet = false;          // no progress output
+  uint32_t batch = 0;  // 0: chosen for the device
+  bool quiet = false;  // no progress output
 };
 
 // The most staging memory the ring may use (the paper's 8-16 MB).
@@ -39,8 +39,8 @@ struct RenderStats {
   uint64_t batches = 0;
   PipelineStats pipeline;
   TransferMode transfer = TransferMode::Auto;
-  size_t staging_bytes = 0;  // the record ring
-  size_t sampling_bytes = 0; // sort keys/values and histograms
+  size_t staging_bytes = 0;   // the record ring
+  size_t sampling_bytes = 0;  // sort keys/values and histograms
   size_t scene_bytes = 0;
   size_t device_film_bytes = 0;
   size_t host_film_bytes = 0;

@@ -42,16 +42,16 @@ Scene cornell_shell(const std::string& name) {
   Scene s;
   s.name = name;
   s.materials = {
-      {RF_MAT_DIFFUSE, v3(0.725f, 0.71f, 0.68f), 1.5f},   // 0 white
-      {RF_MAT_DIFFUSE, v3(0.63f, 0.065f, 0.05f), 1.5f},   // 1 red
-      {RF_MAT_DIFFUSE, v3(0.14f, 0.45f, 0.091f), 1.5f},   // 2 green
-      {RF_MAT_DIFFUSE, v3(0.78f, 0.78f, 0.78f), 1.5f},    // 3 light housing
+      {RF_MAT_DIFFUSE, v3(0.725f, 0.71f, 0.68f), 1.5f},  // 0 white
+      {RF_MAT_DIFFUSE, v3(0.63f, 0.065f, 0.05f), 1.5f},  // 1 red
+      {RF_MAT_DIFFUSE, v3(0.14f, 0.45f, 0.091f), 1.5f},  // 2 green
+      {RF_MAT_DIFFUSE, v3(0.78f, 0.78f, 0.78f), 1.5f},   // 3 light housing
   };
   Mesh white;
   white.material = 0;
-  add_quad(white, v3(-1, 0, 1), v3(1, 0, 1), v3(1, 0, -1), v3(-1, 0, -1));     // floor, up
-  add_quad(white, v3(-1, 2, -1), v3(1, 2, -1), v3(1, 2, 1), v3(-1, 2, 1));     // ceiling, down
-  add_quad(white, v3(-1, 0, -1), v3(1, 0, -1), v3(1, 2, -1), v3(-1, 2, -1));   // back, +z
+  add_quad(white, v3(-1, 0, 1), v3(1, 0, 1), v3(1, 0, -1), v3(-1, 0, -1));    // floor, up
+  add_quad(white, v3(-1, 2, -1), v3(1, 2, -1), v3(1, 2, 1), v3(-1, 2, 1));    // ceiling, down
+  add_quad(white, v3(-1, 0, -1), v3(1, 0, -1), v3(1, 2, -1), v3(-1, 2, -1));  // back, +z
   Mesh red;
   red.material = 1;
   add_quad(red, v3(-1, 0, 1), v3(-1, 0, -1), v3(-1, 2, -1), v3(-1, 2, 1));

@@ -18,8 +18,8 @@ size_t CompiledScene::device_bytes() const {
 
 CompiledScene compile_scene(const Scene& scene) {
   if (scene.materials.empty()) throw std::invalid_argument("scene '" + scene.name + "' has no materials");
-  std::vector<float> verts;       // 9 floats per triangle
-  std::vector<float> vnormals;    // 9 floats per triangle (zero: flat)
+  std::vector<float> verts;     // 9 floats per triangle
+  std::vector<float> vnormals;  // 9 floats per triangle (zero: flat)
   std::vector<int> tri_mesh;
   for (size_t mi = 0; mi < scene.meshes.size(); ++mi) {
     const Mesh& m = scene.meshes[mi];
@@ -108,6 +108,12 @@ CompiledScene compile_scene(const Scene& scene) {
   }
   if (!cs.lights.empty()) cs.lights.back().cdf = 1.0f;
   return cs;
+}
+
+RfSceneView host_view(const CompiledScene& cs) {
+  return RfSceneView{cs.nodes.data(),     cs.tris.data(),   cs.normals.data(),
+                     cs.materials.data(), cs.lights.data(), static_cast<int>(cs.lights.size()),
+                     cs.epsilon};
 }
 
 RfCamera make_camera(const CameraDesc& desc, int width, int height) {

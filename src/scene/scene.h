@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "shared/rf_scene_view.h"
 #include "shared/rf_types.h"
 
 namespace rf {
@@ -58,5 +59,9 @@ struct CompiledScene {
 CompiledScene compile_scene(const Scene& scene);
 
 RfCamera make_camera(const CameraDesc& desc, int width, int height);
+
+// The compiled scene as the shared integrator code sees it, on the host (reference integrators
+// and tests run the kernels' functions on it).
+RfSceneView host_view(const CompiledScene& cs);
 
 }  // namespace rf

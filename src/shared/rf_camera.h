@@ -28,12 +28,12 @@ RF_FN float camera_pdf_dir(RfCamera c, float cos_cam) {
 
 /* A connection from a scene point to the pinhole. */
 typedef struct {
-  int valid;      /* 0: behind the camera or outside the image */
-  uint px, py;    /* pixel */
-  float3 dir;     /* unit, from the point toward the camera */
+  int valid;   /* 0: behind the camera or outside the image */
+  uint px, py; /* pixel */
+  float3 dir;  /* unit, from the point toward the camera */
   float dist;
-  float cos_cam;  /* cosine at the camera */
-  float we;       /* importance We = 1 / (A cos^4) */
+  float cos_cam; /* cosine at the camera */
+  float we;      /* importance We = 1 / (A cos^4) */
 } RfCameraConnection;
 
 RF_FN RfCameraConnection camera_connect(RfCamera c, float3 p) {

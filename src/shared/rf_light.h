@@ -12,9 +12,7 @@ typedef struct {
   float pdf_area;  /* selection probability / area */
 } RfLightSample;
 
-RF_FN float3 tri_geometric_normal(RfTriangle t) {
-  return f3_normalize(cross(f4_xyz(t.e1), f4_xyz(t.e2)));
-}
+RF_FN float3 tri_geometric_normal(RfTriangle t) { return f3_normalize(cross(f4_xyz(t.e1), f4_xyz(t.e2))); }
 
 RF_FN RfLightSample light_sample(const RfSceneView* sc, float u_select, float u1, float u2) {
   RfLightSample ls;

@@ -148,8 +148,8 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
   }
   RfSampler smp = sampler_make(st->index, seed ^ RF_LT_SEED_SALT, 0u);
   uint dim = RF_LT_FIRST_BOUNCE_DIM + RF_LT_DIMS_PER_BOUNCE * (uint)(n - 1);
-  RfBsdfSample bs = bsdf_sample(m, wl, sampler_get(&smp, dim), sampler_get(&smp, dim + 1u),
-                                sampler_get(&smp, dim + 2u), RF_IMPORTANCE);
+  RfBsdfSample bs = bsdf_sample(m, wl, sampler_get(&smp, dim), sampler_get(&smp, dim + 1u), sampler_get(&smp, dim + 2u),
+                                RF_IMPORTANCE);
   float3 wi_w = frame_to_world(fr, bs.wi);
   int below = dot(wi_w, surf.ng) < 0.0f;
   if (bs.pdf <= 0.0f || f3_is_zero(bs.weight) || below != bs.transmitted) {

@@ -29,9 +29,7 @@ RF_FN RfFrame frame_from_normal(float3 n) {
   f.n = n;
   return f;
 }
-RF_FN float3 frame_to_local(RfFrame f, float3 v) {
-  return make_float3(dot(v, f.s), dot(v, f.t), dot(v, f.n));
-}
+RF_FN float3 frame_to_local(RfFrame f, float3 v) { return make_float3(dot(v, f.s), dot(v, f.t), dot(v, f.n)); }
 RF_FN float3 frame_to_world(RfFrame f, float3 v) { return f.s * v.x + f.t * v.y + f.n * v.z; }
 
 #endif

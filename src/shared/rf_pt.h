@@ -20,13 +20,13 @@
 #define RF_PT_FIRST_DIM 2u
 
 typedef struct {
-  float3 p;      /* hit point */
-  float3 ng;     /* geometric normal, facing the incoming ray */
-  float3 ns;     /* shading normal, same side as ng */
+  float3 p;        /* hit point */
+  float3 ng;       /* geometric normal, facing the incoming ray */
+  float3 ns;       /* shading normal, same side as ng */
   float3 ns_front; /* shading normal on the triangle's front side (outside, for a closed mesh) */
   int material;
-  int light;     /* emitter index or -1 */
-  int front;     /* 1: the ray hit the triangle's front (emitting) side */
+  int light; /* emitter index or -1 */
+  int front; /* 1: the ray hit the triangle's front (emitting) side */
 } RfSurface;
 
 RF_FN RfSurface surface_at(const RfSceneView* sc, RfHit h, float3 o, float3 d) {
@@ -75,11 +75,11 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
                          int rr_depth, int with_lt) {
   float3 L = f3_splat(0.0f);
   float3 beta = f3_splat(1.0f);
-  int prev_delta = 1;     /* the camera vertex counts as specular: no NEE from the pinhole */
-  float prev_pdf = 0.0f;  /* solid-angle pdf (delta: lobe probability) of the last direction sampled */
-  float T_prev = 0.0f;    /* IBPT: T_j of the vertex the ray left */
+  int prev_delta = 1;        /* the camera vertex counts as specular: no NEE from the pinhole */
+  float prev_pdf = 0.0f;     /* solid-angle pdf (delta: lobe probability) of the last direction sampled */
+  float T_prev = 0.0f;       /* IBPT: T_j of the vertex the ray left */
   float cos_prev_out = 1.0f; /* |cos| of the last sampled direction at its vertex's geometric normal */
-  float S = 0.0f;         /* IBPT: S_j of the current vertex */
+  float S = 0.0f;            /* IBPT: S_j of the current vertex */
   float3 dir_cam = d;
   for (int depth = 0; depth < max_depth; ++depth) {
     RfHit h = scene_intersect(sc, o, d);
@@ -120,7 +120,8 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
 
     /* Next-event estimation: one point on one emitter. */
     if (!delta && sc->num_lights > 0) {
-      RfLightSample ls = light_sample(sc, sampler_get(smp, dim + 0u), sampler_get(smp, dim + 1u), sampler_get(smp, dim + 2u));
+      RfLightSample ls =
+          light_sample(sc, sampler_get(smp, dim + 0u), sampler_get(smp, dim + 1u), sampler_get(smp, dim + 2u));
       float3 to = ls.p - surf.p;
       float dist2 = dot(to, to);
       float dist = sqrt(dist2);
@@ -160,8 +161,8 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
     if (below != bs.transmitted) break;
     if (with_lt) {
       /* T_j = S_j q_j: q_j is the light side's pdf at this vertex toward the previous one */
-      float q = depth == 0 ? 1.0f
-                           : (delta ? bsdf_delta_lobe_prob(m, bs.wi, wo) : bsdf_pdf(m, bs.wi, wo)) * cos_prev_out / t2;
+      float q =
+          depth == 0 ? 1.0f : (delta ? bsdf_delta_lobe_prob(m, bs.wi, wo) : bsdf_pdf(m, bs.wi, wo)) * cos_prev_out / t2;
       T_prev = S * q;
     }
     beta *= bs.weight;

@@ -48,7 +48,10 @@ RF_FN int sample_cdf(RF_GLOBAL const float* cdf_base, int stride_floats, int n, 
   int hi = n - 1;
   while (lo < hi) {
     int mid = (lo + hi) >> 1;
-    if (cdf_base[mid * stride_floats] > u) hi = mid; else lo = mid + 1;
+    if (cdf_base[mid * stride_floats] > u)
+      hi = mid;
+    else
+      lo = mid + 1;
   }
   return lo;
 }

@@ -49,9 +49,7 @@ RF_FN uint owen_scramble_reversed(uint x_rev, uint seed) {
 /* The unscrambled point as fixed-point bits (the Joe-Kuo reference values). */
 RF_FN uint sobol_bits(uint i, uint dim) { return reverse_bits_u32(sobol_bits_reversed(i, dim)); }
 
-RF_FN uint sobol_seed(uint seed, uint dim, uint index_hi) {
-  return hash_combine(hash_combine(seed, dim), index_hi);
-}
+RF_FN uint sobol_seed(uint seed, uint dim, uint index_hi) { return hash_combine(hash_combine(seed, dim), index_hi); }
 
 /* The sample of index `index` in dimension `dim`, in [0,1). */
 RF_FN float sobol_sample(rf_u64 index, uint dim, uint seed) {

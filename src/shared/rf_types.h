@@ -37,9 +37,9 @@ typedef struct {
 #define RF_MAT_GLASS 2
 
 typedef struct {
-  float4 albedo;   /* diffuse reflectance, or specular reflectance/transmittance */
-  int type;        /* RF_MAT_* */
-  float ior;       /* interior / exterior index of refraction (glass) */
+  float4 albedo; /* diffuse reflectance, or specular reflectance/transmittance */
+  int type;      /* RF_MAT_* */
+  float ior;     /* interior / exterior index of refraction (glass) */
   int pad0;
   int pad1;
 } RfMaterial;
@@ -71,10 +71,10 @@ typedef struct {
   rf_u64 index_base; /* global index of the batch's first sample */
   uint count;        /* samples in the batch */
   uint seed;
-  int max_depth;     /* maximum number of path segments (Mitsuba's max_depth) */
-  int rr_depth;      /* Russian roulette from this depth on; >= max_depth disables it */
-  int random_image;  /* 1: pseudo-random image positions (baseline) */
-  int sorted;        /* 1: camera samples are in Morton order via the order buffer */
+  int max_depth;    /* maximum number of path segments (Mitsuba's max_depth) */
+  int rr_depth;     /* Russian roulette from this depth on; >= max_depth disables it */
+  int random_image; /* 1: pseudo-random image positions (baseline) */
+  int sorted;       /* 1: camera samples are in Morton order via the order buffer */
   int num_lights;
   float scene_epsilon; /* ray offset scale */
   int mis;             /* 1: IBPT, weight each strategy against all three (docs/estimators.md) */
