@@ -26,7 +26,7 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j 2
 
 bench: build
-	bash bench/run.sh
+	bash bench/run.sh baselines 3 && bash bench/run.sh integrators 3 && $(BUILD)/bench/film_bench
 
 clean:
 	rm -rf $(BUILD)
