@@ -20,6 +20,8 @@ find_package(OpenEXR REQUIRED CONFIG)
 find_package(PNG REQUIRED)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
+find_package(tinyxml2 REQUIRED CONFIG)
+find_package(assimp REQUIRED CONFIG)
 
 # Kernel sources are embedded into the binary (STYLE 3).
 file(GLOB RF_KERNEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/shared/*.h ${CMAKE_SOURCE_DIR}/src/kernels/*.cl)
@@ -40,6 +42,7 @@ add_library(rayfilm_core STATIC
   src/scene/scene.cpp
   src/scene/bvh.cpp
   src/scene/builtin.cpp
+  src/scene/mitsuba_xml.cpp
   src/film/film.cpp
   src/film/output.cpp
   src/render/device_scene.cpp
@@ -50,7 +53,8 @@ add_library(rayfilm_core STATIC
   ${RF_EMBEDDED})
 target_include_directories(rayfilm_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(rayfilm_core PUBLIC CL_TARGET_OPENCL_VERSION=120)
-target_link_libraries(rayfilm_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXR PNG::PNG Threads::Threads)
+target_link_libraries(rayfilm_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXR PNG::PNG Threads::Threads tinyxml2::tinyxml2
+                                          assimp::assimp)
 
 add_executable(rayfilm src/app/main.cpp)
 target_link_libraries(rayfilm PRIVATE rayfilm_core CLI11::CLI11)

@@ -8,6 +8,7 @@ DEBIAN_PACKAGES=(
   ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo pocl-opencl-icd
   libopenexr-dev libimath-dev libpng-dev zlib1g-dev
   libcli11-dev libgtest-dev libbenchmark-dev
+  libtinyxml2-dev libassimp-dev
   python3 python3-pip
 )
 # Python packages used only by tests and table generation (SciPy's Sobol is the oracle).

@@ -7,12 +7,14 @@
 #include <fstream>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "app/summary.h"
 #include "device/device.h"
 #include "film/output.h"
 #include "render/render.h"
 #include "scene/builtin.h"
+#include "scene/mitsuba_xml.h"
 
 namespace {
 
@@ -59,6 +61,7 @@ int cmd_devices() {
 
 struct RenderArgs {
   std::string scene_file;
+  std::vector<std::string> defines;
   std::string scene_name;
   std::string integrator = "pt";
   uint64_t spp = 0, samples = 0;
@@ -85,18 +88,41 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   // ---- validate everything that can be validated before any work
   if (!a.scene_file.empty() && !a.scene_name.empty())
     throw std::invalid_argument("give either a SCENE_FILE or --scene, not both");
+  std::map<std::string, std::string> defines;
+  for (const std::string& d : a.defines) {
+    size_t eq = d.find('=');
+    if (eq == std::string::npos || eq == 0) throw std::invalid_argument("-D " + d + ": expected name=value");
+    defines[d.substr(0, eq)] = d.substr(eq + 1);
+  }
+  rf::Scene scene;
   if (!a.scene_file.empty()) {
     struct stat sb;
     if (stat(a.scene_file.c_str(), &sb) != 0)
       throw std::invalid_argument("scene file " + a.scene_file + " does not exist");
     if (!std::ifstream(a.scene_file)) throw std::invalid_argument("scene file " + a.scene_file + " cannot be read");
-    throw std::invalid_argument("scene file " + a.scene_file +
-                                ": loading scene files is not implemented yet; use --scene NAME (see --help)");
+    std::string ext = a.scene_file.substr(a.scene_file.find_last_of('.') + 1);
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (ext == "xml") {
+      scene = rf::load_mitsuba_xml(a.scene_file, defines);
+    } else if (ext == "obj" || ext == "ply") {
+      if (!defines.empty()) throw std::invalid_argument("-D applies to XML scene files only");
+      scene = rf::load_mesh_scene(a.scene_file);
+    } else {
+      throw std::invalid_argument("scene file " + a.scene_file + ": unknown format (use .xml, .obj or .ply)");
+    }
+  } else {
+    if (!defines.empty()) throw std::invalid_argument("-D applies to scene files only");
+    scene = rf::builtin_scene(a.scene_name.empty() ? "cornell-teapot" : a.scene_name);
   }
-  rf::Scene scene = rf::builtin_scene(a.scene_name.empty() ? "cornell-teapot" : a.scene_name);
-  if (a.integrator != "pt" && a.integrator != "lt" && a.integrator != "ibpt")
-    throw std::invalid_argument("--integrator " + a.integrator + ": unknown integrator (available: pt, lt, ibpt)");
-  if (a.integrator == "lt") {
+  // The scene file's integrator, depth, seed and sample count, unless the command line says otherwise.
+  const rf::RenderHints& hint = scene.hints;
+  std::string integrator = sub.count("--integrator") || hint.integrator.empty() ? a.integrator : hint.integrator;
+  int max_depth = sub.count("--max-depth") || hint.max_depth == 0 ? a.max_depth : hint.max_depth;
+  int rr_depth = sub.count("--rr-depth") || hint.rr_depth < 0 ? a.rr_depth : hint.rr_depth;
+  uint32_t seed = sub.count("--seed") || !hint.has_seed ? a.seed : hint.seed;
+  if (integrator != "pt" && integrator != "lt" && integrator != "ibpt")
+    throw std::invalid_argument("--integrator " + integrator + ": unknown integrator (available: pt, lt, ibpt)");
+  if (integrator == "lt") {
     // Light paths never sample the image plane: the camera-sample options cannot apply.
     if (a.no_morton) throw std::invalid_argument("--no-morton does not apply to --integrator lt (no camera samples)");
     if (sub.count("--image-sampler"))
@@ -107,15 +133,15 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   if (sub.count("--spp") && sub.count("--samples")) throw std::invalid_argument("give --spp or --samples, not both");
   if (sub.count("--spp") && a.spp == 0) throw std::invalid_argument("--spp must be at least 1");
   if (sub.count("--samples") && a.samples == 0) throw std::invalid_argument("--samples must be at least 1");
-  uint64_t spp = sub.count("--spp") ? a.spp : 16;
+  uint64_t spp = sub.count("--spp") ? a.spp : (hint.spp ? hint.spp : 16);
   uint64_t samples = sub.count("--samples") ? a.samples : spp * static_cast<uint64_t>(r.w) * r.h;
-  if (a.max_depth < 1 || a.max_depth > 1024) throw std::invalid_argument("--max-depth must be between 1 and 1024");
+  if (max_depth < 1 || max_depth > 1024) throw std::invalid_argument("--max-depth must be between 1 and 1024");
   rf::RenderSettings s;
-  s.integrator = a.integrator;
+  s.integrator = integrator;
   s.samples = samples;
-  s.max_depth = a.max_depth;
-  s.rr_depth = a.rr_depth < 0 ? (1 << 30) : a.rr_depth;
-  s.seed = a.seed;
+  s.max_depth = max_depth;
+  s.rr_depth = rr_depth < 0 ? (1 << 30) : rr_depth;
+  s.seed = seed;
   static const std::map<std::string, rf::FilmMode> films = {
       {"host", rf::FilmMode::Host}, {"device", rf::FilmMode::Device}, {"discard", rf::FilmMode::Discard}};
   static const std::map<std::string, rf::TransferMode> transfers = {
@@ -193,7 +219,9 @@ int main(int argc, char** argv) {
 
   RenderArgs a;
   CLI::App* render = app.add_subcommand("render", "Render a scene");
-  render->add_option("SCENE_FILE", a.scene_file, "Scene file to render (not implemented yet: use --scene)");
+  render->add_option("SCENE_FILE", a.scene_file,
+                     "Scene file: Mitsuba 3 XML (the subset in the README), or an OBJ/PLY mesh to look at");
+  render->add_option("-D", a.defines, "Define a scene variable, name=value (overrides the file's <default>)");
   std::string scene_help = "Built-in scene:";
   for (const auto& n : rf::builtin_scene_names()) scene_help += " " + n;
   scene_help += " (default cornell-teapot)";

@@ -67,7 +67,7 @@ Scene cornell_shell(const std::string& name) {
   s.camera.eye = v3(0.0f, 1.0f, 3.9f);
   s.camera.target = v3(0.0f, 1.0f, 0.0f);
   s.camera.up = v3(0.0f, 1.0f, 0.0f);
-  s.camera.fov_x_degrees = 39.3077f;
+  s.camera.fov_degrees = 39.3077f;
   return s;
 }
 
@@ -203,7 +203,7 @@ Scene furnace_scene(float albedo, float radiance) {
   s.meshes = {box};
   s.camera.eye = v3(0.0f, 0.0f, 0.5f);
   s.camera.target = v3(0.0f, 0.0f, -1.0f);
-  s.camera.fov_x_degrees = 60.0f;
+  s.camera.fov_degrees = 60.0f;
   return s;
 }
 

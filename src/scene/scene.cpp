@@ -64,6 +64,7 @@ CompiledScene compile_scene(const Scene& scene) {
     m.albedo = make_float4(md.albedo.x, md.albedo.y, md.albedo.z, 0.0f);
     m.type = md.type;
     m.ior = md.ior;
+    m.two_sided = md.two_sided ? 1 : 0;
     cs.materials.push_back(m);
   }
   const size_t n = bvh.order.size();
@@ -126,8 +127,17 @@ RfCamera make_camera(const CameraDesc& desc, int width, int height) {
   c.u = f3_to_f4(u, 0.0f);
   c.v = f3_to_f4(v, 0.0f);
   c.w = f3_to_f4(w, 0.0f);
-  c.tan_x = std::tan(desc.fov_x_degrees * 0.5f * RF_PI / 180.0f);
-  c.tan_y = c.tan_x * static_cast<float>(height) / static_cast<float>(width);
+  // Resolve Mitsuba's fov_axis for this image size: tan_x / tan_y = width / height.
+  const float t = std::tan(desc.fov_degrees * 0.5f * RF_PI / 180.0f);
+  const float w_ = static_cast<float>(width), h_ = static_cast<float>(height);
+  std::string axis = desc.fov_axis;
+  if (axis == "smaller") axis = width <= height ? "x" : "y";
+  if (axis == "larger") axis = width >= height ? "x" : "y";
+  if (axis == "y") c.tan_x = t * w_ / h_;
+  else if (axis == "diagonal") c.tan_x = t * w_ / std::sqrt(w_ * w_ + h_ * h_);
+  else c.tan_x = t;
+  c.tan_y = c.tan_x * h_ / w_;
+  if (desc.mirror) c.u = f3_to_f4(-u, 0.0f);
   c.width = width;
   c.height = height;
   return c;

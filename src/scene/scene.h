@@ -17,6 +17,7 @@ struct MaterialDesc {
   int type = RF_MAT_DIFFUSE;
   Vec3 albedo{0.5f, 0.5f, 0.5f};
   float ior = 1.5f;
+  bool two_sided = true;  // scene files follow Mitsuba: one-sided unless wrapped in `twosided`
 };
 
 struct Mesh {
@@ -31,11 +32,24 @@ struct CameraDesc {
   Vec3 eye{0, 0, 5};
   Vec3 target{0, 0, 0};
   Vec3 up{0, 1, 0};
-  float fov_x_degrees = 40.0f;  // horizontal field of view, as Mitsuba's default fov_axis
+  float fov_degrees = 40.0f;  // field of view along fov_axis
+  std::string fov_axis = "x";  // Mitsuba's: x, y, diagonal, smaller, larger
+  bool mirror = false;         // a mirroring sensor transform flips the image horizontally
+};
+
+// What a scene file asks of the render (the command line overrides each).
+struct RenderHints {
+  std::string integrator;  // empty: not given
+  int max_depth = 0;       // 0: not given
+  int rr_depth = -1;       // -1: not given
+  uint64_t spp = 0;        // 0: not given
+  uint32_t seed = 0;
+  bool has_seed = false;
 };
 
 struct Scene {
   std::string name;
+  RenderHints hints;
   std::vector<MaterialDesc> materials;
   std::vector<Mesh> meshes;
   CameraDesc camera;

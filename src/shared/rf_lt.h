@@ -104,6 +104,10 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
   int spec1 = st->mis.z != 0.0f;
 
   RfMaterial m = sc->materials[surf.material];
+  if (!surf.front && !m.two_sided && m.type != RF_MAT_GLASS) {
+    st->alive = 0; /* the back of a one-sided surface absorbs */
+    return rec;
+  }
   int delta = bsdf_is_delta(m.type);
   RfFrame fr = frame_from_normal(bsdf_frame_normal(m, surf));
   float3 wl_w = -d;

@@ -88,6 +88,8 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
     RfMaterial m = sc->materials[surf.material];
     int delta = bsdf_is_delta(m.type);
     float t2 = h.t * h.t;
+    /* the back of a one-sided surface neither emits nor scatters */
+    if (!surf.front && !m.two_sided && m.type != RF_MAT_GLASS) break;
     float cos_in = fabs(dot(d, surf.ng));
     /* area pdf with which the camera side reached this vertex (x_(depth+1)) */
     float r_area = depth == 0 ? camera_pdf_dir(cam, dot(dir_cam, f4_xyz(cam.w))) * cos_in / t2 : prev_pdf * cos_in / t2;

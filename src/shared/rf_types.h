@@ -40,7 +40,7 @@ typedef struct {
   float4 albedo; /* diffuse reflectance, or specular reflectance/transmittance */
   int type;      /* RF_MAT_* */
   float ior;     /* interior / exterior index of refraction (glass) */
-  int pad0;
+  int two_sided; /* 0: black seen from the back, as Mitsuba's BSDFs without `twosided` */
   int pad1;
 } RfMaterial;
 

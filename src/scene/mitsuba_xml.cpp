@@ -1,0 +1,803 @@
+#include "scene/mitsuba_xml.h"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <sys/stat.h>
+#include <tinyxml2.h>
+
+#include <array>
+#include <assimp/Importer.hpp>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include "shared/rf_math.h"
+
+namespace rf {
+namespace {
+
+using Mat4 = std::array<float, 16>;  // row-major
+
+Mat4 identity() { return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; }
+
+Mat4 mul(const Mat4& a, const Mat4& b) {
+  Mat4 r{};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k) r[4 * i + j] += a[4 * i + k] * b[4 * k + j];
+  return r;
+}
+
+Vec3 xform_point(const Mat4& m, Vec3 p) {
+  float w = m[12] * p.x + m[13] * p.y + m[14] * p.z + m[15];
+  return Vec3{(m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3]) / w, (m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7]) / w,
+              (m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]) / w};
+}
+Vec3 xform_vector(const Mat4& m, Vec3 v) {
+  return Vec3{m[0] * v.x + m[1] * v.y + m[2] * v.z, m[4] * v.x + m[5] * v.y + m[6] * v.z,
+              m[8] * v.x + m[9] * v.y + m[10] * v.z};
+}
+// Normals transform by the inverse transpose of the upper 3x3: the cofactor matrix does the same
+// up to a positive scale when the determinant is positive (and flips sign otherwise, which
+// matches the flipped winding of a mirroring transform).
+Vec3 xform_normal(const Mat4& m, Vec3 n) {
+  const float a = m[0], b = m[1], c = m[2], d = m[4], e = m[5], f = m[6], g = m[8], h = m[9], i = m[10];
+  const float c00 = e * i - f * h, c01 = f * g - d * i, c02 = d * h - e * g;
+  const float c10 = c * h - b * i, c11 = a * i - c * g, c12 = b * g - a * h;
+  const float c20 = b * f - c * e, c21 = c * d - a * f, c22 = a * e - b * d;
+  Vec3 r{c00 * n.x + c10 * n.y + c20 * n.z, c01 * n.x + c11 * n.y + c21 * n.z, c02 * n.x + c12 * n.y + c22 * n.z};
+  float l = std::sqrt(r.x * r.x + r.y * r.y + r.z * r.z);
+  return l > 0 ? Vec3{r.x / l, r.y / l, r.z / l} : r;
+}
+float det3(const Mat4& m) {
+  return m[0] * (m[5] * m[10] - m[6] * m[9]) - m[1] * (m[4] * m[10] - m[6] * m[8]) + m[2] * (m[4] * m[9] - m[5] * m[8]);
+}
+
+Vec3 sub(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+Vec3 crossv(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+float dotv(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+Vec3 normv(Vec3 a) {
+  float l = std::sqrt(dotv(a, a));
+  return {a.x / l, a.y / l, a.z / l};
+}
+
+// Indices of refraction of Mitsuba's named dielectrics (its `ior` presets, at 589 nm).
+const std::map<std::string, float>& ior_presets() {
+  static const std::map<std::string, float> m = {
+      {"vacuum", 1.0f},          {"helium", 1.00004f},       {"hydrogen", 1.00013f},       {"air", 1.00028f},
+      {"carbon dioxide", 1.00045f}, {"water", 1.3330f},      {"acetone", 1.36f},           {"ethanol", 1.361f},
+      {"carbon tetrachloride", 1.461f}, {"glycerol", 1.4729f}, {"benzene", 1.501f},        {"silicone oil", 1.52045f},
+      {"bromine", 1.661f},       {"water ice", 1.31f},       {"fused quartz", 1.458f},     {"pyrex", 1.470f},
+      {"acrylic glass", 1.49f},  {"polypropylene", 1.49f},   {"bk7", 1.5046f},             {"sodium chloride", 1.544f},
+      {"amber", 1.55f},          {"pet", 1.5750f},           {"diamond", 2.419f}};
+  return m;
+}
+
+struct Property {
+  std::string kind;  // element name: float, integer, boolean, string, rgb, spectrum, point, vector, transform
+  std::string value;
+  Vec3 vec;
+  Mat4 matrix;
+  int line = 0;
+  bool used = false;
+};
+
+// A plugin element (shape, bsdf, ...) with its parameters and nested objects.
+struct Object {
+  std::string tag, type, id, name;
+  int line = 0;
+  std::string file;
+  std::map<std::string, Property> props;
+  std::vector<std::shared_ptr<Object>> children;  // nested objects, and resolved refs
+  std::vector<std::string> child_names;           // the `name` attribute each child was given
+};
+using ObjectPtr = std::shared_ptr<Object>;
+
+class Loader {
+ public:
+  explicit Loader(const std::map<std::string, std::string>& defines) : m_defines(defines) {}
+
+  Scene load(const std::string& path) {
+    m_scene.name = stem(path);
+    parse_file(path, /*top=*/true);
+    build();
+    return std::move(m_scene);
+  }
+
+ private:
+  // ---------------------------------------------------------------- errors
+  [[noreturn]] void fail(const std::string& file, int line, const std::string& what) const {
+    throw SceneError(file + ":" + std::to_string(line) + ": " + what);
+  }
+  [[noreturn]] void fail(const Object& o, const std::string& what) const {
+    fail(o.file, o.line, "<" + o.tag + (o.type.empty() ? "" : " type=\"" + o.type + "\"") + ">: " + what);
+  }
+
+  static std::string stem(const std::string& path) {
+    size_t s = path.find_last_of('/');
+    std::string f = s == std::string::npos ? path : path.substr(s + 1);
+    size_t d = f.find_last_of('.');
+    return d == std::string::npos ? f : f.substr(0, d);
+  }
+  static std::string dir_of(const std::string& path) {
+    size_t s = path.find_last_of('/');
+    return s == std::string::npos ? "." : path.substr(0, s);
+  }
+  std::string resolve(const std::string& base_file, const std::string& rel) const {
+    if (!rel.empty() && rel[0] == '/') return rel;
+    return dir_of(base_file) + "/" + rel;
+  }
+
+  // ---------------------------------------------------------------- attributes
+  std::string substitute(const std::string& file, int line, const std::string& v) const {
+    std::string out;
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (v[i] != '$') {
+        out += v[i];
+        continue;
+      }
+      size_t j = i + 1;
+      while (j < v.size() && (std::isalnum(static_cast<unsigned char>(v[j])) || v[j] == '_')) ++j;
+      std::string name = v.substr(i + 1, j - i - 1);
+      auto it = m_vars.find(name);
+      if (name.empty() || it == m_vars.end()) fail(file, line, "undefined variable '$" + name + "'");
+      out += it->second;
+      i = j - 1;
+    }
+    return out;
+  }
+
+  // Checks that `e` has only the attributes in `allowed`, and returns them substituted.
+  std::map<std::string, std::string> attributes(const std::string& file, const tinyxml2::XMLElement* e,
+                                                const std::set<std::string>& allowed) const {
+    std::map<std::string, std::string> a;
+    for (const tinyxml2::XMLAttribute* at = e->FirstAttribute(); at; at = at->Next()) {
+      if (!allowed.count(at->Name()))
+        fail(file, e->GetLineNum(), "<" + std::string(e->Name()) + ">: unknown attribute '" + at->Name() + "'");
+      a[at->Name()] = substitute(file, e->GetLineNum(), at->Value());
+    }
+    return a;
+  }
+  std::string required(const std::string& file, const tinyxml2::XMLElement* e,
+                       const std::map<std::string, std::string>& a, const std::string& key) const {
+    auto it = a.find(key);
+    if (it == a.end())
+      fail(file, e->GetLineNum(), "<" + std::string(e->Name()) + ">: missing attribute '" + key + "'");
+    return it->second;
+  }
+
+  // ---------------------------------------------------------------- numbers
+  float parse_float(const std::string& file, int line, const std::string& s) const {
+    const char* b = s.c_str();
+    char* end = nullptr;
+    errno = 0;
+    float v = std::strtof(b, &end);
+    while (end && *end && std::isspace(static_cast<unsigned char>(*end))) ++end;
+    if (end == b || (end && *end) || errno == ERANGE || !std::isfinite(v))
+      fail(file, line, "'" + s + "' is not a number");
+    return v;
+  }
+  std::vector<float> parse_list(const std::string& file, int line, const std::string& s) const {
+    std::vector<float> out;
+    std::string cur;
+    for (char c : s + ",") {
+      if (c == ',' || std::isspace(static_cast<unsigned char>(c))) {
+        if (!cur.empty()) out.push_back(parse_float(file, line, cur));
+        cur.clear();
+      } else {
+        cur += c;
+      }
+    }
+    return out;
+  }
+  Vec3 parse_vec3(const std::string& file, int line, const std::string& s) const {
+    auto v = parse_list(file, line, s);
+    if (v.size() == 1) return {v[0], v[0], v[0]};
+    if (v.size() != 3) fail(file, line, "'" + s + "': expected 1 or 3 numbers");
+    return {v[0], v[1], v[2]};
+  }
+
+  // ---------------------------------------------------------------- transforms
+  Mat4 parse_transform(const std::string& file, const tinyxml2::XMLElement* t) const {
+    Mat4 m = identity();
+    for (const tinyxml2::XMLElement* c = t->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      std::string tag = c->Name();
+      int line = c->GetLineNum();
+      Mat4 step = identity();
+      if (tag == "translate" || tag == "scale") {
+        auto a = attributes(file, c, {"x", "y", "z", "value"});
+        Vec3 v = tag == "scale" ? Vec3{1, 1, 1} : Vec3{0, 0, 0};
+        if (a.count("value")) {
+          if (a.size() > 1) fail(file, line, "<" + tag + ">: give either value or x, y, z");
+          v = parse_vec3(file, line, a["value"]);
+        } else {
+          if (a.empty()) fail(file, line, "<" + tag + ">: needs value or x, y, z");
+          if (a.count("x")) v.x = parse_float(file, line, a["x"]);
+          if (a.count("y")) v.y = parse_float(file, line, a["y"]);
+          if (a.count("z")) v.z = parse_float(file, line, a["z"]);
+        }
+        if (tag == "translate") {
+          step[3] = v.x, step[7] = v.y, step[11] = v.z;
+        } else {
+          step[0] = v.x, step[5] = v.y, step[10] = v.z;
+        }
+      } else if (tag == "rotate") {
+        auto a = attributes(file, c, {"x", "y", "z", "value", "angle"});
+        Vec3 axis{0, 0, 0};
+        if (a.count("value")) axis = parse_vec3(file, line, a["value"]);
+        if (a.count("x")) axis.x = parse_float(file, line, a["x"]);
+        if (a.count("y")) axis.y = parse_float(file, line, a["y"]);
+        if (a.count("z")) axis.z = parse_float(file, line, a["z"]);
+        float ang = parse_float(file, line, required(file, c, a, "angle")) * RF_PI / 180.0f;
+        float len = std::sqrt(dotv(axis, axis));
+        if (!(len > 0)) fail(file, line, "<rotate>: the axis is zero");
+        Vec3 k{axis.x / len, axis.y / len, axis.z / len};
+        float cs = std::cos(ang), sn = std::sin(ang), t1 = 1 - cs;
+        // Rodrigues' rotation formula, counter-clockwise about the axis (as Mitsuba).
+        step = {t1 * k.x * k.x + cs,       t1 * k.x * k.y - sn * k.z, t1 * k.x * k.z + sn * k.y, 0,
+                t1 * k.x * k.y + sn * k.z, t1 * k.y * k.y + cs,       t1 * k.y * k.z - sn * k.x, 0,
+                t1 * k.x * k.z - sn * k.y, t1 * k.y * k.z + sn * k.x, t1 * k.z * k.z + cs,       0,
+                0,                         0,                         0,                         1};
+      } else if (tag == "matrix") {
+        auto a = attributes(file, c, {"value"});
+        auto v = parse_list(file, line, required(file, c, a, "value"));
+        if (v.size() == 9) {
+          step = {v[0], v[1], v[2], 0, v[3], v[4], v[5], 0, v[6], v[7], v[8], 0, 0, 0, 0, 1};
+        } else if (v.size() == 16) {
+          for (int i = 0; i < 16; ++i) step[i] = v[i];
+        } else {
+          fail(file, line, "<matrix>: expected 9 or 16 numbers, got " + std::to_string(v.size()));
+        }
+      } else if (tag == "lookat") {
+        auto a = attributes(file, c, {"origin", "target", "up"});
+        Vec3 o = parse_vec3(file, line, required(file, c, a, "origin"));
+        Vec3 tg = parse_vec3(file, line, required(file, c, a, "target"));
+        Vec3 up = a.count("up") ? parse_vec3(file, line, a["up"]) : Vec3{0, 1, 0};
+        Vec3 dir = sub(tg, o);
+        if (!(dotv(dir, dir) > 0)) fail(file, line, "<lookat>: origin and target coincide");
+        dir = normv(dir);
+        Vec3 left = crossv(up, dir);
+        if (!(dotv(left, left) > 1e-12f)) fail(file, line, "<lookat>: up is parallel to the view direction");
+        left = normv(left);
+        Vec3 nup = crossv(dir, left);
+        // Mitsuba's look-at frame: columns left, up, forward, origin.
+        step = {left.x, nup.x, dir.x, o.x, left.y, nup.y, dir.y, o.y, left.z, nup.z, dir.z, o.z, 0, 0, 0, 1};
+      } else {
+        fail(file, line, "<" + tag + ">: not a transform operation (translate, rotate, scale, matrix, lookat)");
+      }
+      if (c->FirstChildElement()) fail(file, line, "<" + tag + ">: unexpected child element");
+      m = mul(step, m);  // later operations apply after earlier ones
+    }
+    return m;
+  }
+
+  // ---------------------------------------------------------------- parsing
+  void parse_file(const std::string& path, bool top) {
+    struct stat sb;
+    if (stat(path.c_str(), &sb) != 0) throw SceneError(path + ": scene file does not exist");
+    auto doc = std::make_unique<tinyxml2::XMLDocument>();
+    if (doc->LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) {
+      std::string err = doc->ErrorStr() ? doc->ErrorStr() : "unreadable";
+      throw SceneError(path + ":" + std::to_string(doc->ErrorLineNum()) + ": malformed XML: " + err);
+    }
+    const tinyxml2::XMLElement* root = doc->RootElement();
+    if (!root || std::string(root->Name()) != "scene")
+      fail(path, root ? root->GetLineNum() : 1, "the root element must be <scene>");
+    auto a = attributes(path, root, {"version"});
+    if (top) {
+      std::string v = required(path, root, a, "version");
+      if (v.rfind("3.", 0) != 0)
+        fail(path, root->GetLineNum(), "<scene>: version " + v + " is not a Mitsuba 3 scene (3.x)");
+    }
+    for (const tinyxml2::XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement())
+      parse_top(path, e);
+    m_docs.push_back(std::move(doc));
+  }
+
+  void parse_top(const std::string& file, const tinyxml2::XMLElement* e) {
+    std::string tag = e->Name();
+    int line = e->GetLineNum();
+    if (tag == "default") {
+      auto a = attributes(file, e, {"name", "value"});
+      std::string name = required(file, e, a, "name");
+      if (!m_defines.count(name) && !m_vars.count(name)) m_vars[name] = required(file, e, a, "value");
+      return;
+    }
+    if (tag == "include") {
+      auto a = attributes(file, e, {"filename"});
+      std::string inc = resolve(file, required(file, e, a, "filename"));
+      if (m_include_depth > 16) fail(file, line, "<include>: includes nested too deeply (a cycle?)");
+      ++m_include_depth;
+      parse_file(inc, false);
+      --m_include_depth;
+      return;
+    }
+    static const std::set<std::string> objects = {"shape", "bsdf", "sensor", "integrator", "emitter", "texture"};
+    if (!objects.count(tag))
+      fail(file, line, "<" + tag + ">: not allowed at the top level of a scene (supported: " +
+                           "shape, bsdf, sensor, integrator, default, include)");
+    ObjectPtr o = parse_object(file, e);
+    if (!o->id.empty()) m_ids[o->id] = o;
+    m_top.push_back(o);
+  }
+
+  ObjectPtr parse_object(const std::string& file, const tinyxml2::XMLElement* e) {
+    auto o = std::make_shared<Object>();
+    o->tag = e->Name();
+    o->line = e->GetLineNum();
+    o->file = file;
+    auto a = attributes(file, e, {"type", "id", "name"});
+    o->type = required(file, e, a, "type");
+    o->id = a.count("id") ? a["id"] : "";
+    o->name = a.count("name") ? a["name"] : "";
+    if (!o->id.empty()) {
+      if (m_all_ids.count(o->id)) fail(*o, "id '" + o->id + "' is defined twice");
+      m_all_ids.insert(o->id);
+    }
+    static const std::set<std::string> objects = {"shape",   "bsdf",    "sensor", "integrator", "emitter",
+                                                  "texture", "film",    "sampler", "rfilter"};
+    for (const tinyxml2::XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      std::string tag = c->Name();
+      int line = c->GetLineNum();
+      if (objects.count(tag)) {
+        ObjectPtr child = parse_object(file, c);
+        if (!child->id.empty()) m_ids[child->id] = child;
+        o->children.push_back(child);
+        o->child_names.push_back(child->name);
+        continue;
+      }
+      if (tag == "ref") {
+        auto ra = attributes(file, c, {"id", "name"});
+        std::string id = required(file, c, ra, "id");
+        auto it = m_ids.find(id);
+        if (it == m_ids.end()) fail(file, line, "<ref>: no object with id '" + id + "' is defined before it");
+        o->children.push_back(it->second);
+        o->child_names.push_back(ra.count("name") ? ra["name"] : "");
+        continue;
+      }
+      Property p;
+      p.kind = tag;
+      p.line = line;
+      std::string name;
+      if (tag == "float" || tag == "integer" || tag == "boolean" || tag == "string" || tag == "rgb" ||
+          tag == "spectrum") {
+        auto pa = attributes(file, c, {"name", "value"});
+        name = required(file, c, pa, "name");
+        p.value = required(file, c, pa, "value");
+      } else if (tag == "point" || tag == "vector") {
+        auto pa = attributes(file, c, {"name", "value", "x", "y", "z"});
+        name = required(file, c, pa, "name");
+        if (pa.count("value")) {
+          p.vec = parse_vec3(file, line, pa["value"]);
+        } else {
+          p.vec = {pa.count("x") ? parse_float(file, line, pa["x"]) : 0.0f,
+                   pa.count("y") ? parse_float(file, line, pa["y"]) : 0.0f,
+                   pa.count("z") ? parse_float(file, line, pa["z"]) : 0.0f};
+        }
+      } else if (tag == "transform") {
+        auto pa = attributes(file, c, {"name"});
+        name = required(file, c, pa, "name");
+        p.matrix = parse_transform(file, c);
+      } else {
+        fail(file, line, "<" + tag + ">: unknown element inside <" + o->tag + ">");
+      }
+      if (tag != "transform" && c->FirstChildElement()) fail(file, line, "<" + tag + ">: unexpected child element");
+      if (o->props.count(name)) fail(file, line, "parameter '" + name + "' is given twice");
+      o->props[name] = p;
+    }
+    return o;
+  }
+
+  // ---------------------------------------------------------------- typed access
+  Property* find(Object& o, const std::string& name, const std::set<std::string>& kinds) {
+    auto it = o.props.find(name);
+    if (it == o.props.end()) return nullptr;
+    Property& p = it->second;
+    if (!kinds.count(p.kind)) {
+      std::string k;
+      for (const auto& s : kinds) k += (k.empty() ? "" : " or ") + s;
+      fail(o.file, p.line, "parameter '" + name + "' must be " + k + ", not " + p.kind);
+    }
+    p.used = true;
+    return &p;
+  }
+  float get_float(Object& o, const std::string& name, float def) {
+    Property* p = find(o, name, {"float", "integer"});
+    return p ? parse_float(o.file, p->line, p->value) : def;
+  }
+  int get_int(Object& o, const std::string& name, int def) {
+    Property* p = find(o, name, {"integer"});
+    if (!p) return def;
+    char* end = nullptr;
+    long v = std::strtol(p->value.c_str(), &end, 10);
+    if (end == p->value.c_str() || *end || v < -2147483647L || v > 2147483647L)
+      fail(o.file, p->line, "'" + p->value + "' is not an integer");
+    return static_cast<int>(v);
+  }
+  bool get_bool(Object& o, const std::string& name, bool def) {
+    Property* p = find(o, name, {"boolean"});
+    if (!p) return def;
+    if (p->value == "true") return true;
+    if (p->value == "false") return false;
+    fail(o.file, p->line, "'" + p->value + "' is not a boolean (true or false)");
+  }
+  std::string get_string(Object& o, const std::string& name, const std::string& def) {
+    Property* p = find(o, name, {"string"});
+    return p ? p->value : def;
+  }
+  // A color: rgb (1 or 3 values), a constant spectrum, or a float.
+  Vec3 get_color(Object& o, const std::string& name, Vec3 def) {
+    Property* p = find(o, name, {"rgb", "spectrum", "float"});
+    if (!p) {
+      for (size_t i = 0; i < o.children.size(); ++i)
+        if (o.child_names[i] == name && o.children[i]->tag == "texture")
+          fail(*o.children[i], "textures are not supported yet; give '" + name + "' as <rgb>");
+      return def;
+    }
+    if (p->kind == "spectrum" && p->value.find(':') != std::string::npos)
+      fail(o.file, p->line, "spectra given by wavelength are not supported; use <rgb> or a constant <spectrum>");
+    Vec3 c = p->kind == "float" ? Vec3{1, 1, 1} : parse_vec3(o.file, p->line, p->value);
+    if (p->kind == "float") c.x = c.y = c.z = parse_float(o.file, p->line, p->value);
+    if (c.x < 0 || c.y < 0 || c.z < 0) fail(o.file, p->line, "parameter '" + name + "' must not be negative");
+    return c;
+  }
+  Mat4 get_transform(Object& o, const std::string& name) {
+    Property* p = find(o, name, {"transform"});
+    return p ? p->matrix : identity();
+  }
+  // Every parameter must have been read: anything left is unsupported, or a typo.
+  void check_used(Object& o) {
+    for (auto& [name, p] : o.props)
+      if (!p.used) fail(o.file, p.line, "<" + o.tag + " type=\"" + o.type + "\">: unused parameter '" + name + "'");
+  }
+  std::vector<ObjectPtr> children_of(Object& o, const std::string& tag) {
+    std::vector<ObjectPtr> r;
+    for (auto& c : o.children)
+      if (c->tag == tag) r.push_back(c);
+    return r;
+  }
+  void check_children(Object& o, const std::set<std::string>& allowed) {
+    for (auto& c : o.children)
+      if (!allowed.count(c->tag)) fail(*c, "not allowed inside <" + o.tag + " type=\"" + o.type + "\">");
+  }
+
+  // ---------------------------------------------------------------- plugins
+  int material(ObjectPtr b) {
+    auto it = m_bsdf_index.find(b.get());
+    if (it != m_bsdf_index.end()) return it->second;
+    MaterialDesc md = bsdf(*b, false);
+    m_scene.materials.push_back(md);
+    int idx = static_cast<int>(m_scene.materials.size()) - 1;
+    m_bsdf_index[b.get()] = idx;
+    return idx;
+  }
+
+  MaterialDesc bsdf(Object& b, bool inside_twosided) {
+    MaterialDesc md;
+    md.two_sided = false;
+    if (b.type == "diffuse") {
+      check_children(b, {"texture"});
+      md.type = RF_MAT_DIFFUSE;
+      md.albedo = get_color(b, "reflectance", {0.5f, 0.5f, 0.5f});
+    } else if (b.type == "dielectric") {
+      check_children(b, {});
+      md.type = RF_MAT_GLASS;
+      auto ior = [&](const std::string& name, float def) {
+        Property* p = find(b, name, {"float", "string"});
+        if (!p) return def;
+        if (p->kind == "float") return parse_float(b.file, p->line, p->value);
+        auto it = ior_presets().find(p->value);
+        if (it == ior_presets().end()) fail(b.file, p->line, "unknown index of refraction '" + p->value + "'");
+        return it->second;
+      };
+      float int_ior = ior("int_ior", 1.5046f), ext_ior = ior("ext_ior", 1.000277f);
+      if (!(int_ior > 0 && ext_ior > 0)) fail(b, "indices of refraction must be positive");
+      md.ior = int_ior / ext_ior;
+      Vec3 r = get_color(b, "specular_reflectance", {1, 1, 1}), t = get_color(b, "specular_transmittance", {1, 1, 1});
+      if (r.x != t.x || r.y != t.y || r.z != t.z)
+        fail(b, "different specular_reflectance and specular_transmittance are not supported");
+      md.albedo = r;
+    } else if (b.type == "conductor") {
+      check_children(b, {});
+      md.type = RF_MAT_MIRROR;
+      std::string mat = get_string(b, "material", "none");
+      if (mat != "none")
+        fail(b, "conductor material '" + mat + "' is not supported yet (only the ideal mirror, material \"none\")");
+      md.albedo = get_color(b, "specular_reflectance", {1, 1, 1});
+    } else if (b.type == "twosided") {
+      if (inside_twosided) fail(b, "twosided inside twosided");
+      auto inner = children_of(b, "bsdf");
+      check_children(b, {"bsdf"});
+      if (inner.size() != 1) fail(b, "needs exactly one nested <bsdf> (different front and back are not supported)");
+      md = bsdf(*inner[0], true);
+      if (md.type == RF_MAT_GLASS) fail(*inner[0], "a dielectric cannot be two-sided");
+      md.two_sided = true;
+    } else {
+      fail(b, "unsupported BSDF (supported: diffuse, dielectric, conductor, twosided)");
+    }
+    check_used(b);
+    return md;
+  }
+
+  void sensor(Object& s) {
+    if (s.type != "perspective") fail(s, "unsupported sensor (supported: perspective)");
+    check_children(s, {"film", "sampler"});
+    CameraDesc& c = m_scene.camera;
+    c.fov_degrees = get_float(s, "fov", 39.3077f);
+    if (!(c.fov_degrees > 0 && c.fov_degrees < 180)) fail(s, "fov must be between 0 and 180 degrees");
+    c.fov_axis = get_string(s, "fov_axis", "x");
+    static const std::set<std::string> axes = {"x", "y", "diagonal", "smaller", "larger"};
+    if (!axes.count(c.fov_axis)) fail(s, "fov_axis '" + c.fov_axis + "' is not x, y, diagonal, smaller or larger");
+    Mat4 m = get_transform(s, "to_world");
+    c.eye = xform_point(m, {0, 0, 0});
+    Vec3 fwd = normv(xform_vector(m, {0, 0, 1})), up = normv(xform_vector(m, {0, 1, 0}));
+    Vec3 left = normv(xform_vector(m, {1, 0, 0}));
+    c.target = {c.eye.x + fwd.x, c.eye.y + fwd.y, c.eye.z + fwd.z};
+    c.up = up;
+    // A mirroring to_world turns Mitsuba's left vector into our right one.
+    c.mirror = dotv(left, crossv(up, fwd)) < 0;
+    for (auto& f : children_of(s, "film")) film(*f);
+    for (auto& sm : children_of(s, "sampler")) sampler(*sm);
+    check_used(s);
+  }
+
+  void film(Object& f) {
+    if (f.type != "hdrfilm") fail(f, "unsupported film (supported: hdrfilm)");
+    check_children(f, {"rfilter"});
+    int w = get_int(f, "width", 768), h = get_int(f, "height", 576);
+    if (w < 1 || h < 1 || w > 65535 || h > 65535) fail(f, "width and height must be between 1 and 65535");
+    m_scene.default_width = w;
+    m_scene.default_height = h;
+    std::string pf = get_string(f, "pixel_format", "rgb");
+    if (pf != "rgb" && pf != "rgba") fail(f, "pixel_format '" + pf + "' is not supported (rgb, rgba)");
+    for (auto& r : children_of(f, "rfilter")) {
+      if (r->type != "box") fail(*r, "unsupported reconstruction filter (supported: box)");
+      check_children(*r, {});
+      check_used(*r);
+    }
+    check_used(f);
+  }
+
+  void sampler(Object& s) {
+    static const std::set<std::string> types = {"independent", "stratified", "multijitter", "orthogonal",
+                                                "ldsampler",   "low_discrepancy"};
+    if (!types.count(s.type)) fail(s, "unknown sampler");
+    check_children(s, {});
+    int spp = get_int(s, "sample_count", 4);
+    if (spp < 1) fail(s, "sample_count must be at least 1");
+    m_scene.hints.spp = static_cast<uint64_t>(spp);
+    if (s.props.count("seed")) {
+      m_scene.hints.seed = static_cast<uint32_t>(get_int(s, "seed", 0));
+      m_scene.hints.has_seed = true;
+    }
+    check_used(s);
+  }
+
+  void integrator(Object& i) {
+    static const std::map<std::string, std::string> types = {
+        {"path", "pt"}, {"ptracer", "lt"}, {"ibpt", "ibpt"}, {"bdpt", "ibpt"}};
+    auto it = types.find(i.type);
+    if (it == types.end()) fail(i, "unsupported integrator (supported: path, ptracer, ibpt, bdpt)");
+    check_children(i, {});
+    m_scene.hints.integrator = it->second;
+    int md = get_int(i, "max_depth", -1);
+    if (md == 0 || md < -1) fail(i, "max_depth must be -1 (unlimited) or at least 1");
+    m_scene.hints.max_depth = md == -1 ? 1024 : md;
+    int rr = get_int(i, "rr_depth", 5);
+    if (rr < 1) fail(i, "rr_depth must be at least 1");
+    m_scene.hints.rr_depth = rr;
+    if (get_bool(i, "hide_emitters", false)) fail(i, "hide_emitters is not supported");
+    check_used(i);
+  }
+
+  void shape(Object& s) {
+    check_children(s, {"bsdf", "emitter"});
+    Mesh mesh;
+    Mat4 m = get_transform(s, "to_world");
+    bool flip = get_bool(s, "flip_normals", false);
+    if (s.type == "obj" || s.type == "ply") {
+      std::string fn = get_string(s, "filename", "");
+      if (fn.empty()) fail(s, "missing parameter 'filename'");
+      std::string where = s.file + ":" + std::to_string(s.line);
+      mesh = load_mesh_file(resolve(s.file, fn), where);
+      if (get_bool(s, "face_normals", false)) mesh.normals.clear();
+    } else if (s.type == "rectangle") {
+      mesh.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+      mesh.indices = {0, 1, 2, 0, 2, 3};
+    } else if (s.type == "cube") {
+      const int f[6][4][3] = {{{1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1}},     {{-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, -1}},
+                              {{-1, 1, -1}, {-1, 1, 1}, {1, 1, 1}, {1, 1, -1}},     {{-1, -1, 1}, {-1, -1, -1}, {1, -1, -1}, {1, -1, 1}},
+                              {{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}},     {{1, -1, -1}, {-1, -1, -1}, {-1, 1, -1}, {1, 1, -1}}};
+      for (int k = 0; k < 6; ++k) {
+        uint32_t b = static_cast<uint32_t>(mesh.positions.size());
+        for (int v = 0; v < 4; ++v)
+          mesh.positions.push_back({static_cast<float>(f[k][v][0]), static_cast<float>(f[k][v][1]),
+                                    static_cast<float>(f[k][v][2])});
+        mesh.indices.insert(mesh.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
+      }
+    } else if (s.type == "disk") {
+      const int n = 128;
+      mesh.positions.push_back({0, 0, 0});
+      mesh.normals.push_back({0, 0, 1});
+      for (int k = 0; k < n; ++k) {
+        float a = 2.0f * RF_PI * k / n;
+        mesh.positions.push_back({std::cos(a), std::sin(a), 0});
+        mesh.normals.push_back({0, 0, 1});
+        mesh.indices.insert(mesh.indices.end(), {0u, static_cast<uint32_t>(1 + k), static_cast<uint32_t>(1 + (k + 1) % n)});
+      }
+    } else if (s.type == "sphere") {
+      Property* cp = find(s, "center", {"point"});
+      Vec3 c = cp ? cp->vec : Vec3{0, 0, 0};
+      float r = get_float(s, "radius", 1.0f);
+      if (!(r > 0)) fail(s, "radius must be positive");
+      const int rings = 64, segs = 128;
+      for (int i = 0; i <= rings; ++i) {
+        float th = RF_PI * i / rings;
+        for (int j = 0; j <= segs; ++j) {
+          float ph = 2.0f * RF_PI * j / segs;
+          Vec3 nn{std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)};
+          mesh.positions.push_back({c.x + r * nn.x, c.y + r * nn.y, c.z + r * nn.z});
+          mesh.normals.push_back(nn);
+        }
+      }
+      for (int i = 0; i < rings; ++i)
+        for (int j = 0; j < segs; ++j) {
+          uint32_t a = i * (segs + 1) + j, b = a + segs + 1;
+          mesh.indices.insert(mesh.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
+        }
+    } else {
+      fail(s, "unsupported shape (supported: obj, ply, rectangle, cube, sphere, disk)");
+    }
+    for (Vec3& p : mesh.positions) p = xform_point(m, p);
+    for (Vec3& n : mesh.normals) n = xform_normal(m, n);
+    if (det3(m) < 0) flip = !flip;  // a mirroring transform reverses the winding
+    if (flip) {
+      for (size_t i = 0; i < mesh.indices.size(); i += 3) std::swap(mesh.indices[i + 1], mesh.indices[i + 2]);
+      for (Vec3& n : mesh.normals) n = {-n.x, -n.y, -n.z};
+    }
+    auto bsdfs = children_of(s, "bsdf");
+    if (bsdfs.size() > 1) fail(s, "more than one <bsdf>");
+    if (bsdfs.empty()) {
+      if (m_default_material < 0) {
+        MaterialDesc md;  // Mitsuba's default: diffuse, reflectance 0.5, one-sided
+        md.two_sided = false;
+        m_scene.materials.push_back(md);
+        m_default_material = static_cast<int>(m_scene.materials.size()) - 1;
+      }
+      mesh.material = m_default_material;
+    } else {
+      mesh.material = material(bsdfs[0]);
+    }
+    auto emitters = children_of(s, "emitter");
+    if (emitters.size() > 1) fail(s, "more than one <emitter>");
+    if (!emitters.empty()) {
+      Object& e = *emitters[0];
+      if (e.type != "area") fail(e, "only area emitters can be attached to a shape");
+      check_children(e, {});
+      mesh.emission = get_color(e, "radiance", {1, 1, 1});
+      check_used(e);
+    }
+    check_used(s);
+    m_scene.meshes.push_back(std::move(mesh));
+  }
+
+  void build() {
+    bool have_sensor = false;
+    for (auto& o : m_top) {
+      if (o->tag == "shape") {
+        shape(*o);
+      } else if (o->tag == "bsdf") {
+        material(o);  // also checks a BSDF that no shape references
+      } else if (o->tag == "sensor") {
+        if (have_sensor) fail(*o, "more than one <sensor>");
+        have_sensor = true;
+        sensor(*o);
+      } else if (o->tag == "integrator") {
+        integrator(*o);
+      } else if (o->tag == "emitter") {
+        fail(*o, "emitters outside a shape (point, spot, directional, constant, envmap) are not supported yet");
+      } else if (o->tag == "texture") {
+        fail(*o, "textures are not supported yet");
+      }
+    }
+    if (!have_sensor) throw SceneError(m_scene.name + ": the scene has no <sensor>; rayfilm needs a camera");
+    if (m_scene.meshes.empty()) throw SceneError(m_scene.name + ": the scene has no shapes");
+    if (m_scene.materials.empty()) m_scene.materials.push_back(MaterialDesc{});
+  }
+
+  const std::map<std::string, std::string>& m_defines;
+  std::map<std::string, std::string> m_vars = m_defines;
+  Scene m_scene;
+  std::vector<std::unique_ptr<tinyxml2::XMLDocument>> m_docs;
+  std::vector<ObjectPtr> m_top;
+  std::map<std::string, ObjectPtr> m_ids;
+  std::set<std::string> m_all_ids;
+  std::map<const Object*, int> m_bsdf_index;
+  int m_default_material = -1;
+  int m_include_depth = 0;
+};
+
+}  // namespace
+
+Mesh load_mesh_file(const std::string& path, const std::string& where) {
+  struct stat sb;
+  if (stat(path.c_str(), &sb) != 0) throw SceneError(where + ": mesh file " + path + " does not exist");
+  Assimp::Importer imp;
+  const aiScene* sc = imp.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                             aiProcess_SortByPType | aiProcess_PreTransformVertices);
+  if (!sc || !sc->mRootNode)
+    throw SceneError(where + ": cannot read mesh " + path + ": " + std::string(imp.GetErrorString()));
+  Mesh m;
+  bool all_normals = true;
+  for (unsigned mi = 0; mi < sc->mNumMeshes; ++mi) all_normals = all_normals && sc->mMeshes[mi]->HasNormals();
+  for (unsigned mi = 0; mi < sc->mNumMeshes; ++mi) {
+    const aiMesh* am = sc->mMeshes[mi];
+    if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+    uint32_t base = static_cast<uint32_t>(m.positions.size());
+    for (unsigned v = 0; v < am->mNumVertices; ++v) {
+      m.positions.push_back({am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z});
+      if (all_normals) m.normals.push_back({am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z});
+    }
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      const aiFace& face = am->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      m.indices.insert(m.indices.end(), {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
+    }
+  }
+  if (m.indices.empty()) throw SceneError(where + ": mesh " + path + " has no triangles");
+  return m;
+}
+
+Scene load_mitsuba_xml(const std::string& path, const std::map<std::string, std::string>& defines) {
+  return Loader(defines).load(path);
+}
+
+Scene load_mesh_scene(const std::string& path) {
+  Scene s;
+  size_t sl = path.find_last_of('/');
+  s.name = path.substr(sl == std::string::npos ? 0 : sl + 1);
+  s.name = s.name.substr(0, s.name.find_last_of('.'));
+  Mesh mesh = load_mesh_file(path, path);
+  MaterialDesc md;
+  md.albedo = {0.7f, 0.7f, 0.7f};
+  md.two_sided = true;
+  s.materials = {md, MaterialDesc{}};
+  mesh.material = 0;
+  Vec3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
+  for (const Vec3& p : mesh.positions) {
+    lo = {std::fmin(lo.x, p.x), std::fmin(lo.y, p.y), std::fmin(lo.z, p.z)};
+    hi = {std::fmax(hi.x, p.x), std::fmax(hi.y, p.y), std::fmax(hi.z, p.z)};
+  }
+  Vec3 c{(lo.x + hi.x) / 2, (lo.y + hi.y) / 2, (lo.z + hi.z) / 2};
+  Vec3 ext = sub(hi, lo);
+  float radius = 0.5f * std::sqrt(dotv(ext, ext));
+  if (!(radius > 0)) throw SceneError(path + ": the mesh has no extent");
+  // Camera on +z of the bounding sphere (y up), far enough for the sphere to fill the view.
+  s.camera.fov_degrees = 40.0f;
+  float dist = radius / std::sin(0.5f * 40.0f * RF_PI / 180.0f) * 1.05f;
+  s.camera.eye = {c.x, c.y + 0.3f * radius, c.z + dist};
+  s.camera.target = c;
+  s.camera.up = {0, 1, 0};
+  // A square area light behind and above the camera, facing the mesh.
+  Mesh light;
+  light.material = 1;
+  light.emission = {3.0f, 3.0f, 3.0f};
+  Vec3 lc{c.x + 0.5f * dist, c.y + 1.2f * dist, c.z + dist};
+  Vec3 w = normv(sub(c, lc)), u = normv(crossv(w, Vec3{0, 1, 0})), v = crossv(u, w);
+  float hs = radius;
+  auto P = [&](float a, float b) { return Vec3{lc.x + a * u.x + b * v.x, lc.y + a * u.y + b * v.y, lc.z + a * u.z + b * v.z}; };
+  light.positions = {P(-hs, -hs), P(-hs, hs), P(hs, hs), P(hs, -hs)};
+  light.indices = {0, 1, 2, 0, 2, 3};
+  // wind so that the normal cross(e1, e2) points along w (toward the mesh)
+  Vec3 e1 = sub(light.positions[1], light.positions[0]), e2 = sub(light.positions[2], light.positions[0]);
+  if (dotv(crossv(e1, e2), w) < 0) light.indices = {0, 2, 1, 0, 3, 2};
+  s.meshes = {mesh, light};
+  return s;
+}
+
+}  // namespace rf
