@@ -55,12 +55,20 @@ expect_error "staging 0" $R --staging-buffers 0 -o "$T/out/a.exr"
 expect_error "batch too large" $R --batch 100000000 -o "$T/out/a.exr"
 expect_error "unknown flag" $R --frobnicate -o "$T/out/a.exr"
 expect_error "no subcommand"
+printf '<scene version="3.0.0">\n<shape type="hair"/>\n</scene>\n' > "$T/bad.xml"
+expect_error "unsupported element in a scene file" render "$T/bad.xml" -o "$T/out/a.exr"
+if grep -q "bad.xml:2:" "$T/stderr"; then ok; else bad "scene error lacks file:line: $(cat "$T/stderr")"; fi
+expect_error "unknown scene file format" render "$T/stdout" -o "$T/out/a.exr"
+expect_error "-D without name=value" render --scene cornell-box -D novalue -o "$T/out/a.exr"
 expect_error "device film too large" render --scene cornell-box --res 65535x65535 --samples 10 --film device -q -o "$T/out/a.exr"
 
 # A good render writes each format, atomically (no partial files left beside them).
 mkdir -p "$T/good"
 if "$RF" $R -o "$T/good/a.exr" --png "$T/good/a.png" >"$T/stdout" 2>"$T/stderr" && [ -s "$T/good/a.exr" ] && [ -s "$T/good/a.png" ]; then ok; else bad "render to exr+png"; cat "$T/stderr"; fi
 if "$RF" $R -o "$T/good/a.pfm" >/dev/null 2>&1 && head -c 2 "$T/good/a.pfm" | grep -q PF; then ok; else bad "render to pfm"; fi
+SCN=$(cd "$(dirname "$0")/scenes" && pwd)
+if "$RF" render "$SCN/cbox.xml" -D spp=1 -D res=16 -q -o "$T/good/cbox.exr" >/dev/null 2>"$T/stderr" && [ -s "$T/good/cbox.exr" ]; then ok; else bad "render a Mitsuba scene file"; cat "$T/stderr"; fi
+if "$RF" render "$SCN/tetra.obj" --res 16x16 --spp 1 -q -o "$T/good/tetra.png" >/dev/null 2>"$T/stderr" && [ -s "$T/good/tetra.png" ]; then ok; else bad "render an OBJ directly"; cat "$T/stderr"; fi
 for integ in lt ibpt; do
   if "$RF" $R --integrator $integ -o "$T/good/$integ.exr" >/dev/null 2>&1 && [ -s "$T/good/$integ.exr" ]; then ok; else bad "render with $integ"; fi
 done

@@ -50,7 +50,8 @@ Vec3 xform_normal(const Mat4& m, Vec3 n) {
   const float c00 = e * i - f * h, c01 = f * g - d * i, c02 = d * h - e * g;
   const float c10 = c * h - b * i, c11 = a * i - c * g, c12 = b * g - a * h;
   const float c20 = b * f - c * e, c21 = c * d - a * f, c22 = a * e - b * d;
-  Vec3 r{c00 * n.x + c10 * n.y + c20 * n.z, c01 * n.x + c11 * n.y + c21 * n.z, c02 * n.x + c12 * n.y + c22 * n.z};
+  // (M^-1)^T = cofactor(M) / det(M): row i of the cofactor matrix gives component i.
+  Vec3 r{c00 * n.x + c01 * n.y + c02 * n.z, c10 * n.x + c11 * n.y + c12 * n.z, c20 * n.x + c21 * n.y + c22 * n.z};
   float l = std::sqrt(r.x * r.x + r.y * r.y + r.z * r.z);
   return l > 0 ? Vec3{r.x / l, r.y / l, r.z / l} : r;
 }
@@ -311,6 +312,8 @@ class Loader {
     if (tag == "include") {
       auto a = attributes(file, e, {"filename"});
       std::string inc = resolve(file, required(file, e, a, "filename"));
+      struct stat sb;
+      if (stat(inc.c_str(), &sb) != 0) fail(file, line, "<include>: file " + inc + " does not exist");
       if (m_include_depth > 16) fail(file, line, "<include>: includes nested too deeply (a cycle?)");
       ++m_include_depth;
       parse_file(inc, false);
@@ -750,6 +753,28 @@ Mesh load_mesh_file(const std::string& path, const std::string& where) {
     }
   }
   if (m.indices.empty()) throw SceneError(where + ": mesh " + path + " has no triangles");
+  if (m.normals.empty()) {
+    // As Mitsuba does for meshes without normals (unless face_normals is set): vertex normals
+    // from the adjacent faces weighted by their angle at the vertex (Thuermer and Wuethrich,
+    // "Computing vertex normals from polygonal facets", JGT 1998).
+    m.normals.assign(m.positions.size(), Vec3{0, 0, 0});
+    for (size_t i = 0; i < m.indices.size(); i += 3) {
+      const uint32_t id[3] = {m.indices[i], m.indices[i + 1], m.indices[i + 2]};
+      Vec3 n = crossv(sub(m.positions[id[1]], m.positions[id[0]]), sub(m.positions[id[2]], m.positions[id[0]]));
+      if (!(dotv(n, n) > 0)) continue;
+      n = normv(n);
+      for (int k = 0; k < 3; ++k) {
+        Vec3 a = sub(m.positions[id[(k + 1) % 3]], m.positions[id[k]]);
+        Vec3 b = sub(m.positions[id[(k + 2) % 3]], m.positions[id[k]]);
+        float la = std::sqrt(dotv(a, a)), lb = std::sqrt(dotv(b, b));
+        if (!(la > 0 && lb > 0)) continue;
+        float angle = std::acos(std::fmax(-1.0f, std::fmin(1.0f, dotv(a, b) / (la * lb))));
+        Vec3& acc = m.normals[id[k]];
+        acc = {acc.x + n.x * angle, acc.y + n.y * angle, acc.z + n.z * angle};
+      }
+    }
+    for (Vec3& n : m.normals) n = dotv(n, n) > 0 ? normv(n) : Vec3{0, 0, 0};
+  }
   return m;
 }
 

@@ -1,0 +1,43 @@
+#!/usr/bin/env python3
+"""Renders the parity scenes (tests/scenes/*.xml) with Mitsuba 3 into reference EXRs
+(tests/data/mitsuba/NAME.exr) that tests/test_scene_files.cpp compares rayfilm against.
+
+Mitsuba's scalar_rgb variant, the scene's own independent sampler and box filter, at
+REFERENCE_SPP samples per pixel; the spp of each reference is kept in refs.json so that the test
+knows the reference's noise level. Rerun after changing a parity scene:
+
+    python3 -m pip install mitsuba && python3 scripts/render_mitsuba_refs.py
+"""
+import json
+import os
+import sys
+import time
+
+import mitsuba as mi
+
+SCENES = ["cbox", "mirror", "meshes"]
+REFERENCE_SPP = 4096
+
+
+def main():
+    mi.set_variant("scalar_rgb")
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    out_dir = os.path.join(root, "tests", "data", "mitsuba")
+    os.makedirs(out_dir, exist_ok=True)
+    meta = {"mitsuba": mi.__version__, "variant": "scalar_rgb", "scenes": {}}
+    for name in SCENES:
+        path = os.path.join(root, "tests", "scenes", name + ".xml")
+        scene = mi.load_file(path, spp=REFERENCE_SPP)
+        t0 = time.time()
+        img = mi.render(scene, seed=12345)
+        mi.Bitmap(img).convert(mi.Bitmap.PixelFormat.RGB, mi.Struct.Type.Float32).write(
+            os.path.join(out_dir, name + ".exr"))
+        meta["scenes"][name] = {"spp": REFERENCE_SPP, "seconds": round(time.time() - t0, 1)}
+        print(f"{name}: {time.time() - t0:.1f} s", file=sys.stderr)
+    with open(os.path.join(out_dir, "refs.json"), "w") as f:
+        json.dump(meta, f, indent=2)
+        f.write("\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,259 @@
+// Scene files: the catalog of malformed scenes (each a clear error with file and line) and
+// image parity with Mitsuba 3 on the parity scenes (tests/scenes, references rendered by
+// scripts/render_mitsuba_refs.py).
+#include <gtest/gtest.h>
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "chi2.h"
+#include "scene/mitsuba_xml.h"
+#include "test_util.h"
+
+using namespace rf;
+
+namespace {
+
+struct BadScene {
+  const char* name;
+  std::string body;     // inserted into a valid scene; the offending line carries <!--X-->
+  const char* message;  // a part of the expected error
+};
+
+const char* kSensor = R"(<sensor type="perspective"><film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film></sensor>)";
+const char* kShape = R"(<shape type="cube"/>)";
+
+std::string scene_with(const std::string& body, bool sensor = true, bool shape = true) {
+  return std::string("<scene version=\"3.0.0\">\n") + (sensor ? kSensor : "") + "\n" + (shape ? kShape : "") + "\n" +
+         body + "\n</scene>\n";
+}
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  std::string path = ::testing::TempDir() + "/rf_scene_" + name + ".xml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+int marker_line(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n)
+    if (line.find("<!--X-->") != std::string::npos) return n;
+  return 0;
+}
+
+}  // namespace
+
+TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
+  const std::vector<BadScene> cases = {
+      {"unclosed", "<shape type=\"cube\"> <!--X-->", "malformed XML"},
+      {"unknown_top", "<foo/> <!--X-->", "not allowed at the top level"},
+      {"unknown_attribute", "<shape type=\"cube\" color=\"red\"/> <!--X-->", "unknown attribute 'color'"},
+      {"shape_type", "<shape type=\"hair\"/> <!--X-->", "unsupported shape"},
+      {"bsdf_type", "<bsdf type=\"roughplastic\" id=\"b\"/> <!--X-->", "unsupported BSDF"},
+      {"unused", "<bsdf type=\"diffuse\" id=\"b\">\n<float name=\"foo\" value=\"1\"/> <!--X-->\n</bsdf>",
+       "unused parameter 'foo'"},
+      {"wrong_type", "<bsdf type=\"diffuse\" id=\"b\">\n<string name=\"reflectance\" value=\"red\"/> <!--X-->\n</bsdf>",
+       "must be"},
+      {"bad_float", "<shape type=\"sphere\">\n<float name=\"radius\" value=\"big\"/> <!--X-->\n</shape>",
+       "is not a number"},
+      {"bad_integer",
+       "<integrator type=\"path\">\n<integer name=\"max_depth\" value=\"1.5\"/> <!--X-->\n</integrator>",
+       "is not an integer"},
+      {"bad_boolean", "<shape type=\"cube\">\n<boolean name=\"flip_normals\" value=\"yes\"/> <!--X-->\n</shape>",
+       "not a boolean"},
+      {"undefined_ref", "<shape type=\"cube\">\n<ref id=\"nope\"/> <!--X-->\n</shape>", "no object with id 'nope'"},
+      {"duplicate_id", "<bsdf type=\"diffuse\" id=\"a\"/>\n<bsdf type=\"diffuse\" id=\"a\"/> <!--X-->",
+       "defined twice"},
+      {"undefined_variable", "<shape type=\"sphere\">\n<float name=\"radius\" value=\"$r\"/> <!--X-->\n</shape>",
+       "undefined variable '$r'"},
+      {"missing_mesh", "<shape type=\"obj\"> <!--X-->\n<string name=\"filename\" value=\"nope.obj\"/>\n</shape>",
+       "does not exist"},
+      {"missing_include", "<include filename=\"nope.xml\"/> <!--X-->", "does not exist"},
+      {"transform_op",
+       "<shape type=\"cube\">\n<transform name=\"to_world\">\n<shear value=\"1\"/> <!--X-->\n</transform>\n</shape>",
+       "not a transform operation"},
+      {"matrix_size",
+       "<shape type=\"cube\">\n<transform name=\"to_world\">\n<matrix value=\"1 2 3\"/> <!--X-->\n</transform>\n</shape>",
+       "expected 9 or 16 numbers"},
+      {"lookat_degenerate",
+       "<shape type=\"cube\">\n<transform name=\"to_world\">\n<lookat origin=\"1,1,1\" target=\"1,1,1\"/> <!--X-->\n"
+       "</transform>\n</shape>",
+       "coincide"},
+      {"point_light", "<emitter type=\"point\"/> <!--X-->", "not supported yet"},
+      {"texture", "<texture type=\"checkerboard\" id=\"t\"/> <!--X-->", "textures are not supported yet"},
+      {"rfilter",
+       "<sensor type=\"perspective\"><film type=\"hdrfilm\">\n<rfilter type=\"gaussian\"/> <!--X-->\n</film></sensor>",
+       "unsupported reconstruction filter"},
+      {"integrator_type", "<integrator type=\"volpath\"/> <!--X-->", "unsupported integrator"},
+      {"max_depth_zero",
+       "<integrator type=\"path\"> <!--X-->\n<integer name=\"max_depth\" value=\"0\"/>\n</integrator>",
+       "max_depth must be"},
+      {"two_sensors", "<sensor type=\"perspective\"/> <!--X-->", "more than one <sensor>"},
+      {"given_twice", "<shape type=\"sphere\">\n<float name=\"radius\" value=\"1\"/>\n<float name=\"radius\" value=\"2\"/> <!--X-->\n</shape>",
+       "given twice"},
+      {"negative_color",
+       "<bsdf type=\"diffuse\" id=\"b\">\n<rgb name=\"reflectance\" value=\"-1, 0, 0\"/> <!--X-->\n</bsdf>",
+       "must not be negative"},
+      {"ior_name", "<bsdf type=\"dielectric\" id=\"b\">\n<string name=\"int_ior\" value=\"unobtainium\"/> <!--X-->\n</bsdf>",
+       "unknown index of refraction"},
+      {"conductor_metal",
+       "<bsdf type=\"conductor\" id=\"b\"> <!--X-->\n<string name=\"material\" value=\"Au\"/>\n</bsdf>",
+       "not supported yet"},
+      {"spectrum_wavelengths",
+       "<bsdf type=\"diffuse\" id=\"b\">\n<spectrum name=\"reflectance\" value=\"400:0.1, 700:0.9\"/> <!--X-->\n</bsdf>",
+       "given by wavelength"},
+      {"unknown_property_element", "<shape type=\"cube\">\n<color name=\"c\" value=\"1\"/> <!--X-->\n</shape>",
+       "unknown element inside <shape>"},
+      {"twosided_empty", "<bsdf type=\"twosided\" id=\"b\"/> <!--X-->", "exactly one nested"},
+      {"thinlens", "<sensor type=\"thinlens\"/> <!--X-->", "unsupported sensor"},
+      {"film_size",
+       "<sensor type=\"perspective\"><film type=\"hdrfilm\"> <!--X-->\n<integer name=\"width\" value=\"0\"/>\n</film></sensor>",
+       "between 1 and 65535"},
+      {"missing_type", "<shape/> <!--X-->", "missing attribute 'type'"},
+      {"emitter_type_on_shape", "<shape type=\"cube\">\n<emitter type=\"spot\"/> <!--X-->\n</shape>",
+       "only area emitters"},
+  };
+  ASSERT_GE(cases.size(), 25u);
+  for (const BadScene& c : cases) {
+    // The "two sensors" and "thinlens"/"rfilter"/"film" cases bring their own sensor.
+    std::string n = c.name;
+    bool own_sensor = n == "thinlens" || n == "rfilter" || n == "film_size";
+    std::string text = scene_with(c.body, !own_sensor);
+    std::string path = write_temp(c.name, text);
+    int line = marker_line(text);
+    try {
+      load_mitsuba_xml(path);
+      ADD_FAILURE() << c.name << ": loaded without an error";
+    } catch (const SceneError& e) {
+      std::string msg = e.what();
+      EXPECT_EQ(msg.find(path + ":" + std::to_string(line) + ":"), 0u) << c.name << ": " << msg;
+      EXPECT_NE(msg.find(c.message), std::string::npos) << c.name << ": " << msg;
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << c.name << ": one line";
+    }
+  }
+  // Errors that belong to the whole file.
+  for (auto [body, sensor, message] : {std::tuple{"", false, "no <sensor>"}}) {
+    std::string path = write_temp("no_sensor", scene_with(body, sensor));
+    try {
+      load_mitsuba_xml(path);
+      ADD_FAILURE() << "no sensor: loaded";
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+  {
+    std::string path = write_temp("version", "<scene version=\"2.1.0\">\n</scene>\n");
+    EXPECT_THROW(load_mitsuba_xml(path), SceneError);
+  }
+}
+
+TEST(SceneFiles, DefaultsSubstitutionAndDefines) {
+  std::string text = scene_with(
+      "<default name=\"r\" value=\"0.5\"/>\n<shape type=\"sphere\"><float name=\"radius\" value=\"$r\"/></shape>");
+  std::string path = write_temp("defaults", text);
+  Scene a = load_mitsuba_xml(path);
+  Scene b = load_mitsuba_xml(path, {{"r", "2"}});
+  auto extent = [](const Scene& s) {
+    float m = 0;
+    for (const Vec3& p : s.meshes.back().positions) m = std::fmax(m, std::fabs(p.x));
+    return m;
+  };
+  EXPECT_NEAR(extent(a), 0.5f, 1e-3f);
+  EXPECT_NEAR(extent(b), 2.0f, 1e-3f);  // -D overrides <default>
+}
+
+namespace {
+
+// The reference image of a parity scene, and its samples per pixel.
+struct Reference {
+  int w = 0, h = 0;
+  std::vector<float> rgb;
+};
+Reference read_exr(const std::string& path) {
+  Imf::InputFile in(path.c_str());
+  auto dw = in.header().dataWindow();
+  Reference r;
+  r.w = dw.max.x - dw.min.x + 1;
+  r.h = dw.max.y - dw.min.y + 1;
+  r.rgb.resize(static_cast<size_t>(r.w) * r.h * 3);
+  Imf::FrameBuffer fb;
+  for (int c = 0; c < 3; ++c)
+    fb.insert(std::string(1, "RGB"[c]), Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(r.rgb.data() + c),
+                                                   3 * sizeof(float), 3 * sizeof(float) * r.w));
+  in.setFrameBuffer(fb);
+  in.readPixels(dw.min.y, dw.max.y);
+  return r;
+}
+
+constexpr int kParityBlock = 8;
+constexpr int kReferenceSpp = 4096;  // scripts/render_mitsuba_refs.py, kept in refs.json
+
+}  // namespace
+
+// Each parity scene renders in rayfilm (PT, IBPT, and LT where no specular surface is seen
+// directly) to Mitsuba 3's image within the noise: over blocks of 8x8 pixels, the sum of
+// (rayfilm - Mitsuba)^2 / (var_rayfilm + var_mitsuba + (1% of the block)^2) stays below twice
+// the chi-square 0.999 quantile. Variances come from 4 rayfilm seeds (Mitsuba's from the same
+// per-sample variance at its sample count); the 1% term admits the tessellation of Mitsuba's
+// analytic spheres and disks (rayfilm meshes them: 64x128 and 128 segments). A biased
+// estimator (a wrong MIS weight, a missed strategy) is off by far more.
+TEST(SceneFiles, ParityScenesMatchMitsuba) {
+  const std::string dir = std::string(RF_SOURCE_DIR) + "/tests/";
+  struct Case {
+    const char* scene;
+    std::vector<const char*> integrators;
+  };
+  for (const Case& c : {Case{"cbox", {"pt", "ibpt"}}, Case{"mirror", {"pt", "ibpt"}}, Case{"meshes", {"pt", "lt", "ibpt"}}}) {
+    Reference ref = read_exr(dir + "data/mitsuba/" + c.scene + ".exr");
+    Scene scene = load_mitsuba_xml(dir + "scenes/" + c.scene + ".xml");
+    ASSERT_EQ(scene.default_width, ref.w);
+    ASSERT_EQ(scene.default_height, ref.h);
+    const int bx = ref.w / kParityBlock, by = ref.h / kParityBlock, nb = bx * by;
+    auto blocks_of = [&](auto value) {
+      std::vector<double> b(nb, 0.0);
+      for (int y = 0; y < by * kParityBlock; ++y)
+        for (int x = 0; x < bx * kParityBlock; ++x)
+          b[(y / kParityBlock) * bx + x / kParityBlock] += value(x, y) / (kParityBlock * kParityBlock);
+      return b;
+    };
+    std::vector<double> mb = blocks_of([&](int x, int y) {
+      const float* p = &ref.rgb[3 * (static_cast<size_t>(y) * ref.w + x)];
+      return (p[0] + p[1] + p[2]) / 3.0;
+    });
+    for (const char* integ : c.integrators) {
+      const int seeds = 4, spp = 256;
+      std::vector<std::vector<double>> runs;
+      for (int s = 0; s < seeds; ++s) {
+        RenderSettings rs;
+        rs.integrator = integ;
+        rs.samples = static_cast<uint64_t>(ref.w) * ref.h * spp;
+        rs.max_depth = scene.hints.max_depth;
+        rs.rr_depth = scene.hints.rr_depth;
+        rs.seed = 40 + s;
+        auto r = test::render_scene(scene, ref.w, ref.h, rs);
+        runs.push_back(blocks_of([&](int x, int y) {
+          float3 v = r.film->value(x, y);
+          return (v.x + v.y + v.z) / 3.0;
+        }));
+      }
+      double stat = 0;
+      for (int k = 0; k < nb; ++k) {
+        double mean = 0, var = 0;
+        for (auto& r : runs) mean += r[k] / seeds;
+        for (auto& r : runs) var += (r[k] - mean) * (r[k] - mean) / (seeds - 1);
+        double var_mean = var / seeds, var_ref = var * spp / kReferenceSpp;
+        double d = mean - mb[k];
+        stat += d * d / (var_mean + var_ref + 1e-4 * mb[k] * mb[k] + 1e-12);
+      }
+      RecordProperty(std::string("parity_chi2_") + c.scene + "_" + integ, std::to_string(stat));
+      EXPECT_LT(stat, 2.0 * test::chi2_quantile(0.001, nb)) << c.scene << " " << integ;
+    }
+  }
+}
