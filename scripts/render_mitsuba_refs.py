@@ -15,7 +15,7 @@ import time
 
 import mitsuba as mi
 
-SCENES = ["cbox", "mirror", "meshes"]
+SCENES = ["cbox", "mirror", "meshes", "rough"]
 REFERENCE_SPP = 4096
 
 

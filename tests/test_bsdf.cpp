@@ -134,3 +134,67 @@ TEST(Bsdf, GlassObeysSnellAndConservesEnergy) {
   // Total internal reflection beyond the critical angle (asin(1/1.5) = 41.8 degrees) inside.
   EXPECT_EQ(fresnel_dielectric(-std::cos(1.0f), 1.5f, &ct), 1.0f);
 }
+
+namespace {
+RfMaterial rough_conductor(float alpha, float eta = 0.2f, float k = 3.0f) {
+  RfMaterial m = material(RF_MAT_ROUGH_CONDUCTOR, 1.0f, 1.0f, 1.0f);
+  m.alpha = alpha;
+  m.eta = make_float4(eta, eta * 1.5f, eta * 2.0f, 0.0f);
+  m.k = make_float4(k, k * 0.8f, k * 0.6f, 0.0f);
+  return m;
+}
+}  // namespace
+
+TEST(Bsdf, RoughConductorSamplerFitsItsPdf) {
+  for (float alpha : {0.05f, 0.3f, 0.8f})
+    for (float theta : {0.2f, 0.9f, 1.4f}) {
+      RfMaterial m = rough_conductor(alpha);
+      float3 wo = dir_from(theta, 0.7f);
+      auto res = rf::test::chi2_test(
+          [&](float u1, float u2, float3& d) {
+            RfBsdfSample s = bsdf_sample(m, wo, 0.5f, u1, u2, RF_RADIANCE);
+            d = s.wi;
+            return s.pdf > 0.0f;
+          },
+          [&](float3 d) { return bsdf_pdf(m, wo, d); }, 400000, 16, 32);
+      EXPECT_TRUE(res.passed) << "alpha " << alpha << " theta " << theta << ": " << res.message;
+    }
+}
+
+TEST(Bsdf, RoughConductorIsReciprocalAndConservesEnergy) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  RfMaterial m = rough_conductor(0.4f);
+  for (int i = 0; i < 2000; ++i) {
+    float3 a = sample_cosine_hemisphere(U(rng), U(rng)), b = sample_cosine_hemisphere(U(rng), U(rng));
+    if (a.z < 1e-2f || b.z < 1e-2f) continue;
+    float3 fab = bsdf_eval(m, a, b), fba = bsdf_eval(m, b, a);
+    ASSERT_NEAR(fab.x / b.z, fba.x / a.z, 1e-3f * std::max(1.0f, fab.x / b.z));
+    // the sample weight is eval / pdf
+    RfBsdfSample s = bsdf_sample(m, a, 0.5f, U(rng), U(rng), RF_RADIANCE);
+    if (s.pdf > 1e-3f) {
+      float3 f = bsdf_eval(m, a, s.wi);
+      ASSERT_NEAR(s.weight.y, f.y / s.pdf, 1e-3f * std::max(1.0f, s.weight.y));
+    }
+  }
+  // A perfect reflector (eta 0, k 1: F = 1): the directional albedo is at most 1 and, for a
+  // smooth surface, close to it (single-scattering GGX loses energy as roughness grows).
+  // Estimated by importance sampling: mean of the weights; bound 5 sigma (weights <= 1).
+  for (float alpha : {0.05f, 0.5f}) {
+    RfMaterial mirror_like = rough_conductor(alpha, 0.0f, 1.0f);
+    mirror_like.eta = make_float4(0.0f, 0.0f, 0.0f, 0.0f);
+    mirror_like.k = make_float4(1.0f, 1.0f, 1.0f, 0.0f);
+    float3 wo = dir_from(0.6f, 0.2f);
+    const int n = 100000;
+    double acc = 0;
+    for (int i = 0; i < n; ++i) acc += bsdf_sample(mirror_like, wo, 0.5f, U(rng), U(rng), RF_RADIANCE).weight.x;
+    double albedo = acc / n;
+    EXPECT_LE(albedo, 1.0 + 5.0 / std::sqrt(n)) << alpha;
+    if (alpha < 0.1f) {
+      EXPECT_GT(albedo, 0.97) << alpha;
+    }
+  }
+  // The conductor's Fresnel term at normal incidence: ((eta-1)^2 + k^2) / ((eta+1)^2 + k^2).
+  EXPECT_NEAR(fresnel_conductor(1.0f, 0.2f, 3.0f), (0.64f + 9.0f) / (1.44f + 9.0f), 1e-5f);
+  EXPECT_NEAR(fresnel_conductor(1.0f, 1.5f, 0.0f), 0.04f, 1e-5f);  // a dielectric's 4 %
+}

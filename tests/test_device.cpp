@@ -90,11 +90,14 @@ TEST(Device, BsdfSamplingMatchesHost) {
     wo[i] = f3_to_f4(w, 0);
     u[i] = make_float4(U(rng), U(rng), U(rng), 0);
   }
-  for (int type : {RF_MAT_DIFFUSE, RF_MAT_MIRROR, RF_MAT_GLASS}) {
+  for (int type : {RF_MAT_DIFFUSE, RF_MAT_MIRROR, RF_MAT_GLASS, RF_MAT_ROUGH_CONDUCTOR}) {
     RfMaterial m{};
     m.type = type;
     m.albedo = make_float4(0.7f, 0.5f, 0.3f, 0);
     m.ior = 1.5f;
+    m.alpha = 0.3f;
+    m.eta = make_float4(0.2f, 0.9f, 1.1f, 0);
+    m.k = make_float4(3.0f, 2.5f, 2.0f, 0);
     Mem bw = upload(wo), bu = upload(u), bo = device().create_buffer(3 * n * 16, CL_MEM_WRITE_ONLY);
     Kernel k = create_kernel(test::test_program(), "bsdf_probe");
     cl_mem a = bw.get(), b = bu.get(), c = bo.get();

@@ -210,7 +210,8 @@ TEST(SceneFiles, ParityScenesMatchMitsuba) {
     const char* scene;
     std::vector<const char*> integrators;
   };
-  for (const Case& c : {Case{"cbox", {"pt", "ibpt"}}, Case{"mirror", {"pt", "ibpt"}}, Case{"meshes", {"pt", "lt", "ibpt"}}}) {
+  for (const Case& c : {Case{"cbox", {"pt", "ibpt"}}, Case{"mirror", {"pt", "ibpt"}}, Case{"meshes", {"pt", "lt", "ibpt"}},
+                      Case{"rough", {"pt", "lt", "ibpt"}}}) {
     Reference ref = read_exr(dir + "data/mitsuba/" + c.scene + ".exr");
     Scene scene = load_mitsuba_xml(dir + "scenes/" + c.scene + ".xml");
     ASSERT_EQ(scene.default_width, ref.w);

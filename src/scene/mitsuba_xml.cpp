@@ -512,6 +512,26 @@ class Loader {
       if (mat != "none")
         fail(b, "conductor material '" + mat + "' is not supported yet (only the ideal mirror, material \"none\")");
       md.albedo = get_color(b, "specular_reflectance", {1, 1, 1});
+    } else if (b.type == "roughconductor") {
+      check_children(b, {});
+      md.type = RF_MAT_ROUGH_CONDUCTOR;
+      std::string dist = get_string(b, "distribution", "beckmann");
+      if (dist != "ggx")
+        fail(b, "distribution '" + dist + "' (Mitsuba's default is beckmann) is not supported yet; use ggx");
+      get_bool(b, "sample_visible", true);  // either way the same image; rayfilm samples visible normals
+      if (b.props.count("alpha_u") || b.props.count("alpha_v"))
+        fail(b, "anisotropic roughness (alpha_u, alpha_v) is not supported yet");
+      md.alpha = get_float(b, "alpha", 0.1f);
+      if (!(md.alpha > 0.0f && md.alpha <= 1.0f)) fail(b, "alpha must be in (0, 1]");
+      std::string mat = get_string(b, "material", "");
+      bool has_eta = b.props.count("eta") != 0, has_k = b.props.count("k") != 0;
+      if (!mat.empty() && mat != "none")
+        fail(b, "conductor material '" + mat + "' is not supported yet; give eta and k");
+      if (mat.empty() && !(has_eta && has_k))
+        fail(b, "named metals (Mitsuba's default is Cu) are not supported yet; give eta and k");
+      md.eta = mat == "none" ? Vec3{0, 0, 0} : get_color(b, "eta", {0, 0, 0});
+      md.k = mat == "none" ? Vec3{1, 1, 1} : get_color(b, "k", {1, 1, 1});
+      md.albedo = get_color(b, "specular_reflectance", {1, 1, 1});
     } else if (b.type == "twosided") {
       if (inside_twosided) fail(b, "twosided inside twosided");
       auto inner = children_of(b, "bsdf");
@@ -521,7 +541,7 @@ class Loader {
       if (md.type == RF_MAT_GLASS) fail(*inner[0], "a dielectric cannot be two-sided");
       md.two_sided = true;
     } else {
-      fail(b, "unsupported BSDF (supported: diffuse, dielectric, conductor, twosided)");
+      fail(b, "unsupported BSDF (supported: diffuse, dielectric, conductor, roughconductor, twosided)");
     }
     check_used(b);
     return md;

@@ -65,6 +65,9 @@ CompiledScene compile_scene(const Scene& scene) {
     m.type = md.type;
     m.ior = md.ior;
     m.two_sided = md.two_sided ? 1 : 0;
+    m.alpha = md.alpha;
+    m.eta = make_float4(md.eta.x, md.eta.y, md.eta.z, 0.0f);
+    m.k = make_float4(md.k.x, md.k.y, md.k.z, 0.0f);
     cs.materials.push_back(m);
   }
   const size_t n = bvh.order.size();

@@ -18,6 +18,8 @@ struct MaterialDesc {
   Vec3 albedo{0.5f, 0.5f, 0.5f};
   float ior = 1.5f;
   bool two_sided = true;  // scene files follow Mitsuba: one-sided unless wrapped in `twosided`
+  float alpha = 0.1f;     // rough conductor: GGX roughness
+  Vec3 eta{0, 0, 0}, k{1, 1, 1};  // rough conductor: complex index of refraction per channel
 };
 
 struct Mesh {

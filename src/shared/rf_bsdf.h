@@ -7,6 +7,7 @@
  */
 #ifndef RF_BSDF_H
 #define RF_BSDF_H
+#include "rf_microfacet.h"
 #include "rf_sampling.h"
 #include "rf_types.h"
 
@@ -47,7 +48,24 @@ RF_FN float bsdf_delta_lobe_prob(RfMaterial m, float3 wo, float3 wi) {
   return wo.z * wi.z > 0.0f ? F : 1.0f - F;
 }
 
+/* The rough conductor's f * cos(wi) for both directions above the surface. */
+RF_FN float3 rough_conductor_eval(RfMaterial m, float3 wo, float3 wi) {
+  if (wo.z <= 0.0f || wi.z <= 0.0f) return f3_splat(0.0f);
+  float3 h = f3_normalize(wo + wi);
+  float c = dot(wi, h);
+  float dg = ggx_d(h, m.alpha) * ggx_g1(wo, h, m.alpha) * ggx_g1(wi, h, m.alpha) / (4.0f * wo.z);
+  float3 F = make_float3(fresnel_conductor(c, m.eta.x, m.k.x), fresnel_conductor(c, m.eta.y, m.k.y),
+                         fresnel_conductor(c, m.eta.z, m.k.z));
+  return F * f4_xyz(m.albedo) * dg;
+}
+RF_FN float rough_conductor_pdf(RfMaterial m, float3 wo, float3 wi) {
+  if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
+  float3 h = f3_normalize(wo + wi);
+  return ggx_pdf_visible(wo, h, m.alpha) / (4.0f * dot(wi, h));
+}
+
 RF_FN float3 bsdf_eval(RfMaterial m, float3 wo, float3 wi) {
+  if (m.type == RF_MAT_ROUGH_CONDUCTOR) return rough_conductor_eval(m, wo, wi);
   if (m.type == RF_MAT_DIFFUSE) {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return f3_splat(0.0f);
     return f4_xyz(m.albedo) * (RF_INV_PI * wi.z);
@@ -56,6 +74,7 @@ RF_FN float3 bsdf_eval(RfMaterial m, float3 wo, float3 wi) {
 }
 
 RF_FN float bsdf_pdf(RfMaterial m, float3 wo, float3 wi) {
+  if (m.type == RF_MAT_ROUGH_CONDUCTOR) return rough_conductor_pdf(m, wo, wi);
   if (m.type == RF_MAT_DIFFUSE) {
     if (wo.z <= 0.0f) return 0.0f;
     return pdf_cosine_hemisphere(wi.z);
@@ -82,6 +101,15 @@ RF_FN RfBsdfSample bsdf_sample(RfMaterial m, float3 wo, float u_lobe, float u1, 
       s.wi = sample_cosine_hemisphere(u1, u2);
       s.pdf = pdf_cosine_hemisphere(s.wi.z);
       if (s.pdf > 0.0f) s.weight = f4_xyz(m.albedo); /* (albedo/pi * cos) / (cos/pi) */
+      break;
+    }
+    case RF_MAT_ROUGH_CONDUCTOR: {
+      if (wo.z <= 0.0f) break;
+      float3 h = ggx_sample_visible(wo, m.alpha, u1, u2);
+      s.wi = h * (2.0f * dot(wo, h)) - wo;
+      if (s.wi.z <= 0.0f) break;
+      s.pdf = rough_conductor_pdf(m, wo, s.wi);
+      if (s.pdf > 0.0f) s.weight = rough_conductor_eval(m, wo, s.wi) * (1.0f / s.pdf);
       break;
     }
     case RF_MAT_MIRROR: {

@@ -35,13 +35,16 @@ typedef struct {
 #define RF_MAT_DIFFUSE 0
 #define RF_MAT_MIRROR 1
 #define RF_MAT_GLASS 2
+#define RF_MAT_ROUGH_CONDUCTOR 3
 
 typedef struct {
   float4 albedo; /* diffuse reflectance, or specular reflectance/transmittance */
   int type;      /* RF_MAT_* */
   float ior;     /* interior / exterior index of refraction (glass) */
   int two_sided; /* 0: black seen from the back, as Mitsuba's BSDFs without `twosided` */
-  int pad1;
+  float alpha;   /* GGX roughness (rough conductor) */
+  float4 eta;    /* conductor: real part of the complex index of refraction, per channel */
+  float4 k;      /* conductor: imaginary part (absorption), per channel */
 } RfMaterial;
 
 /* An emitting triangle with uniform radiance on its front side, chosen by power. */
