@@ -62,6 +62,15 @@ expect_error "unknown scene file format" render "$T/stdout" -o "$T/out/a.exr"
 expect_error "-D without name=value" render --scene cornell-box -D novalue -o "$T/out/a.exr"
 expect_error "device film too large" render --scene cornell-box --res 65535x65535 --samples 10 --film device -q -o "$T/out/a.exr"
 
+# Without any OpenCL platform every command says so and names the package (ocl-icd reads its
+# vendor list from OCL_ICD_VENDORS: an empty directory means no platform).
+mkdir -p "$T/novendors"
+export OCL_ICD_VENDORS="$T/novendors"
+expect_error "no OpenCL platform (devices)" devices
+if grep -q "pocl-opencl-icd" "$T/stderr"; then ok; else bad "no-platform message does not name the package"; fi
+expect_error "no OpenCL platform (render)" $R -o "$T/out/a.exr"
+unset OCL_ICD_VENDORS
+
 # A good render writes each format, atomically (no partial files left beside them).
 mkdir -p "$T/good"
 if "$RF" $R -o "$T/good/a.exr" --png "$T/good/a.png" >"$T/stdout" 2>"$T/stderr" && [ -s "$T/good/a.exr" ] && [ -s "$T/good/a.png" ]; then ok; else bad "render to exr+png"; cat "$T/stderr"; fi
