@@ -15,7 +15,7 @@ import time
 
 import mitsuba as mi
 
-SCENES = ["cbox", "mirror", "meshes", "rough"]
+SCENES = ["cbox", "mirror", "meshes", "rough", "point"]
 REFERENCE_SPP = 4096
 
 

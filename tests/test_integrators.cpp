@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <map>
 
 #include "chi2.h"
+#include "scene/mitsuba_xml.h"
 #include "shared/rf_lt.h"
 #include "test_util.h"
 
@@ -259,4 +261,40 @@ TEST(Integrators, LightTracingMissesOnlySpecularFirstVertices) {
       sum_ib += luminance(b.film->value(i % kRes, i / kRes));
     }
   EXPECT_LT(sum_lt, 0.5 * sum_ib);
+}
+
+// A point light of intensity I at the centre of a closed diffuse sphere of radius R and albedo
+// a, seen from the centre: the radiance is a I / (pi R^2) after one bounce and, since a sphere
+// spreads uniform diffuse light uniformly, a I / (pi R^2 (1 - a)) with every bounce. All three
+// integrators must give it (the point light is a delta: only NEE and light paths reach it).
+TEST(Integrators, PointLightInASphereIsExact) {
+  const std::string path = ::testing::TempDir() + "/rf_point_sphere.xml";
+  std::ofstream(path) << R"(<scene version="3.0.0">
+  <sensor type="perspective"><float name="fov" value="60"/>
+    <film type="hdrfilm"><integer name="width" value="32"/><integer name="height" value="32"/></film></sensor>
+  <emitter type="point"><point name="position" x="0" y="0" z="0"/><rgb name="intensity" value="2"/></emitter>
+  <shape type="sphere"><float name="radius" value="2"/><boolean name="flip_normals" value="true"/>
+    <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf></shape>
+</scene>)";
+  Scene scene = load_mitsuba_xml(path);
+  const double a = 0.5, I = 2.0, R = 2.0;
+  for (const char* in : {"pt", "lt", "ibpt"})
+    for (int depth : {2, 1000}) {
+      RenderSettings s;
+      s.integrator = in;
+      s.samples = 32 * 32 * 64;
+      s.max_depth = depth;
+      s.rr_depth = depth > 2 ? 2 : 1 << 30;
+      auto r = render_scene(scene, 32, 32, s);
+      double sum = 0, sum2 = 0;
+      for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) {
+          double v = r.film->value(x, y).y;
+          sum += v, sum2 += v * v;
+        }
+      const double n = 32.0 * 32.0, mean = sum / n, se = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
+      double expect = a * I / (RF_PI * R * R) / (depth > 2 ? 1.0 - a : 1.0);
+      // 5 standard errors, plus 0.5 % for the tessellated sphere (its faces sit inside radius R)
+      EXPECT_NEAR(mean, expect, 5.0 * se + 0.005 * expect) << in << " depth " << depth;
+    }
 }

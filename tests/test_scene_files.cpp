@@ -86,7 +86,7 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "<shape type=\"cube\">\n<transform name=\"to_world\">\n<lookat origin=\"1,1,1\" target=\"1,1,1\"/> <!--X-->\n"
        "</transform>\n</shape>",
        "coincide"},
-      {"point_light", "<emitter type=\"point\"/> <!--X-->", "not supported yet"},
+      {"spot_light", "<emitter type=\"spot\"/> <!--X-->", "not supported yet"},
       {"texture", "<texture type=\"checkerboard\" id=\"t\"/> <!--X-->", "textures are not supported yet"},
       {"rfilter",
        "<sensor type=\"perspective\"><film type=\"hdrfilm\">\n<rfilter type=\"gaussian\"/> <!--X-->\n</film></sensor>",
@@ -211,7 +211,7 @@ TEST(SceneFiles, ParityScenesMatchMitsuba) {
     std::vector<const char*> integrators;
   };
   for (const Case& c : {Case{"cbox", {"pt", "ibpt"}}, Case{"mirror", {"pt", "ibpt"}}, Case{"meshes", {"pt", "lt", "ibpt"}},
-                      Case{"rough", {"pt", "lt", "ibpt"}}}) {
+                      Case{"rough", {"pt", "lt", "ibpt"}}, Case{"point", {"pt", "lt", "ibpt"}}}) {
     Reference ref = read_exr(dir + "data/mitsuba/" + c.scene + ".exr");
     Scene scene = load_mitsuba_xml(dir + "scenes/" + c.scene + ".xml");
     ASSERT_EQ(scene.default_width, ref.w);

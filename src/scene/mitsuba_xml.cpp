@@ -709,6 +709,21 @@ class Loader {
     m_scene.meshes.push_back(std::move(mesh));
   }
 
+  void emitter(Object& e) {
+    if (e.type == "area") fail(e, "an area emitter must be nested in a <shape>");
+    if (e.type != "point")
+      fail(e, "emitter '" + e.type + "' is not supported yet (supported: area in a shape, point)");
+    check_children(e, {});
+    PointLightDesc pl;
+    Property* pos = find(e, "position", {"point"});
+    Mat4 m = get_transform(e, "to_world");
+    if (pos && e.props.count("to_world")) fail(e, "give position or to_world, not both");
+    pl.position = pos ? pos->vec : xform_point(m, {0, 0, 0});
+    pl.intensity = get_color(e, "intensity", {1, 1, 1});
+    check_used(e);
+    m_scene.point_lights.push_back(pl);
+  }
+
   void build() {
     bool have_sensor = false;
     for (auto& o : m_top) {
@@ -723,7 +738,7 @@ class Loader {
       } else if (o->tag == "integrator") {
         integrator(*o);
       } else if (o->tag == "emitter") {
-        fail(*o, "emitters outside a shape (point, spot, directional, constant, envmap) are not supported yet");
+        emitter(*o);
       } else if (o->tag == "texture") {
         fail(*o, "textures are not supported yet");
       }

@@ -96,13 +96,25 @@ CompiledScene compile_scene(const Scene& scene) {
       l.radiance = f3_to_f4(le, 0.0f);
       l.tri = static_cast<int>(i);
       l.area = 0.5f * length(cross(e1, e2));
-      float power = l.area * luminance(le);
+      float power = RF_PI * l.area * luminance(le);  // radiant power of a Lambertian emitter
       if (!(power > 0.0f)) continue;
       total_power += power;
       l.pdf_select = power;  // normalized below
       tri.e1.w = as_float(static_cast<int>(cs.lights.size()));
       cs.lights.push_back(l);
     }
+  }
+  for (const PointLightDesc& pl : scene.point_lights) {
+    RfLight l{};
+    l.radiance = f3_to_f4(to_f3(pl.intensity), 0.0f);
+    l.position = f3_to_f4(to_f3(pl.position), 0.0f);
+    l.tri = -1;
+    l.area = 0.0f;
+    float power = 4.0f * RF_PI * luminance(to_f3(pl.intensity));
+    if (!(power > 0.0f)) continue;
+    total_power += power;
+    l.pdf_select = power;
+    cs.lights.push_back(l);
   }
   double acc = 0.0;
   for (RfLight& l : cs.lights) {

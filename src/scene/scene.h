@@ -30,6 +30,11 @@ struct Mesh {
   Vec3 emission;  // uniform radiance on the front side; zero: not an emitter
 };
 
+struct PointLightDesc {
+  Vec3 position;
+  Vec3 intensity;  // radiant intensity, W/sr per channel
+};
+
 struct CameraDesc {
   Vec3 eye{0, 0, 5};
   Vec3 target{0, 0, 0};
@@ -54,6 +59,7 @@ struct Scene {
   RenderHints hints;
   std::vector<MaterialDesc> materials;
   std::vector<Mesh> meshes;
+  std::vector<PointLightDesc> point_lights;
   CameraDesc camera;
   int default_width = 512;
   int default_height = 512;

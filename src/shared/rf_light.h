@@ -1,5 +1,6 @@
-/* rf_light.h: emitters. For now: triangles with uniform radiance on their front side,
-   chosen in proportion to their power (area x luminance of radiance). */
+/* rf_light.h: emitters, chosen in proportion to their power: triangles with uniform radiance
+   on their front side (power pi x area x luminance), and point lights (4 pi x luminance of the
+   intensity), whose position is a delta: no BSDF-sampled ray can hit them. */
 #ifndef RF_LIGHT_H
 #define RF_LIGHT_H
 #include "rf_sampling.h"
@@ -7,9 +8,10 @@
 
 typedef struct {
   float3 p;        /* point on the emitter */
-  float3 n;        /* its geometric (front) normal */
-  float3 radiance; /* emitted radiance toward the front */
-  float pdf_area;  /* selection probability / area */
+  float3 n;        /* its geometric (front) normal (zero for a point light) */
+  float3 radiance; /* emitted radiance toward the front (a point light: its intensity) */
+  float pdf_area;  /* selection probability / area (a point light: the selection probability) */
+  int delta;       /* 1: a point light */
 } RfLightSample;
 
 RF_FN float3 tri_geometric_normal(RfTriangle t) { return f3_normalize(cross(f4_xyz(t.e1), f4_xyz(t.e2))); }
@@ -18,13 +20,31 @@ RF_FN RfLightSample light_sample(const RfSceneView* sc, float u_select, float u1
   RfLightSample ls;
   int li = sample_cdf(&sc->lights[0].cdf, (int)(sizeof(RfLight) / sizeof(float)), sc->num_lights, u_select);
   RfLight l = sc->lights[li];
+  ls.radiance = f4_xyz(l.radiance);
+  if (l.tri < 0) {
+    ls.p = f4_xyz(l.position);
+    ls.n = make_float3(0.0f, 0.0f, 0.0f);
+    ls.pdf_area = l.pdf_select;
+    ls.delta = 1;
+    return ls;
+  }
   RfTriangle t = sc->tris[l.tri];
   float2 b = sample_triangle_barycentrics(u1, u2);
   ls.p = f4_xyz(t.v0) + f4_xyz(t.e1) * b.x + f4_xyz(t.e2) * b.y;
   ls.n = tri_geometric_normal(t);
-  ls.radiance = f4_xyz(l.radiance);
   ls.pdf_area = l.pdf_select / l.area;
+  ls.delta = 0;
   return ls;
+}
+
+/* Cosine toward direction w (unit, leaving the emitter) that weights emission and the
+   geometry term: the front cosine for a triangle, 1 for a point light. */
+RF_FN float light_cos(RfLightSample ls, float3 w) { return ls.delta ? 1.0f : dot(ls.n, w); }
+
+/* Solid-angle pdf with which a light path leaves the emitter in a direction of cosine cos_l:
+   cosine-weighted for triangles, uniform for point lights. */
+RF_FN float light_emission_pdf(RfLightSample ls, float cos_l) {
+  return ls.delta ? 0.25f * RF_INV_PI : cos_l * RF_INV_PI;
 }
 
 /* Area-measure pdf of choosing point on emitter `li` by light_sample(). */

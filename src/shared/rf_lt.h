@@ -46,10 +46,12 @@ RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint se
   RfLightSample ls = light_sample(sc, sampler_get(&smp, 0u), sampler_get(&smp, 1u), sampler_get(&smp, 2u));
 
   /* The emitter point itself, connected to the camera: a path of one segment. */
+  /* A point light seen directly would put its whole image in one pixel; camera paths can never
+     see it, and Mitsuba shows none: point lights are invisible to the camera, as there. */
   RfCameraConnection cc = camera_connect(cam, ls.p);
-  float cos_l = dot(ls.n, cc.dir);
-  if (cc.valid && cos_l > 0.0f) {
-    float3 org = offset_origin(ls.p, ls.n, cc.dir, sc->epsilon);
+  float cos_l = light_cos(ls, cc.dir);
+  if (cc.valid && cos_l > 0.0f && !ls.delta) {
+    float3 org = ls.delta ? ls.p : offset_origin(ls.p, ls.n, cc.dir, sc->epsilon);
     float3 seg = f4_xyz(cam.pos) - org;
     float len = f3_length(seg);
     if (!scene_occluded(sc, org, seg * (1.0f / len), len)) {
@@ -65,17 +67,24 @@ RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint se
     }
   }
 
-  /* Emission: cosine-weighted about the emitter's normal. */
-  RfFrame fr = frame_from_normal(ls.n);
-  float3 dl = sample_cosine_hemisphere(sampler_get(&smp, 3u), sampler_get(&smp, 4u));
-  float pdf_dir = pdf_cosine_hemisphere(dl.z);
+  /* Emission: cosine-weighted about a triangle's normal, uniform from a point light. */
+  float3 dir;
+  float cos_out, pdf_dir;
+  if (ls.delta) {
+    dir = sample_uniform_sphere(sampler_get(&smp, 3u), sampler_get(&smp, 4u));
+    cos_out = 1.0f;
+  } else {
+    float3 dl = sample_cosine_hemisphere(sampler_get(&smp, 3u), sampler_get(&smp, 4u));
+    dir = frame_to_world(frame_from_normal(ls.n), dl);
+    cos_out = dl.z;
+  }
+  pdf_dir = light_emission_pdf(ls, cos_out);
   if (!(pdf_dir > 0.0f) || max_depth < 2) return rec;
-  float3 dir = frame_to_world(fr, dl);
-  float3 beta = ls.radiance * (dl.z / (ls.pdf_area * pdf_dir));
-  st->o = f3_to_f4(offset_origin(ls.p, ls.n, dir, sc->epsilon), pdf_dir);
-  st->d = f3_to_f4(dir, dl.z);
+  float3 beta = ls.radiance * (cos_out / (ls.pdf_area * pdf_dir));
+  st->o = f3_to_f4(ls.delta ? ls.p : offset_origin(ls.p, ls.n, dir, sc->epsilon), pdf_dir);
+  st->d = f3_to_f4(dir, cos_out);
   st->beta = f3_to_f4(beta, 1.0f);
-  st->mis = make_float4(0.0f, ls.pdf_area, 0.0f, 0.0f);
+  st->mis = make_float4(0.0f, ls.pdf_area, 0.0f, ls.delta ? 1.0f : 0.0f);
   st->alive = 1;
   return rec;
 }
@@ -102,6 +111,7 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
   float A = st->beta.w / (st->o.w * cos_in / dist2);
   float r1 = st->mis.x, p_l0 = st->mis.y;
   int spec1 = st->mis.z != 0.0f;
+  int point_light = st->mis.w != 0.0f; /* strategy (a) cannot hit it */
 
   RfMaterial m = sc->materials[surf.material];
   if (!surf.front && !m.two_sided && m.type != RF_MAT_GLASS) {
@@ -131,11 +141,11 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
             float pa, pb;
             if (n == 1) {
               pb = p_cam * A;
-              pa = pb * r_conn / p_l0;
+              pa = point_light ? 0.0f : pb * r_conn / p_l0;
             } else {
               float x = p_cam * r_conn * A;
               pb = spec1 ? 0.0f : x;
-              pa = x * r1 / p_l0;
+              pa = point_light ? 0.0f : x * r1 / p_l0;
             }
             c = c * (1.0f / (1.0f + pa * pa + pb * pb));
           }
@@ -183,7 +193,7 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
   st->o = f3_to_f4(offset_origin(surf.p, surf.ng, wi_w, sc->epsilon), pdf_w);
   st->d = f3_to_f4(wi_w, fabs(dot(wi_w, surf.ng)));
   st->beta = f3_to_f4(beta, A);
-  st->mis = make_float4(r1, p_l0, spec1 ? 1.0f : 0.0f, 0.0f);
+  st->mis = make_float4(r1, p_l0, spec1 ? 1.0f : 0.0f, point_light ? 1.0f : 0.0f);
   st->depth = n;
   return rec;
 }

@@ -128,7 +128,7 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
       float dist2 = dot(to, to);
       float dist = sqrt(dist2);
       float3 wi_w = to * (1.0f / dist);
-      float cos_l = -dot(wi_w, ls.n);
+      float cos_l = light_cos(ls, -wi_w);
       float cos_x = dot(wi_w, surf.ng);
       if (cos_l > 0.0f && cos_x > 0.0f) {
         float3 wi = frame_to_local(fr, wi_w);
@@ -136,15 +136,15 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
         if (!f3_is_zero(f)) {
           float pdf_l = pdf_area_to_solid_angle(ls.pdf_area, dist2, cos_l);
           float3 org = offset_origin(surf.p, surf.ng, wi_w, sc->epsilon);
-          float3 tgt = offset_origin(ls.p, ls.n, -wi_w, sc->epsilon);
+          float3 tgt = ls.delta ? ls.p : offset_origin(ls.p, ls.n, -wi_w, sc->epsilon);
           float3 seg = tgt - org;
           float seg_len = sqrt(dot(seg, seg));
           if (!scene_occluded(sc, org, seg * (1.0f / seg_len), seg_len)) {
-            float pa_pb = bsdf_pdf(m, wo, wi) / pdf_l;
+            float pa_pb = ls.delta ? 0.0f : bsdf_pdf(m, wo, wi) / pdf_l; /* no ray hits a point */
             float pc_pb = 0.0f;
             if (with_lt) {
               float q = depth == 0 ? 1.0f : bsdf_pdf(m, wi, wo) * cos_prev_out / t2;
-              pc_pb = cos_l * RF_INV_PI * cos_x / dist2 * S * q;
+              pc_pb = light_emission_pdf(ls, cos_l) * cos_x / dist2 * S * q;
             }
             float w = 1.0f / (1.0f + pa_pb * pa_pb + pc_pb * pc_pb);
             L += beta * f * ls.radiance * (w / pdf_l);

@@ -28,6 +28,15 @@ RF_FN float3 sample_cosine_hemisphere(float u1, float u2) {
 }
 RF_FN float pdf_cosine_hemisphere(float cos_theta) { return cos_theta > 0.0f ? cos_theta * RF_INV_PI : 0.0f; }
 
+/* Uniform direction on the sphere; pdf 1 / (4 pi). */
+RF_FN float3 sample_uniform_sphere(float u1, float u2) {
+  float z = 1.0f - 2.0f * u1;
+  float r = sqrt(maxf(0.0f, 1.0f - z * z));
+  float c;
+  float s = sincos_f(2.0f * RF_PI * u2, &c);
+  return make_float3(r * c, r * s, z);
+}
+
 /* Uniform point on a triangle: barycentrics (b1, b2) of v1 and v2, area-uniform
    (the square-root parameterization, pbrt-v3 13.6.5). */
 RF_FN float2 sample_triangle_barycentrics(float u1, float u2) {

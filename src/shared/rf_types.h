@@ -47,9 +47,12 @@ typedef struct {
   float4 k;      /* conductor: imaginary part (absorption), per channel */
 } RfMaterial;
 
-/* An emitting triangle with uniform radiance on its front side, chosen by power. */
+/* An emitter, chosen by power: an emitting triangle with uniform radiance on its front side
+   (tri >= 0), or a point light of uniform intensity at `position` (tri = -1, radiance holds the
+   intensity). */
 typedef struct {
   float4 radiance;
+  float4 position;
   int tri;
   float area;
   float pdf_select; /* probability of choosing this emitter */
@@ -90,7 +93,7 @@ typedef struct {
   float4 o;    /* xyz: origin of the next ray; w: solid-angle pdf (or delta lobe probability) of its direction */
   float4 d;    /* xyz: its direction; w: |cos| of that direction at y_n's geometric normal */
   float4 beta; /* xyz: throughput; w: MIS running ratio A_n (docs/estimators.md, "IBPT") */
-  float4 mis;  /* x: r(y_1); y: area pdf of light sampling at y_0; z: 1 if y_1 is specular; w: unused */
+  float4 mis;  /* x: r(y_1); y: area pdf of light sampling at y_0; z: 1 if y_1 is specular; w: 1 for a point light */
   rf_u64 index;
   int depth;
   int alive;
