@@ -86,7 +86,7 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "<shape type=\"cube\">\n<transform name=\"to_world\">\n<lookat origin=\"1,1,1\" target=\"1,1,1\"/> <!--X-->\n"
        "</transform>\n</shape>",
        "coincide"},
-      {"spot_light", "<emitter type=\"spot\"/> <!--X-->", "not supported yet"},
+      {"directional_light", "<emitter type=\"directional\"/> <!--X-->", "not supported yet"},
       {"texture", "<texture type=\"checkerboard\" id=\"t\"/> <!--X-->", "textures are not supported yet"},
       {"rfilter",
        "<sensor type=\"perspective\"><film type=\"hdrfilm\">\n<rfilter type=\"gaussian\"/> <!--X-->\n</film></sensor>",
@@ -117,7 +117,7 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "<sensor type=\"perspective\"><film type=\"hdrfilm\"> <!--X-->\n<integer name=\"width\" value=\"0\"/>\n</film></sensor>",
        "between 1 and 65535"},
       {"missing_type", "<shape/> <!--X-->", "missing attribute 'type'"},
-      {"emitter_type_on_shape", "<shape type=\"cube\">\n<emitter type=\"spot\"/> <!--X-->\n</shape>",
+      {"emitter_type_on_shape", "<shape type=\"cube\">\n<emitter type=\"point\"/> <!--X-->\n</shape>",
        "only area emitters"},
   };
   ASSERT_GE(cases.size(), 25u);
@@ -211,7 +211,8 @@ TEST(SceneFiles, ParityScenesMatchMitsuba) {
     std::vector<const char*> integrators;
   };
   for (const Case& c : {Case{"cbox", {"pt", "ibpt"}}, Case{"mirror", {"pt", "ibpt"}}, Case{"meshes", {"pt", "lt", "ibpt"}},
-                      Case{"rough", {"pt", "lt", "ibpt"}}, Case{"point", {"pt", "lt", "ibpt"}}}) {
+                      Case{"rough", {"pt", "lt", "ibpt"}}, Case{"point", {"pt", "lt", "ibpt"}},
+                      Case{"spot", {"pt", "lt", "ibpt"}}}) {
     Reference ref = read_exr(dir + "data/mitsuba/" + c.scene + ".exr");
     Scene scene = load_mitsuba_xml(dir + "scenes/" + c.scene + ".xml");
     ASSERT_EQ(scene.default_width, ref.w);

@@ -711,15 +711,23 @@ class Loader {
 
   void emitter(Object& e) {
     if (e.type == "area") fail(e, "an area emitter must be nested in a <shape>");
-    if (e.type != "point")
-      fail(e, "emitter '" + e.type + "' is not supported yet (supported: area in a shape, point)");
+    if (e.type != "point" && e.type != "spot")
+      fail(e, "emitter '" + e.type + "' is not supported yet (supported: area in a shape, point, spot)");
     check_children(e, {});
     PointLightDesc pl;
-    Property* pos = find(e, "position", {"point"});
+    Property* pos = e.type == "point" ? find(e, "position", {"point"}) : nullptr;
     Mat4 m = get_transform(e, "to_world");
     if (pos && e.props.count("to_world")) fail(e, "give position or to_world, not both");
     pl.position = pos ? pos->vec : xform_point(m, {0, 0, 0});
     pl.intensity = get_color(e, "intensity", {1, 1, 1});
+    if (e.type == "spot") {
+      pl.axis = normv(xform_vector(m, {0, 0, 1}));
+      pl.cutoff_degrees = get_float(e, "cutoff_angle", 20.0f);
+      pl.beam_degrees = get_float(e, "beam_width", pl.cutoff_degrees * 0.75f);
+      if (!(pl.cutoff_degrees > 0 && pl.cutoff_degrees < 90)) fail(e, "cutoff_angle must be between 0 and 90 degrees");
+      if (!(pl.beam_degrees > 0 && pl.beam_degrees <= pl.cutoff_degrees))
+        fail(e, "beam_width must be between 0 and cutoff_angle");
+    }
     check_used(e);
     m_scene.point_lights.push_back(pl);
   }

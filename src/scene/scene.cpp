@@ -110,7 +110,11 @@ CompiledScene compile_scene(const Scene& scene) {
     l.position = f3_to_f4(to_f3(pl.position), 0.0f);
     l.tri = -1;
     l.area = 0.0f;
-    float power = 4.0f * RF_PI * luminance(to_f3(pl.intensity));
+    const float cut = pl.cutoff_degrees * RF_PI / 180.0f, beam = pl.beam_degrees * RF_PI / 180.0f;
+    l.spot_axis = f3_to_f4(normalize(to_f3(pl.axis)), pl.cutoff_degrees >= 180.0f ? -1.0f : std::cos(cut));
+    l.spot_beam = make_float4(std::cos(beam), cut, cut > beam ? 1.0f / (cut - beam) : 0.0f, 0.0f);
+    // power for selection: the intensity over the cone out to the middle of the falloff
+    float power = 2.0f * RF_PI * (1.0f - std::cos(0.5f * (cut + beam))) * luminance(to_f3(pl.intensity));
     if (!(power > 0.0f)) continue;
     total_power += power;
     l.pdf_select = power;

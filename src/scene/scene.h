@@ -33,6 +33,10 @@ struct Mesh {
 struct PointLightDesc {
   Vec3 position;
   Vec3 intensity;  // radiant intensity, W/sr per channel
+  // A spot light (Mitsuba's `spot`): beam axis and angles in degrees; cutoff 180: a point light.
+  Vec3 axis{0, 0, 1};
+  float cutoff_degrees = 180.0f;
+  float beam_degrees = 180.0f;
 };
 
 struct CameraDesc {

@@ -11,7 +11,8 @@ typedef struct {
   float3 n;        /* its geometric (front) normal (zero for a point light) */
   float3 radiance; /* emitted radiance toward the front (a point light: its intensity) */
   float pdf_area;  /* selection probability / area (a point light: the selection probability) */
-  int delta;       /* 1: a point light */
+  int delta;       /* 1: a point or spot light */
+  float4 spot_axis, spot_beam; /* the cone of a point or spot light (RfLight) */
 } RfLightSample;
 
 RF_FN float3 tri_geometric_normal(RfTriangle t) { return f3_normalize(cross(f4_xyz(t.e1), f4_xyz(t.e2))); }
@@ -21,6 +22,8 @@ RF_FN RfLightSample light_sample(const RfSceneView* sc, float u_select, float u1
   int li = sample_cdf(&sc->lights[0].cdf, (int)(sizeof(RfLight) / sizeof(float)), sc->num_lights, u_select);
   RfLight l = sc->lights[li];
   ls.radiance = f4_xyz(l.radiance);
+  ls.spot_axis = l.spot_axis;
+  ls.spot_beam = l.spot_beam;
   if (l.tri < 0) {
     ls.p = f4_xyz(l.position);
     ls.n = make_float3(0.0f, 0.0f, 0.0f);
@@ -37,14 +40,37 @@ RF_FN RfLightSample light_sample(const RfSceneView* sc, float u_select, float u1
   return ls;
 }
 
-/* Cosine toward direction w (unit, leaving the emitter) that weights emission and the
-   geometry term: the front cosine for a triangle, 1 for a point light. */
-RF_FN float light_cos(RfLightSample ls, float3 w) { return ls.delta ? 1.0f : dot(ls.n, w); }
+/* Mitsuba's spot falloff: 1 inside the beam width, falling linearly in angle to 0 at the
+   cutoff; a point light's cone is the whole sphere. */
+RF_FN float spot_falloff(float4 axis, float4 beam, float3 w) {
+  float c = dot(w, f4_xyz(axis));
+  if (axis.w <= -1.0f) return 1.0f;
+  if (c <= axis.w) return 0.0f;
+  if (c >= beam.x) return 1.0f;
+  return (beam.y - acos(clamp(c, -1.0f, 1.0f))) * beam.z;
+}
 
-/* Solid-angle pdf with which a light path leaves the emitter in a direction of cosine cos_l:
-   cosine-weighted for triangles, uniform for point lights. */
+/* The factor toward direction w (unit, leaving the emitter) that weights emission and the
+   geometry term: the front cosine for a triangle, the spot falloff for a point or spot light. */
+RF_FN float light_cos(RfLightSample ls, float3 w) {
+  return ls.delta ? spot_falloff(ls.spot_axis, ls.spot_beam, w) : dot(ls.n, w);
+}
+
+/* Solid-angle pdf with which a light path leaves the emitter in a direction whose factor
+   (light_cos) is cos_l: cosine-weighted for triangles, uniform in the cone of a point or spot. */
 RF_FN float light_emission_pdf(RfLightSample ls, float cos_l) {
-  return ls.delta ? 0.25f * RF_INV_PI : cos_l * RF_INV_PI;
+  if (!ls.delta) return cos_l * RF_INV_PI;
+  return cos_l > 0.0f ? 1.0f / (2.0f * RF_PI * (1.0f - ls.spot_axis.w)) : 0.0f;
+}
+
+/* A direction uniform in the cone of a point or spot light. */
+RF_FN float3 light_sample_cone(RfLightSample ls, float u1, float u2) {
+  float z = 1.0f - u1 * (1.0f - ls.spot_axis.w);
+  float r = sqrt(maxf(0.0f, 1.0f - z * z));
+  float c;
+  float s = sincos_f(2.0f * RF_PI * u2, &c);
+  RfFrame f = frame_from_normal(f4_xyz(ls.spot_axis));
+  return frame_to_world(f, make_float3(r * c, r * s, z));
 }
 
 /* Area-measure pdf of choosing point on emitter `li` by light_sample(). */

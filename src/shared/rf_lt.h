@@ -71,8 +71,9 @@ RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint se
   float3 dir;
   float cos_out, pdf_dir;
   if (ls.delta) {
-    dir = sample_uniform_sphere(sampler_get(&smp, 3u), sampler_get(&smp, 4u));
-    cos_out = 1.0f;
+    dir = light_sample_cone(ls, sampler_get(&smp, 3u), sampler_get(&smp, 4u));
+    cos_out = light_cos(ls, dir);
+    if (!(cos_out > 0.0f)) return rec;
   } else {
     float3 dl = sample_cosine_hemisphere(sampler_get(&smp, 3u), sampler_get(&smp, 4u));
     dir = frame_to_world(frame_from_normal(ls.n), dl);

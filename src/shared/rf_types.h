@@ -48,11 +48,13 @@ typedef struct {
 } RfMaterial;
 
 /* An emitter, chosen by power: an emitting triangle with uniform radiance on its front side
-   (tri >= 0), or a point light of uniform intensity at `position` (tri = -1, radiance holds the
-   intensity). */
+   (tri >= 0), or a point or spot light at `position` (tri = -1, radiance holds the intensity).
+   A point light is a spot light whose cone is the whole sphere. */
 typedef struct {
   float4 radiance;
   float4 position;
+  float4 spot_axis; /* xyz: beam axis; w: cos of the cutoff angle (-1: a point light) */
+  float4 spot_beam; /* x: cos of the beam width; y: cutoff angle; z: 1 / (cutoff - beam width) */
   int tri;
   float area;
   float pdf_select; /* probability of choosing this emitter */
