@@ -95,15 +95,7 @@ TEST(Integrators, FurnaceIsExactForLtAndIbpt) {
       s.samples = 64 * 64 * 16;
       s.max_depth = depth;
       auto r = render_scene(scene, 64, 64, s);
-      double sum = 0, sum2 = 0;
-      const double n = 64.0 * 64.0;
-      for (int y = 0; y < 64; ++y)
-        for (int x = 0; x < 64; ++x) {
-          float3 v = r.film->value(x, y);
-          double m = (v.x + v.y + v.z) / 3.0;
-          sum += m, sum2 += m * m;
-        }
-      double mean = sum / n, se = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
+      auto [mean, se] = rf::test::image_mean(*r.film);
       double expect = (1.0 - std::pow(a, depth)) / (1.0 - a);
       EXPECT_NEAR(mean, expect, 5.0 * se + 1e-3) << in << " depth " << depth;
     }

@@ -10,28 +10,12 @@
 #include "test_util.h"
 
 using namespace rf;
+using rf::test::image_mean;
 using rf::test::mean_value;
+using rf::test::MeanAndError;
 using rf::test::render_scene;
 
 namespace {
-
-// Standard error of the image mean, estimated from the spread of pixel values (pixels are
-// independent estimates), and the mean itself.
-struct MeanAndError {
-  double mean, stderr_;
-};
-MeanAndError image_mean(const Film& f) {
-  double s = 0, s2 = 0;
-  const double n = static_cast<double>(f.width()) * f.height();
-  for (int y = 0; y < f.height(); ++y)
-    for (int x = 0; x < f.width(); ++x) {
-      float3 v = f.value(x, y);
-      double m = (v.x + v.y + v.z) / 3.0;
-      s += m, s2 += m * m;
-    }
-  double mean = s / n, var = std::max(0.0, s2 / n - mean * mean);
-  return {mean, std::sqrt(var / n)};
-}
 
 double mse(const Film& a, const Film& b) {
   double acc = 0;

@@ -1,12 +1,11 @@
 // Scene files: the catalog of malformed scenes (each a clear error with file and line) and
 // image parity with Mitsuba 3 on the parity scenes (tests/scenes, references rendered by
 // scripts/render_mitsuba_refs.py).
-#include <gtest/gtest.h>
-
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
@@ -26,7 +25,8 @@ struct BadScene {
   const char* message;  // a part of the expected error
 };
 
-const char* kSensor = R"(<sensor type="perspective"><film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film></sensor>)";
+const char* kSensor =
+    R"(<sensor type="perspective"><film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film></sensor>)";
 const char* kShape = R"(<shape type="cube"/>)";
 
 std::string scene_with(const std::string& body, bool sensor = true, bool shape = true) {
@@ -63,8 +63,7 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "must be"},
       {"bad_float", "<shape type=\"sphere\">\n<float name=\"radius\" value=\"big\"/> <!--X-->\n</shape>",
        "is not a number"},
-      {"bad_integer",
-       "<integrator type=\"path\">\n<integer name=\"max_depth\" value=\"1.5\"/> <!--X-->\n</integrator>",
+      {"bad_integer", "<integrator type=\"path\">\n<integer name=\"max_depth\" value=\"1.5\"/> <!--X-->\n</integrator>",
        "is not an integer"},
       {"bad_boolean", "<shape type=\"cube\">\n<boolean name=\"flip_normals\" value=\"yes\"/> <!--X-->\n</shape>",
        "not a boolean"},
@@ -80,7 +79,8 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "<shape type=\"cube\">\n<transform name=\"to_world\">\n<shear value=\"1\"/> <!--X-->\n</transform>\n</shape>",
        "not a transform operation"},
       {"matrix_size",
-       "<shape type=\"cube\">\n<transform name=\"to_world\">\n<matrix value=\"1 2 3\"/> <!--X-->\n</transform>\n</shape>",
+       "<shape type=\"cube\">\n<transform name=\"to_world\">\n<matrix value=\"1 2 3\"/> "
+       "<!--X-->\n</transform>\n</shape>",
        "expected 9 or 16 numbers"},
       {"lookat_degenerate",
        "<shape type=\"cube\">\n<transform name=\"to_world\">\n<lookat origin=\"1,1,1\" target=\"1,1,1\"/> <!--X-->\n"
@@ -96,25 +96,30 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "<integrator type=\"path\"> <!--X-->\n<integer name=\"max_depth\" value=\"0\"/>\n</integrator>",
        "max_depth must be"},
       {"two_sensors", "<sensor type=\"perspective\"/> <!--X-->", "more than one <sensor>"},
-      {"given_twice", "<shape type=\"sphere\">\n<float name=\"radius\" value=\"1\"/>\n<float name=\"radius\" value=\"2\"/> <!--X-->\n</shape>",
+      {"given_twice",
+       "<shape type=\"sphere\">\n<float name=\"radius\" value=\"1\"/>\n<float name=\"radius\" value=\"2\"/> "
+       "<!--X-->\n</shape>",
        "given twice"},
       {"negative_color",
        "<bsdf type=\"diffuse\" id=\"b\">\n<rgb name=\"reflectance\" value=\"-1, 0, 0\"/> <!--X-->\n</bsdf>",
        "must not be negative"},
-      {"ior_name", "<bsdf type=\"dielectric\" id=\"b\">\n<string name=\"int_ior\" value=\"unobtainium\"/> <!--X-->\n</bsdf>",
+      {"ior_name",
+       "<bsdf type=\"dielectric\" id=\"b\">\n<string name=\"int_ior\" value=\"unobtainium\"/> <!--X-->\n</bsdf>",
        "unknown index of refraction"},
       {"conductor_metal",
        "<bsdf type=\"conductor\" id=\"b\"> <!--X-->\n<string name=\"material\" value=\"Au\"/>\n</bsdf>",
        "not supported yet"},
       {"spectrum_wavelengths",
-       "<bsdf type=\"diffuse\" id=\"b\">\n<spectrum name=\"reflectance\" value=\"400:0.1, 700:0.9\"/> <!--X-->\n</bsdf>",
+       "<bsdf type=\"diffuse\" id=\"b\">\n<spectrum name=\"reflectance\" value=\"400:0.1, 700:0.9\"/> "
+       "<!--X-->\n</bsdf>",
        "given by wavelength"},
       {"unknown_property_element", "<shape type=\"cube\">\n<color name=\"c\" value=\"1\"/> <!--X-->\n</shape>",
        "unknown element inside <shape>"},
       {"twosided_empty", "<bsdf type=\"twosided\" id=\"b\"/> <!--X-->", "exactly one nested"},
       {"thinlens", "<sensor type=\"thinlens\"/> <!--X-->", "unsupported sensor"},
       {"film_size",
-       "<sensor type=\"perspective\"><film type=\"hdrfilm\"> <!--X-->\n<integer name=\"width\" value=\"0\"/>\n</film></sensor>",
+       "<sensor type=\"perspective\"><film type=\"hdrfilm\"> <!--X-->\n<integer name=\"width\" "
+       "value=\"0\"/>\n</film></sensor>",
        "between 1 and 65535"},
       {"missing_type", "<shape/> <!--X-->", "missing attribute 'type'"},
       {"emitter_type_on_shape", "<shape type=\"cube\">\n<emitter type=\"point\"/> <!--X-->\n</shape>",
@@ -210,9 +215,9 @@ TEST(SceneFiles, ParityScenesMatchMitsuba) {
     const char* scene;
     std::vector<const char*> integrators;
   };
-  for (const Case& c : {Case{"cbox", {"pt", "ibpt"}}, Case{"mirror", {"pt", "ibpt"}}, Case{"meshes", {"pt", "lt", "ibpt"}},
-                      Case{"rough", {"pt", "lt", "ibpt"}}, Case{"point", {"pt", "lt", "ibpt"}},
-                      Case{"spot", {"pt", "lt", "ibpt"}}}) {
+  for (const Case& c :
+       {Case{"cbox", {"pt", "ibpt"}}, Case{"mirror", {"pt", "ibpt"}}, Case{"meshes", {"pt", "lt", "ibpt"}},
+        Case{"rough", {"pt", "lt", "ibpt"}}, Case{"point", {"pt", "lt", "ibpt"}}, Case{"spot", {"pt", "lt", "ibpt"}}}) {
     Reference ref = read_exr(dir + "data/mitsuba/" + c.scene + ".exr");
     Scene scene = load_mitsuba_xml(dir + "scenes/" + c.scene + ".xml");
     ASSERT_EQ(scene.default_width, ref.w);

@@ -2,6 +2,8 @@
 #pragma once
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -71,6 +73,24 @@ inline double mean_value(const Film& f, int x0 = 0, int y0 = 0, int x1 = -1, int
       acc += (v.x + v.y + v.z) / 3.0;
     }
   return acc / (static_cast<double>(x1 - x0) * (y1 - y0));
+}
+
+// The mean of the channel-averaged image and its standard error, estimated from the spread of
+// the pixel values (pixels are independent estimates).
+struct MeanAndError {
+  double mean, stderr_;
+};
+inline MeanAndError image_mean(const Film& f) {
+  double s = 0, s2 = 0;
+  const double n = static_cast<double>(f.width()) * f.height();
+  for (int y = 0; y < f.height(); ++y)
+    for (int x = 0; x < f.width(); ++x) {
+      float3 v = f.value(x, y);
+      double m = (v.x + v.y + v.z) / 3.0;
+      s += m, s2 += m * m;
+    }
+  double mean = s / n, var = std::max(0.0, s2 / n - mean * mean);
+  return {mean, std::sqrt(var / n)};
 }
 
 }  // namespace rf::test

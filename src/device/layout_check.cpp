@@ -7,7 +7,8 @@
 static_assert(sizeof(RfBvhNode) == 32 && offsetof(RfBvhNode, offset) == 12 && offsetof(RfBvhNode, count) == 28);
 static_assert(sizeof(RfTriangle) == 48 && offsetof(RfTriangle, e2) == 32);
 static_assert(sizeof(RfTriNormals) == 48);
-static_assert(sizeof(RfMaterial) == 64 && offsetof(RfMaterial, alpha) == 28 && offsetof(RfMaterial, k) == 48 && offsetof(RfMaterial, type) == 16 && offsetof(RfMaterial, ior) == 20 &&
+static_assert(sizeof(RfMaterial) == 64 && offsetof(RfMaterial, alpha) == 28 && offsetof(RfMaterial, k) == 48 &&
+              offsetof(RfMaterial, type) == 16 && offsetof(RfMaterial, ior) == 20 &&
               offsetof(RfMaterial, two_sided) == 24);
 static_assert(sizeof(RfLight) == 80 && offsetof(RfLight, tri) == 64 && offsetof(RfLight, cdf) == 76);
 static_assert(sizeof(RfCamera) == 80 && offsetof(RfCamera, tan_x) == 64 && offsetof(RfCamera, height) == 76);

@@ -70,12 +70,14 @@ Vec3 normv(Vec3 a) {
 // Indices of refraction of Mitsuba's named dielectrics (its `ior` presets, at 589 nm).
 const std::map<std::string, float>& ior_presets() {
   static const std::map<std::string, float> m = {
-      {"vacuum", 1.0f},          {"helium", 1.00004f},       {"hydrogen", 1.00013f},       {"air", 1.00028f},
-      {"carbon dioxide", 1.00045f}, {"water", 1.3330f},      {"acetone", 1.36f},           {"ethanol", 1.361f},
-      {"carbon tetrachloride", 1.461f}, {"glycerol", 1.4729f}, {"benzene", 1.501f},        {"silicone oil", 1.52045f},
-      {"bromine", 1.661f},       {"water ice", 1.31f},       {"fused quartz", 1.458f},     {"pyrex", 1.470f},
-      {"acrylic glass", 1.49f},  {"polypropylene", 1.49f},   {"bk7", 1.5046f},             {"sodium chloride", 1.544f},
-      {"amber", 1.55f},          {"pet", 1.5750f},           {"diamond", 2.419f}};
+      {"vacuum", 1.0f},      {"helium", 1.00004f},         {"hydrogen", 1.00013f},
+      {"air", 1.00028f},     {"carbon dioxide", 1.00045f}, {"water", 1.3330f},
+      {"acetone", 1.36f},    {"ethanol", 1.361f},          {"carbon tetrachloride", 1.461f},
+      {"glycerol", 1.4729f}, {"benzene", 1.501f},          {"silicone oil", 1.52045f},
+      {"bromine", 1.661f},   {"water ice", 1.31f},         {"fused quartz", 1.458f},
+      {"pyrex", 1.470f},     {"acrylic glass", 1.49f},     {"polypropylene", 1.49f},
+      {"bk7", 1.5046f},      {"sodium chloride", 1.544f},  {"amber", 1.55f},
+      {"pet", 1.5750f},      {"diamond", 2.419f}};
   return m;
 }
 
@@ -167,8 +169,7 @@ class Loader {
   std::string required(const std::string& file, const tinyxml2::XMLElement* e,
                        const std::map<std::string, std::string>& a, const std::string& key) const {
     auto it = a.find(key);
-    if (it == a.end())
-      fail(file, e->GetLineNum(), "<" + std::string(e->Name()) + ">: missing attribute '" + key + "'");
+    if (it == a.end()) fail(file, e->GetLineNum(), "<" + std::string(e->Name()) + ">: missing attribute '" + key + "'");
     return it->second;
   }
 
@@ -240,10 +241,22 @@ class Loader {
         Vec3 k{axis.x / len, axis.y / len, axis.z / len};
         float cs = std::cos(ang), sn = std::sin(ang), t1 = 1 - cs;
         // Rodrigues' rotation formula, counter-clockwise about the axis (as Mitsuba).
-        step = {t1 * k.x * k.x + cs,       t1 * k.x * k.y - sn * k.z, t1 * k.x * k.z + sn * k.y, 0,
-                t1 * k.x * k.y + sn * k.z, t1 * k.y * k.y + cs,       t1 * k.y * k.z - sn * k.x, 0,
-                t1 * k.x * k.z - sn * k.y, t1 * k.y * k.z + sn * k.x, t1 * k.z * k.z + cs,       0,
-                0,                         0,                         0,                         1};
+        step = {t1 * k.x * k.x + cs,
+                t1 * k.x * k.y - sn * k.z,
+                t1 * k.x * k.z + sn * k.y,
+                0,
+                t1 * k.x * k.y + sn * k.z,
+                t1 * k.y * k.y + cs,
+                t1 * k.y * k.z - sn * k.x,
+                0,
+                t1 * k.x * k.z - sn * k.y,
+                t1 * k.y * k.z + sn * k.x,
+                t1 * k.z * k.z + cs,
+                0,
+                0,
+                0,
+                0,
+                1};
       } else if (tag == "matrix") {
         auto a = attributes(file, c, {"value"});
         auto v = parse_list(file, line, required(file, c, a, "value"));
@@ -295,8 +308,7 @@ class Loader {
       if (v.rfind("3.", 0) != 0)
         fail(path, root->GetLineNum(), "<scene>: version " + v + " is not a Mitsuba 3 scene (3.x)");
     }
-    for (const tinyxml2::XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement())
-      parse_top(path, e);
+    for (const tinyxml2::XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) parse_top(path, e);
     m_docs.push_back(std::move(doc));
   }
 
@@ -322,8 +334,9 @@ class Loader {
     }
     static const std::set<std::string> objects = {"shape", "bsdf", "sensor", "integrator", "emitter", "texture"};
     if (!objects.count(tag))
-      fail(file, line, "<" + tag + ">: not allowed at the top level of a scene (supported: " +
-                           "shape, bsdf, sensor, integrator, default, include)");
+      fail(file, line,
+           "<" + tag + ">: not allowed at the top level of a scene (supported: " +
+               "shape, bsdf, sensor, integrator, default, include)");
     ObjectPtr o = parse_object(file, e);
     if (!o->id.empty()) m_ids[o->id] = o;
     m_top.push_back(o);
@@ -342,8 +355,8 @@ class Loader {
       if (m_all_ids.count(o->id)) fail(*o, "id '" + o->id + "' is defined twice");
       m_all_ids.insert(o->id);
     }
-    static const std::set<std::string> objects = {"shape",   "bsdf",    "sensor", "integrator", "emitter",
-                                                  "texture", "film",    "sampler", "rfilter"};
+    static const std::set<std::string> objects = {"shape",   "bsdf", "sensor",  "integrator", "emitter",
+                                                  "texture", "film", "sampler", "rfilter"};
     for (const tinyxml2::XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
       std::string tag = c->Name();
       int line = c->GetLineNum();
@@ -587,8 +600,8 @@ class Loader {
   }
 
   void sampler(Object& s) {
-    static const std::set<std::string> types = {"independent", "stratified", "multijitter", "orthogonal",
-                                                "ldsampler",   "low_discrepancy"};
+    static const std::set<std::string> types = {"independent", "stratified", "multijitter",
+                                                "orthogonal",  "ldsampler",  "low_discrepancy"};
     if (!types.count(s.type)) fail(s, "unknown sampler");
     check_children(s, {});
     int spp = get_int(s, "sample_count", 4);
@@ -633,14 +646,15 @@ class Loader {
       mesh.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
       mesh.indices = {0, 1, 2, 0, 2, 3};
     } else if (s.type == "cube") {
-      const int f[6][4][3] = {{{1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1}},     {{-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, -1}},
-                              {{-1, 1, -1}, {-1, 1, 1}, {1, 1, 1}, {1, 1, -1}},     {{-1, -1, 1}, {-1, -1, -1}, {1, -1, -1}, {1, -1, 1}},
-                              {{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}},     {{1, -1, -1}, {-1, -1, -1}, {-1, 1, -1}, {1, 1, -1}}};
+      const int f[6][4][3] = {
+          {{1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1}}, {{-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, -1}},
+          {{-1, 1, -1}, {-1, 1, 1}, {1, 1, 1}, {1, 1, -1}}, {{-1, -1, 1}, {-1, -1, -1}, {1, -1, -1}, {1, -1, 1}},
+          {{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}}, {{1, -1, -1}, {-1, -1, -1}, {-1, 1, -1}, {1, 1, -1}}};
       for (int k = 0; k < 6; ++k) {
         uint32_t b = static_cast<uint32_t>(mesh.positions.size());
         for (int v = 0; v < 4; ++v)
-          mesh.positions.push_back({static_cast<float>(f[k][v][0]), static_cast<float>(f[k][v][1]),
-                                    static_cast<float>(f[k][v][2])});
+          mesh.positions.push_back(
+              {static_cast<float>(f[k][v][0]), static_cast<float>(f[k][v][1]), static_cast<float>(f[k][v][2])});
         mesh.indices.insert(mesh.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
       }
     } else if (s.type == "disk") {
@@ -651,7 +665,8 @@ class Loader {
         float a = 2.0f * RF_PI * k / n;
         mesh.positions.push_back({std::cos(a), std::sin(a), 0});
         mesh.normals.push_back({0, 0, 1});
-        mesh.indices.insert(mesh.indices.end(), {0u, static_cast<uint32_t>(1 + k), static_cast<uint32_t>(1 + (k + 1) % n)});
+        mesh.indices.insert(mesh.indices.end(),
+                            {0u, static_cast<uint32_t>(1 + k), static_cast<uint32_t>(1 + (k + 1) % n)});
       }
     } else if (s.type == "sphere") {
       Property* cp = find(s, "center", {"point"});
@@ -858,7 +873,9 @@ Scene load_mesh_scene(const std::string& path) {
   Vec3 lc{c.x + 0.5f * dist, c.y + 1.2f * dist, c.z + dist};
   Vec3 w = normv(sub(c, lc)), u = normv(crossv(w, Vec3{0, 1, 0})), v = crossv(u, w);
   float hs = radius;
-  auto P = [&](float a, float b) { return Vec3{lc.x + a * u.x + b * v.x, lc.y + a * u.y + b * v.y, lc.z + a * u.z + b * v.z}; };
+  auto P = [&](float a, float b) {
+    return Vec3{lc.x + a * u.x + b * v.x, lc.y + a * u.y + b * v.y, lc.z + a * u.z + b * v.z};
+  };
   light.positions = {P(-hs, -hs), P(-hs, hs), P(hs, hs), P(hs, -hs)};
   light.indices = {0, 1, 2, 0, 2, 3};
   // wind so that the normal cross(e1, e2) points along w (toward the mesh)

@@ -152,9 +152,12 @@ RfCamera make_camera(const CameraDesc& desc, int width, int height) {
   std::string axis = desc.fov_axis;
   if (axis == "smaller") axis = width <= height ? "x" : "y";
   if (axis == "larger") axis = width >= height ? "x" : "y";
-  if (axis == "y") c.tan_x = t * w_ / h_;
-  else if (axis == "diagonal") c.tan_x = t * w_ / std::sqrt(w_ * w_ + h_ * h_);
-  else c.tan_x = t;
+  if (axis == "y")
+    c.tan_x = t * w_ / h_;
+  else if (axis == "diagonal")
+    c.tan_x = t * w_ / std::sqrt(w_ * w_ + h_ * h_);
+  else
+    c.tan_x = t;
   c.tan_y = c.tan_x * h_ / w_;
   if (desc.mirror) c.u = f3_to_f4(-u, 0.0f);
   c.width = width;

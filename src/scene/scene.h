@@ -17,8 +17,8 @@ struct MaterialDesc {
   int type = RF_MAT_DIFFUSE;
   Vec3 albedo{0.5f, 0.5f, 0.5f};
   float ior = 1.5f;
-  bool two_sided = true;  // scene files follow Mitsuba: one-sided unless wrapped in `twosided`
-  float alpha = 0.1f;     // rough conductor: GGX roughness
+  bool two_sided = true;          // scene files follow Mitsuba: one-sided unless wrapped in `twosided`
+  float alpha = 0.1f;             // rough conductor: GGX roughness
   Vec3 eta{0, 0, 0}, k{1, 1, 1};  // rough conductor: complex index of refraction per channel
 };
 
@@ -43,7 +43,7 @@ struct CameraDesc {
   Vec3 eye{0, 0, 5};
   Vec3 target{0, 0, 0};
   Vec3 up{0, 1, 0};
-  float fov_degrees = 40.0f;  // field of view along fov_axis
+  float fov_degrees = 40.0f;   // field of view along fov_axis
   std::string fov_axis = "x";  // Mitsuba's: x, y, diagonal, smaller, larger
   bool mirror = false;         // a mirroring sensor transform flips the image horizontally
 };

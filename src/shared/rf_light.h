@@ -7,11 +7,11 @@
 #include "rf_scene_view.h"
 
 typedef struct {
-  float3 p;        /* point on the emitter */
-  float3 n;        /* its geometric (front) normal (zero for a point light) */
-  float3 radiance; /* emitted radiance toward the front (a point light: its intensity) */
-  float pdf_area;  /* selection probability / area (a point light: the selection probability) */
-  int delta;       /* 1: a point or spot light */
+  float3 p;                    /* point on the emitter */
+  float3 n;                    /* its geometric (front) normal (zero for a point light) */
+  float3 radiance;             /* emitted radiance toward the front (a point light: its intensity) */
+  float pdf_area;              /* selection probability / area (a point light: the selection probability) */
+  int delta;                   /* 1: a point or spot light */
   float4 spot_axis, spot_beam; /* the cone of a point or spot light (RfLight) */
 } RfLightSample;
 
