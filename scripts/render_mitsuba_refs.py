@@ -15,7 +15,7 @@ import time
 
 import mitsuba as mi
 
-SCENES = ["cbox", "mirror", "meshes", "rough", "point", "spot"]
+SCENES = ["cbox", "mirror", "meshes", "rough", "point", "spot", "sun"]
 REFERENCE_SPP = 4096
 
 

@@ -86,7 +86,7 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "<shape type=\"cube\">\n<transform name=\"to_world\">\n<lookat origin=\"1,1,1\" target=\"1,1,1\"/> <!--X-->\n"
        "</transform>\n</shape>",
        "coincide"},
-      {"directional_light", "<emitter type=\"directional\"/> <!--X-->", "not supported yet"},
+      {"constant_light", "<emitter type=\"constant\"/> <!--X-->", "not supported yet"},
       {"texture", "<texture type=\"checkerboard\" id=\"t\"/> <!--X-->", "textures are not supported yet"},
       {"rfilter",
        "<sensor type=\"perspective\"><film type=\"hdrfilm\">\n<rfilter type=\"gaussian\"/> <!--X-->\n</film></sensor>",
@@ -209,15 +209,17 @@ constexpr int kReferenceSpp = 4096;  // scripts/render_mitsuba_refs.py, kept in 
 // per-sample variance at its sample count); the 1% term admits the tessellation of Mitsuba's
 // analytic spheres and disks (rayfilm meshes them: 64x128 and 128 segments). A biased
 // estimator (a wrong MIS weight, a missed strategy) is off by far more.
-TEST(SceneFiles, ParityScenesMatchMitsuba) {
+struct ParityCase {
+  const char* scene;
+  std::vector<const char*> integrators;
+};
+void PrintTo(const ParityCase& c, std::ostream* os) { *os << c.scene; }
+class Parity : public ::testing::TestWithParam<ParityCase> {};
+
+TEST_P(Parity, MatchesMitsuba) {
   const std::string dir = std::string(RF_SOURCE_DIR) + "/tests/";
-  struct Case {
-    const char* scene;
-    std::vector<const char*> integrators;
-  };
-  for (const Case& c :
-       {Case{"cbox", {"pt", "ibpt"}}, Case{"mirror", {"pt", "ibpt"}}, Case{"meshes", {"pt", "lt", "ibpt"}},
-        Case{"rough", {"pt", "lt", "ibpt"}}, Case{"point", {"pt", "lt", "ibpt"}}, Case{"spot", {"pt", "lt", "ibpt"}}}) {
+  const ParityCase& c = GetParam();
+  {
     Reference ref = read_exr(dir + "data/mitsuba/" + c.scene + ".exr");
     Scene scene = load_mitsuba_xml(dir + "scenes/" + c.scene + ".xml");
     ASSERT_EQ(scene.default_width, ref.w);
@@ -264,3 +266,12 @@ TEST(SceneFiles, ParityScenesMatchMitsuba) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(SceneFiles, Parity,
+                         ::testing::Values(ParityCase{"cbox", {"pt", "ibpt"}}, ParityCase{"mirror", {"pt", "ibpt"}},
+                                           ParityCase{"meshes", {"pt", "lt", "ibpt"}},
+                                           ParityCase{"rough", {"pt", "lt", "ibpt"}},
+                                           ParityCase{"point", {"pt", "lt", "ibpt"}},
+                                           ParityCase{"spot", {"pt", "lt", "ibpt"}},
+                                           ParityCase{"sun", {"pt", "lt", "ibpt"}}),
+                         [](const ::testing::TestParamInfo<ParityCase>& i) { return std::string(i.param.scene); });

@@ -726,8 +726,21 @@ class Loader {
 
   void emitter(Object& e) {
     if (e.type == "area") fail(e, "an area emitter must be nested in a <shape>");
+    if (e.type == "directional") {
+      check_children(e, {});
+      DirectionalLightDesc dl;
+      Property* dp = find(e, "direction", {"vector"});
+      Mat4 m = get_transform(e, "to_world");
+      if (dp && e.props.count("to_world")) fail(e, "give direction or to_world, not both");
+      dl.direction = dp ? dp->vec : xform_vector(m, {0, 0, 1});
+      if (!(dotv(dl.direction, dl.direction) > 0)) fail(e, "the direction is zero");
+      dl.irradiance = get_color(e, "irradiance", {1, 1, 1});
+      check_used(e);
+      m_scene.directional_lights.push_back(dl);
+      return;
+    }
     if (e.type != "point" && e.type != "spot")
-      fail(e, "emitter '" + e.type + "' is not supported yet (supported: area in a shape, point, spot)");
+      fail(e, "emitter '" + e.type + "' is not supported yet (supported: area in a shape, point, spot, directional)");
     check_children(e, {});
     PointLightDesc pl;
     Property* pos = e.type == "point" ? find(e, "position", {"point"}) : nullptr;

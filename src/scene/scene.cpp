@@ -120,6 +120,29 @@ CompiledScene compile_scene(const Scene& scene) {
     l.pdf_select = power;
     cs.lights.push_back(l);
   }
+  if (!scene.directional_lights.empty()) {
+    // The bounding sphere of the geometry: light paths of a directional light start on its disk.
+    float3 lo = make_float3(RF_INF, RF_INF, RF_INF), hi = -lo;
+    for (size_t i = 0; i < verts.size(); i += 3) {
+      float3 p = make_float3(verts[i], verts[i + 1], verts[i + 2]);
+      lo = fmin(lo, p);
+      hi = fmax(hi, p);
+    }
+    float3 c = (lo + hi) * 0.5f;
+    float R = 0.5f * length(hi - lo) * 1.01f + 1e-4f;
+    for (const DirectionalLightDesc& dl : scene.directional_lights) {
+      RfLight l{};
+      l.radiance = f3_to_f4(to_f3(dl.irradiance), 0.0f);
+      l.position = f3_to_f4(normalize(to_f3(dl.direction)), 0.0f);
+      l.spot_axis = f3_to_f4(c, R);
+      l.tri = -2;
+      float power = RF_PI * R * R * luminance(to_f3(dl.irradiance));  // the flux through the disk
+      if (!(power > 0.0f)) continue;
+      total_power += power;
+      l.pdf_select = power;
+      cs.lights.push_back(l);
+    }
+  }
   double acc = 0.0;
   for (RfLight& l : cs.lights) {
     acc += l.pdf_select;

@@ -39,6 +39,11 @@ struct PointLightDesc {
   float beam_degrees = 180.0f;
 };
 
+struct DirectionalLightDesc {
+  Vec3 direction{0, -1, 0};  // the direction light travels
+  Vec3 irradiance{1, 1, 1};  // W/m^2 on a surface facing it
+};
+
 struct CameraDesc {
   Vec3 eye{0, 0, 5};
   Vec3 target{0, 0, 0};
@@ -64,6 +69,7 @@ struct Scene {
   std::vector<MaterialDesc> materials;
   std::vector<Mesh> meshes;
   std::vector<PointLightDesc> point_lights;
+  std::vector<DirectionalLightDesc> directional_lights;
   CameraDesc camera;
   int default_width = 512;
   int default_height = 512;

@@ -11,8 +11,11 @@ typedef struct {
   float3 n;                    /* its geometric (front) normal (zero for a point light) */
   float3 radiance;             /* emitted radiance toward the front (a point light: its intensity) */
   float pdf_area;              /* selection probability / area (a point light: the selection probability) */
-  int delta;                   /* 1: a point or spot light */
-  float4 spot_axis, spot_beam; /* the cone of a point or spot light (RfLight) */
+  int delta;                   /* 1: a point, spot or directional light */
+  int directional;             /* 1: a directional light: n is the direction of travel, p a point
+                                  on the disk that light paths start from */
+  float4 spot_axis, spot_beam; /* the cone of a point or spot light; a directional light's
+                                  bounding sphere (RfLight) */
 } RfLightSample;
 
 RF_FN float3 tri_geometric_normal(RfTriangle t) { return f3_normalize(cross(f4_xyz(t.e1), f4_xyz(t.e2))); }
@@ -24,6 +27,20 @@ RF_FN RfLightSample light_sample(const RfSceneView* sc, float u_select, float u1
   ls.radiance = f4_xyz(l.radiance);
   ls.spot_axis = l.spot_axis;
   ls.spot_beam = l.spot_beam;
+  ls.directional = 0;
+  if (l.tri == -2) {
+    /* Directional: a point on the disk of the scene's bounding sphere, facing the light. */
+    float3 dir = f4_xyz(l.position);
+    float R = l.spot_axis.w;
+    RfFrame f = frame_from_normal(dir);
+    float2 dsk = sample_concentric_disk(u1, u2);
+    ls.p = f4_xyz(l.spot_axis) - dir * (1.01f * R) + frame_to_world(f, make_float3(dsk.x * R, dsk.y * R, 0.0f));
+    ls.n = dir;
+    ls.pdf_area = l.pdf_select;
+    ls.delta = 1;
+    ls.directional = 1;
+    return ls;
+  }
   if (l.tri < 0) {
     ls.p = f4_xyz(l.position);
     ls.n = make_float3(0.0f, 0.0f, 0.0f);
@@ -53,6 +70,7 @@ RF_FN float spot_falloff(float4 axis, float4 beam, float3 w) {
 /* The factor toward direction w (unit, leaving the emitter) that weights emission and the
    geometry term: the front cosine for a triangle, the spot falloff for a point or spot light. */
 RF_FN float light_cos(RfLightSample ls, float3 w) {
+  if (ls.directional) return 1.0f;
   return ls.delta ? spot_falloff(ls.spot_axis, ls.spot_beam, w) : dot(ls.n, w);
 }
 
@@ -60,6 +78,8 @@ RF_FN float light_cos(RfLightSample ls, float3 w) {
    (light_cos) is cos_l: cosine-weighted for triangles, uniform in the cone of a point or spot. */
 RF_FN float light_emission_pdf(RfLightSample ls, float cos_l) {
   if (!ls.delta) return cos_l * RF_INV_PI;
+  /* directional: the start point is uniform on the disk, a projected-area density */
+  if (ls.directional) return 1.0f / (RF_PI * ls.spot_axis.w * ls.spot_axis.w);
   return cos_l > 0.0f ? 1.0f / (2.0f * RF_PI * (1.0f - ls.spot_axis.w)) : 0.0f;
 }
 

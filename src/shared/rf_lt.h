@@ -70,7 +70,10 @@ RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint se
   /* Emission: cosine-weighted about a triangle's normal, uniform from a point light. */
   float3 dir;
   float cos_out, pdf_dir;
-  if (ls.delta) {
+  if (ls.directional) {
+    dir = ls.n;
+    cos_out = 1.0f;
+  } else if (ls.delta) {
     dir = light_sample_cone(ls, sampler_get(&smp, 3u), sampler_get(&smp, 4u));
     cos_out = light_cos(ls, dir);
     if (!(cos_out > 0.0f)) return rec;
@@ -85,7 +88,7 @@ RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint se
   st->o = f3_to_f4(ls.delta ? ls.p : offset_origin(ls.p, ls.n, dir, sc->epsilon), pdf_dir);
   st->d = f3_to_f4(dir, cos_out);
   st->beta = f3_to_f4(beta, 1.0f);
-  st->mis = make_float4(0.0f, ls.pdf_area, 0.0f, ls.delta ? 1.0f : 0.0f);
+  st->mis = make_float4(0.0f, ls.pdf_area, 0.0f, ls.directional ? 2.0f : (ls.delta ? 1.0f : 0.0f));
   st->alive = 1;
   return rec;
 }
@@ -108,8 +111,10 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
   float cos_in = fabs(dot(d, surf.ng));
   float cos_prev = st->d.w;
   float3 beta = f4_xyz(st->beta);
-  /* A_n: divide by the area pdf with which the light path reached this vertex */
-  float A = st->beta.w / (st->o.w * cos_in / dist2);
+  /* A_n: divide by the area pdf with which the light path reached this vertex (from a
+     directional light's disk the density is per projected area: no distance term) */
+  float conv = (n == 1 && st->mis.w == 2.0f) ? 1.0f : dist2;
+  float A = st->beta.w / (st->o.w * cos_in / conv);
   float r1 = st->mis.x, p_l0 = st->mis.y;
   int spec1 = st->mis.z != 0.0f;
   int point_light = st->mis.w != 0.0f; /* strategy (a) cannot hit it */
@@ -194,7 +199,7 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
   st->o = f3_to_f4(offset_origin(surf.p, surf.ng, wi_w, sc->epsilon), pdf_w);
   st->d = f3_to_f4(wi_w, fabs(dot(wi_w, surf.ng)));
   st->beta = f3_to_f4(beta, A);
-  st->mis = make_float4(r1, p_l0, spec1 ? 1.0f : 0.0f, point_light ? 1.0f : 0.0f);
+  st->mis = make_float4(r1, p_l0, spec1 ? 1.0f : 0.0f, st->mis.w);
   st->depth = n;
   return rec;
 }

@@ -126,8 +126,11 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
           light_sample(sc, sampler_get(smp, dim + 0u), sampler_get(smp, dim + 1u), sampler_get(smp, dim + 2u));
       float3 to = ls.p - surf.p;
       float dist2 = dot(to, to);
-      float dist = sqrt(dist2);
-      float3 wi_w = to * (1.0f / dist);
+      float3 wi_w = to * (1.0f / sqrt(dist2));
+      if (ls.directional) {
+        wi_w = -ls.n;
+        dist2 = 1.0f; /* irradiance does not fall off with distance */
+      }
       float cos_l = light_cos(ls, -wi_w);
       float cos_x = dot(wi_w, surf.ng);
       if (cos_l > 0.0f && cos_x > 0.0f) {
@@ -136,10 +139,15 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
         if (!f3_is_zero(f)) {
           float pdf_l = pdf_area_to_solid_angle(ls.pdf_area, dist2, cos_l);
           float3 org = offset_origin(surf.p, surf.ng, wi_w, sc->epsilon);
-          float3 tgt = ls.delta ? ls.p : offset_origin(ls.p, ls.n, -wi_w, sc->epsilon);
-          float3 seg = tgt - org;
-          float seg_len = sqrt(dot(seg, seg));
-          if (!scene_occluded(sc, org, seg * (1.0f / seg_len), seg_len)) {
+          float3 sdir = wi_w;
+          float seg_len = RF_INF; /* a directional light: unblocked to infinity */
+          if (!ls.directional) {
+            float3 tgt = ls.delta ? ls.p : offset_origin(ls.p, ls.n, -wi_w, sc->epsilon);
+            float3 seg = tgt - org;
+            seg_len = sqrt(dot(seg, seg));
+            sdir = seg * (1.0f / seg_len);
+          }
+          if (!scene_occluded(sc, org, sdir, seg_len)) {
             float pa_pb = ls.delta ? 0.0f : bsdf_pdf(m, wo, wi) / pdf_l; /* no ray hits a point */
             float pc_pb = 0.0f;
             if (with_lt) {

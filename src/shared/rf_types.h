@@ -48,8 +48,10 @@ typedef struct {
 } RfMaterial;
 
 /* An emitter, chosen by power: an emitting triangle with uniform radiance on its front side
-   (tri >= 0), or a point or spot light at `position` (tri = -1, radiance holds the intensity).
-   A point light is a spot light whose cone is the whole sphere. */
+   (tri >= 0), a point or spot light at `position` (tri = -1, radiance holds the intensity; a
+   point light is a spot light whose cone is the whole sphere), or a directional light
+   (tri = -2: position.xyz is the direction of travel, radiance the irradiance, spot_axis the
+   scene's bounding sphere). */
 typedef struct {
   float4 radiance;
   float4 position;
@@ -95,7 +97,7 @@ typedef struct {
   float4 o;    /* xyz: origin of the next ray; w: solid-angle pdf (or delta lobe probability) of its direction */
   float4 d;    /* xyz: its direction; w: |cos| of that direction at y_n's geometric normal */
   float4 beta; /* xyz: throughput; w: MIS running ratio A_n (docs/estimators.md, "IBPT") */
-  float4 mis;  /* x: r(y_1); y: area pdf of light sampling at y_0; z: 1 if y_1 is specular; w: 1 for a point light */
+  float4 mis;  /* x: r(y_1); y: area pdf of light sampling at y_0; z: 1 if y_1 is specular; w: 1 point/spot, 2 directional */
   rf_u64 index;
   int depth;
   int alive;
