@@ -15,7 +15,7 @@ import time
 
 import mitsuba as mi
 
-SCENES = ["cbox", "mirror", "meshes", "rough", "point", "spot", "sun"]
+SCENES = ["cbox", "mirror", "meshes", "rough", "point", "spot", "sun", "dof"]
 REFERENCE_SPP = 4096
 
 

@@ -116,7 +116,8 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
       {"unknown_property_element", "<shape type=\"cube\">\n<color name=\"c\" value=\"1\"/> <!--X-->\n</shape>",
        "unknown element inside <shape>"},
       {"twosided_empty", "<bsdf type=\"twosided\" id=\"b\"/> <!--X-->", "exactly one nested"},
-      {"thinlens", "<sensor type=\"thinlens\"/> <!--X-->", "unsupported sensor"},
+      {"thinlens", "<sensor type=\"thinlens\"/> <!--X-->", "needs aperture_radius and focus_distance"},
+      {"sensor_type", "<sensor type=\"irradiancemeter\"/> <!--X-->", "unsupported sensor"},
       {"film_size",
        "<sensor type=\"perspective\"><film type=\"hdrfilm\"> <!--X-->\n<integer name=\"width\" "
        "value=\"0\"/>\n</film></sensor>",
@@ -129,7 +130,7 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
   for (const BadScene& c : cases) {
     // The "two sensors" and "thinlens"/"rfilter"/"film" cases bring their own sensor.
     std::string n = c.name;
-    bool own_sensor = n == "thinlens" || n == "rfilter" || n == "film_size";
+    bool own_sensor = n == "thinlens" || n == "sensor_type" || n == "rfilter" || n == "film_size";
     std::string text = scene_with(c.body, !own_sensor);
     std::string path = write_temp(c.name, text);
     int line = marker_line(text);
@@ -197,7 +198,6 @@ Reference read_exr(const std::string& path) {
   return r;
 }
 
-constexpr int kParityBlock = 8;
 constexpr int kReferenceSpp = 4096;  // scripts/render_mitsuba_refs.py, kept in refs.json
 
 }  // namespace
@@ -212,6 +212,7 @@ constexpr int kReferenceSpp = 4096;  // scripts/render_mitsuba_refs.py, kept in 
 struct ParityCase {
   const char* scene;
   std::vector<const char*> integrators;
+  int block = 8;  // pixels per block side (dof: 4, so that blur shows)
 };
 void PrintTo(const ParityCase& c, std::ostream* os) { *os << c.scene; }
 class Parity : public ::testing::TestWithParam<ParityCase> {};
@@ -219,6 +220,7 @@ class Parity : public ::testing::TestWithParam<ParityCase> {};
 TEST_P(Parity, MatchesMitsuba) {
   const std::string dir = std::string(RF_SOURCE_DIR) + "/tests/";
   const ParityCase& c = GetParam();
+  const int kParityBlock = c.block;
   {
     Reference ref = read_exr(dir + "data/mitsuba/" + c.scene + ".exr");
     Scene scene = load_mitsuba_xml(dir + "scenes/" + c.scene + ".xml");
@@ -267,11 +269,10 @@ TEST_P(Parity, MatchesMitsuba) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(SceneFiles, Parity,
-                         ::testing::Values(ParityCase{"cbox", {"pt", "ibpt"}}, ParityCase{"mirror", {"pt", "ibpt"}},
-                                           ParityCase{"meshes", {"pt", "lt", "ibpt"}},
-                                           ParityCase{"rough", {"pt", "lt", "ibpt"}},
-                                           ParityCase{"point", {"pt", "lt", "ibpt"}},
-                                           ParityCase{"spot", {"pt", "lt", "ibpt"}},
-                                           ParityCase{"sun", {"pt", "lt", "ibpt"}}),
-                         [](const ::testing::TestParamInfo<ParityCase>& i) { return std::string(i.param.scene); });
+INSTANTIATE_TEST_SUITE_P(
+    SceneFiles, Parity,
+    ::testing::Values(ParityCase{"cbox", {"pt", "ibpt"}}, ParityCase{"mirror", {"pt", "ibpt"}},
+                      ParityCase{"meshes", {"pt", "lt", "ibpt"}}, ParityCase{"rough", {"pt", "lt", "ibpt"}},
+                      ParityCase{"point", {"pt", "lt", "ibpt"}}, ParityCase{"spot", {"pt", "lt", "ibpt"}},
+                      ParityCase{"sun", {"pt", "lt", "ibpt"}}, ParityCase{"dof", {"pt", "lt", "ibpt"}, 4}),
+    [](const ::testing::TestParamInfo<ParityCase>& i) { return std::string(i.param.scene); });

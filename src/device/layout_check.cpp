@@ -11,6 +11,6 @@ static_assert(sizeof(RfMaterial) == 64 && offsetof(RfMaterial, alpha) == 28 && o
               offsetof(RfMaterial, type) == 16 && offsetof(RfMaterial, ior) == 20 &&
               offsetof(RfMaterial, two_sided) == 24);
 static_assert(sizeof(RfLight) == 80 && offsetof(RfLight, tri) == 64 && offsetof(RfLight, cdf) == 76);
-static_assert(sizeof(RfCamera) == 80 && offsetof(RfCamera, tan_x) == 64 && offsetof(RfCamera, height) == 76);
+static_assert(sizeof(RfCamera) == 96 && offsetof(RfCamera, tan_x) == 64 && offsetof(RfCamera, height) == 76);
 static_assert(sizeof(RfBatchParams) == 48 && offsetof(RfBatchParams, count) == 8 &&
               offsetof(RfBatchParams, scene_epsilon) == 36);

@@ -24,8 +24,9 @@ __kernel void pt_trace(__global const RfBvhNode* nodes, __global const RfTriangl
   ulong index = bp.index_base + local_index;
   float2 pos = image_position(index, bp.seed, bp.random_image, cam.width, cam.height);
   RfSampler smp = sampler_make(index, bp.seed, RF_PT_FIRST_DIM);
-  float3 d = camera_direction(cam, pos.x, pos.y);
-  float3 L = pt_radiance(&sc, cam, f4_xyz(cam.pos), d, &smp, bp.max_depth, bp.rr_depth, bp.mis);
+  float3 lens = camera_lens_point(cam, sampler_get(&smp, 2u), sampler_get(&smp, 3u));
+  float3 d = camera_ray_direction(cam, pos.x, pos.y, lens);
+  float3 L = pt_radiance(&sc, cam, lens, d, &smp, bp.max_depth, bp.rr_depth, bp.mis);
   if (L.x == 0.0f && L.y == 0.0f && L.z == 0.0f)
     records[j] = record_empty();
   else

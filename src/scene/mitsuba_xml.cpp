@@ -561,7 +561,8 @@ class Loader {
   }
 
   void sensor(Object& s) {
-    if (s.type != "perspective") fail(s, "unsupported sensor (supported: perspective)");
+    if (s.type != "perspective" && s.type != "thinlens")
+      fail(s, "unsupported sensor (supported: perspective, thinlens)");
     check_children(s, {"film", "sampler"});
     CameraDesc& c = m_scene.camera;
     c.fov_degrees = get_float(s, "fov", 39.3077f);
@@ -577,6 +578,15 @@ class Loader {
     c.up = up;
     // A mirroring to_world turns Mitsuba's left vector into our right one.
     c.mirror = dotv(left, crossv(up, fwd)) < 0;
+    if (s.type == "thinlens") {
+      // Required here: a thin lens without them would not be the camera the file means.
+      if (!s.props.count("aperture_radius") || !s.props.count("focus_distance"))
+        fail(s, "a thinlens sensor needs aperture_radius and focus_distance");
+      c.lens_radius = get_float(s, "aperture_radius", 0.0f);
+      c.focus_distance = get_float(s, "focus_distance", 1.0f);
+      if (!(c.lens_radius >= 0.0f)) fail(s, "aperture_radius must not be negative");
+      if (!(c.focus_distance > 0.0f)) fail(s, "focus_distance must be positive");
+    }
     for (auto& f : children_of(s, "film")) film(*f);
     for (auto& sm : children_of(s, "sampler")) sampler(*sm);
     check_used(s);

@@ -183,6 +183,8 @@ RfCamera make_camera(const CameraDesc& desc, int width, int height) {
     c.tan_x = t;
   c.tan_y = c.tan_x * h_ / w_;
   if (desc.mirror) c.u = f3_to_f4(-u, 0.0f);
+  c.lens_radius = desc.lens_radius;
+  c.focus_distance = desc.focus_distance;
   c.width = width;
   c.height = height;
   return c;

@@ -48,9 +48,11 @@ struct CameraDesc {
   Vec3 eye{0, 0, 5};
   Vec3 target{0, 0, 0};
   Vec3 up{0, 1, 0};
-  float fov_degrees = 40.0f;   // field of view along fov_axis
-  std::string fov_axis = "x";  // Mitsuba's: x, y, diagonal, smaller, larger
-  bool mirror = false;         // a mirroring sensor transform flips the image horizontally
+  float fov_degrees = 40.0f;    // field of view along fov_axis
+  std::string fov_axis = "x";   // Mitsuba's: x, y, diagonal, smaller, larger
+  bool mirror = false;          // a mirroring sensor transform flips the image horizontally
+  float lens_radius = 0.0f;     // thin lens aperture radius (0: a pinhole)
+  float focus_distance = 1.0f;  // thin lens: distance of the plane in focus
 };
 
 // What a scene file asks of the render (the command line overrides each).

@@ -9,6 +9,7 @@
 #ifndef RF_CAMERA_H
 #define RF_CAMERA_H
 #include "rf_math.h"
+#include "rf_sampling.h"
 #include "rf_types.h"
 
 /* Primary ray direction (unit) through film position (px, py) in pixels, y down. */
@@ -19,6 +20,23 @@ RF_FN float3 camera_direction(RfCamera c, float px, float py) {
 }
 
 RF_FN float camera_plane_area(RfCamera c) { return 4.0f * c.tan_x * c.tan_y; }
+
+/* A point on the lens (uniform on the aperture disk, concentric mapping as Mitsuba's
+   thinlens); the camera position for a pinhole. */
+RF_FN float3 camera_lens_point(RfCamera c, float u1, float u2) {
+  if (c.lens_radius <= 0.0f) return f4_xyz(c.pos);
+  float2 d = sample_concentric_disk(u1, u2);
+  return f4_xyz(c.pos) + f4_xyz(c.u) * (d.x * c.lens_radius) + f4_xyz(c.v) * (d.y * c.lens_radius);
+}
+
+/* The primary ray through film position (px, py) from lens point `lens`: toward the point that
+   the pinhole direction reaches on the plane in focus. */
+RF_FN float3 camera_ray_direction(RfCamera c, float px, float py, float3 lens) {
+  float3 d = camera_direction(c, px, py);
+  if (c.lens_radius <= 0.0f) return d;
+  float3 focus = f4_xyz(c.pos) + d * (c.focus_distance / dot(d, f4_xyz(c.w)));
+  return f3_normalize(focus - lens);
+}
 
 /* Solid-angle pdf of the primary direction with cosine cos_cam to the view axis (positions
    uniform over the image plane): 1 / (A cos^3). */
@@ -36,20 +54,28 @@ typedef struct {
   float we;      /* importance We = 1 / (A cos^4) */
 } RfCameraConnection;
 
-RF_FN RfCameraConnection camera_connect(RfCamera c, float3 p) {
+/* Connects scene point p to lens point `lens` (camera_lens_point). For a thin lens the pixel is
+   where the ray from the lens point through p crosses the plane in focus, seen from the lens
+   centre; importance per lens point is the pinhole's (the 1 / lens area of We cancels the lens
+   point's pdf). */
+RF_FN RfCameraConnection camera_connect(RfCamera c, float3 p, float3 lens) {
   RfCameraConnection k;
   k.valid = 0;
   k.px = 0u;
   k.py = 0u;
-  float3 v = p - f4_xyz(c.pos);
+  float3 v = p - lens;
   k.dist = f3_length(v);
   float3 d = v * (1.0f / k.dist);
   k.dir = -d;
   k.cos_cam = dot(d, f4_xyz(c.w));
   k.we = 0.0f;
   if (!(k.cos_cam > 1e-6f)) return k;
-  float sx = dot(d, f4_xyz(c.u)) / k.cos_cam / c.tan_x; /* in [-1, 1] inside the image */
-  float sy = dot(d, f4_xyz(c.v)) / k.cos_cam / c.tan_y;
+  float3 q = d; /* the direction from the lens centre that images p */
+  if (c.lens_radius > 0.0f) q = lens + d * (c.focus_distance / k.cos_cam) - f4_xyz(c.pos);
+  float qz = dot(q, f4_xyz(c.w));
+  if (!(qz > 0.0f)) return k;
+  float sx = dot(q, f4_xyz(c.u)) / qz / c.tan_x; /* in [-1, 1] inside the image */
+  float sy = dot(q, f4_xyz(c.v)) / qz / c.tan_y;
   float fx = (sx + 1.0f) * 0.5f * (float)c.width;
   float fy = (1.0f - sy) * 0.5f * (float)c.height;
   if (!(fx >= 0.0f && fx < (float)c.width && fy >= 0.0f && fy < (float)c.height)) return k;

@@ -9,8 +9,8 @@
  * whole image (rf_camera.h), so the film's W H / N (N = light paths) gives pixel radiance.
  * With `mis` the record is weighted against the camera-side strategies of IBPT.
  *
- * Dimensions: 0 emitter, 1-2 point, 3-4 direction; then 4 per vertex n >= 1 from
- * RF_LT_FIRST_BOUNCE_DIM: lobe, direction (2), Russian roulette.
+ * Dimensions: 0 emitter, 1-2 point, 3-4 direction, 5-6 lens point; then 6 per vertex n >= 1
+ * from RF_LT_FIRST_BOUNCE_DIM: lobe, direction (2), Russian roulette, lens point (2).
  */
 #ifndef RF_LT_H
 #define RF_LT_H
@@ -18,8 +18,9 @@
 #include "rf_pt.h"
 #include "rf_record.h"
 
-#define RF_LT_FIRST_BOUNCE_DIM 5u
-#define RF_LT_DIMS_PER_BOUNCE 4u
+#define RF_LT_LENS_DIM 5u /* 5-6: the lens point of the emitter's connection */
+#define RF_LT_FIRST_BOUNCE_DIM 7u
+#define RF_LT_DIMS_PER_BOUNCE 6u /* lobe, direction (2), roulette, lens point (2) */
 /* Light paths use their own scramble so that they do not replay the camera paths' points. */
 #define RF_LT_SEED_SALT 0x4c54u
 
@@ -48,11 +49,12 @@ RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint se
   /* The emitter point itself, connected to the camera: a path of one segment. */
   /* A point light seen directly would put its whole image in one pixel; camera paths can never
      see it, and Mitsuba shows none: point lights are invisible to the camera, as there. */
-  RfCameraConnection cc = camera_connect(cam, ls.p);
+  float3 lens0 = camera_lens_point(cam, sampler_get(&smp, RF_LT_LENS_DIM), sampler_get(&smp, RF_LT_LENS_DIM + 1u));
+  RfCameraConnection cc = camera_connect(cam, ls.p, lens0);
   float cos_l = light_cos(ls, cc.dir);
   if (cc.valid && cos_l > 0.0f && !ls.delta) {
     float3 org = ls.delta ? ls.p : offset_origin(ls.p, ls.n, cc.dir, sc->epsilon);
-    float3 seg = f4_xyz(cam.pos) - org;
+    float3 seg = lens0 - org;
     float len = f3_length(seg);
     if (!scene_occluded(sc, org, seg * (1.0f / len), len)) {
       float g = cos_l * cc.cos_cam / (cc.dist * cc.dist);
@@ -130,14 +132,17 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
   float3 wl = frame_to_local(fr, wl_w);
 
   /* Connect to the camera: a path of n + 1 segments. */
+  RfSampler smp = sampler_make(st->index, seed ^ RF_LT_SEED_SALT, 0u);
+  uint dim = RF_LT_FIRST_BOUNCE_DIM + RF_LT_DIMS_PER_BOUNCE * (uint)(n - 1);
   if (!delta && n + 1 <= max_depth) {
-    RfCameraConnection cc = camera_connect(cam, surf.p);
+    float3 lens = camera_lens_point(cam, sampler_get(&smp, dim + 4u), sampler_get(&smp, dim + 5u));
+    RfCameraConnection cc = camera_connect(cam, surf.p, lens);
     if (cc.valid && dot(cc.dir, surf.ng) > 0.0f) {
       float3 wc = frame_to_local(fr, cc.dir);
       float3 f = bsdf_eval(m, wl, wc) * shading_correction(wl_w, cc.dir, surf.ng, surf.ns);
       if (!f3_is_zero(f)) {
         float3 org = offset_origin(surf.p, surf.ng, cc.dir, sc->epsilon);
-        float3 seg = f4_xyz(cam.pos) - org;
+        float3 seg = lens - org;
         float len = f3_length(seg);
         if (!scene_occluded(sc, org, seg * (1.0f / len), len)) {
           float3 c = beta * f * (cc.we * cc.cos_cam / (cc.dist * cc.dist));
@@ -166,8 +171,6 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
     st->alive = 0;
     return rec;
   }
-  RfSampler smp = sampler_make(st->index, seed ^ RF_LT_SEED_SALT, 0u);
-  uint dim = RF_LT_FIRST_BOUNCE_DIM + RF_LT_DIMS_PER_BOUNCE * (uint)(n - 1);
   RfBsdfSample bs = bsdf_sample(m, wl, sampler_get(&smp, dim), sampler_get(&smp, dim + 1u), sampler_get(&smp, dim + 2u),
                                 RF_IMPORTANCE);
   float3 wi_w = frame_to_world(fr, bs.wi);

@@ -17,7 +17,7 @@
 #include "rf_sobol.h"
 
 #define RF_PT_DIMS_PER_BOUNCE 7u
-#define RF_PT_FIRST_DIM 2u
+#define RF_PT_FIRST_DIM 4u /* after the image position (0-1) and the lens point (2-3) */
 
 typedef struct {
   float3 p;        /* hit point */

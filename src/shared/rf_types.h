@@ -63,7 +63,7 @@ typedef struct {
   float cdf;        /* inclusive cumulative selection probability */
 } RfLight;
 
-/* Pinhole camera. A film position (x, y) in pixels maps to the direction
+/* Pinhole or thin-lens camera. A film position (x, y) in pixels maps to the pinhole direction
    w + (2x/W - 1) * tan_x * u + (1 - 2y/H) * tan_y * v. */
 typedef struct {
   float4 pos;
@@ -74,6 +74,10 @@ typedef struct {
   float tan_y;
   int width;
   int height;
+  float lens_radius;    /* thin lens aperture radius; 0: a pinhole */
+  float focus_distance; /* thin lens: distance of the plane in focus, along w */
+  int pad0;
+  int pad1;
 } RfCamera;
 
 /* Per-batch parameters of the camera-sample kernels. */
