@@ -234,7 +234,7 @@ int main(int argc, char** argv) {
                      "Samples per pixel, on average over the image (default 16); lt: light paths per pixel; ibpt: "
                      "one camera and one light path each");
   render->add_option("--samples", a.samples, "Total samples (paths) over the whole image (instead of --spp)");
-  render->add_option("--res", a.res, "Image size WxH, 1..65535 each (default 512x512)");
+  render->add_option("--res", a.res, "Image size WxH, 1..65535 each (default: the scene file's film, else 512x512)");
   render->add_option("--max-depth", a.max_depth, "Maximum path segments (1 = emitters seen directly)")
       ->capture_default_str();
   render->add_option("--rr-depth", a.rr_depth, "Russian roulette from this depth on (default: off)");
