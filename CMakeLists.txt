@@ -18,6 +18,7 @@ endif()
 find_package(OpenCL REQUIRED)
 find_package(OpenEXR REQUIRED CONFIG)
 find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 find_package(tinyxml2 REQUIRED CONFIG)
@@ -43,6 +44,7 @@ add_library(rayfilm_core STATIC
   src/scene/bvh.cpp
   src/scene/builtin.cpp
   src/scene/mitsuba_xml.cpp
+  src/scene/image_io.cpp
   src/film/film.cpp
   src/film/output.cpp
   src/render/device_scene.cpp
@@ -53,7 +55,7 @@ add_library(rayfilm_core STATIC
   ${RF_EMBEDDED})
 target_include_directories(rayfilm_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(rayfilm_core PUBLIC CL_TARGET_OPENCL_VERSION=120)
-target_link_libraries(rayfilm_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXR PNG::PNG Threads::Threads tinyxml2::tinyxml2
+target_link_libraries(rayfilm_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXR PNG::PNG JPEG::JPEG Threads::Threads tinyxml2::tinyxml2
                                           assimp::assimp)
 
 add_executable(rayfilm src/app/main.cpp)

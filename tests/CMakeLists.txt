@@ -22,3 +22,7 @@ target_include_directories(sobol_dump PRIVATE ${CMAKE_SOURCE_DIR}/src)
 add_test(NAME Sobol.EqualsScipyJoeKuo COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_sobol_scipy.py $<TARGET_FILE:sobol_dump>)
 add_test(NAME Cli.BadInputAndOutputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rayfilm>)
 set_tests_properties(Cli.BadInputAndOutputs PROPERTIES TIMEOUT 600)
+
+# Writes the teapot mesh of the teapot parity scene (scripts/render_mitsuba_refs.py).
+add_executable(teapot_ply teapot_ply.cpp)
+target_link_libraries(teapot_ply PRIVATE rayfilm_core)

@@ -62,9 +62,11 @@ inline Chi2Result chi2_test(const DirSampler& sample, const DirPdf& pdf, int sam
   std::vector<double> observed(nb, 0.0), expected(nb, 0.0);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  // Bins are laid out about the x axis (the binning pole), so that lobes about the shading
+  // normal, which are the narrowest, do not fall on a pole where bins are thin slivers.
   auto bin_of = [&](float3 d) {
-    int ti = std::min(theta_bins - 1, static_cast<int>((d.z + 1.0f) * 0.5f * theta_bins));
-    float phi = std::atan2(d.y, d.x);
+    int ti = std::min(theta_bins - 1, static_cast<int>((d.x + 1.0f) * 0.5f * theta_bins));
+    float phi = std::atan2(d.z, d.y);
     if (phi < 0) phi += 2.0f * RF_PI;
     int pi = std::min(phi_bins - 1, static_cast<int>(phi / (2.0f * RF_PI) * phi_bins));
     return ti * phi_bins + pi;
@@ -74,8 +76,9 @@ inline Chi2Result chi2_test(const DirSampler& sample, const DirPdf& pdf, int sam
     if (sample(U(rng), U(rng), d)) observed[bin_of(d)] += 1.0;
   }
   // Bins are uniform in cos(theta) and phi, so each has solid angle 4 pi / nb; integrate the
-  // pdf over it with a 16x16 midpoint rule.
-  const int sub = 16;
+  // pdf over it with a 48x48 midpoint rule (fine enough for lobes narrower than a bin, such as
+  // refraction through a slightly rough interface near the pole).
+  const int sub = 48;
   for (int ti = 0; ti < theta_bins; ++ti)
     for (int pi = 0; pi < phi_bins; ++pi) {
       double acc = 0;
@@ -84,8 +87,8 @@ inline Chi2Result chi2_test(const DirSampler& sample, const DirPdf& pdf, int sam
           double z = -1.0 + 2.0 * (ti + (a + 0.5) / sub) / theta_bins;
           double phi = 2.0 * RF_PI * (pi + (b + 0.5) / sub) / phi_bins;
           double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-          acc += pdf(make_float3(static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)),
-                                 static_cast<float>(z)));
+          acc += pdf(make_float3(static_cast<float>(z), static_cast<float>(r * std::cos(phi)),
+                                 static_cast<float>(r * std::sin(phi))));
         }
       expected[ti * phi_bins + pi] = acc / (sub * sub) * (4.0 * RF_PI / nb) * samples;
     }

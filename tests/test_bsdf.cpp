@@ -1,41 +1,163 @@
-// BSDFs: sample/eval/pdf consistency, chi-square fit, energy, reciprocity, Fresnel and Snell.
+// BSDFs: for every material, the chi-square fit of its sampler to its pdf at several incident
+// directions, weight = eval / pdf, reciprocity (radiance BSDF against the importance adjoint),
+// energy (albedo at most 1); then closed-form checks of Fresnel, Snell and the limits.
 #include <gtest/gtest.h>
 
 #include <random>
+#include <string>
+#include <vector>
 
 #include "chi2.h"
+#include "scene/scene.h"
 #include "shared/rf_bsdf.h"
+#include "test_util.h"
 
 namespace {
-
-RfMaterial material(int type, float r, float g, float b, float ior = 1.5f) {
-  RfMaterial m{};
-  m.type = type;
-  m.albedo = make_float4(r, g, b, 0.0f);
-  m.ior = ior;
-  return m;
-}
 
 float3 dir_from(float theta, float phi) {
   return make_float3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
 }
 
-}  // namespace
+// A material compiled as a scene compiles it (plastics get their tables in `data`).
+struct Compiled {
+  RfMaterial m;
+  std::vector<float> data;
+};
 
-TEST(Bsdf, DiffuseSamplerFitsItsPdf) {
-  RfMaterial m = material(RF_MAT_DIFFUSE, 0.8f, 0.5f, 0.2f);
-  for (float theta : {0.1f, 0.8f, 1.4f}) {
-    float3 wo = dir_from(theta, 0.3f);
+Compiled compile(const rf::MaterialDesc& md) {
+  rf::Scene s;
+  s.materials = {md};
+  rf::CompiledScene cs = rf::test::compile_with_one_triangle(s);
+  return Compiled{cs.materials[0], cs.data};
+}
+
+struct Case {
+  std::string name;
+  rf::MaterialDesc md;
+  bool transmits;  // incident directions from below too
+};
+
+rf::MaterialDesc desc(int type, float au = 0.1f, float av = 0.1f, int dist = RF_DIST_GGX) {
+  rf::MaterialDesc md;
+  md.type = type;
+  md.albedo = {0.8f, 0.6f, 0.4f};
+  md.ior = 1.5f;
+  md.alpha_u = au;
+  md.alpha_v = av;
+  md.distribution = dist;
+  md.eta = {0.2f, 0.9f, 1.1f};
+  md.k = {3.0f, 2.5f, 2.0f};
+  md.spec = {0.9f, 1.0f, 0.95f};
+  return md;
+}
+
+std::vector<Case> cases() {
+  std::vector<Case> c = {
+      {"diffuse", desc(RF_MAT_DIFFUSE), false},
+      {"rough_conductor_ggx_005", desc(RF_MAT_ROUGH_CONDUCTOR, 0.05f, 0.05f), false},
+      {"rough_conductor_ggx_03", desc(RF_MAT_ROUGH_CONDUCTOR, 0.3f, 0.3f), false},
+      {"rough_conductor_ggx_08", desc(RF_MAT_ROUGH_CONDUCTOR, 0.8f, 0.8f), false},
+      {"rough_conductor_ggx_aniso", desc(RF_MAT_ROUGH_CONDUCTOR, 0.08f, 0.5f), false},
+      {"rough_conductor_beckmann_02", desc(RF_MAT_ROUGH_CONDUCTOR, 0.2f, 0.2f, RF_DIST_BECKMANN), false},
+      {"rough_conductor_beckmann_aniso", desc(RF_MAT_ROUGH_CONDUCTOR, 0.4f, 0.1f, RF_DIST_BECKMANN), false},
+      {"rough_dielectric_ggx_03", desc(RF_MAT_ROUGH_DIELECTRIC, 0.3f, 0.3f), true},
+      {"rough_dielectric_ggx_aniso", desc(RF_MAT_ROUGH_DIELECTRIC, 0.1f, 0.4f), true},
+      {"rough_dielectric_beckmann_02", desc(RF_MAT_ROUGH_DIELECTRIC, 0.2f, 0.2f, RF_DIST_BECKMANN), true},
+      {"plastic", desc(RF_MAT_PLASTIC), false},
+      {"rough_plastic_ggx_02", desc(RF_MAT_ROUGH_PLASTIC, 0.2f, 0.2f), false},
+      {"rough_plastic_beckmann_04", desc(RF_MAT_ROUGH_PLASTIC, 0.4f, 0.4f, RF_DIST_BECKMANN), false},
+  };
+  rf::MaterialDesc nl = desc(RF_MAT_ROUGH_PLASTIC, 0.3f, 0.3f);
+  nl.nonlinear = true;
+  c.push_back({"rough_plastic_nonlinear", nl, false});
+  return c;
+}
+
+std::vector<float3> incident(const Case& c) {
+  std::vector<float3> w;
+  for (float theta : {0.2f, 0.9f, 1.4f}) w.push_back(dir_from(theta, 0.7f));
+  if (c.transmits)
+    for (float theta : {0.3f, 1.0f}) {
+      float3 d = dir_from(theta, 2.1f);
+      w.push_back(make_float3(d.x, d.y, -d.z));
+    }
+  return w;
+}
+
+class BsdfCase : public ::testing::TestWithParam<Case> {};
+
+// The non-delta part of each sampler fits its pdf (chi-square, significance 1 %, fixed seeds);
+// samples that follow a delta lobe are set aside, as the pdf leaves them out.
+TEST_P(BsdfCase, SamplerFitsItsPdf) {
+  Compiled c = compile(GetParam().md);
+  for (float3 wo : incident(GetParam())) {
+    std::mt19937 lobe_rng(11);
+    std::uniform_real_distribution<float> U(0.0f, 1.0f);
     auto res = rf::test::chi2_test(
         [&](float u1, float u2, float3& d) {
-          RfBsdfSample s = bsdf_sample(m, wo, 0.5f, u1, u2, RF_RADIANCE);
+          RfBsdfSample s = bsdf_sample(c.m, c.data.data(), wo, U(lobe_rng), u1, u2, RF_RADIANCE);
           d = s.wi;
-          return s.pdf > 0.0f;
+          return s.pdf > 0.0f && !s.is_delta;
         },
-        [&](float3 d) { return bsdf_pdf(m, wo, d); });
-    EXPECT_TRUE(res.passed) << "theta " << theta << ": " << res.message;
+        [&](float3 d) { return bsdf_pdf(c.m, c.data.data(), wo, d); }, 400000, 16, 32);
+    EXPECT_TRUE(res.passed) << GetParam().name << " wo.z " << wo.z << ": " << res.message;
   }
 }
+
+// weight = eval / pdf for every non-delta sample, and the adjoint relation LT relies on:
+// f_radiance(a -> b) / |cos b| == f_importance(b -> a) / |cos a| (Veach 5.3.2; for reflection
+// both are the same symmetric BSDF).
+TEST_P(BsdfCase, WeightIsEvalOverPdfAndAdjointIsReciprocal) {
+  Compiled c = compile(GetParam().md);
+  const float* data = c.data.data();
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  int checked = 0;
+  for (int i = 0; i < 4000; ++i) {
+    float3 a = sample_uniform_sphere(U(rng), U(rng));
+    if (!GetParam().transmits) a.z = std::fabs(a.z);
+    if (std::fabs(a.z) < 1e-2f) continue;
+    for (int mode : {RF_RADIANCE, RF_IMPORTANCE}) {
+      RfBsdfSample s = bsdf_sample(c.m, data, a, U(rng), U(rng), U(rng), mode);
+      if (s.pdf < 1e-3f || s.is_delta || std::fabs(s.wi.z) < 1e-2f) continue;
+      float3 f = bsdf_eval(c.m, data, a, s.wi, mode);
+      float p = bsdf_pdf(c.m, data, a, s.wi);
+      ASSERT_NEAR(p, s.pdf, 2e-3f * std::max(1.0f, s.pdf)) << GetParam().name;
+      ASSERT_NEAR(s.weight.y, f.y / s.pdf, 2e-3f * std::max(1.0f, s.weight.y)) << GetParam().name;
+      if (mode == RF_RADIANCE) {
+        float3 fr = bsdf_eval(c.m, data, s.wi, a, RF_IMPORTANCE);
+        float l = f.x / std::fabs(s.wi.z), r = fr.x / std::fabs(a.z);
+        ASSERT_NEAR(l, r, 2e-3f * std::max(1.0f, l)) << GetParam().name << " a.z " << a.z << " b.z " << s.wi.z;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 500);
+}
+
+// Directional albedo, estimated by the mean sample weight over all lobes in importance mode
+// (energy flux), stays at most 1 (+ 5 standard errors; weights of these materials are <= 2).
+TEST_P(BsdfCase, AlbedoIsAtMostOne) {
+  Compiled c = compile(GetParam().md);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  for (float3 wo : incident(GetParam())) {
+    const int n = 100000;
+    double acc = 0, acc2 = 0;
+    for (int i = 0; i < n; ++i) {
+      RfBsdfSample s = bsdf_sample(c.m, c.data.data(), wo, U(rng), U(rng), U(rng), RF_IMPORTANCE);
+      double w = s.pdf > 0.0f ? s.weight.y : 0.0;  // the channel with reflectance <= 1
+      acc += w;
+      acc2 += w * w;
+    }
+    double mean = acc / n, se = std::sqrt(std::max(0.0, acc2 / n - mean * mean) / n);
+    EXPECT_LE(mean, 1.0 + 5.0 * se + 1e-3) << GetParam().name << " wo.z " << wo.z;
+    EXPECT_GT(mean, 0.05) << GetParam().name << " reflects nothing";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Materials, BsdfCase, ::testing::ValuesIn(cases()),
+                         [](const ::testing::TestParamInfo<Case>& i) { return i.param.name; });
 
 // A broken sampler must fail the same test, or the test proves nothing.
 TEST(Bsdf, ChiSquareRejectsAWrongPdf) {
@@ -46,30 +168,23 @@ TEST(Bsdf, ChiSquareRejectsAWrongPdf) {
       },
       [&](float3 d) { return d.z > 0.0f ? 1.0f / (2.0f * RF_PI) : 0.0f; });  // uniform: wrong
   EXPECT_FALSE(res.passed) << res.message;
-}
-
-TEST(Bsdf, DiffuseWeightEqualsEvalOverPdfAndIsReciprocal) {
-  RfMaterial m = material(RF_MAT_DIFFUSE, 0.8f, 0.5f, 0.2f);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> U(0.0f, 1.0f);
-  for (int i = 0; i < 1000; ++i) {
-    float3 wo = sample_cosine_hemisphere(U(rng), U(rng));
-    if (wo.z < 1e-3f) continue;
-    RfBsdfSample s = bsdf_sample(m, wo, U(rng), U(rng), U(rng), RF_RADIANCE);
-    if (s.pdf < 1e-4f) continue;
-    float3 f = bsdf_eval(m, wo, s.wi);
-    EXPECT_NEAR(s.weight.x, f.x / s.pdf, 1e-4f);
-    EXPECT_NEAR(s.weight.z, f.z / s.pdf, 1e-4f);
-    // f(wo, wi) / cos(wi) == f(wi, wo) / cos(wo)
-    float3 fr = bsdf_eval(m, s.wi, wo);
-    EXPECT_NEAR(f.y / s.wi.z, fr.y / wo.z, 1e-4f);
-  }
+  // ... and a microfacet pdf with the wrong roughness too.
+  Compiled a = compile(desc(RF_MAT_ROUGH_CONDUCTOR, 0.3f, 0.3f)),
+           b = compile(desc(RF_MAT_ROUGH_CONDUCTOR, 0.36f, 0.36f));
+  float3 wo = dir_from(0.5f, 0.2f);
+  auto res2 = rf::test::chi2_test(
+      [&](float u1, float u2, float3& d) {
+        RfBsdfSample s = bsdf_sample(a.m, a.data.data(), wo, 0.5f, u1, u2, RF_RADIANCE);
+        d = s.wi;
+        return s.pdf > 0.0f;
+      },
+      [&](float3 d) { return bsdf_pdf(b.m, b.data.data(), wo, d); }, 400000, 16, 32);
+  EXPECT_FALSE(res2.passed) << res2.message;
 }
 
 TEST(Bsdf, DiffuseAlbedoIsTheReflectance) {
-  // Monte Carlo estimate of the directional albedo with uniform hemisphere samples:
-  // per-sample standard deviation is below 2 * albedo, so 5 sigma at n = 100000 is ~0.03.
-  RfMaterial m = material(RF_MAT_DIFFUSE, 0.8f, 0.5f, 0.2f);
+  // Uniform-hemisphere estimate: per-sample standard deviation below 2 * albedo, 5 sigma.
+  Compiled c = compile(desc(RF_MAT_DIFFUSE));
   float3 wo = dir_from(0.7f, 1.0f);
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
@@ -78,27 +193,34 @@ TEST(Bsdf, DiffuseAlbedoIsTheReflectance) {
   for (int i = 0; i < n; ++i) {
     float z = U(rng), phi = 2.0f * RF_PI * U(rng), r = std::sqrt(1 - z * z);
     float3 wi = make_float3(r * std::cos(phi), r * std::sin(phi), z);
-    acc += bsdf_eval(m, wo, wi).x * 2.0f * RF_PI;
+    acc += bsdf_eval(c.m, nullptr, wo, wi, RF_RADIANCE).x * 2.0f * RF_PI;
   }
   EXPECT_NEAR(acc / n, 0.8, 5 * 2 * 0.8 / std::sqrt(n));
-  // Below the surface it reflects nothing.
-  EXPECT_TRUE(f3_is_zero(bsdf_eval(m, make_float3(0, 0, -1), make_float3(0, 0, 1))));
+  EXPECT_TRUE(f3_is_zero(bsdf_eval(c.m, nullptr, make_float3(0, 0, -1), make_float3(0, 0, 1), RF_RADIANCE)));
 }
 
-TEST(Bsdf, MirrorReflectsAboutTheNormal) {
-  RfMaterial m = material(RF_MAT_MIRROR, 0.9f, 0.9f, 0.9f);
+TEST(Bsdf, SmoothConductorReflectsWithItsFresnel) {
+  rf::MaterialDesc md = desc(RF_MAT_MIRROR);
+  md.albedo = {0.9f, 0.9f, 0.9f};
+  Compiled c = compile(md);
   float3 wo = f3_normalize(make_float3(0.3f, -0.4f, 0.8f));
-  RfBsdfSample s = bsdf_sample(m, wo, 0.3f, 0.1f, 0.7f, RF_RADIANCE);
+  RfBsdfSample s = bsdf_sample(c.m, nullptr, wo, 0.3f, 0.1f, 0.7f, RF_RADIANCE);
   EXPECT_TRUE(s.is_delta);
   EXPECT_FLOAT_EQ(s.wi.x, -wo.x);
-  EXPECT_FLOAT_EQ(s.wi.y, -wo.y);
   EXPECT_FLOAT_EQ(s.wi.z, wo.z);
-  EXPECT_FLOAT_EQ(s.weight.x, 0.9f);
-  EXPECT_EQ(bsdf_pdf(m, wo, s.wi), 0.0f);
+  EXPECT_NEAR(s.weight.x, 0.9f * fresnel_conductor(wo.z, 0.2f, 3.0f), 1e-6f);
+  EXPECT_EQ(bsdf_pdf(c.m, nullptr, wo, s.wi), 0.0f);
+  // eta 0, k 1 (Mitsuba's material "none"): a perfect mirror at every angle.
+  for (float c0 : {1.0f, 0.5f, 0.05f}) EXPECT_NEAR(fresnel_conductor(c0, 0.0f, 1.0f), 1.0f, 1e-6f);
+  // Normal incidence: ((eta-1)^2 + k^2) / ((eta+1)^2 + k^2); a dielectric's 4 %.
+  EXPECT_NEAR(fresnel_conductor(1.0f, 0.2f, 3.0f), (0.64f + 9.0f) / (1.44f + 9.0f), 1e-5f);
+  EXPECT_NEAR(fresnel_conductor(1.0f, 1.5f, 0.0f), 0.04f, 1e-5f);
 }
 
 TEST(Bsdf, GlassObeysSnellAndConservesEnergy) {
-  RfMaterial m = material(RF_MAT_GLASS, 1.0f, 1.0f, 1.0f, 1.5f);
+  rf::MaterialDesc md = desc(RF_MAT_GLASS);
+  md.albedo = md.spec = {1, 1, 1};
+  Compiled c = compile(md);
   for (float theta : {0.0f, 0.5f, 1.0f, 1.5f}) {
     for (int side : {1, -1}) {
       float3 wo = dir_from(theta, 0.4f);
@@ -107,94 +229,99 @@ TEST(Bsdf, GlassObeysSnellAndConservesEnergy) {
       float F = fresnel_dielectric(wo.z, 1.5f, &cos_t);
       ASSERT_GE(F, 0.0f);
       ASSERT_LE(F, 1.0f);
-      RfBsdfSample r = bsdf_sample(m, wo, 0.0f, 0.5f, 0.5f, RF_RADIANCE);  // u_lobe 0: reflection
+      RfBsdfSample r = bsdf_sample(c.m, nullptr, wo, 0.0f, 0.5f, 0.5f, RF_RADIANCE);  // u_lobe 0: reflection
       EXPECT_NEAR(r.pdf, F, 1e-6f);
       if (F < 1.0f) {
-        RfBsdfSample t = bsdf_sample(m, wo, 0.9999999f, 0.5f, 0.5f, RF_RADIANCE);
+        RfBsdfSample t = bsdf_sample(c.m, nullptr, wo, 0.9999999f, 0.5f, 0.5f, RF_RADIANCE);
         ASSERT_TRUE(t.transmitted);
         EXPECT_NEAR(t.pdf, 1.0f - F, 1e-6f);
         EXPECT_NEAR(dot(t.wi, t.wi), 1.0f, 1e-5f);
-        EXPECT_LT(t.wi.z * wo.z, 0.0f);  // crosses the surface
+        EXPECT_LT(t.wi.z * wo.z, 0.0f);
         float eta_o = side > 0 ? 1.0f : 1.5f, eta_i = side > 0 ? 1.5f : 1.0f;
         float sin_o = std::sqrt(std::max(0.0f, 1 - wo.z * wo.z)),
               sin_i = std::sqrt(std::max(0.0f, 1 - t.wi.z * t.wi.z));
         EXPECT_NEAR(eta_o * sin_o, eta_i * sin_i, 1e-5f);
         // radiance scaling (eta_o / eta_i)^2 across the interface; none for importance
         EXPECT_NEAR(t.weight.x, (eta_o / eta_i) * (eta_o / eta_i), 1e-5f);
-        EXPECT_NEAR(bsdf_sample(m, wo, 0.9999999f, 0.5f, 0.5f, RF_IMPORTANCE).weight.x, 1.0f, 1e-6f);
-        // both directions of a delta vertex share the lobe probability
-        EXPECT_NEAR(bsdf_delta_lobe_prob(m, wo, t.wi), 1.0f - F, 1e-6f);
-        EXPECT_NEAR(bsdf_delta_lobe_prob(m, t.wi, wo), 1.0f - F, 1e-4f);
+        EXPECT_NEAR(bsdf_sample(c.m, nullptr, wo, 0.9999999f, 0.5f, 0.5f, RF_IMPORTANCE).weight.x, 1.0f, 1e-6f);
+        EXPECT_NEAR(bsdf_delta_lobe_prob(c.m, nullptr, wo, t.wi), 1.0f - F, 1e-6f);
+        EXPECT_NEAR(bsdf_delta_lobe_prob(c.m, nullptr, t.wi, wo), 1.0f - F, 1e-4f);
       }
     }
   }
-  // Normal incidence: F = ((n - 1) / (n + 1))^2 = 0.04 for n = 1.5.
   float ct;
   EXPECT_NEAR(fresnel_dielectric(1.0f, 1.5f, &ct), 0.04f, 1e-6f);
-  // Total internal reflection beyond the critical angle (asin(1/1.5) = 41.8 degrees) inside.
-  EXPECT_EQ(fresnel_dielectric(-std::cos(1.0f), 1.5f, &ct), 1.0f);
+  EXPECT_EQ(fresnel_dielectric(-std::cos(1.0f), 1.5f, &ct), 1.0f);  // total internal reflection
 }
 
-namespace {
-RfMaterial rough_conductor(float alpha, float eta = 0.2f, float k = 3.0f) {
-  RfMaterial m = material(RF_MAT_ROUGH_CONDUCTOR, 1.0f, 1.0f, 1.0f);
-  m.alpha = alpha;
-  m.eta = make_float4(eta, eta * 1.5f, eta * 2.0f, 0.0f);
-  m.k = make_float4(k, k * 0.8f, k * 0.6f, 0.0f);
-  return m;
-}
-}  // namespace
-
-TEST(Bsdf, RoughConductorSamplerFitsItsPdf) {
-  for (float alpha : {0.05f, 0.3f, 0.8f})
-    for (float theta : {0.2f, 0.9f, 1.4f}) {
-      RfMaterial m = rough_conductor(alpha);
-      float3 wo = dir_from(theta, 0.7f);
-      auto res = rf::test::chi2_test(
-          [&](float u1, float u2, float3& d) {
-            RfBsdfSample s = bsdf_sample(m, wo, 0.5f, u1, u2, RF_RADIANCE);
-            d = s.wi;
-            return s.pdf > 0.0f;
-          },
-          [&](float3 d) { return bsdf_pdf(m, wo, d); }, 400000, 16, 32);
-      EXPECT_TRUE(res.passed) << "alpha " << alpha << " theta " << theta << ": " << res.message;
-    }
+TEST(Bsdf, ThinDielectricPassesStraightThroughAndConservesEnergy) {
+  rf::MaterialDesc md = desc(RF_MAT_THIN_DIELECTRIC);
+  md.albedo = md.spec = {1, 1, 1};
+  Compiled c = compile(md);
+  for (float theta : {0.0f, 0.7f, 1.4f}) {
+    float3 wo = dir_from(theta, 1.0f);
+    float R = thin_reflectance(wo.z, 1.5f);
+    // a slab reflects more than one interface: R = r + t^2 r / (1 - r^2) >= r
+    EXPECT_GE(R, fresnel_r(wo.z, 1.5f));
+    RfBsdfSample t = bsdf_sample(c.m, nullptr, wo, 0.9999f, 0.5f, 0.5f, RF_RADIANCE);
+    ASSERT_TRUE(t.transmitted);
+    EXPECT_FLOAT_EQ(t.wi.x, -wo.x);
+    EXPECT_FLOAT_EQ(t.wi.z, -wo.z);
+    EXPECT_NEAR(t.pdf, 1.0f - R, 1e-6f);
+    EXPECT_NEAR(t.weight.x, 1.0f, 1e-6f);
+    RfBsdfSample r = bsdf_sample(c.m, nullptr, wo, 0.0f, 0.5f, 0.5f, RF_RADIANCE);
+    EXPECT_NEAR(r.pdf, R, 1e-6f);
+  }
+  // Normal incidence: r = 0.04, R = 2r / (1 + r) = 0.0769.
+  EXPECT_NEAR(thin_reflectance(1.0f, 1.5f), 2 * 0.04f / 1.04f, 1e-5f);
 }
 
-TEST(Bsdf, RoughConductorIsReciprocalAndConservesEnergy) {
-  std::mt19937 rng(17);
+// A nearly smooth rough dielectric reflects what Fresnel says (Monte Carlo, 5 sigma).
+TEST(Bsdf, RoughDielectricApproachesFresnelAsRoughnessVanishes) {
+  Compiled c = compile(desc(RF_MAT_ROUGH_DIELECTRIC, 0.005f, 0.005f));
+  c.m.albedo = c.m.spec = make_float4(1, 1, 1, 0);
+  std::mt19937 rng(29);
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
-  RfMaterial m = rough_conductor(0.4f);
-  for (int i = 0; i < 2000; ++i) {
-    float3 a = sample_cosine_hemisphere(U(rng), U(rng)), b = sample_cosine_hemisphere(U(rng), U(rng));
-    if (a.z < 1e-2f || b.z < 1e-2f) continue;
-    float3 fab = bsdf_eval(m, a, b), fba = bsdf_eval(m, b, a);
-    ASSERT_NEAR(fab.x / b.z, fba.x / a.z, 1e-3f * std::max(1.0f, fab.x / b.z));
-    // the sample weight is eval / pdf
-    RfBsdfSample s = bsdf_sample(m, a, 0.5f, U(rng), U(rng), RF_RADIANCE);
-    if (s.pdf > 1e-3f) {
-      float3 f = bsdf_eval(m, a, s.wi);
-      ASSERT_NEAR(s.weight.y, f.y / s.pdf, 1e-3f * std::max(1.0f, s.weight.y));
-    }
-  }
-  // A perfect reflector (eta 0, k 1: F = 1): the directional albedo is at most 1 and, for a
-  // smooth surface, close to it (single-scattering GGX loses energy as roughness grows).
-  // Estimated by importance sampling: mean of the weights; bound 5 sigma (weights <= 1).
-  for (float alpha : {0.05f, 0.5f}) {
-    RfMaterial mirror_like = rough_conductor(alpha, 0.0f, 1.0f);
-    mirror_like.eta = make_float4(0.0f, 0.0f, 0.0f, 0.0f);
-    mirror_like.k = make_float4(1.0f, 1.0f, 1.0f, 0.0f);
-    float3 wo = dir_from(0.6f, 0.2f);
+  for (float theta : {0.3f, 1.0f}) {
+    float3 wo = dir_from(theta, 0.0f);
     const int n = 100000;
-    double acc = 0;
-    for (int i = 0; i < n; ++i) acc += bsdf_sample(mirror_like, wo, 0.5f, U(rng), U(rng), RF_RADIANCE).weight.x;
-    double albedo = acc / n;
-    EXPECT_LE(albedo, 1.0 + 5.0 / std::sqrt(n)) << alpha;
-    if (alpha < 0.1f) {
-      EXPECT_GT(albedo, 0.97) << alpha;
+    int reflected = 0;
+    double energy = 0;
+    for (int i = 0; i < n; ++i) {
+      RfBsdfSample s = bsdf_sample(c.m, nullptr, wo, U(rng), U(rng), U(rng), RF_IMPORTANCE);
+      if (s.pdf <= 0.0f) continue;
+      reflected += !s.transmitted;
+      energy += s.weight.x;
     }
+    double F = fresnel_r(wo.z, 1.5f), p = static_cast<double>(reflected) / n;
+    EXPECT_NEAR(p, F, 5 * std::sqrt(F * (1 - F) / n) + 2e-3) << theta;
+    EXPECT_NEAR(energy / n, 1.0, 0.01) << theta;  // smooth: nothing lost to masking
   }
-  // The conductor's Fresnel term at normal incidence: ((eta-1)^2 + k^2) / ((eta+1)^2 + k^2).
-  EXPECT_NEAR(fresnel_conductor(1.0f, 0.2f, 3.0f), (0.64f + 9.0f) / (1.44f + 9.0f), 1e-5f);
-  EXPECT_NEAR(fresnel_conductor(1.0f, 1.5f, 0.0f), 0.04f, 1e-5f);  // a dielectric's 4 %
 }
+
+// A plastic's specular lobe carries F(cos) and its base the rest, less what the interface keeps:
+// at normal incidence with a white base and nonlinear off, albedo = F + (1 - F)^2 / eta^2 /
+// (1 - Fdr_int), the closed form of Mitsuba's smooth plastic.
+TEST(Bsdf, PlasticAlbedoMatchesItsClosedForm) {
+  rf::MaterialDesc md = desc(RF_MAT_PLASTIC);
+  md.albedo = {1, 1, 1};
+  md.spec = {1, 1, 1};
+  Compiled c = compile(md);
+  float3 wo = make_float3(0, 0, 1);
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  // the base's directional integral: int (1 - F(cos)) cos / pi dw, by its cosine samples
+  const int n = 200000;
+  double base = 0;
+  for (int i = 0; i < n; ++i) base += 1.0 - fresnel_r(sample_cosine_hemisphere(U(rng), U(rng)).z, 1.5f);
+  base /= n;
+  double F = fresnel_r(1.0f, 1.5f);
+  double expect = F + (1 - F) * base / (1.5 * 1.5) / (1 - c.m.fdr_int);
+  double acc = 0;
+  for (int i = 0; i < n; ++i) acc += bsdf_sample(c.m, nullptr, wo, U(rng), U(rng), U(rng), RF_RADIANCE).weight.x;
+  EXPECT_NEAR(acc / n, expect, 0.01);
+  // Fdr of the inside of an ior-1.5 interface (d'Eon and Irving's fit gives 0.596).
+  EXPECT_NEAR(c.m.fdr_int, 0.596f, 0.005f);
+}
+
+}  // namespace

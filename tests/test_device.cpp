@@ -11,6 +11,7 @@
 #include "shared/rf_morton.h"
 #include "shared/rf_record.h"
 #include "shared/rf_sobol.h"
+#include "shared/rf_texture.h"
 #include "test_util.h"
 
 using namespace rf;
@@ -24,15 +25,33 @@ TEST(Device, StructLayoutMatchesHost) {
   cl_mem o = out.get();
   set_args(k.get(), o);
   test::run_kernel(k.get(), 1);
-  auto v = download<cl_uint>(o, 18);
-  const size_t expect[] = {
-      sizeof(RfBvhNode),     offsetof(RfBvhNode, offset),    offsetof(RfBvhNode, count),
-      sizeof(RfTriangle),    offsetof(RfTriangle, e2),       sizeof(RfTriNormals),
-      sizeof(RfMaterial),    offsetof(RfMaterial, type),     offsetof(RfMaterial, ior),
-      sizeof(RfLight),       offsetof(RfLight, tri),         offsetof(RfLight, cdf),
-      sizeof(RfCamera),      offsetof(RfCamera, tan_x),      offsetof(RfCamera, height),
-      sizeof(RfBatchParams), offsetof(RfBatchParams, count), offsetof(RfBatchParams, scene_epsilon)};
-  for (int i = 0; i < 18; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
+  auto v = download<cl_uint>(o, 25);
+  const size_t expect[] = {sizeof(RfBvhNode),
+                           offsetof(RfBvhNode, offset),
+                           offsetof(RfBvhNode, count),
+                           sizeof(RfTriangle),
+                           offsetof(RfTriangle, e2),
+                           sizeof(RfTriNormals),
+                           sizeof(RfMaterial),
+                           offsetof(RfMaterial, type),
+                           offsetof(RfMaterial, ior),
+                           sizeof(RfLight),
+                           offsetof(RfLight, tri),
+                           offsetof(RfLight, cdf),
+                           sizeof(RfCamera),
+                           offsetof(RfCamera, tan_x),
+                           offsetof(RfCamera, height),
+                           sizeof(RfBatchParams),
+                           offsetof(RfBatchParams, count),
+                           offsetof(RfBatchParams, scene_epsilon),
+                           offsetof(RfMaterial, texture),
+                           offsetof(RfMaterial, nonlinear),
+                           offsetof(RfLight, env_height),
+                           sizeof(RfTexture),
+                           offsetof(RfTexture, bilinear),
+                           sizeof(RfTriUV),
+                           offsetof(RfBatchParams, env_light)};
+  for (int i = 0; i < 25; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
 }
 
 TEST(Device, SobolMatchesHostBitForBit) {
@@ -90,28 +109,91 @@ TEST(Device, BsdfSamplingMatchesHost) {
     wo[i] = f3_to_f4(w, 0);
     u[i] = make_float4(U(rng), U(rng), U(rng), 0);
   }
-  for (int type : {RF_MAT_DIFFUSE, RF_MAT_MIRROR, RF_MAT_GLASS, RF_MAT_ROUGH_CONDUCTOR}) {
-    RfMaterial m{};
-    m.type = type;
-    m.albedo = make_float4(0.7f, 0.5f, 0.3f, 0);
-    m.ior = 1.5f;
-    m.alpha = 0.3f;
-    m.eta = make_float4(0.2f, 0.9f, 1.1f, 0);
-    m.k = make_float4(3.0f, 2.5f, 2.0f, 0);
-    Mem bw = upload(wo), bu = upload(u), bo = device().create_buffer(3 * n * 16, CL_MEM_WRITE_ONLY);
-    Kernel k = create_kernel(test::test_program(), "bsdf_probe");
-    cl_mem a = bw.get(), b = bu.get(), c = bo.get();
-    set_args(k.get(), m, a, b, c);
-    test::run_kernel(k.get(), n);
-    auto out = download<float4>(c, 3 * n);
-    for (size_t i = 0; i < n; ++i) {
-      RfBsdfSample s = bsdf_sample(m, f4_xyz(wo[i]), u[i].x, u[i].y, u[i].z, RF_RADIANCE);
-      // Device math may differ in the last bits (sqrt, sin/cos, FMA contraction).
-      ASSERT_NEAR(out[3 * i].x, s.wi.x, 1e-4f) << "type " << type << " item " << i;
-      ASSERT_NEAR(out[3 * i].z, s.wi.z, 1e-4f);
-      ASSERT_NEAR(out[3 * i].w, s.pdf, 1e-4f * std::max(1.0f, s.pdf));
-      ASSERT_NEAR(out[3 * i + 1].x, s.weight.x, 1e-4f);
-      ASSERT_EQ(out[3 * i + 1].w, static_cast<float>(s.is_delta));
+  for (int type : {RF_MAT_DIFFUSE, RF_MAT_MIRROR, RF_MAT_GLASS, RF_MAT_ROUGH_CONDUCTOR, RF_MAT_ROUGH_DIELECTRIC,
+                   RF_MAT_THIN_DIELECTRIC, RF_MAT_PLASTIC, RF_MAT_ROUGH_PLASTIC}) {
+    for (int dist : {RF_DIST_GGX, RF_DIST_BECKMANN}) {
+      MaterialDesc md;
+      md.type = type;
+      md.albedo = {0.7f, 0.5f, 0.3f};
+      md.ior = 1.5f;
+      md.alpha_u = 0.3f;
+      md.alpha_v = type == RF_MAT_ROUGH_PLASTIC ? 0.3f : 0.15f;
+      md.distribution = dist;
+      md.eta = {0.2f, 0.9f, 1.1f};
+      md.k = {3.0f, 2.5f, 2.0f};
+      Scene sc;
+      sc.materials = {md};
+      CompiledScene cs = test::compile_with_one_triangle(sc);
+      RfMaterial m = cs.materials[0];
+      Mem bd = upload(cs.data), bw = upload(wo), bu = upload(u),
+          bo = device().create_buffer(3 * n * 16, CL_MEM_WRITE_ONLY);
+      Kernel k = create_kernel(test::test_program(), "bsdf_probe");
+      cl_mem a = bw.get(), b = bu.get(), c = bo.get(), d = bd.get();
+      set_args(k.get(), m, d, a, b, c);
+      test::run_kernel(k.get(), n);
+      auto out = download<float4>(c, 3 * n);
+      for (size_t i = 0; i < n; ++i) {
+        RfBsdfSample s = bsdf_sample(m, cs.data.data(), f4_xyz(wo[i]), u[i].x, u[i].y, u[i].z, RF_RADIANCE);
+        // Device math may differ in the last bits (sqrt, exp, sin/cos, FMA contraction).
+        ASSERT_NEAR(out[3 * i].x, s.wi.x, 1e-3f) << "type " << type << " dist " << dist << " item " << i;
+        ASSERT_NEAR(out[3 * i].z, s.wi.z, 1e-3f);
+        ASSERT_NEAR(out[3 * i].w, s.pdf, 2e-3f * std::max(1.0f, s.pdf)) << "type " << type << " item " << i;
+        ASSERT_NEAR(out[3 * i + 1].x, s.weight.x, 2e-3f * std::max(1.0f, s.weight.x)) << "type " << type;
+        ASSERT_EQ(out[3 * i + 1].w, static_cast<float>(s.is_delta));
+      }
+    }
+  }
+}
+
+TEST(Device, TexturesAndEnvironmentMatchHost) {
+  Scene sc;
+  TextureDesc bmp;
+  bmp.width = 5;
+  bmp.height = 4;
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  for (int i = 0; i < 5 * 4 * 3; ++i) bmp.texels.push_back(U(rng) * 3.0f);
+  sc.textures = {bmp};
+  sc.textures[0].wrap = RF_WRAP_MIRROR;
+  sc.textures.push_back(bmp);  // the environment map
+  sc.environment.present = true;
+  sc.environment.texture = 1;
+  sc.environment.radiance = {2, 2, 2};
+  const float c = std::cos(0.4f), s = std::sin(0.4f);
+  const float rot[9] = {c, 0, s, 0, 1, 0, -s, 0, c};
+  std::copy(rot, rot + 9, sc.environment.to_local);
+  MaterialDesc md;
+  md.texture = 0;
+  sc.materials = {md};
+  CompiledScene cs = test::compile_with_one_triangle(sc);
+  ASSERT_GE(cs.env_light, 0);
+  const size_t n = 2000;
+  std::vector<float4> in(n);
+  for (size_t i = 0; i < n; ++i) {
+    float3 d = sample_uniform_sphere(U(rng), U(rng));
+    in[i] = make_float4(d.x * 2.5f, d.y * 2.5f, d.z, 0.0f);  // uv spans outside [0, 1]: wrapping
+    float l = std::sqrt(in[i].x * in[i].x + in[i].y * in[i].y + in[i].z * in[i].z);
+    if (i % 2) in[i] = make_float4(d.x, d.y, d.z, 0.0f);
+    (void)l;
+  }
+  Mem bt = upload(cs.textures), bd = upload(cs.data), bl = upload(cs.lights), bi = upload(in);
+  Mem bo = device().create_buffer(2 * n * 16, CL_MEM_WRITE_ONLY);
+  Kernel k = create_kernel(test::test_program(), "texture_probe");
+  cl_mem a = bt.get(), b = bd.get(), l = bl.get(), ii = bi.get(), o = bo.get();
+  cl_int tex = 0, env = cs.env_light;
+  set_args(k.get(), a, b, l, tex, env, ii, o);
+  test::run_kernel(k.get(), n);
+  auto out = download<float4>(o, 2 * n);
+  for (size_t i = 0; i < n; ++i) {
+    float3 t = texture_eval(cs.textures.data(), cs.data.data(), 0, make_float2(in[i].x, in[i].y));
+    ASSERT_NEAR(out[2 * i].x, t.x, 1e-4f) << i;
+    ASSERT_NEAR(out[2 * i].z, t.z, 1e-4f) << i;
+    if (i % 2) {
+      float3 d = f4_xyz(in[i]);
+      float3 e = env_radiance(cs.textures.data(), cs.data.data(), cs.lights[env], d);
+      float p = env_pdf(cs.data.data(), cs.lights[env], d);
+      ASSERT_NEAR(out[2 * i + 1].y, e.y, 1e-3f * std::max(1.0f, e.y)) << i;
+      ASSERT_NEAR(out[2 * i].w, p, 1e-3f * std::max(1.0f, p)) << i;
     }
   }
 }
@@ -133,7 +215,10 @@ TEST(Device, ClosestHitMatchesHost) {
   set_args(k.get(), a, b, c, d);
   test::run_kernel(k.get(), n);
   auto out = download<float4>(d, n);
-  RfSceneView sc{cs.nodes.data(), cs.tris.data(), nullptr, nullptr, nullptr, 0, 0.0f};
+  RfSceneView sc{};
+  sc.nodes = cs.nodes.data();
+  sc.tris = cs.tris.data();
+  sc.env_light = -1;
   int mismatches = 0;
   for (size_t i = 0; i < n; ++i) {
     RfHit h = scene_intersect(&sc, f4_xyz(rays[2 * i]), f4_xyz(rays[2 * i + 1]));

@@ -16,7 +16,7 @@ rf::Scene random_soup(int n, unsigned seed) {
   std::uniform_real_distribution<float> U(-1.0f, 1.0f), S(-0.15f, 0.15f);
   rf::Scene s;
   s.name = "soup";
-  s.materials = {{RF_MAT_DIFFUSE, {0.5f, 0.5f, 0.5f}, 1.5f}};
+  s.materials = {rf::MaterialDesc{}};
   rf::Mesh m;
   for (int i = 0; i < n; ++i) {
     rf::Vec3 c{U(rng), U(rng), U(rng)};

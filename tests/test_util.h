@@ -42,6 +42,19 @@ std::vector<T> download(cl_mem m, size_t n) {
   return v;
 }
 
+// Compiles `s` with one triangle as its geometry: materials, textures and lights compiled as a
+// scene compiles them, for tests of those alone.
+inline CompiledScene compile_with_one_triangle(Scene s) {
+  s.name = "probe";
+  Mesh tri;
+  tri.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  tri.indices = {0, 1, 2};
+  s.meshes = {tri};
+  CompiledScene cs = compile_scene(s);
+  if (cs.data.empty()) cs.data.push_back(0.0f);  // a buffer that can be uploaded and indexed
+  return cs;
+}
+
 inline void run_kernel(cl_kernel k, size_t n) {
   RF_CL_CHECK(clEnqueueNDRangeKernel(device().compute(), k, 1, nullptr, &n, nullptr, 0, nullptr, nullptr));
   RF_CL_CHECK(clFinish(device().compute()));

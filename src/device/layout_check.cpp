@@ -7,10 +7,13 @@
 static_assert(sizeof(RfBvhNode) == 32 && offsetof(RfBvhNode, offset) == 12 && offsetof(RfBvhNode, count) == 28);
 static_assert(sizeof(RfTriangle) == 48 && offsetof(RfTriangle, e2) == 32);
 static_assert(sizeof(RfTriNormals) == 48);
-static_assert(sizeof(RfMaterial) == 64 && offsetof(RfMaterial, alpha) == 28 && offsetof(RfMaterial, k) == 48 &&
-              offsetof(RfMaterial, type) == 16 && offsetof(RfMaterial, ior) == 20 &&
-              offsetof(RfMaterial, two_sided) == 24);
-static_assert(sizeof(RfLight) == 80 && offsetof(RfLight, tri) == 64 && offsetof(RfLight, cdf) == 76);
+static_assert(sizeof(RfMaterial) == 112 && offsetof(RfMaterial, spec) == 48 && offsetof(RfMaterial, type) == 64 &&
+              offsetof(RfMaterial, ior) == 68 && offsetof(RfMaterial, two_sided) == 72 &&
+              offsetof(RfMaterial, texture) == 88 && offsetof(RfMaterial, nonlinear) == 100);
+static_assert(sizeof(RfLight) == 144 && offsetof(RfLight, tri) == 112 && offsetof(RfLight, cdf) == 124 &&
+              offsetof(RfLight, env_height) == 140);
+static_assert(sizeof(RfTexture) == 96 && offsetof(RfTexture, type) == 64 && offsetof(RfTexture, bilinear) == 84);
+static_assert(sizeof(RfTriUV) == 32);
 static_assert(sizeof(RfCamera) == 96 && offsetof(RfCamera, tan_x) == 64 && offsetof(RfCamera, height) == 76);
 static_assert(sizeof(RfBatchParams) == 48 && offsetof(RfBatchParams, count) == 8 &&
               offsetof(RfBatchParams, scene_epsilon) == 36);

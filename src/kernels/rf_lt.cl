@@ -2,20 +2,7 @@
    per work-item, one kernel per bounce, each writing at most one record per path into that
    bounce's staging slot. */
 #include "rf_lt.h"
-
-#define RF_SCENE_ARGS                                                                                     \
-  __global const RfBvhNode *nodes, __global const RfTriangle *tris, __global const RfTriNormals *normals, \
-      __global const RfMaterial *materials, __global const RfLight *lights
-
-#define RF_SCENE_VIEW(sc, bp)    \
-  RfSceneView sc;                \
-  sc.nodes = nodes;              \
-  sc.tris = tris;                \
-  sc.normals = normals;          \
-  sc.materials = materials;      \
-  sc.lights = lights;            \
-  sc.num_lights = bp.num_lights; \
-  sc.epsilon = bp.scene_epsilon
+#include "rf_scene_args.cl"
 
 __kernel void lt_start_kernel(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, __global RfLightPath* paths,
                               __global float4* records) {

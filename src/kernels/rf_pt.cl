@@ -4,21 +4,13 @@
 #include "rf_camera.h"
 #include "rf_pt.h"
 #include "rf_record.h"
+#include "rf_scene_args.cl"
 
-__kernel void pt_trace(__global const RfBvhNode* nodes, __global const RfTriangle* tris,
-                       __global const RfTriNormals* normals, __global const RfMaterial* materials,
-                       __global const RfLight* lights, RfCamera cam, RfBatchParams bp, __global const uint* order,
+__kernel void pt_trace(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, __global const uint* order,
                        __global float4* records) {
   uint j = get_global_id(0);
   if (j >= bp.count) return;
-  RfSceneView sc;
-  sc.nodes = nodes;
-  sc.tris = tris;
-  sc.normals = normals;
-  sc.materials = materials;
-  sc.lights = lights;
-  sc.num_lights = bp.num_lights;
-  sc.epsilon = bp.scene_epsilon;
+  RF_SCENE_VIEW(sc, bp);
 
   uint local_index = bp.sorted ? order[j] : j;
   ulong index = bp.index_base + local_index;

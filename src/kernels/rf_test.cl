@@ -6,6 +6,7 @@
 #include "rf_pt.h"
 #include "rf_record.h"
 #include "rf_sobol.h"
+#include "rf_texture.h"
 
 #ifndef offsetof
 #define offsetof(t, m) __builtin_offsetof(t, m)
@@ -32,6 +33,13 @@ __kernel void layout_probe(__global uint* out) {
   out[i++] = sizeof(RfBatchParams);
   out[i++] = offsetof(RfBatchParams, count);
   out[i++] = offsetof(RfBatchParams, scene_epsilon);
+  out[i++] = offsetof(RfMaterial, texture);
+  out[i++] = offsetof(RfMaterial, nonlinear);
+  out[i++] = offsetof(RfLight, env_height);
+  out[i++] = sizeof(RfTexture);
+  out[i++] = offsetof(RfTexture, bilinear);
+  out[i++] = sizeof(RfTriUV);
+  out[i++] = offsetof(RfBatchParams, env_light);
 }
 
 __kernel void sobol_probe(__global const ulong* index, __global const uint* dim, uint seed, __global float* out,
@@ -49,14 +57,27 @@ __kernel void morton_record_probe(__global const uint* xy, __global uint* morton
 }
 
 /* in: wo.xyz, u.xyz per item; out: wi.xyz + pdf, weight.xyz + delta */
-__kernel void bsdf_probe(RfMaterial m, __global const float4* wo, __global const float4* u, __global float4* out) {
+__kernel void bsdf_probe(RfMaterial m, __global const float* data, __global const float4* wo, __global const float4* u,
+                         __global float4* out) {
   uint j = get_global_id(0);
   float3 w = (float3)(wo[j].x, wo[j].y, wo[j].z);
-  RfBsdfSample s = bsdf_sample(m, w, u[j].x, u[j].y, u[j].z, RF_RADIANCE);
-  float3 e = bsdf_eval(m, w, s.wi);
+  RfBsdfSample s = bsdf_sample(m, data, w, u[j].x, u[j].y, u[j].z, RF_RADIANCE);
+  float3 e = bsdf_eval(m, data, w, s.wi, RF_RADIANCE);
   out[3 * j + 0] = (float4)(s.wi.x, s.wi.y, s.wi.z, s.pdf);
   out[3 * j + 1] = (float4)(s.weight.x, s.weight.y, s.weight.z, (float)s.is_delta);
-  out[3 * j + 2] = (float4)(e.x, e.y, e.z, bsdf_pdf(m, w, s.wi));
+  out[3 * j + 2] = (float4)(e.x, e.y, e.z, bsdf_pdf(m, data, w, s.wi));
+}
+
+/* textures and the environment: in = uv.xy (texture) or direction.xyz (environment) */
+__kernel void texture_probe(__global const RfTexture* texs, __global const float* data, __global const RfLight* lights,
+                            int tex, int env, __global const float4* in, __global float4* out) {
+  uint j = get_global_id(0);
+  float4 a = in[j];
+  float3 t = texture_eval(texs, data, tex, (float2)(a.x, a.y));
+  float3 d = (float3)(a.x, a.y, a.z);
+  float3 e = env_radiance(texs, data, lights[env], d);
+  out[2 * j] = (float4)(t.x, t.y, t.z, env_pdf(data, lights[env], d));
+  out[2 * j + 1] = (float4)(e.x, e.y, e.z, 0.0f);
 }
 
 /* closest hit of rays (o, d) against a scene */
@@ -69,6 +90,10 @@ __kernel void intersect_probe(__global const RfBvhNode* nodes, __global const Rf
   sc.normals = 0;
   sc.materials = 0;
   sc.lights = 0;
+  sc.uvs = 0;
+  sc.textures = 0;
+  sc.data = 0;
+  sc.env_light = -1;
   sc.num_lights = 0;
   sc.epsilon = 0.0f;
   float3 o = (float3)(rays[2 * j].x, rays[2 * j].y, rays[2 * j].z);

@@ -16,7 +16,11 @@ DeviceScene::DeviceScene(DeviceContext& ctx, const CompiledScene& cs) {
   normals = upload(ctx, cs.normals, "normals", bytes);
   materials = upload(ctx, cs.materials, "materials", bytes);
   lights = upload(ctx, cs.lights, "lights", bytes);
+  uvs = upload(ctx, cs.uvs, "texture coordinates", bytes);
+  textures = upload(ctx, cs.textures, "textures", bytes);
+  data = upload(ctx, cs.data, "texels and tables", bytes);
   num_lights = static_cast<int>(cs.lights.size());
+  env_light = cs.env_light;
   epsilon = cs.epsilon;
 }
 

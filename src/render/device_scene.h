@@ -6,8 +6,9 @@
 namespace rf {
 
 struct DeviceScene {
-  Mem nodes, tris, normals, materials, lights;
+  Mem nodes, tris, normals, materials, lights, uvs, textures, data;
   int num_lights = 0;
+  int env_light = -1;
   float epsilon = 0.0f;
   size_t bytes = 0;
   DeviceScene(DeviceContext& ctx, const CompiledScene& cs);

@@ -179,12 +179,14 @@ RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamer
   bp.sorted = s.morton ? 1 : 0;
   bp.num_lights = dscene.num_lights;
   bp.scene_epsilon = dscene.epsilon;
+  bp.env_light = dscene.env_light;
   bp.mis = s.integrator == "ibpt" ? 1 : 0;
 
   Progress progress(s.samples, s.integrator == "lt" ? "light paths" : "samples", s.quiet);
   auto t_loop = std::chrono::steady_clock::now();
   cl_mem nodes = dscene.nodes.get(), tris = dscene.tris.get(), normals = dscene.normals.get(),
-         mats = dscene.materials.get(), lights = dscene.lights.get();
+         mats = dscene.materials.get(), lights = dscene.lights.get(), uvs = dscene.uvs.get(),
+         texs = dscene.textures.get(), data = dscene.data.get();
   auto enqueue = [&](cl_kernel k, uint32_t n, StageEvents& events, const char* stage) {
     size_t global = n;
     Event e;
@@ -202,7 +204,7 @@ RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamer
       cl_mem order = dummy_order.get();
       if (sorter) order = sorter->sort(bp.index_base, n, s.seed, bp.random_image, camera.width, camera.height, events);
       cl_mem rec = slot.dev.get();
-      set_args(trace.get(), nodes, tris, normals, mats, lights, camera, bp, order, rec);
+      set_args(trace.get(), nodes, tris, normals, mats, lights, uvs, texs, data, camera, bp, order, rec);
       enqueue(trace.get(), n, events, bp.mis ? "ibpt camera paths" : "pt paths");
       pipe.submit(slot, n, std::move(events), Estimator::Camera, n);
     }
@@ -215,7 +217,7 @@ RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamer
         StageEvents events;
         cl_mem rec = slot.dev.get();
         cl_kernel k = b == 0 ? lt_start.get() : lt_bounce.get();
-        set_args(k, nodes, tris, normals, mats, lights, camera, bp, paths, rec);
+        set_args(k, nodes, tris, normals, mats, lights, uvs, texs, data, camera, bp, paths, rec);
         enqueue(k, n, events, b == 0 ? "light path start" : "light path bounces");
         pipe.submit(slot, n, std::move(events), Estimator::Light, b == 0 ? n : 0);
       }

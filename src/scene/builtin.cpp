@@ -37,15 +37,21 @@ Mesh make_box(Vec3 c, float hx, float hy, float hz, float deg, int material) {
 
 // The Cornell box shell: floor y=0, ceiling y=2, back z=-1, red left, green right, open
 // front; the light a small quad under the ceiling. Reflectances are the measured ones used by
+MaterialDesc diffuse(Vec3 albedo) {
+  MaterialDesc m;
+  m.albedo = albedo;
+  return m;
+}
+
 // Mitsuba's and pbrt's Cornell box scenes.
 Scene cornell_shell(const std::string& name) {
   Scene s;
   s.name = name;
   s.materials = {
-      {RF_MAT_DIFFUSE, v3(0.725f, 0.71f, 0.68f), 1.5f},  // 0 white
-      {RF_MAT_DIFFUSE, v3(0.63f, 0.065f, 0.05f), 1.5f},  // 1 red
-      {RF_MAT_DIFFUSE, v3(0.14f, 0.45f, 0.091f), 1.5f},  // 2 green
-      {RF_MAT_DIFFUSE, v3(0.78f, 0.78f, 0.78f), 1.5f},   // 3 light housing
+      diffuse(v3(0.725f, 0.71f, 0.68f)),  // 0 white
+      diffuse(v3(0.63f, 0.065f, 0.05f)),  // 1 red
+      diffuse(v3(0.14f, 0.45f, 0.091f)),  // 2 green
+      diffuse(v3(0.78f, 0.78f, 0.78f)),   // 3 light housing
   };
   Mesh white;
   white.material = 0;
@@ -118,27 +124,47 @@ Mesh tessellate_teapot(int n) {
         cp[i][j] = v3(p[0], p[1], p[2]);
       }
     uint32_t base = static_cast<uint32_t>(m.positions.size());
+    // The surface normal du x dv at (u, v); zero where a derivative vanishes (rows of equal
+    // control points: the lid's knob, the bottom's centre, some patch seams).
+    auto normal_at = [&](float u, float v, Vec3* pos_out) {
+      Vec3 rows[4], drows[4];
+      for (int i = 0; i < 4; ++i) rows[i] = bezier3(cp[i], v, &drows[i]);
+      Vec3 du, dv;
+      Vec3 pos = bezier3(rows, u, &du);
+      dv = bezier3(drows, u, nullptr);  // the rows' v-derivatives, interpolated in u
+      if (pos_out) *pos_out = pos;
+      return cross(make_float3(du.x, du.y, du.z), make_float3(dv.x, dv.y, dv.z));
+    };
+    std::vector<bool> degenerate;
     for (int a = 0; a <= n; ++a) {
       for (int b = 0; b <= n; ++b) {
         float u = static_cast<float>(a) / n, v = static_cast<float>(b) / n;
-        Vec3 rows[4], drows[4];
-        for (int i = 0; i < 4; ++i) rows[i] = bezier3(cp[i], v, &drows[i]);
-        Vec3 dv_;
-        Vec3 du;
-        Vec3 pos = bezier3(rows, u, &du);
-        bezier3(drows, u, &dv_);
-        float3 nn = cross(make_float3(du.x, du.y, du.z), make_float3(dv_.x, dv_.y, dv_.z));
+        Vec3 pos;
+        float3 nn = normal_at(u, v, &pos);
         float len = length(nn);
-        if (!(len > 1e-6f)) {
-          // Degenerate corner (the lid's knob and the bottom's centre): the surface is flat
-          // there, facing straight up or down.
-          nn = make_float3(0.0f, 0.0f, pos.z > 1.5f ? 1.0f : -1.0f);
-          len = 1.0f;
-        }
+        degenerate.push_back(!(len > 1e-5f));
+        if (!(len > 1e-5f)) nn = make_float3(0.0f, 0.0f, 1.0f), len = 1.0f;  // replaced below
         m.positions.push_back(pos);
         m.normals.push_back(v3(nn.x / len, nn.y / len, nn.z / len));
       }
     }
+    // Where du x dv vanishes, the normal of the surrounding grid cells, oriented as du x dv.
+    auto P = [&](int a, int b) {
+      Vec3 q = m.positions[base + a * (n + 1) + b];
+      return make_float3(q.x, q.y, q.z);
+    };
+    for (int a = 0; a <= n; ++a)
+      for (int b = 0; b <= n; ++b) {
+        if (!degenerate[a * (n + 1) + b]) continue;
+        float3 acc = make_float3(0.0f, 0.0f, 0.0f);
+        for (int ca = std::max(0, a - 1); ca <= std::min(n - 1, a); ++ca)
+          for (int cb = std::max(0, b - 1); cb <= std::min(n - 1, b); ++cb) {
+            // the cell's two diagonals span it whatever corner collapses
+            acc = acc + cross(P(ca + 1, cb + 1) - P(ca, cb), P(ca, cb + 1) - P(ca + 1, cb));
+          }
+        float l = length(acc);
+        if (l > 0.0f) m.normals[base + a * (n + 1) + b] = v3(acc.x / l, acc.y / l, acc.z / l);
+      }
     for (int a = 0; a < n; ++a)
       for (int b = 0; b < n; ++b) {
         uint32_t i0 = base + a * (n + 1) + b, i1 = i0 + 1, i2 = i0 + (n + 1), i3 = i2 + 1;
@@ -159,7 +185,9 @@ Scene builtin_scene(const std::string& name) {
   }
   if (name == "cornell-teapot") {
     Scene s = cornell_shell(name);
-    s.materials.push_back({RF_MAT_DIFFUSE, v3(0.8f, 0.8f, 0.8f), 1.5f});
+    MaterialDesc white;
+    white.albedo = v3(0.8f, 0.8f, 0.8f);
+    s.materials.push_back(white);
     Mesh t = tessellate_teapot(12);
     // z-up to y-up (a rotation about x), scaled to the box, turned 30 degrees to show the spout.
     const float scale = 0.24f, a = 30.0f * RF_PI / 180.0f, ca = std::cos(a), sa = std::sin(a);
@@ -181,7 +209,11 @@ Scene builtin_scene(const std::string& name) {
     Mesh& light = s.meshes[3];
     light.positions = {v3(-0.1f, 1.98f, -0.1f), v3(0.1f, 1.98f, -0.1f), v3(0.1f, 1.98f, 0.1f), v3(-0.1f, 1.98f, 0.1f)};
     light.emission = v3(17.0f * 4.56f, 12.0f * 4.56f, 4.0f * 4.56f);  // the classic light's power on 1/4.56 of its area
-    s.materials.push_back({RF_MAT_GLASS, v3(1.0f, 1.0f, 1.0f), 1.5f});
+    MaterialDesc glass;
+    glass.type = RF_MAT_GLASS;
+    glass.albedo = v3(1.0f, 1.0f, 1.0f);
+    glass.ior = 1.5f;
+    s.materials.push_back(glass);
     s.meshes.push_back(make_sphere(v3(0.0f, 0.55f, 0.0f), 0.4f, 48, 96, static_cast<int>(s.materials.size()) - 1));
     return s;
   }
@@ -194,7 +226,7 @@ Scene builtin_scene(const std::string& name) {
 Scene furnace_scene(float albedo, float radiance) {
   Scene s;
   s.name = "furnace";
-  s.materials = {{RF_MAT_DIFFUSE, v3(albedo, albedo, albedo), 1.5f}};
+  s.materials = {diffuse(v3(albedo, albedo, albedo))};
   // make_box winds its faces outward; reversing every triangle makes them all face (and
   // emit) into the box.
   Mesh box = make_box(v3(0, 0, 0), 1, 1, 1, 0.0f, 0);

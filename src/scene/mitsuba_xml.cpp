@@ -16,6 +16,7 @@
 #include <sstream>
 #include <vector>
 
+#include "scene/image_io.h"
 #include "shared/rf_math.h"
 
 namespace rf {
@@ -446,15 +447,18 @@ class Loader {
     Property* p = find(o, name, {"string"});
     return p ? p->value : def;
   }
-  // A color: rgb (1 or 3 values), a constant spectrum, or a float.
-  Vec3 get_color(Object& o, const std::string& name, Vec3 def) {
+  // A color: rgb (1 or 3 values), a constant spectrum, or a float. Where `tex` is given, a
+  // nested or referenced <texture> of that name is accepted too (its index lands in *tex).
+  Vec3 get_color(Object& o, const std::string& name, Vec3 def, int* tex = nullptr) {
     Property* p = find(o, name, {"rgb", "spectrum", "float"});
-    if (!p) {
-      for (size_t i = 0; i < o.children.size(); ++i)
-        if (o.child_names[i] == name && o.children[i]->tag == "texture")
-          fail(*o.children[i], "textures are not supported yet; give '" + name + "' as <rgb>");
-      return def;
-    }
+    for (size_t i = 0; i < o.children.size(); ++i)
+      if (o.child_names[i] == name && o.children[i]->tag == "texture") {
+        if (!tex) fail(*o.children[i], "'" + name + "' cannot be a texture (only reflectances can); give it as <rgb>");
+        if (p) fail(*o.children[i], "'" + name + "' is given twice");
+        *tex = texture(o.children[i]);
+        return def;
+      }
+    if (!p) return def;
     if (p->kind == "spectrum" && p->value.find(':') != std::string::npos)
       fail(o.file, p->line, "spectra given by wavelength are not supported; use <rgb> or a constant <spectrum>");
     Vec3 c = p->kind == "float" ? Vec3{1, 1, 1} : parse_vec3(o.file, p->line, p->value);
@@ -493,71 +497,179 @@ class Loader {
     return idx;
   }
 
+  // Index of refraction: a number or one of Mitsuba's named dielectrics.
+  float get_ior(Object& b, const std::string& name, float def) {
+    Property* p = find(b, name, {"float", "string"});
+    if (!p) return def;
+    if (p->kind == "float") return parse_float(b.file, p->line, p->value);
+    auto it = ior_presets().find(p->value);
+    if (it == ior_presets().end()) fail(b.file, p->line, "unknown index of refraction '" + p->value + "'");
+    return it->second;
+  }
+  // Mitsuba's defaults: bk7 glass (1.5046) for dielectrics, polypropylene (1.49) for plastics.
+  float relative_ior(Object& b, float int_default = 1.5046f) {
+    float int_ior = get_ior(b, "int_ior", int_default), ext_ior = get_ior(b, "ext_ior", 1.000277f);
+    if (!(int_ior > 0 && ext_ior > 0)) fail(b, "indices of refraction must be positive");
+    if (int_ior == ext_ior) fail(b, "int_ior and ext_ior are equal: the interface would be invisible");
+    return int_ior / ext_ior;
+  }
+  // Microfacet parameters: distribution (Mitsuba's default beckmann), alpha or alpha_u/alpha_v.
+  void roughness(Object& b, MaterialDesc& md, bool anisotropic_ok) {
+    std::string dist = get_string(b, "distribution", "beckmann");
+    if (dist == "ggx")
+      md.distribution = RF_DIST_GGX;
+    else if (dist == "beckmann")
+      md.distribution = RF_DIST_BECKMANN;
+    else
+      fail(b, "unknown microfacet distribution '" + dist + "' (ggx, beckmann)");
+    get_bool(b, "sample_visible", true);  // either way the same image
+    bool has_uv = b.props.count("alpha_u") || b.props.count("alpha_v");
+    if (has_uv) {
+      if (!anisotropic_ok) fail(b, "anisotropic roughness (alpha_u, alpha_v) is not supported by " + b.type);
+      if (b.props.count("alpha")) fail(b, "give alpha or alpha_u and alpha_v, not both");
+      if (!b.props.count("alpha_u") || !b.props.count("alpha_v")) fail(b, "give both alpha_u and alpha_v");
+      md.alpha_u = get_float(b, "alpha_u", 0.1f);
+      md.alpha_v = get_float(b, "alpha_v", 0.1f);
+    } else {
+      md.alpha_u = md.alpha_v = get_float(b, "alpha", 0.1f);
+    }
+    if (!(md.alpha_u > 0.0f && md.alpha_u <= 1.0f && md.alpha_v > 0.0f && md.alpha_v <= 1.0f))
+      fail(b, "roughness must be in (0, 1]");
+  }
+  // Conductor optics: a named metal, "none" (a perfect mirror, Mitsuba's default), or eta and k.
+  void conductor(Object& b, MaterialDesc& md) {
+    bool has_eta = b.props.count("eta") != 0, has_k = b.props.count("k") != 0;
+    std::string mat = get_string(b, "material", has_eta || has_k ? "" : "none");
+    if (!mat.empty() && (has_eta || has_k)) fail(b, "give material or eta and k, not both");
+    if (mat.empty()) {
+      if (!(has_eta && has_k)) fail(b, "give both eta and k");
+      md.eta = get_color(b, "eta", {0, 0, 0});
+      md.k = get_color(b, "k", {1, 1, 1});
+    } else if (mat == "none") {
+      md.eta = {0, 0, 0};
+      md.k = {1, 1, 1};
+    } else {
+      struct Metal {
+        const char* name;
+        Vec3 eta, k;
+      };
+      static const Metal metals[] = {
+#include "scene/metals.inc"
+      };
+      const Metal* found = nullptr;
+      for (const Metal& m : metals)
+        if (mat == m.name) found = &m;
+      if (!found) fail(b, "unknown conductor material '" + mat + "'");
+      md.eta = found->eta;
+      md.k = found->k;
+    }
+    md.albedo = get_color(b, "specular_reflectance", {1, 1, 1});
+  }
+
   MaterialDesc bsdf(Object& b, bool inside_twosided) {
     MaterialDesc md;
     md.two_sided = false;
     if (b.type == "diffuse") {
       check_children(b, {"texture"});
       md.type = RF_MAT_DIFFUSE;
-      md.albedo = get_color(b, "reflectance", {0.5f, 0.5f, 0.5f});
-    } else if (b.type == "dielectric") {
+      md.albedo = get_color(b, "reflectance", {0.5f, 0.5f, 0.5f}, &md.texture);
+    } else if (b.type == "dielectric" || b.type == "thindielectric" || b.type == "roughdielectric") {
       check_children(b, {});
-      md.type = RF_MAT_GLASS;
-      auto ior = [&](const std::string& name, float def) {
-        Property* p = find(b, name, {"float", "string"});
-        if (!p) return def;
-        if (p->kind == "float") return parse_float(b.file, p->line, p->value);
-        auto it = ior_presets().find(p->value);
-        if (it == ior_presets().end()) fail(b.file, p->line, "unknown index of refraction '" + p->value + "'");
-        return it->second;
-      };
-      float int_ior = ior("int_ior", 1.5046f), ext_ior = ior("ext_ior", 1.000277f);
-      if (!(int_ior > 0 && ext_ior > 0)) fail(b, "indices of refraction must be positive");
-      md.ior = int_ior / ext_ior;
-      Vec3 r = get_color(b, "specular_reflectance", {1, 1, 1}), t = get_color(b, "specular_transmittance", {1, 1, 1});
-      if (r.x != t.x || r.y != t.y || r.z != t.z)
-        fail(b, "different specular_reflectance and specular_transmittance are not supported");
-      md.albedo = r;
+      md.type = b.type == "dielectric"
+                    ? RF_MAT_GLASS
+                    : (b.type == "thindielectric" ? RF_MAT_THIN_DIELECTRIC : RF_MAT_ROUGH_DIELECTRIC);
+      md.ior = relative_ior(b);
+      md.albedo = get_color(b, "specular_reflectance", {1, 1, 1});
+      md.spec = get_color(b, "specular_transmittance", {1, 1, 1});
+      if (md.type == RF_MAT_ROUGH_DIELECTRIC) roughness(b, md, true);
     } else if (b.type == "conductor") {
       check_children(b, {});
       md.type = RF_MAT_MIRROR;
-      std::string mat = get_string(b, "material", "none");
-      if (mat != "none")
-        fail(b, "conductor material '" + mat + "' is not supported yet (only the ideal mirror, material \"none\")");
-      md.albedo = get_color(b, "specular_reflectance", {1, 1, 1});
+      conductor(b, md);
     } else if (b.type == "roughconductor") {
       check_children(b, {});
       md.type = RF_MAT_ROUGH_CONDUCTOR;
-      std::string dist = get_string(b, "distribution", "beckmann");
-      if (dist != "ggx")
-        fail(b, "distribution '" + dist + "' (Mitsuba's default is beckmann) is not supported yet; use ggx");
-      get_bool(b, "sample_visible", true);  // either way the same image; rayfilm samples visible normals
-      if (b.props.count("alpha_u") || b.props.count("alpha_v"))
-        fail(b, "anisotropic roughness (alpha_u, alpha_v) is not supported yet");
-      md.alpha = get_float(b, "alpha", 0.1f);
-      if (!(md.alpha > 0.0f && md.alpha <= 1.0f)) fail(b, "alpha must be in (0, 1]");
-      std::string mat = get_string(b, "material", "");
-      bool has_eta = b.props.count("eta") != 0, has_k = b.props.count("k") != 0;
-      if (!mat.empty() && mat != "none")
-        fail(b, "conductor material '" + mat + "' is not supported yet; give eta and k");
-      if (mat.empty() && !(has_eta && has_k))
-        fail(b, "named metals (Mitsuba's default is Cu) are not supported yet; give eta and k");
-      md.eta = mat == "none" ? Vec3{0, 0, 0} : get_color(b, "eta", {0, 0, 0});
-      md.k = mat == "none" ? Vec3{1, 1, 1} : get_color(b, "k", {1, 1, 1});
-      md.albedo = get_color(b, "specular_reflectance", {1, 1, 1});
+      roughness(b, md, true);
+      conductor(b, md);
+    } else if (b.type == "plastic" || b.type == "roughplastic") {
+      check_children(b, {"texture"});
+      md.type = b.type == "plastic" ? RF_MAT_PLASTIC : RF_MAT_ROUGH_PLASTIC;
+      md.ior = relative_ior(b, 1.49f);
+      md.albedo = get_color(b, "diffuse_reflectance", {0.5f, 0.5f, 0.5f}, &md.texture);
+      md.spec = get_color(b, "specular_reflectance", {1, 1, 1});
+      md.nonlinear = get_bool(b, "nonlinear", false);
+      if (md.type == RF_MAT_ROUGH_PLASTIC) roughness(b, md, false);
     } else if (b.type == "twosided") {
       if (inside_twosided) fail(b, "twosided inside twosided");
       auto inner = children_of(b, "bsdf");
       check_children(b, {"bsdf"});
       if (inner.size() != 1) fail(b, "needs exactly one nested <bsdf> (different front and back are not supported)");
       md = bsdf(*inner[0], true);
-      if (md.type == RF_MAT_GLASS) fail(*inner[0], "a dielectric cannot be two-sided");
+      if (bsdf_is_two_sided_type(md.type))
+        fail(*inner[0], "a dielectric is two-sided already; twosided is for opaque BSDFs");
       md.two_sided = true;
     } else {
-      fail(b, "unsupported BSDF (supported: diffuse, dielectric, conductor, roughconductor, twosided)");
+      fail(b,
+           "unsupported BSDF (supported: diffuse, dielectric, thindielectric, roughdielectric, conductor, "
+           "roughconductor, plastic, roughplastic, twosided)");
     }
+    // A nested or referenced texture must fill the one textured parameter (a typo is an error).
+    const char* slot = md.type == RF_MAT_DIFFUSE ? "reflectance" : "diffuse_reflectance";
+    for (size_t i = 0; i < b.children.size(); ++i)
+      if (b.children[i]->tag == "texture" && b.child_names[i] != slot)
+        fail(*b.children[i],
+             "a texture here must be named '" + std::string(slot) + "', not '" + b.child_names[i] + "'");
     check_used(b);
     return md;
+  }
+  static bool bsdf_is_two_sided_type(int t) {
+    return t == RF_MAT_GLASS || t == RF_MAT_ROUGH_DIELECTRIC || t == RF_MAT_THIN_DIELECTRIC;
+  }
+
+  // ---------------------------------------------------------------- textures
+  int texture(ObjectPtr t) {
+    auto it = m_texture_index.find(t.get());
+    if (it != m_texture_index.end()) return it->second;
+    Object& o = *t;
+    check_children(o, {});
+    TextureDesc td;
+    if (o.type == "bitmap") {
+      std::string fn = get_string(o, "filename", "");
+      if (fn.empty()) fail(o, "missing parameter 'filename'");
+      bool raw = get_bool(o, "raw", false);
+      Image img = read_image(resolve(o.file, fn), o.file + ":" + std::to_string(o.line), raw);
+      td.type = RF_TEX_BITMAP;
+      td.width = img.width;
+      td.height = img.height;
+      td.texels = std::move(img.rgb);
+      std::string filter = get_string(o, "filter_type", "bilinear");
+      if (filter != "bilinear" && filter != "nearest")
+        fail(o, "filter_type '" + filter + "' is not bilinear or nearest");
+      td.bilinear = filter == "bilinear";
+      std::string wrap = get_string(o, "wrap_mode", "repeat");
+      if (wrap == "repeat")
+        td.wrap = RF_WRAP_REPEAT;
+      else if (wrap == "mirror")
+        td.wrap = RF_WRAP_MIRROR;
+      else if (wrap == "clamp")
+        td.wrap = RF_WRAP_CLAMP;
+      else
+        fail(o, "wrap_mode '" + wrap + "' is not repeat, mirror or clamp");
+    } else if (o.type == "checkerboard") {
+      td.type = RF_TEX_CHECKER;
+      td.color0 = get_color(o, "color0", {0.4f, 0.4f, 0.4f});
+      td.color1 = get_color(o, "color1", {0.2f, 0.2f, 0.2f});
+    } else {
+      fail(o, "unsupported texture (supported: bitmap, checkerboard)");
+    }
+    Mat4 m = get_transform(o, "to_uv");
+    const float uv[6] = {m[0], m[1], m[3], m[4], m[5], m[7]};
+    std::copy(uv, uv + 6, td.to_uv);
+    check_used(o);
+    m_scene.textures.push_back(std::move(td));
+    int idx = static_cast<int>(m_scene.textures.size()) - 1;
+    m_texture_index[t.get()] = idx;
+    return idx;
   }
 
   void sensor(Object& s) {
@@ -650,31 +762,37 @@ class Loader {
       std::string fn = get_string(s, "filename", "");
       if (fn.empty()) fail(s, "missing parameter 'filename'");
       std::string where = s.file + ":" + std::to_string(s.line);
-      mesh = load_mesh_file(resolve(s.file, fn), where);
+      // Mitsuba flips the v of OBJ texture coordinates by default (flip_tex_coords), not PLY's.
+      bool flip_v = s.type == "obj" ? get_bool(s, "flip_tex_coords", true) : false;
+      mesh = load_mesh_file(resolve(s.file, fn), where, flip_v);
       if (get_bool(s, "face_normals", false)) mesh.normals.clear();
     } else if (s.type == "rectangle") {
       mesh.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+      mesh.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
       mesh.indices = {0, 1, 2, 0, 2, 3};
     } else if (s.type == "cube") {
-      const int f[6][4][3] = {
-          {{1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1}}, {{-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, -1}},
-          {{-1, 1, -1}, {-1, 1, 1}, {1, 1, 1}, {1, 1, -1}}, {{-1, -1, 1}, {-1, -1, -1}, {1, -1, -1}, {1, -1, 1}},
-          {{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}}, {{1, -1, -1}, {-1, -1, -1}, {-1, 1, -1}, {1, 1, -1}}};
-      for (int k = 0; k < 6; ++k) {
-        uint32_t b = static_cast<uint32_t>(mesh.positions.size());
-        for (int v = 0; v < 4; ++v)
-          mesh.positions.push_back(
-              {static_cast<float>(f[k][v][0]), static_cast<float>(f[k][v][1]), static_cast<float>(f[k][v][2])});
-        mesh.indices.insert(mesh.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
+      // Mitsuba's unit cube: 24 vertices (4 per face, flat), its texture coordinates and winding.
+      static const float P[24][3] = {{1, -1, -1}, {1, -1, 1},   {-1, -1, 1}, {-1, -1, -1}, {1, 1, -1},   {-1, 1, -1},
+                                     {-1, 1, 1},  {1, 1, 1},    {1, -1, -1}, {1, 1, -1},   {1, 1, 1},    {1, -1, 1},
+                                     {1, -1, 1},  {1, 1, 1},    {-1, 1, 1},  {-1, -1, 1},  {-1, -1, 1},  {-1, 1, 1},
+                                     {-1, 1, -1}, {-1, -1, -1}, {1, 1, -1},  {1, -1, -1},  {-1, -1, -1}, {-1, 1, -1}};
+      static const float T[4][2] = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+      for (int v = 0; v < 24; ++v) {
+        mesh.positions.push_back({P[v][0], P[v][1], P[v][2]});
+        mesh.uvs.push_back({T[v % 4][0], T[v % 4][1]});
       }
+      for (uint32_t f = 0; f < 6; ++f)
+        mesh.indices.insert(mesh.indices.end(), {4 * f, 4 * f + 1, 4 * f + 2, 4 * f + 3, 4 * f, 4 * f + 2});
     } else if (s.type == "disk") {
       const int n = 128;
       mesh.positions.push_back({0, 0, 0});
       mesh.normals.push_back({0, 0, 1});
+      mesh.uvs.push_back({0, 0});
       for (int k = 0; k < n; ++k) {
         float a = 2.0f * RF_PI * k / n;
         mesh.positions.push_back({std::cos(a), std::sin(a), 0});
         mesh.normals.push_back({0, 0, 1});
+        mesh.uvs.push_back({1.0f, static_cast<float>(k) / n});  // (radius, angle / 2 pi)
         mesh.indices.insert(mesh.indices.end(),
                             {0u, static_cast<uint32_t>(1 + k), static_cast<uint32_t>(1 + (k + 1) % n)});
       }
@@ -691,6 +809,8 @@ class Loader {
           Vec3 nn{std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)};
           mesh.positions.push_back({c.x + r * nn.x, c.y + r * nn.y, c.z + r * nn.z});
           mesh.normals.push_back(nn);
+          mesh.uvs.push_back(
+              {static_cast<float>(j) / segs, static_cast<float>(i) / rings});  // (phi / 2 pi, theta / pi)
         }
       }
       for (int i = 0; i < rings; ++i)
@@ -711,13 +831,17 @@ class Loader {
     auto bsdfs = children_of(s, "bsdf");
     if (bsdfs.size() > 1) fail(s, "more than one <bsdf>");
     if (bsdfs.empty()) {
-      if (m_default_material < 0) {
-        MaterialDesc md;  // Mitsuba's default: diffuse, reflectance 0.5, one-sided
+      // Mitsuba's default: diffuse, reflectance 0.5, one-sided; black on an emitter.
+      bool emits = !children_of(s, "emitter").empty();
+      int& def = emits ? m_default_emitter_material : m_default_material;
+      if (def < 0) {
+        MaterialDesc md;
         md.two_sided = false;
+        if (emits) md.albedo = {0, 0, 0};
         m_scene.materials.push_back(md);
-        m_default_material = static_cast<int>(m_scene.materials.size()) - 1;
+        def = static_cast<int>(m_scene.materials.size()) - 1;
       }
-      mesh.material = m_default_material;
+      mesh.material = def;
     } else {
       mesh.material = material(bsdfs[0]);
     }
@@ -749,8 +873,42 @@ class Loader {
       m_scene.directional_lights.push_back(dl);
       return;
     }
+    if (e.type == "constant" || e.type == "envmap") {
+      check_children(e, {});
+      if (m_scene.environment.present) fail(e, "more than one environment emitter (constant or envmap)");
+      EnvironmentDesc& env = m_scene.environment;
+      env.present = true;
+      if (e.type == "constant") {
+        env.radiance = get_color(e, "radiance", {1, 1, 1});
+      } else {
+        std::string fn = get_string(e, "filename", "");
+        if (fn.empty()) fail(e, "missing parameter 'filename'");
+        Image img = read_image(resolve(e.file, fn), e.file + ":" + std::to_string(e.line), false);
+        if (img.width < 2 || img.height < 3) fail(e, "the environment map must be at least 2x3 pixels");
+        TextureDesc td;
+        td.width = img.width;
+        td.height = img.height;
+        td.texels = std::move(img.rgb);
+        m_scene.textures.push_back(std::move(td));
+        env.texture = static_cast<int>(m_scene.textures.size()) - 1;
+        float sc = get_float(e, "scale", 1.0f);
+        if (!(sc >= 0.0f)) fail(e, "scale must not be negative");
+        env.radiance = {sc, sc, sc};
+        Mat4 m = get_transform(e, "to_world");
+        // to_world must be a rotation: its transpose maps world directions into the map's frame
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) {
+            double d = 0;
+            for (int k = 0; k < 3; ++k) d += m[4 * k + r] * m[4 * k + c];
+            if (std::fabs(d - (r == c ? 1.0 : 0.0)) > 1e-3) fail(e, "to_world of an envmap must be a rotation");
+            env.to_local[3 * r + c] = m[4 * c + r];
+          }
+      }
+      check_used(e);
+      return;
+    }
     if (e.type != "point" && e.type != "spot")
-      fail(e, "emitter '" + e.type + "' is not supported yet (supported: area in a shape, point, spot, directional)");
+      fail(e, "unsupported emitter (supported: area in a shape, point, spot, directional, constant, envmap)");
     check_children(e, {});
     PointLightDesc pl;
     Property* pos = e.type == "point" ? find(e, "position", {"point"}) : nullptr;
@@ -786,7 +944,7 @@ class Loader {
       } else if (o->tag == "emitter") {
         emitter(*o);
       } else if (o->tag == "texture") {
-        fail(*o, "textures are not supported yet");
+        texture(o);  // also checks a texture that no BSDF references
       }
     }
     if (!have_sensor) throw SceneError(m_scene.name + ": the scene has no <sensor>; rayfilm needs a camera");
@@ -802,13 +960,15 @@ class Loader {
   std::map<std::string, ObjectPtr> m_ids;
   std::set<std::string> m_all_ids;
   std::map<const Object*, int> m_bsdf_index;
+  std::map<const Object*, int> m_texture_index;
   int m_default_material = -1;
+  int m_default_emitter_material = -1;
   int m_include_depth = 0;
 };
 
 }  // namespace
 
-Mesh load_mesh_file(const std::string& path, const std::string& where) {
+Mesh load_mesh_file(const std::string& path, const std::string& where, bool flip_v) {
   struct stat sb;
   if (stat(path.c_str(), &sb) != 0) throw SceneError(where + ": mesh file " + path + " does not exist");
   Assimp::Importer imp;
@@ -817,8 +977,11 @@ Mesh load_mesh_file(const std::string& path, const std::string& where) {
   if (!sc || !sc->mRootNode)
     throw SceneError(where + ": cannot read mesh " + path + ": " + std::string(imp.GetErrorString()));
   Mesh m;
-  bool all_normals = true;
-  for (unsigned mi = 0; mi < sc->mNumMeshes; ++mi) all_normals = all_normals && sc->mMeshes[mi]->HasNormals();
+  bool all_normals = true, all_uvs = true;
+  for (unsigned mi = 0; mi < sc->mNumMeshes; ++mi) {
+    all_normals = all_normals && sc->mMeshes[mi]->HasNormals();
+    all_uvs = all_uvs && sc->mMeshes[mi]->HasTextureCoords(0);
+  }
   for (unsigned mi = 0; mi < sc->mNumMeshes; ++mi) {
     const aiMesh* am = sc->mMeshes[mi];
     if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
@@ -826,6 +989,10 @@ Mesh load_mesh_file(const std::string& path, const std::string& where) {
     for (unsigned v = 0; v < am->mNumVertices; ++v) {
       m.positions.push_back({am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z});
       if (all_normals) m.normals.push_back({am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z});
+      if (all_uvs) {
+        const aiVector3D& t = am->mTextureCoords[0][v];
+        m.uvs.push_back({t.x, flip_v ? 1.0f - t.y : t.y});
+      }
     }
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
       const aiFace& face = am->mFaces[f];

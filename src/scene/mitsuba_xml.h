@@ -25,8 +25,9 @@ Scene load_mitsuba_xml(const std::string& path, const std::map<std::string, std:
 // front, and an area light behind the camera (README, "Scene files").
 Scene load_mesh_scene(const std::string& path);
 
-// Triangles of a mesh file (OBJ or PLY, through Assimp); normals when the file has them.
-// Throws SceneError naming `where` (file:line of the referencing element, or the path).
-Mesh load_mesh_file(const std::string& path, const std::string& where);
+// Triangles of a mesh file (OBJ or PLY, through Assimp); normals and texture coordinates
+// when the file has them (`flip_v`: v -> 1 - v). Throws SceneError naming `where` (file:line
+// of the referencing element, or the path).
+Mesh load_mesh_file(const std::string& path, const std::string& where, bool flip_v = false);
 
 }  // namespace rf

@@ -5,21 +5,164 @@
 #include <string>
 
 #include "scene/bvh.h"
+#include "shared/rf_bsdf.h"
 #include "shared/rf_math.h"
 
 namespace rf {
 
 static float3 to_f3(Vec3 v) { return make_float3(v.x, v.y, v.z); }
+static float mean3(Vec3 v) { return (v.x + v.y + v.z) / 3.0f; }
+
+Vec3 TextureDesc::mean() const {
+  if (type == RF_TEX_CHECKER)
+    return {0.5f * (color0.x + color1.x), 0.5f * (color0.y + color1.y), 0.5f * (color0.z + color1.z)};
+  double acc[3] = {0, 0, 0};
+  for (size_t i = 0; i + 2 < texels.size(); i += 3)
+    for (int c = 0; c < 3; ++c) acc[c] += texels[i + c];
+  double n = std::max<double>(1.0, texels.size() / 3.0);
+  return {static_cast<float>(acc[0] / n), static_cast<float>(acc[1] / n), static_cast<float>(acc[2] / n)};
+}
+
+namespace {
+
+// Diffuse reflectance of a smooth interface with relative index eta, 2 int F(mu) mu dmu
+// (midpoint rule; F is smooth but for the kink at the critical angle).
+float fresnel_diffuse_reflectance(float eta) {
+  const int n = 20000;
+  double acc = 0;
+  for (int i = 0; i < n; ++i) {
+    float mu = (i + 0.5f) / n;
+    acc += fresnel_r(mu, eta) * mu;
+  }
+  return static_cast<float>(2.0 * acc / n);
+}
+
+// Reflected and transmitted energy of a rough dielectric interface lit from a direction of
+// cosine mu (single scattering, Smith): the expectations over the visible normals m of
+// F(wo.m) G1(reflected, m) and (1 - F(wo.m)) G1(refracted, m), by stratified samples of the
+// distribution's own sampler reweighted to the visible normals where it samples D cos.
+void rough_interface_albedo(const RfMaterial& m, float mu, float& R, float& T) {
+  RfMicrofacet md = material_microfacet(m);
+  mu = std::max(mu, 1e-4f);  // below, float precision fails and both limits are 0
+  float3 wo = make_float3(std::sqrt(std::max(0.0f, 1.0f - mu * mu)), 0.0f, mu);
+  const int g = 128;
+  double r = 0, t = 0;
+  for (int i = 0; i < g; ++i)
+    for (int j = 0; j < g; ++j) {
+      float3 h = microfacet_sample(md, wo, (i + 0.5f) / g, (j + 0.5f) / g);
+      float c = dot(wo, h);
+      if (!(c > 0.0f)) continue;
+      double w = md.type == RF_DIST_GGX ? 1.0 : microfacet_g1(md, wo, h) * c / (wo.z * h.z);
+      float cos_t;
+      float F = fresnel_dielectric(c, m.ior, &cos_t);
+      float3 wr = h * (2.0f * c) - wo;
+      r += w * F * microfacet_g1(md, wr, h);
+      if (F < 1.0f) {
+        float eta_ti = 1.0f / m.ior;
+        float3 wt = f3_normalize(h * (c * eta_ti - cos_t) - wo * eta_ti);
+        t += w * (1.0f - F) * microfacet_g1(md, wt, h);
+      }
+    }
+  R = static_cast<float>(r / (g * g));
+  T = static_cast<float>(t / (g * g));
+}
+
+RfMaterial compile_material(const MaterialDesc& md, const Scene& scene, std::vector<float>& data) {
+  RfMaterial m{};
+  m.albedo = make_float4(md.albedo.x, md.albedo.y, md.albedo.z, 0.0f);
+  m.type = md.type;
+  m.ior = md.ior;
+  m.two_sided = md.two_sided ? 1 : 0;
+  m.alpha_u = md.alpha_u;
+  m.alpha_v = md.alpha_v;
+  m.distribution = md.distribution;
+  m.texture = md.texture;
+  m.table = -1;
+  m.eta = make_float4(md.eta.x, md.eta.y, md.eta.z, 0.0f);
+  m.k = make_float4(md.k.x, md.k.y, md.k.z, 0.0f);
+  m.spec = make_float4(md.spec.x, md.spec.y, md.spec.z, 0.0f);
+  m.nonlinear = md.nonlinear ? 1 : 0;
+  if (md.type == RF_MAT_PLASTIC || md.type == RF_MAT_ROUGH_PLASTIC) {
+    // Sample the coating in proportion to the mean specular and diffuse reflectances (Mitsuba).
+    Vec3 d = md.texture >= 0 ? scene.textures.at(md.texture).mean() : md.albedo;
+    float s_mean = mean3(md.spec), d_mean = mean3(d);
+    m.spec.w = s_mean + d_mean > 0.0f ? s_mean / (s_mean + d_mean) : 0.5f;
+    if (md.type == RF_MAT_PLASTIC) {
+      m.fdr_int = fresnel_diffuse_reflectance(1.0f / md.ior);
+    } else {
+      // The coating's transmittance at 64 cosines, and its internal reflectance: the mean of
+      // R(mu) mu over the same cosines, seen from inside (1 / eta), times 2 (Mitsuba's).
+      m.table = static_cast<int>(data.size());
+      RfMaterial inside = m;
+      inside.ior = 1.0f / md.ior;
+      double internal = 0;
+      for (int i = 0; i < RF_ROUGH_TABLE_SIZE; ++i) {
+        float mu = std::max(1e-6f, static_cast<float>(i) / (RF_ROUGH_TABLE_SIZE - 1));
+        float R, T;
+        rough_interface_albedo(m, mu, R, T);
+        data.push_back(T);
+        rough_interface_albedo(inside, mu, R, T);
+        internal += R * mu;
+      }
+      m.fdr_int = static_cast<float>(2.0 * internal / RF_ROUGH_TABLE_SIZE);
+    }
+  }
+  return m;
+}
+
+// The sampling distribution of an environment map (rf_texture.h): per bilinear cell, the
+// brightest of its four texels times the cell's solid angle.
+void build_env_distribution(const TextureDesc& t, std::vector<float>& data, RfLight& l) {
+  const int W = t.width, R = t.height - 1;
+  l.env_width = W;
+  l.env_height = R;
+  l.env_dist = static_cast<int>(data.size());
+  auto lum = [&](int x, int y) {
+    const float* p = &t.texels[3 * (static_cast<size_t>(y) * W + (x % W))];
+    return luminance(make_float3(p[0], p[1], p[2]));
+  };
+  std::vector<double> cell(static_cast<size_t>(W) * R), row(R, 0.0);
+  for (int y = 0; y < R; ++y) {
+    double band = std::cos(RF_PI * y / R) - std::cos(RF_PI * (y + 1) / R);
+    for (int x = 0; x < W; ++x) {
+      float mx = std::max(std::max(lum(x, y), lum(x + 1, y)), std::max(lum(x, y + 1), lum(x + 1, y + 1)));
+      cell[static_cast<size_t>(y) * W + x] = std::max(0.0f, mx) * band;
+      row[y] += cell[static_cast<size_t>(y) * W + x];
+    }
+  }
+  double total = 0;
+  for (double r : row) total += r;
+  if (!(total > 0)) throw std::invalid_argument("the environment map is black");
+  double acc = 0;
+  for (int y = 0; y < R; ++y) {
+    acc += row[y];
+    data.push_back(static_cast<float>(acc / total));
+  }
+  data[l.env_dist + R - 1] = 1.0f;
+  for (int y = 0; y < R; ++y) {
+    double a = 0;
+    size_t start = data.size();
+    for (int x = 0; x < W; ++x) {
+      a += cell[static_cast<size_t>(y) * W + x];
+      data.push_back(row[y] > 0 ? static_cast<float>(a / row[y]) : static_cast<float>(x + 1) / W);
+    }
+    data[start + W - 1] = 1.0f;
+  }
+}
+
+}  // namespace
 
 size_t CompiledScene::device_bytes() const {
   return nodes.size() * sizeof(RfBvhNode) + tris.size() * sizeof(RfTriangle) + normals.size() * sizeof(RfTriNormals) +
-         materials.size() * sizeof(RfMaterial) + lights.size() * sizeof(RfLight);
+         materials.size() * sizeof(RfMaterial) + lights.size() * sizeof(RfLight) + uvs.size() * sizeof(RfTriUV) +
+         textures.size() * sizeof(RfTexture) + data.size() * sizeof(float);
 }
 
 CompiledScene compile_scene(const Scene& scene) {
   if (scene.materials.empty()) throw std::invalid_argument("scene '" + scene.name + "' has no materials");
   std::vector<float> verts;     // 9 floats per triangle
   std::vector<float> vnormals;  // 9 floats per triangle (zero: flat)
+  std::vector<float> vuvs;      // 6 floats per triangle (zero without uv)
   std::vector<int> tri_mesh;
   for (size_t mi = 0; mi < scene.meshes.size(); ++mi) {
     const Mesh& m = scene.meshes[mi];
@@ -29,6 +172,8 @@ CompiledScene compile_scene(const Scene& scene) {
       throw std::invalid_argument("mesh " + std::to_string(mi) + ": material index out of range");
     if (!m.normals.empty() && m.normals.size() != m.positions.size())
       throw std::invalid_argument("mesh " + std::to_string(mi) + ": normal count differs from vertex count");
+    if (!m.uvs.empty() && m.uvs.size() != m.positions.size())
+      throw std::invalid_argument("mesh " + std::to_string(mi) + ": uv count differs from vertex count");
     for (size_t i = 0; i < m.indices.size(); i += 3) {
       float3 p[3];
       for (int k = 0; k < 3; ++k) {
@@ -48,6 +193,8 @@ CompiledScene compile_scene(const Scene& scene) {
           Vec3 n = m.normals[m.indices[i + k]];
           vnormals.insert(vnormals.end(), {n.x, n.y, n.z});
         }
+        Vec2 uv = m.uvs.empty() ? Vec2{} : m.uvs[m.indices[i + k]];
+        vuvs.insert(vuvs.end(), {uv.u, uv.v});
       }
       tri_mesh.push_back(static_cast<int>(mi));
     }
@@ -59,20 +206,34 @@ CompiledScene compile_scene(const Scene& scene) {
   cs.nodes = std::move(bvh.nodes);
   cs.bvh_depth = bvh.depth;
   cs.epsilon = 5e-5f;  // relative: offset_origin() scales it by the coordinates' magnitude
+  for (const TextureDesc& td : scene.textures) {
+    RfTexture t{};
+    t.type = td.type;
+    t.width = td.width;
+    t.height = td.height;
+    t.wrap = td.wrap;
+    t.bilinear = td.bilinear ? 1 : 0;
+    t.color0 = f3_to_f4(to_f3(td.color0), 0.0f);
+    t.color1 = f3_to_f4(to_f3(td.color1), 0.0f);
+    t.uv_row0 = make_float4(td.to_uv[0], td.to_uv[1], td.to_uv[2], 0.0f);
+    t.uv_row1 = make_float4(td.to_uv[3], td.to_uv[4], td.to_uv[5], 0.0f);
+    t.offset = static_cast<int>(cs.data.size());
+    if (td.type == RF_TEX_BITMAP) {
+      if (td.width < 1 || td.height < 1 || td.texels.size() != static_cast<size_t>(td.width) * td.height * 3)
+        throw std::invalid_argument("texture with inconsistent size");
+      cs.data.insert(cs.data.end(), td.texels.begin(), td.texels.end());
+    }
+    cs.textures.push_back(t);
+  }
   for (const MaterialDesc& md : scene.materials) {
-    RfMaterial m{};
-    m.albedo = make_float4(md.albedo.x, md.albedo.y, md.albedo.z, 0.0f);
-    m.type = md.type;
-    m.ior = md.ior;
-    m.two_sided = md.two_sided ? 1 : 0;
-    m.alpha = md.alpha;
-    m.eta = make_float4(md.eta.x, md.eta.y, md.eta.z, 0.0f);
-    m.k = make_float4(md.k.x, md.k.y, md.k.z, 0.0f);
-    cs.materials.push_back(m);
+    if (md.texture >= static_cast<int>(scene.textures.size()))
+      throw std::invalid_argument("material texture index out of range");
+    cs.materials.push_back(compile_material(md, scene, cs.data));
   }
   const size_t n = bvh.order.size();
   cs.tris.resize(n);
   cs.normals.resize(n);
+  cs.uvs.resize(n);
   double total_power = 0.0;
   for (size_t i = 0; i < n; ++i) {
     int t = bvh.order[i];
@@ -90,6 +251,9 @@ CompiledScene compile_scene(const Scene& scene) {
     nn.n0 = make_float4(vn[0], vn[1], vn[2], 0.0f);
     nn.n1 = make_float4(vn[3], vn[4], vn[5], 0.0f);
     nn.n2 = make_float4(vn[6], vn[7], vn[8], 0.0f);
+    const float* vt = &vuvs[6 * t];
+    cs.uvs[i].uv01 = make_float4(vt[0], vt[1], vt[2], vt[3]);
+    cs.uvs[i].uv2 = make_float4(vt[4], vt[5], 0.0f, 0.0f);
     float3 le = to_f3(m.emission);
     if (!f3_is_zero(le)) {
       RfLight l{};
@@ -120,7 +284,7 @@ CompiledScene compile_scene(const Scene& scene) {
     l.pdf_select = power;
     cs.lights.push_back(l);
   }
-  if (!scene.directional_lights.empty()) {
+  if (!scene.directional_lights.empty() || scene.environment.present) {
     // The bounding sphere of the geometry: light paths of a directional light start on its disk.
     float3 lo = make_float3(RF_INF, RF_INF, RF_INF), hi = -lo;
     for (size_t i = 0; i < verts.size(); i += 3) {
@@ -142,6 +306,32 @@ CompiledScene compile_scene(const Scene& scene) {
       l.pdf_select = power;
       cs.lights.push_back(l);
     }
+    if (scene.environment.present) {
+      const EnvironmentDesc& env = scene.environment;
+      RfLight l{};
+      l.tri = RF_LIGHT_ENV;
+      l.radiance = f3_to_f4(to_f3(env.radiance), 0.0f);
+      l.spot_axis = f3_to_f4(c, R);
+      l.env_row0 = make_float4(env.to_local[0], env.to_local[1], env.to_local[2], 0.0f);
+      l.env_row1 = make_float4(env.to_local[3], env.to_local[4], env.to_local[5], 0.0f);
+      l.env_row2 = make_float4(env.to_local[6], env.to_local[7], env.to_local[8], 0.0f);
+      l.env_texture = env.texture;
+      float mean_lum = luminance(to_f3(env.radiance));
+      if (env.texture >= 0) {
+        const TextureDesc& t = scene.textures.at(env.texture);
+        if (t.width < 2 || t.height < 3) throw std::invalid_argument("an environment map needs at least 2x3 texels");
+        build_env_distribution(t, cs.data, l);
+        mean_lum *= luminance(to_f3(t.mean()));
+      }
+      // the flux through the disk from one hemisphere of the average radiance
+      float power = RF_PI * RF_PI * R * R * mean_lum;
+      if (power > 0.0f) {
+        total_power += power;
+        l.pdf_select = power;
+        cs.env_light = static_cast<int>(cs.lights.size());
+        cs.lights.push_back(l);
+      }
+    }
   }
   double acc = 0.0;
   for (RfLight& l : cs.lights) {
@@ -154,9 +344,19 @@ CompiledScene compile_scene(const Scene& scene) {
 }
 
 RfSceneView host_view(const CompiledScene& cs) {
-  return RfSceneView{cs.nodes.data(),     cs.tris.data(),   cs.normals.data(),
-                     cs.materials.data(), cs.lights.data(), static_cast<int>(cs.lights.size()),
-                     cs.epsilon};
+  RfSceneView v{};
+  v.nodes = cs.nodes.data();
+  v.tris = cs.tris.data();
+  v.normals = cs.normals.data();
+  v.materials = cs.materials.data();
+  v.lights = cs.lights.data();
+  v.uvs = cs.uvs.data();
+  v.textures = cs.textures.data();
+  v.data = cs.data.data();
+  v.num_lights = static_cast<int>(cs.lights.size());
+  v.epsilon = cs.epsilon;
+  v.env_light = cs.env_light;
+  return v;
 }
 
 RfCamera make_camera(const CameraDesc& desc, int width, int height) {

@@ -13,18 +13,47 @@ struct Vec3 {
   float x = 0, y = 0, z = 0;
 };
 
+struct Vec2 {
+  float u = 0, v = 0;
+};
+
 struct MaterialDesc {
   int type = RF_MAT_DIFFUSE;
-  Vec3 albedo{0.5f, 0.5f, 0.5f};
-  float ior = 1.5f;
-  bool two_sided = true;          // scene files follow Mitsuba: one-sided unless wrapped in `twosided`
-  float alpha = 0.1f;             // rough conductor: GGX roughness
-  Vec3 eta{0, 0, 0}, k{1, 1, 1};  // rough conductor: complex index of refraction per channel
+  Vec3 albedo{0.5f, 0.5f, 0.5f};         // diffuse reflectance, or specular reflectance
+  int texture = -1;                      // Scene::textures index of `albedo`, -1: constant
+  float ior = 1.5f;                      // interior / exterior
+  bool two_sided = true;                 // scene files follow Mitsuba: one-sided unless wrapped in `twosided`
+  float alpha_u = 0.1f, alpha_v = 0.1f;  // microfacet roughness (tangent, bitangent)
+  int distribution = RF_DIST_GGX;
+  Vec3 eta{0, 0, 0}, k{1, 1, 1};  // conductors: complex index of refraction per channel (0 + 1i: a mirror)
+  Vec3 spec{1, 1, 1};             // dielectrics: specular transmittance; plastics: specular reflectance
+  bool nonlinear = false;         // plastics
+};
+
+// An image or procedural texture; texels are linear RGB, row 0 the image's top row.
+struct TextureDesc {
+  int type = RF_TEX_BITMAP;
+  int width = 0, height = 0;
+  std::vector<float> texels;  // width * height * 3
+  int wrap = RF_WRAP_REPEAT;
+  bool bilinear = true;
+  Vec3 color0{0.4f, 0.4f, 0.4f}, color1{0.2f, 0.2f, 0.2f};  // checkerboard
+  float to_uv[6] = {1, 0, 0, 0, 1, 0};                      // rows of the 2x3 uv transform
+  Vec3 mean() const;                                        // average color (sampling weights)
+};
+
+// The environment: constant radiance, or a latitude-longitude map times `radiance`.
+struct EnvironmentDesc {
+  bool present = false;
+  Vec3 radiance{1, 1, 1};                           // constant: the radiance; map: the scale
+  int texture = -1;                                 // Scene::textures index of the map, -1: constant
+  float to_local[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // world-to-map rotation, row-major
 };
 
 struct Mesh {
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;  // per vertex, optional (empty: flat shading)
+  std::vector<Vec2> uvs;      // per vertex, optional
   std::vector<uint32_t> indices;
   int material = 0;
   Vec3 emission;  // uniform radiance on the front side; zero: not an emitter
@@ -72,6 +101,8 @@ struct Scene {
   std::vector<Mesh> meshes;
   std::vector<PointLightDesc> point_lights;
   std::vector<DirectionalLightDesc> directional_lights;
+  std::vector<TextureDesc> textures;
+  EnvironmentDesc environment;
   CameraDesc camera;
   int default_width = 512;
   int default_height = 512;
@@ -83,6 +114,10 @@ struct CompiledScene {
   std::vector<RfTriNormals> normals;
   std::vector<RfMaterial> materials;
   std::vector<RfLight> lights;
+  std::vector<RfTriUV> uvs;
+  std::vector<RfTexture> textures;
+  std::vector<float> data;  // texels, environment distributions, rough plastic tables
+  int env_light = -1;
   float epsilon = 1e-4f;
   int bvh_depth = 0;
   size_t device_bytes() const;

@@ -5,6 +5,7 @@
 #define RF_LIGHT_H
 #include "rf_sampling.h"
 #include "rf_scene_view.h"
+#include "rf_texture.h"
 
 typedef struct {
   float3 p;                    /* point on the emitter */
@@ -12,14 +13,26 @@ typedef struct {
   float3 radiance;             /* emitted radiance toward the front (a point light: its intensity) */
   float pdf_area;              /* selection probability / area (a point light: the selection probability) */
   int delta;                   /* 1: a point, spot or directional light */
-  int directional;             /* 1: a directional light: n is the direction of travel, p a point
-                                  on the disk that light paths start from */
+  int directional;             /* 1: a directional light or the environment: n is the direction
+                                  of travel, p a point on the disk that light paths start from */
+  int env;                     /* 1: the environment (not a delta: pdf_area is per solid angle) */
   float4 spot_axis, spot_beam; /* the cone of a point or spot light; a directional light's
                                   bounding sphere (RfLight) */
 } RfLightSample;
 
 RF_FN float3 tri_geometric_normal(RfTriangle t) { return f3_normalize(cross(f4_xyz(t.e1), f4_xyz(t.e2))); }
 
+/* A point on the disk of the scene's bounding sphere (xyz: centre, w: radius) facing the
+   direction of travel `dir`, where light paths from infinity start. */
+RF_FN float3 light_disk_point(float4 sphere, float3 dir, float u1, float u2) {
+  float R = sphere.w;
+  RfFrame f = frame_from_normal(dir);
+  float2 dsk = sample_concentric_disk(u1, u2);
+  return f4_xyz(sphere) - dir * (1.01f * R) + frame_to_world(f, make_float3(dsk.x * R, dsk.y * R, 0.0f));
+}
+
+/* One emitter by power, then a point on it (u1, u2). The environment takes a direction with
+   (u1, u2); its start point on the disk is chosen by the light path itself. */
 RF_FN RfLightSample light_sample(const RfSceneView* sc, float u_select, float u1, float u2) {
   RfLightSample ls;
   int li = sample_cdf(&sc->lights[0].cdf, (int)(sizeof(RfLight) / sizeof(float)), sc->num_lights, u_select);
@@ -28,13 +41,22 @@ RF_FN RfLightSample light_sample(const RfSceneView* sc, float u_select, float u1
   ls.spot_axis = l.spot_axis;
   ls.spot_beam = l.spot_beam;
   ls.directional = 0;
-  if (l.tri == -2) {
-    /* Directional: a point on the disk of the scene's bounding sphere, facing the light. */
+  ls.env = 0;
+  if (l.tri == RF_LIGHT_ENV) {
+    float pdf;
+    float3 w = env_sample_dir(sc->data, l, u1, u2, &pdf);
+    ls.radiance = env_radiance(sc->textures, sc->data, l, w);
+    ls.n = -w;
+    ls.p = f4_xyz(l.spot_axis) + w * (2.0f * l.spot_axis.w);
+    ls.pdf_area = l.pdf_select * pdf;
+    ls.delta = 0;
+    ls.directional = 1;
+    ls.env = 1;
+    return ls;
+  }
+  if (l.tri == RF_LIGHT_DIRECTIONAL) {
     float3 dir = f4_xyz(l.position);
-    float R = l.spot_axis.w;
-    RfFrame f = frame_from_normal(dir);
-    float2 dsk = sample_concentric_disk(u1, u2);
-    ls.p = f4_xyz(l.spot_axis) - dir * (1.01f * R) + frame_to_world(f, make_float3(dsk.x * R, dsk.y * R, 0.0f));
+    ls.p = light_disk_point(l.spot_axis, dir, u1, u2);
     ls.n = dir;
     ls.pdf_area = l.pdf_select;
     ls.delta = 1;
@@ -57,6 +79,17 @@ RF_FN RfLightSample light_sample(const RfSceneView* sc, float u_select, float u1
   return ls;
 }
 
+/* The environment's radiance toward the scene from world direction w (pointing away from the
+   scene), and through `pdf` the density with which light_sample() picks w (selection
+   included). Zero without an environment. */
+RF_FN float3 env_emission(const RfSceneView* sc, float3 w, float* pdf) {
+  *pdf = 0.0f;
+  if (sc->env_light < 0) return f3_splat(0.0f);
+  RfLight l = sc->lights[sc->env_light];
+  *pdf = l.pdf_select * env_pdf(sc->data, l, w);
+  return env_radiance(sc->textures, sc->data, l, w);
+}
+
 /* Mitsuba's spot falloff: 1 inside the beam width, falling linearly in angle to 0 at the
    cutoff; a point light's cone is the whole sphere. */
 RF_FN float spot_falloff(float4 axis, float4 beam, float3 w) {
@@ -77,9 +110,10 @@ RF_FN float light_cos(RfLightSample ls, float3 w) {
 /* Solid-angle pdf with which a light path leaves the emitter in a direction whose factor
    (light_cos) is cos_l: cosine-weighted for triangles, uniform in the cone of a point or spot. */
 RF_FN float light_emission_pdf(RfLightSample ls, float cos_l) {
-  if (!ls.delta) return cos_l * RF_INV_PI;
-  /* directional: the start point is uniform on the disk, a projected-area density */
+  /* directional and environment: the start point is uniform on the disk, a projected-area
+     density */
   if (ls.directional) return 1.0f / (RF_PI * ls.spot_axis.w * ls.spot_axis.w);
+  if (!ls.delta) return cos_l * RF_INV_PI;
   return cos_l > 0.0f ? 1.0f / (2.0f * RF_PI * (1.0f - ls.spot_axis.w)) : 0.0f;
 }
 

@@ -50,9 +50,21 @@ RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint se
   /* A point light seen directly would put its whole image in one pixel; camera paths can never
      see it, and Mitsuba shows none: point lights are invisible to the camera, as there. */
   float3 lens0 = camera_lens_point(cam, sampler_get(&smp, RF_LT_LENS_DIM), sampler_get(&smp, RF_LT_LENS_DIM + 1u));
+  if (ls.env) {
+    /* The environment seen directly: its sampled direction, from the lens, as Mitsuba's
+       particle tracer does; a point far along it stands for the point at infinity. */
+    float3 w = -ls.n;
+    float far = 1e4f * (1.0f + ls.spot_axis.w + f3_length(lens0 - f4_xyz(ls.spot_axis)));
+    RfCameraConnection ce = camera_connect(cam, lens0 + w * far, lens0);
+    if (ce.valid && !f3_is_zero(ls.radiance) && !scene_occluded(sc, lens0, w, RF_INF)) {
+      float3 c = ls.radiance * (ce.we * ce.cos_cam / ls.pdf_area);
+      if (mis) c = c * mis_power(ls.pdf_area, camera_pdf_dir(cam, ce.cos_cam));
+      rec = record_make(c, ce.px, ce.py);
+    }
+  }
   RfCameraConnection cc = camera_connect(cam, ls.p, lens0);
   float cos_l = light_cos(ls, cc.dir);
-  if (cc.valid && cos_l > 0.0f && !ls.delta) {
+  if (cc.valid && cos_l > 0.0f && !ls.delta && !ls.env) {
     float3 org = ls.delta ? ls.p : offset_origin(ls.p, ls.n, cc.dir, sc->epsilon);
     float3 seg = lens0 - org;
     float len = f3_length(seg);
@@ -72,7 +84,12 @@ RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint se
   /* Emission: cosine-weighted about a triangle's normal, uniform from a point light. */
   float3 dir;
   float cos_out, pdf_dir;
-  if (ls.directional) {
+  if (ls.env) {
+    /* from a point on the disk of the bounding sphere, uniform by area */
+    dir = ls.n;
+    ls.p = light_disk_point(ls.spot_axis, dir, sampler_get(&smp, 3u), sampler_get(&smp, 4u));
+    cos_out = 1.0f;
+  } else if (ls.directional) {
     dir = ls.n;
     cos_out = 1.0f;
   } else if (ls.delta) {
@@ -90,7 +107,7 @@ RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint se
   st->o = f3_to_f4(ls.delta ? ls.p : offset_origin(ls.p, ls.n, dir, sc->epsilon), pdf_dir);
   st->d = f3_to_f4(dir, cos_out);
   st->beta = f3_to_f4(beta, 1.0f);
-  st->mis = make_float4(0.0f, ls.pdf_area, 0.0f, ls.directional ? 2.0f : (ls.delta ? 1.0f : 0.0f));
+  st->mis = make_float4(0.0f, ls.pdf_area, 0.0f, ls.env ? 3.0f : (ls.directional ? 2.0f : (ls.delta ? 1.0f : 0.0f)));
   st->alive = 1;
   return rec;
 }
@@ -115,19 +132,21 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
   float3 beta = f4_xyz(st->beta);
   /* A_n: divide by the area pdf with which the light path reached this vertex (from a
      directional light's disk the density is per projected area: no distance term) */
-  float conv = (n == 1 && st->mis.w == 2.0f) ? 1.0f : dist2;
+  float conv = (n == 1 && st->mis.w >= 2.0f) ? 1.0f : dist2;
   float A = st->beta.w / (st->o.w * cos_in / conv);
   float r1 = st->mis.x, p_l0 = st->mis.y;
   int spec1 = st->mis.z != 0.0f;
-  int point_light = st->mis.w != 0.0f; /* strategy (a) cannot hit it */
+  int point_light = st->mis.w == 1.0f || st->mis.w == 2.0f; /* strategy (a) cannot hit it */
+  /* area-measure conversion toward y_(n-1); the environment's y_0 is measured by direction */
+  float g_prev = (n == 1 && st->mis.w == 3.0f) ? 1.0f : cos_prev / dist2;
 
-  RfMaterial m = sc->materials[surf.material];
-  if (!surf.front && !m.two_sided && m.type != RF_MAT_GLASS) {
+  RfMaterial m = material_at(sc, surf);
+  if (!surf.front && !bsdf_is_two_sided(m)) {
     st->alive = 0; /* the back of a one-sided surface absorbs */
     return rec;
   }
   int delta = bsdf_is_delta(m.type);
-  RfFrame fr = frame_from_normal(bsdf_frame_normal(m, surf));
+  RfFrame fr = bsdf_frame(m, surf);
   float3 wl_w = -d;
   float3 wl = frame_to_local(fr, wl_w);
 
@@ -137,9 +156,12 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
   if (!delta && n + 1 <= max_depth) {
     float3 lens = camera_lens_point(cam, sampler_get(&smp, dim + 4u), sampler_get(&smp, dim + 5u));
     RfCameraConnection cc = camera_connect(cam, surf.p, lens);
-    if (cc.valid && dot(cc.dir, surf.ng) > 0.0f) {
-      float3 wc = frame_to_local(fr, cc.dir);
-      float3 f = bsdf_eval(m, wl, wc) * shading_correction(wl_w, cc.dir, surf.ng, surf.ns);
+    float cos_c = dot(cc.dir, surf.ng);
+    float3 wc = frame_to_local(fr, cc.dir);
+    /* the camera behind the surface only through a transmitting lobe (as for NEE in rf_pt.h) */
+    int ok = cos_c < 0.0f ? (bsdf_has_glossy_transmission(m.type) && wc.z * wl.z < 0.0f) : wc.z * wl.z > 0.0f;
+    if (cc.valid && ok) {
+      float3 f = bsdf_eval(m, sc->data, wl, wc, RF_IMPORTANCE) * shading_correction(wl_w, cc.dir, surf.ng, surf.ns);
       if (!f3_is_zero(f)) {
         float3 org = offset_origin(surf.p, surf.ng, cc.dir, sc->epsilon);
         float3 seg = lens - org;
@@ -147,8 +169,8 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
         if (!scene_occluded(sc, org, seg * (1.0f / len), len)) {
           float3 c = beta * f * (cc.we * cc.cos_cam / (cc.dist * cc.dist));
           if (mis) {
-            float p_cam = camera_pdf_dir(cam, cc.cos_cam) * dot(cc.dir, surf.ng) / (cc.dist * cc.dist);
-            float r_conn = bsdf_pdf(m, wc, wl) * cos_prev / dist2;
+            float p_cam = camera_pdf_dir(cam, cc.cos_cam) * fabs(cos_c) / (cc.dist * cc.dist);
+            float r_conn = bsdf_pdf(m, sc->data, wc, wl) * g_prev;
             float pa, pb;
             if (n == 1) {
               pb = p_cam * A;
@@ -171,8 +193,8 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
     st->alive = 0;
     return rec;
   }
-  RfBsdfSample bs = bsdf_sample(m, wl, sampler_get(&smp, dim), sampler_get(&smp, dim + 1u), sampler_get(&smp, dim + 2u),
-                                RF_IMPORTANCE);
+  RfBsdfSample bs = bsdf_sample(m, sc->data, wl, sampler_get(&smp, dim), sampler_get(&smp, dim + 1u),
+                                sampler_get(&smp, dim + 2u), RF_IMPORTANCE);
   float3 wi_w = frame_to_world(fr, bs.wi);
   int below = dot(wi_w, surf.ng) < 0.0f;
   if (bs.pdf <= 0.0f || f3_is_zero(bs.weight) || below != bs.transmitted) {
@@ -180,13 +202,14 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
     return rec;
   }
   beta = beta * bs.weight * shading_correction(wl_w, wi_w, surf.ng, surf.ns);
-  float pdf_w = delta ? bsdf_delta_lobe_prob(m, wl, bs.wi) : bs.pdf;
+  float pdf_w = bs.is_delta ? bsdf_delta_lobe_prob(m, sc->data, wl, bs.wi) : bs.pdf;
   if (mis) {
     /* r(y_n): the camera side's pdf of sampling toward y_(n-1), arriving from y_(n+1) */
-    float r_here = (delta ? bsdf_delta_lobe_prob(m, bs.wi, wl) : bsdf_pdf(m, bs.wi, wl)) * cos_prev / dist2;
+    float r_here =
+        (bs.is_delta ? bsdf_delta_lobe_prob(m, sc->data, bs.wi, wl) : bsdf_pdf(m, sc->data, bs.wi, wl)) * g_prev;
     if (n == 1) {
       r1 = r_here;
-      spec1 = delta;
+      spec1 = bs.is_delta;
     } else {
       A *= r_here;
     }

@@ -1,50 +1,87 @@
-/* rf_microfacet.h: the GGX (Trowbridge-Reitz) microfacet distribution, isotropic, with
- * Smith's separable masking-shadowing and sampling of the visible normals, as Mitsuba's
- * `roughconductor` with distribution="ggx" (Walter et al. 2007; Heitz 2018, "Sampling the GGX
- * distribution of visible normals"). Directions in the local frame, normal +z.
+/* rf_microfacet.h: microfacet distributions for the rough materials: GGX (Trowbridge-Reitz)
+ * and Beckmann, anisotropic (alpha_u along the shading tangent x, alpha_v along y), with
+ * Smith's separable masking-shadowing (Walter et al. 2007). GGX samples the visible normals
+ * (Heitz 2018, "Sampling the GGX distribution of visible normals"); Beckmann samples D(m)
+ * cos(theta_m) through its Gaussian slope distribution. Mitsuba's G1 for Beckmann is Walter's
+ * rational approximation of the exact erf form; so is this one. Directions are in the local
+ * frame, normal +z.
  */
 #ifndef RF_MICROFACET_H
 #define RF_MICROFACET_H
 #include "rf_math.h"
 
-/* D(m) = 1 / (pi a^2 cos^4 (1 + tan^2 / a^2)^2) = a^2 / (pi ((a^2 - 1) cos^2 + 1)^2) */
-RF_FN float ggx_d(float3 m, float alpha) {
+typedef struct {
+  float ax, ay;
+  int type; /* RF_DIST_* (rf_types.h) */
+} RfMicrofacet;
+
+RF_FN RfMicrofacet microfacet_make(int type, float ax, float ay) {
+  RfMicrofacet d;
+  d.type = type;
+  d.ax = maxf(ax, 1e-4f);
+  d.ay = maxf(ay, 1e-4f);
+  return d;
+}
+
+/* D(m) for a normal m in the upper hemisphere. */
+RF_FN float microfacet_d(RfMicrofacet d, float3 m) {
   float c2 = m.z * m.z;
   if (c2 <= 0.0f) return 0.0f;
-  float a2 = alpha * alpha;
-  float t = c2 * (a2 - 1.0f) + 1.0f;
-  return a2 / (RF_PI * t * t);
+  float sx = m.x / d.ax, sy = m.y / d.ay;
+  if (d.type == 1) { /* Beckmann: exp(-tan^2 (cos^2/ax^2 + sin^2/ay^2)) / (pi ax ay cos^4) */
+    return exp(-(sx * sx + sy * sy) / c2) / (RF_PI * d.ax * d.ay * c2 * c2);
+  }
+  float t = sx * sx + sy * sy + c2; /* GGX: 1 / (pi ax ay ((x/ax)^2 + (y/ay)^2 + z^2)^2) */
+  return 1.0f / (RF_PI * d.ax * d.ay * t * t);
 }
 
-/* Smith G1 for GGX: 2 / (1 + sqrt(1 + a^2 tan^2)), zero on the wrong side of m. */
-RF_FN float ggx_g1(float3 v, float3 m, float alpha) {
+/* Smith G1(v, m); zero where v is on the other side of m than of the macro surface. */
+RF_FN float microfacet_g1(RfMicrofacet d, float3 v, float3 m) {
   if (dot(v, m) * v.z <= 0.0f) return 0.0f;
-  float c2 = v.z * v.z;
-  float t2 = (1.0f - c2) / c2;
-  return 2.0f / (1.0f + sqrt(1.0f + alpha * alpha * t2));
+  float xy2 = v.x * v.x + v.y * v.y;
+  if (xy2 <= 0.0f) return 1.0f;
+  /* roughness projected on the direction's azimuth, times tan(theta) */
+  float a2t2 = (d.ax * d.ax * v.x * v.x + d.ay * d.ay * v.y * v.y) / (v.z * v.z);
+  if (d.type == 1) {
+    float a = 1.0f / sqrt(a2t2);
+    if (a >= 1.6f) return 1.0f;
+    return (3.535f * a + 2.181f * a * a) / (1.0f + 2.276f * a + 2.577f * a * a);
+  }
+  return 2.0f / (1.0f + sqrt(1.0f + a2t2));
 }
 
-/* A visible normal for direction v (v.z > 0), Heitz 2018, listing 1. */
-RF_FN float3 ggx_sample_visible(float3 v, float alpha, float u1, float u2) {
-  float3 vh = f3_normalize(make_float3(alpha * v.x, alpha * v.y, v.z));
+RF_FN float microfacet_g(RfMicrofacet d, float3 wo, float3 wi, float3 m) {
+  return microfacet_g1(d, wo, m) * microfacet_g1(d, wi, m);
+}
+
+/* A normal for direction v (v.z > 0): a visible normal for GGX, D cos-distributed for Beckmann. */
+RF_FN float3 microfacet_sample(RfMicrofacet d, float3 v, float u1, float u2) {
+  if (d.type == 1) {
+    /* Beckmann slopes are Gaussian: P22 = exp(-(x/ax)^2 - (y/ay)^2) / (pi ax ay) */
+    float r = sqrt(-log(maxf(1.0f - u1, 1e-12f)));
+    float c;
+    float s = sincos_f(2.0f * RF_PI * u2, &c);
+    return f3_normalize(make_float3(-d.ax * r * c, -d.ay * r * s, 1.0f));
+  }
+  float3 vh = f3_normalize(make_float3(d.ax * v.x, d.ay * v.y, v.z));
   float lensq = vh.x * vh.x + vh.y * vh.y;
   float3 t1 = lensq > 0.0f ? make_float3(-vh.y, vh.x, 0.0f) * (1.0f / sqrt(lensq)) : make_float3(1.0f, 0.0f, 0.0f);
   float3 t2 = cross(vh, t1);
   float r = sqrt(u1);
-  float phi = 2.0f * RF_PI * u2;
   float c;
-  float sn = sincos_f(phi, &c);
+  float sn = sincos_f(2.0f * RF_PI * u2, &c);
   float p1 = r * c, p2 = r * sn;
   float s = 0.5f * (1.0f + vh.z);
   p2 = (1.0f - s) * sqrt(maxf(0.0f, 1.0f - p1 * p1)) + s * p2;
   float3 nh = t1 * p1 + t2 * p2 + vh * sqrt(maxf(0.0f, 1.0f - p1 * p1 - p2 * p2));
-  return f3_normalize(make_float3(alpha * nh.x, alpha * nh.y, maxf(1e-7f, nh.z)));
+  return f3_normalize(make_float3(d.ax * nh.x, d.ay * nh.y, maxf(1e-7f, nh.z)));
 }
 
-/* pdf of a visible normal m for v: G1(v, m) |v.m| D(m) / v.z */
-RF_FN float ggx_pdf_visible(float3 v, float3 m, float alpha) {
-  if (v.z <= 0.0f) return 0.0f;
-  return ggx_g1(v, m, alpha) * fabs(dot(v, m)) * ggx_d(m, alpha) / v.z;
+/* The density of microfacet_sample() choosing m for v (v.z > 0). */
+RF_FN float microfacet_pdf(RfMicrofacet d, float3 v, float3 m) {
+  if (v.z <= 0.0f || m.z <= 0.0f) return 0.0f;
+  if (d.type == 1) return microfacet_d(d, m) * m.z;
+  return microfacet_g1(d, v, m) * fabs(dot(v, m)) * microfacet_d(d, m) / v.z;
 }
 
 /* Fresnel reflectance of a conductor with complex index eta + i k, unpolarized (exact). */

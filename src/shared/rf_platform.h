@@ -50,10 +50,14 @@ typedef unsigned int uint;
 typedef uint64_t rf_u64;
 typedef int64_t rf_i64;
 
+using std::acos;
+using std::atan2;
+using std::exp;
 using std::fabs;
 using std::floor;
 using std::fmax;
 using std::fmin;
+using std::log;
 using std::sqrt;
 
 struct float2 {

@@ -15,6 +15,7 @@
 #include "rf_camera.h"
 #include "rf_light.h"
 #include "rf_sobol.h"
+#include "rf_texture.h"
 
 #define RF_PT_DIMS_PER_BOUNCE 7u
 #define RF_PT_FIRST_DIM 4u /* after the image position (0-1) and the lens point (2-3) */
@@ -24,6 +25,8 @@ typedef struct {
   float3 ng;       /* geometric normal, facing the incoming ray */
   float3 ns;       /* shading normal, same side as ng */
   float3 ns_front; /* shading normal on the triangle's front side (outside, for a closed mesh) */
+  float2 uv;       /* texture coordinates */
+  float3 dpdu;     /* dp/du of the triangle's parameterization (zero without uv) */
   int material;
   int light; /* emitter index or -1 */
   int front; /* 1: the ray hit the triangle's front (emitting) side */
@@ -50,13 +53,43 @@ RF_FN RfSurface surface_at(const RfSceneView* sc, RfHit h, float3 o, float3 d) {
   s.ns = ns;
   s.material = tri_material(t);
   s.light = tri_light(t);
+  RfTriUV tu = sc->uvs[h.tri];
+  float du1 = tu.uv01.z - tu.uv01.x, dv1 = tu.uv01.w - tu.uv01.y;
+  float du2 = tu.uv2.x - tu.uv01.x, dv2 = tu.uv2.y - tu.uv01.y;
+  s.uv = make_float2(tu.uv01.x + du1 * h.b1 + du2 * h.b2, tu.uv01.y + dv1 * h.b1 + dv2 * h.b2);
+  float det = du1 * dv2 - du2 * dv1;
+  s.dpdu = det != 0.0f ? (f4_xyz(t.e1) * dv2 - f4_xyz(t.e2) * dv1) * (1.0f / det) : f3_splat(0.0f);
   return s;
+}
+
+/* The material at a surface point, its textured reflectance looked up. */
+RF_FN RfMaterial material_at(const RfSceneView* sc, RfSurface s) {
+  RfMaterial m = sc->materials[s.material];
+  if (m.texture >= 0) m.albedo = f3_to_f4(texture_eval(sc->textures, sc->data, m.texture, s.uv), 0.0f);
+  return m;
 }
 
 /* The normal of the shading frame a material is evaluated in. Diffuse and mirror surfaces are
    two-sided: the frame faces the arriving ray. A dielectric must know which side is inside:
    its frame keeps the mesh's front (outward) side, so wo.z < 0 means the ray is in the glass. */
-RF_FN float3 bsdf_frame_normal(RfMaterial m, RfSurface s) { return m.type == RF_MAT_GLASS ? s.ns_front : s.ns; }
+RF_FN float3 bsdf_frame_normal(RfMaterial m, RfSurface s) { return bsdf_is_dielectric(m.type) ? s.ns_front : s.ns; }
+
+/* The shading frame. Anisotropic roughness needs the tangent: along dp/du where the mesh has
+   texture coordinates, else the frame of the front normal (as Mitsuba); seen from the back
+   the normal flips and the tangents stay. */
+RF_FN RfFrame bsdf_frame(RfMaterial m, RfSurface s) {
+  if (m.alpha_u == m.alpha_v) return frame_from_normal(bsdf_frame_normal(m, s));
+  float3 n = s.ns_front;
+  RfFrame f = frame_from_normal(n);
+  float3 t = s.dpdu - n * dot(n, s.dpdu);
+  float tl = dot(t, t);
+  if (tl > 1e-20f) {
+    f.s = t * (1.0f / sqrt(tl));
+    f.t = cross(n, f.s);
+  }
+  if (dot(bsdf_frame_normal(m, s), n) < 0.0f) f.n = -n;
+  return f;
+}
 
 /* Offsets a ray origin off the surface, to the side of direction d. */
 RF_FN float3 offset_origin(float3 p, float3 ng, float3 d, float eps) {
@@ -83,13 +116,32 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
   float3 dir_cam = d;
   for (int depth = 0; depth < max_depth; ++depth) {
     RfHit h = scene_intersect(sc, o, d);
-    if (h.tri < 0) break;
+    if (h.tri < 0) {
+      /* The environment, found by BSDF sampling (or seen directly): weighted against NEE and,
+         in IBPT, against the light path from the environment's disk (docs/estimators.md). */
+      float pl;
+      float3 Le = env_emission(sc, d, &pl);
+      if (!f3_is_zero(Le)) {
+        float w = 1.0f;
+        if (depth == 0) {
+          if (with_lt) w = mis_power(camera_pdf_dir(cam, dot(dir_cam, f4_xyz(cam.w))), pl);
+        } else {
+          float pb_pa = prev_delta ? 0.0f : pl / prev_pdf;
+          float pc_pa =
+              with_lt ? pl * (cos_prev_out / (RF_PI * sqr(sc->lights[sc->env_light].spot_axis.w))) * T_prev / prev_pdf
+                      : 0.0f;
+          w = 1.0f / (1.0f + pb_pa * pb_pa + pc_pa * pc_pa);
+        }
+        L += beta * Le * w;
+      }
+      break;
+    }
     RfSurface surf = surface_at(sc, h, o, d);
-    RfMaterial m = sc->materials[surf.material];
+    RfMaterial m = material_at(sc, surf);
     int delta = bsdf_is_delta(m.type);
     float t2 = h.t * h.t;
     /* the back of a one-sided surface neither emits nor scatters */
-    if (!surf.front && !m.two_sided && m.type != RF_MAT_GLASS) break;
+    if (!surf.front && !bsdf_is_two_sided(m)) break;
     float cos_in = fabs(dot(d, surf.ng));
     /* area pdf with which the camera side reached this vertex (x_(depth+1)) */
     float r_area = depth == 0 ? camera_pdf_dir(cam, dot(dir_cam, f4_xyz(cam.w))) * cos_in / t2 : prev_pdf * cos_in / t2;
@@ -116,7 +168,7 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
 
     /* S_j for this vertex; a specular first vertex cannot be connected to the camera */
     if (with_lt) S = depth == 0 ? (delta ? 0.0f : 1.0f / r_area) : T_prev / r_area;
-    RfFrame fr = frame_from_normal(bsdf_frame_normal(m, surf));
+    RfFrame fr = bsdf_frame(m, surf);
     float3 wo = frame_to_local(fr, -d);
     uint dim = RF_PT_FIRST_DIM + RF_PT_DIMS_PER_BOUNCE * (uint)depth;
 
@@ -133,9 +185,14 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
       }
       float cos_l = light_cos(ls, -wi_w);
       float cos_x = dot(wi_w, surf.ng);
-      if (cos_l > 0.0f && cos_x > 0.0f) {
-        float3 wi = frame_to_local(fr, wi_w);
-        float3 f = bsdf_eval(m, wo, wi);
+      float3 wi = frame_to_local(fr, wi_w);
+      /* behind the surface only through a transmitting lobe, on the same side for the geometric
+         and the shading normal (no leaks through shading normals) */
+      int behind = cos_x < 0.0f;
+      int ok = behind ? (bsdf_has_glossy_transmission(m.type) && wi.z * wo.z < 0.0f) : wi.z * wo.z > 0.0f;
+      cos_x = fabs(cos_x);
+      if (cos_l > 0.0f && ok) {
+        float3 f = bsdf_eval(m, sc->data, wo, wi, RF_RADIANCE);
         if (!f3_is_zero(f)) {
           float pdf_l = pdf_area_to_solid_angle(ls.pdf_area, dist2, cos_l);
           float3 org = offset_origin(surf.p, surf.ng, wi_w, sc->epsilon);
@@ -148,10 +205,10 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
             sdir = seg * (1.0f / seg_len);
           }
           if (!scene_occluded(sc, org, sdir, seg_len)) {
-            float pa_pb = ls.delta ? 0.0f : bsdf_pdf(m, wo, wi) / pdf_l; /* no ray hits a point */
+            float pa_pb = ls.delta ? 0.0f : bsdf_pdf(m, sc->data, wo, wi) / pdf_l; /* no ray hits a point */
             float pc_pb = 0.0f;
             if (with_lt) {
-              float q = depth == 0 ? 1.0f : bsdf_pdf(m, wi, wo) * cos_prev_out / t2;
+              float q = depth == 0 ? 1.0f : bsdf_pdf(m, sc->data, wi, wo) * cos_prev_out / t2;
               pc_pb = light_emission_pdf(ls, cos_l) * cos_x / dist2 * S * q;
             }
             float w = 1.0f / (1.0f + pa_pb * pa_pb + pc_pb * pc_pb);
@@ -162,7 +219,7 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
     }
 
     /* Continue the path by sampling the BSDF. */
-    RfBsdfSample bs = bsdf_sample(m, wo, sampler_get(smp, dim + 3u), sampler_get(smp, dim + 4u),
+    RfBsdfSample bs = bsdf_sample(m, sc->data, wo, sampler_get(smp, dim + 3u), sampler_get(smp, dim + 4u),
                                   sampler_get(smp, dim + 5u), RF_RADIANCE);
     if (bs.pdf <= 0.0f || f3_is_zero(bs.weight)) break;
     float3 wi_w = frame_to_world(fr, bs.wi);
@@ -170,14 +227,17 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
     int below = dot(wi_w, surf.ng) < 0.0f;
     if (below != bs.transmitted) break;
     if (with_lt) {
-      /* T_j = S_j q_j: q_j is the light side's pdf at this vertex toward the previous one */
-      float q =
-          depth == 0 ? 1.0f : (delta ? bsdf_delta_lobe_prob(m, bs.wi, wo) : bsdf_pdf(m, bs.wi, wo)) * cos_prev_out / t2;
+      /* T_j = S_j q_j: q_j is the light side's pdf at this vertex toward the previous one. A
+         first vertex that followed a delta lobe cannot be connected to the camera. */
+      float q = depth == 0
+                    ? (bs.is_delta ? 0.0f : 1.0f)
+                    : (bs.is_delta ? bsdf_delta_lobe_prob(m, sc->data, bs.wi, wo) : bsdf_pdf(m, sc->data, bs.wi, wo)) *
+                          cos_prev_out / t2;
       T_prev = S * q;
     }
     beta *= bs.weight;
     prev_delta = bs.is_delta;
-    prev_pdf = delta ? bsdf_delta_lobe_prob(m, wo, bs.wi) : bs.pdf;
+    prev_pdf = bs.is_delta ? bsdf_delta_lobe_prob(m, sc->data, wo, bs.wi) : bs.pdf;
     cos_prev_out = fabs(dot(wi_w, surf.ng));
     o = offset_origin(surf.p, surf.ng, wi_w, sc->epsilon);
     d = wi_w;

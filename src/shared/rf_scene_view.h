@@ -10,8 +10,12 @@ typedef struct {
   RF_GLOBAL const RfTriNormals* normals;
   RF_GLOBAL const RfMaterial* materials;
   RF_GLOBAL const RfLight* lights;
+  RF_GLOBAL const RfTriUV* uvs; /* per triangle */
+  RF_GLOBAL const RfTexture* textures;
+  RF_GLOBAL const float* data; /* texels, environment distributions, material tables */
   int num_lights;
   float epsilon;
+  int env_light; /* index of the environment emitter in `lights`, -1: none */
 } RfSceneView;
 
 RF_FN int tri_material(RfTriangle t) { return as_int(t.v0.w); }

@@ -33,34 +33,88 @@ typedef struct {
 } RfTriNormals;
 
 #define RF_MAT_DIFFUSE 0
-#define RF_MAT_MIRROR 1
-#define RF_MAT_GLASS 2
+#define RF_MAT_MIRROR 1 /* smooth conductor (Fresnel from eta, k; eta 0, k 1: an ideal mirror) */
+#define RF_MAT_GLASS 2  /* smooth dielectric */
 #define RF_MAT_ROUGH_CONDUCTOR 3
+#define RF_MAT_ROUGH_DIELECTRIC 4
+#define RF_MAT_THIN_DIELECTRIC 5
+#define RF_MAT_PLASTIC 6
+#define RF_MAT_ROUGH_PLASTIC 7
+
+#define RF_DIST_GGX 0
+#define RF_DIST_BECKMANN 1
 
 typedef struct {
-  float4 albedo; /* diffuse reflectance, or specular reflectance/transmittance */
-  int type;      /* RF_MAT_* */
-  float ior;     /* interior / exterior index of refraction (glass) */
-  int two_sided; /* 0: black seen from the back, as Mitsuba's BSDFs without `twosided` */
-  float alpha;   /* GGX roughness (rough conductor) */
-  float4 eta;    /* conductor: real part of the complex index of refraction, per channel */
-  float4 k;      /* conductor: imaginary part (absorption), per channel */
+  float4 albedo;    /* diffuse reflectance (diffuse, plastics), or specular reflectance */
+  float4 eta;       /* conductor: real part of the complex index of refraction, per channel */
+  float4 k;         /* conductor: imaginary part (absorption), per channel */
+  float4 spec;      /* dielectrics: specular transmittance; plastics: specular reflectance
+                       (w: the probability of sampling the specular lobe at normal incidence) */
+  int type;         /* RF_MAT_* */
+  float ior;        /* interior / exterior index of refraction (dielectrics, plastics) */
+  int two_sided;    /* 0: black seen from the back, as Mitsuba's BSDFs without `twosided` */
+  float alpha_u;    /* microfacet roughness along the tangent (rough materials) */
+  float alpha_v;    /* and along the bitangent (alpha_u for an isotropic surface) */
+  int distribution; /* RF_DIST_* */
+  int texture;      /* texture of `albedo` (RfTexture index), -1: constant */
+  int table;        /* rough plastic: offset in the scene's float data of its transmittance table */
+  float fdr_int;    /* plastics: diffuse reflectance of the interface seen from inside */
+  int nonlinear;    /* plastics: Mitsuba's `nonlinear` (internal scattering tints the color) */
+  int pad0, pad1;
 } RfMaterial;
+
+/* A texture: an image in the scene's float data (RGB per texel, row 0 at v = 0 after
+   Mitsuba's flip) or a procedural checkerboard; uv are transformed by the 2x3 matrix first. */
+#define RF_TEX_BITMAP 0
+#define RF_TEX_CHECKER 1
+#define RF_WRAP_REPEAT 0
+#define RF_WRAP_MIRROR 1
+#define RF_WRAP_CLAMP 2
+typedef struct {
+  float4 uv_row0; /* u' = dot(xyz, (u, v, 1)) */
+  float4 uv_row1; /* v' = dot(xyz, (u, v, 1)) */
+  float4 color0;  /* checkerboard colors */
+  float4 color1;
+  int type;   /* RF_TEX_* */
+  int offset; /* bitmap: first float of the texels */
+  int width;
+  int height;
+  int wrap;     /* RF_WRAP_* */
+  int bilinear; /* 0: nearest */
+  int pad0, pad1;
+} RfTexture;
+
+/* Triangle texture coordinates: (u0, v0, u1, v1), (u2, v2, -, -). */
+typedef struct {
+  float4 uv01;
+  float4 uv2;
+} RfTriUV;
 
 /* An emitter, chosen by power: an emitting triangle with uniform radiance on its front side
    (tri >= 0), a point or spot light at `position` (tri = -1, radiance holds the intensity; a
-   point light is a spot light whose cone is the whole sphere), or a directional light
-   (tri = -2: position.xyz is the direction of travel, radiance the irradiance, spot_axis the
-   scene's bounding sphere). */
+   point light is a spot light whose cone is the whole sphere), a directional light
+   (tri = -2: position.xyz is the direction of travel, radiance the irradiance), or the
+   environment (tri = -3: constant radiance, or an importance-sampled map, see rf_env.h).
+   For the last two spot_axis holds the scene's bounding sphere. */
+#define RF_LIGHT_POINT -1
+#define RF_LIGHT_DIRECTIONAL -2
+#define RF_LIGHT_ENV -3
 typedef struct {
   float4 radiance;
   float4 position;
   float4 spot_axis; /* xyz: beam axis; w: cos of the cutoff angle (-1: a point light) */
   float4 spot_beam; /* x: cos of the beam width; y: cutoff angle; z: 1 / (cutoff - beam width) */
+  float4 env_row0;  /* environment: rows of the world-to-map rotation */
+  float4 env_row1;
+  float4 env_row2;
   int tri;
   float area;
   float pdf_select; /* probability of choosing this emitter */
   float cdf;        /* inclusive cumulative selection probability */
+  int env_texture;  /* environment map: its RfTexture, -1: constant radiance */
+  int env_dist;     /* offset in the float data of the map's sampling distribution */
+  int env_width;    /* the distribution's columns and rows */
+  int env_height;
 } RfLight;
 
 /* Pinhole or thin-lens camera. A film position (x, y) in pixels maps to the pinhole direction
@@ -92,7 +146,7 @@ typedef struct {
   int num_lights;
   float scene_epsilon; /* ray offset scale */
   int mis;             /* 1: IBPT, weight each strategy against all three (docs/estimators.md) */
-  int pad1;
+  int env_light;       /* index of the environment emitter, -1: none */
 } RfBatchParams;
 
 /* The state of a light path between bounce kernels (light tracing and IBPT's light pass).
@@ -101,7 +155,8 @@ typedef struct {
   float4 o;    /* xyz: origin of the next ray; w: solid-angle pdf (or delta lobe probability) of its direction */
   float4 d;    /* xyz: its direction; w: |cos| of that direction at y_n's geometric normal */
   float4 beta; /* xyz: throughput; w: MIS running ratio A_n (docs/estimators.md, "IBPT") */
-  float4 mis;  /* x: r(y_1); y: area pdf of light sampling at y_0; z: 1 if y_1 is specular; w: 1 point/spot, 2 directional */
+  float4 mis;  /* x: r(y_1); y: area pdf of light sampling at y_0; z: 1 if y_1 is specular; w: 1 point/spot, 2
+                  directional */
   rf_u64 index;
   int depth;
   int alive;

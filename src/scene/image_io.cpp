@@ -1,0 +1,160 @@
+#include "scene/image_io.h"
+
+#include <ImfArray.h>
+#include <ImfRgbaFile.h>
+#include <jpeglib.h>
+#include <png.h>
+
+#include <algorithm>
+#include <cmath>
+#include <csetjmp>
+#include <cstdio>
+#include <memory>
+
+#include "scene/mitsuba_xml.h"
+
+namespace rf {
+namespace {
+
+float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+
+std::string lower_ext(const std::string& path) {
+  size_t d = path.find_last_of('.');
+  std::string e = d == std::string::npos ? "" : path.substr(d + 1);
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+struct FileCloser {
+  void operator()(FILE* f) const {
+    if (f) std::fclose(f);
+  }
+};
+
+Image read_exr(const std::string& path, const std::string& where) {
+  try {
+    Imf::RgbaInputFile in(path.c_str());
+    Imath::Box2i dw = in.dataWindow();
+    int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+    Imf::Array2D<Imf::Rgba> px(h, w);
+    in.setFrameBuffer(&px[0][0] - dw.min.x - dw.min.y * w, 1, w);
+    in.readPixels(dw.min.y, dw.max.y);
+    Image img;
+    img.width = w;
+    img.height = h;
+    img.rgb.resize(static_cast<size_t>(w) * h * 3);
+    bool grey = !(in.channels() & Imf::WRITE_RGB);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const Imf::Rgba& p = px[y][x];
+        float* o = &img.rgb[3 * (static_cast<size_t>(y) * w + x)];
+        o[0] = p.r;
+        o[1] = grey ? float(p.r) : float(p.g);
+        o[2] = grey ? float(p.r) : float(p.b);
+      }
+    return img;
+  } catch (const std::exception& e) {
+    throw SceneError(where + ": cannot read image " + path + ": " + e.what());
+  }
+}
+
+Image read_png(const std::string& path, const std::string& where, bool raw) {
+  png_image im{};
+  im.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&im, path.c_str()))
+    throw SceneError(where + ": cannot read image " + path + ": " + im.message);
+  bool sixteen = (im.format & PNG_FORMAT_FLAG_LINEAR) != 0;
+  im.format = sixteen ? PNG_FORMAT_LINEAR_RGB : PNG_FORMAT_RGB;
+  Image img;
+  img.width = static_cast<int>(im.width);
+  img.height = static_cast<int>(im.height);
+  size_t n = static_cast<size_t>(im.width) * im.height * 3;
+  img.rgb.resize(n);
+  if (sixteen) {
+    // libpng's "linear" format: 16-bit values already decoded from the file's gamma.
+    std::vector<png_uint_16> buf(n);
+    if (!png_image_finish_read(&im, nullptr, buf.data(), 0, nullptr))
+      throw SceneError(where + ": cannot read image " + path + ": " + im.message);
+    for (size_t i = 0; i < n; ++i) img.rgb[i] = buf[i] / 65535.0f;
+    if (raw)
+      for (float& v : img.rgb) v = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f;
+  } else {
+    std::vector<png_byte> buf(n);
+    if (!png_image_finish_read(&im, nullptr, buf.data(), 0, nullptr))
+      throw SceneError(where + ": cannot read image " + path + ": " + im.message);
+    for (size_t i = 0; i < n; ++i) img.rgb[i] = raw ? buf[i] / 255.0f : srgb_to_linear(buf[i] / 255.0f);
+  }
+  return img;
+}
+
+struct JpegError {
+  jpeg_error_mgr mgr;
+  std::jmp_buf jump;
+  char message[JMSG_LENGTH_MAX];
+};
+
+void jpeg_fail(j_common_ptr cinfo) {
+  JpegError* err = reinterpret_cast<JpegError*>(cinfo->err);
+  (*cinfo->err->format_message)(cinfo, err->message);
+  std::longjmp(err->jump, 1);
+}
+
+Image read_jpeg(const std::string& path, const std::string& where, bool raw) {
+  std::unique_ptr<FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
+  if (!f) throw SceneError(where + ": cannot open image " + path);
+  jpeg_decompress_struct cinfo{};
+  JpegError err{};
+  cinfo.err = jpeg_std_error(&err.mgr);
+  err.mgr.error_exit = jpeg_fail;
+  Image img;
+  std::vector<unsigned char> row;
+  if (setjmp(err.jump)) {
+    jpeg_destroy_decompress(&cinfo);
+    throw SceneError(where + ": cannot read image " + path + ": " + err.message);
+  }
+  jpeg_create_decompress(&cinfo);
+  jpeg_stdio_src(&cinfo, f.get());
+  jpeg_read_header(&cinfo, TRUE);
+  cinfo.out_color_space = JCS_RGB;
+  jpeg_start_decompress(&cinfo);
+  img.width = static_cast<int>(cinfo.output_width);
+  img.height = static_cast<int>(cinfo.output_height);
+  img.rgb.resize(static_cast<size_t>(img.width) * img.height * 3);
+  row.resize(static_cast<size_t>(img.width) * 3);
+  while (cinfo.output_scanline < cinfo.output_height) {
+    unsigned char* rp = row.data();
+    size_t y = cinfo.output_scanline;
+    jpeg_read_scanlines(&cinfo, &rp, 1);
+    for (size_t i = 0; i < row.size(); ++i) {
+      float v = row[i] / 255.0f;
+      img.rgb[y * row.size() + i] = raw ? v : srgb_to_linear(v);
+    }
+  }
+  jpeg_finish_decompress(&cinfo);
+  jpeg_destroy_decompress(&cinfo);
+  return img;
+}
+
+}  // namespace
+
+Image read_image(const std::string& path, const std::string& where, bool raw) {
+  std::unique_ptr<FILE, FileCloser> probe(std::fopen(path.c_str(), "rb"));
+  if (!probe) throw SceneError(where + ": image file " + path + " does not exist or cannot be read");
+  probe.reset();
+  std::string e = lower_ext(path);
+  Image img;
+  if (e == "exr")
+    img = read_exr(path, where);
+  else if (e == "png")
+    img = read_png(path, where, raw);
+  else if (e == "jpg" || e == "jpeg")
+    img = read_jpeg(path, where, raw);
+  else
+    throw SceneError(where + ": image " + path + ": unsupported format '" + e + "' (supported: exr, png, jpg)");
+  if (img.width < 1 || img.height < 1) throw SceneError(where + ": image " + path + " is empty");
+  for (float v : img.rgb)
+    if (!std::isfinite(v)) throw SceneError(where + ": image " + path + " has non-finite pixels");
+  return img;
+}
+
+}  // namespace rf
