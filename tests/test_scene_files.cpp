@@ -56,7 +56,7 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
       {"unknown_top", "<foo/> <!--X-->", "not allowed at the top level"},
       {"unknown_attribute", "<shape type=\"cube\" color=\"red\"/> <!--X-->", "unknown attribute 'color'"},
       {"shape_type", "<shape type=\"hair\"/> <!--X-->", "unsupported shape"},
-      {"bsdf_type", "<bsdf type=\"roughplastic\" id=\"b\"/> <!--X-->", "unsupported BSDF"},
+      {"bsdf_type", "<bsdf type=\"hair\" id=\"b\"/> <!--X-->", "unsupported BSDF"},
       {"unused", "<bsdf type=\"diffuse\" id=\"b\">\n<float name=\"foo\" value=\"1\"/> <!--X-->\n</bsdf>",
        "unused parameter 'foo'"},
       {"wrong_type", "<bsdf type=\"diffuse\" id=\"b\">\n<string name=\"reflectance\" value=\"red\"/> <!--X-->\n</bsdf>",
@@ -86,8 +86,40 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "<shape type=\"cube\">\n<transform name=\"to_world\">\n<lookat origin=\"1,1,1\" target=\"1,1,1\"/> <!--X-->\n"
        "</transform>\n</shape>",
        "coincide"},
-      {"constant_light", "<emitter type=\"constant\"/> <!--X-->", "not supported yet"},
-      {"texture", "<texture type=\"checkerboard\" id=\"t\"/> <!--X-->", "textures are not supported yet"},
+      {"two_environments", "<emitter type=\"constant\"/>\n<emitter type=\"constant\"/> <!--X-->",
+       "more than one environment emitter"},
+      {"texture_type", "<texture type=\"noise\" id=\"t\"/> <!--X-->", "unsupported texture"},
+      {"missing_bitmap",
+       "<texture type=\"bitmap\" id=\"t\"> <!--X-->\n<string name=\"filename\" value=\"nope.png\"/>\n</texture>",
+       "does not exist"},
+      {"bitmap_format",
+       "<texture type=\"bitmap\" id=\"t\"> <!--X-->\n<string name=\"filename\" value=\"$self\"/>\n</texture>",
+       "unsupported format"},
+      {"texture_not_allowed",
+       "<bsdf type=\"roughconductor\" id=\"b\">\n<texture type=\"checkerboard\" name=\"specular_reflectance\"/> "
+       "<!--X-->\n</bsdf>",
+       "not allowed inside <bsdf type=\"roughconductor\">"},
+      {"wrap_mode",
+       "<texture type=\"bitmap\" id=\"t\"> <!--X-->\n<string name=\"filename\" value=\"$png\"/>\n"
+       "<string name=\"wrap_mode\" value=\"tile\"/>\n</texture>",
+       "wrap_mode 'tile'"},
+      {"texture_name",
+       "<bsdf type=\"diffuse\" id=\"b\">\n<texture type=\"checkerboard\" name=\"reflectanse\"/> <!--X-->\n</bsdf>",
+       "must be named 'reflectance'"},
+      {"anisotropic_plastic",
+       "<bsdf type=\"roughplastic\" id=\"b\"> <!--X-->\n<float name=\"alpha_u\" value=\"0.1\"/>\n"
+       "<float name=\"alpha_v\" value=\"0.2\"/>\n</bsdf>",
+       "anisotropic roughness"},
+      {"half_anisotropic",
+       "<bsdf type=\"roughconductor\" id=\"b\"> <!--X-->\n<float name=\"alpha_u\" value=\"0.1\"/>\n</bsdf>",
+       "give both alpha_u and alpha_v"},
+      {"distribution",
+       "<bsdf type=\"roughdielectric\" id=\"b\"> <!--X-->\n<string name=\"distribution\" value=\"phong\"/>\n</bsdf>",
+       "unknown microfacet distribution"},
+      {"envmap_scaled",
+       "<emitter type=\"envmap\"> <!--X-->\n<string name=\"filename\" value=\"$exr\"/>\n<transform "
+       "name=\"to_world\"><scale value=\"2\"/></transform>\n</emitter>",
+       "must be a rotation"},
       {"rfilter",
        "<sensor type=\"perspective\"><film type=\"hdrfilm\">\n<rfilter type=\"gaussian\"/> <!--X-->\n</film></sensor>",
        "unsupported reconstruction filter"},
@@ -107,8 +139,8 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "<bsdf type=\"dielectric\" id=\"b\">\n<string name=\"int_ior\" value=\"unobtainium\"/> <!--X-->\n</bsdf>",
        "unknown index of refraction"},
       {"conductor_metal",
-       "<bsdf type=\"conductor\" id=\"b\"> <!--X-->\n<string name=\"material\" value=\"Au\"/>\n</bsdf>",
-       "not supported yet"},
+       "<bsdf type=\"conductor\" id=\"b\"> <!--X-->\n<string name=\"material\" value=\"Unobtainium\"/>\n</bsdf>",
+       "unknown conductor material"},
       {"spectrum_wavelengths",
        "<bsdf type=\"diffuse\" id=\"b\">\n<spectrum name=\"reflectance\" value=\"400:0.1, 700:0.9\"/> "
        "<!--X-->\n</bsdf>",
@@ -134,8 +166,9 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
     std::string text = scene_with(c.body, !own_sensor);
     std::string path = write_temp(c.name, text);
     int line = marker_line(text);
+    const std::string data = std::string(RF_SOURCE_DIR) + "/tests/scenes/";
     try {
-      load_mitsuba_xml(path);
+      load_mitsuba_xml(path, {{"self", path}, {"png", data + "checker.png"}, {"exr", data + "sky.exr"}});
       ADD_FAILURE() << c.name << ": loaded without an error";
     } catch (const SceneError& e) {
       std::string msg = e.what();
@@ -274,5 +307,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(ParityCase{"cbox", {"pt", "ibpt"}}, ParityCase{"mirror", {"pt", "ibpt"}},
                       ParityCase{"meshes", {"pt", "lt", "ibpt"}}, ParityCase{"rough", {"pt", "lt", "ibpt"}},
                       ParityCase{"point", {"pt", "lt", "ibpt"}}, ParityCase{"spot", {"pt", "lt", "ibpt"}},
-                      ParityCase{"sun", {"pt", "lt", "ibpt"}}, ParityCase{"dof", {"pt", "lt", "ibpt"}, 4}),
+                      ParityCase{"sun", {"pt", "lt", "ibpt"}}, ParityCase{"dof", {"pt", "lt", "ibpt"}, 4},
+                      ParityCase{"teapot", {"pt", "lt", "ibpt"}}, ParityCase{"glass", {"pt", "ibpt"}},
+                      ParityCase{"plastic", {"pt", "ibpt"}}, ParityCase{"textured", {"pt", "lt", "ibpt"}},
+                      ParityCase{"envlit", {"pt", "lt", "ibpt"}}),
     [](const ::testing::TestParamInfo<ParityCase>& i) { return std::string(i.param.scene); });
