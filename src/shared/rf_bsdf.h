@@ -11,7 +11,7 @@
  * differs, radiance is scaled by (eta_wo / eta_wi)^2 and importance is not (Veach 5.2).
  *
  * Formulas as Mitsuba 3's plugins of the same names (docs/materials.md): Walter et al. 2007
- * for the rough dielectric, Weidlich-Wilkie style layering for the plastics.
+ * for the rough dielectric, a dielectric coat over a diffuse base for the plastics.
  */
 #ifndef RF_BSDF_H
 #define RF_BSDF_H

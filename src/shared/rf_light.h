@@ -36,13 +36,16 @@ RF_FN float3 light_disk_point(float4 sphere, float3 dir, float u1, float u2) {
 RF_FN RfLightSample light_sample(const RfSceneView* sc, float u_select, float u1, float u2) {
   RfLightSample ls;
   int li = sample_cdf(&sc->lights[0].cdf, (int)(sizeof(RfLight) / sizeof(float)), sc->num_lights, u_select);
-  RfLight l = sc->lights[li];
-  ls.radiance = f4_xyz(l.radiance);
-  ls.spot_axis = l.spot_axis;
-  ls.spot_beam = l.spot_beam;
+  /* fields read one by one: the environment's part of the struct is only read for it */
+  RF_GLOBAL const RfLight* lp = sc->lights + li;
+  ls.radiance = f4_xyz(lp->radiance);
+  ls.spot_axis = lp->spot_axis;
+  ls.spot_beam = lp->spot_beam;
   ls.directional = 0;
   ls.env = 0;
-  if (l.tri == RF_LIGHT_ENV) {
+  int tri = lp->tri;
+  if (tri == RF_LIGHT_ENV) {
+    RfLight l = *lp;
     float pdf;
     float3 w = env_sample_dir(sc->data, l, u1, u2, &pdf);
     ls.radiance = env_radiance(sc->textures, sc->data, l, w);
@@ -54,27 +57,27 @@ RF_FN RfLightSample light_sample(const RfSceneView* sc, float u_select, float u1
     ls.env = 1;
     return ls;
   }
-  if (l.tri == RF_LIGHT_DIRECTIONAL) {
-    float3 dir = f4_xyz(l.position);
-    ls.p = light_disk_point(l.spot_axis, dir, u1, u2);
+  if (tri == RF_LIGHT_DIRECTIONAL) {
+    float3 dir = f4_xyz(lp->position);
+    ls.p = light_disk_point(lp->spot_axis, dir, u1, u2);
     ls.n = dir;
-    ls.pdf_area = l.pdf_select;
+    ls.pdf_area = lp->pdf_select;
     ls.delta = 1;
     ls.directional = 1;
     return ls;
   }
-  if (l.tri < 0) {
-    ls.p = f4_xyz(l.position);
+  if (tri < 0) {
+    ls.p = f4_xyz(lp->position);
     ls.n = make_float3(0.0f, 0.0f, 0.0f);
-    ls.pdf_area = l.pdf_select;
+    ls.pdf_area = lp->pdf_select;
     ls.delta = 1;
     return ls;
   }
-  RfTriangle t = sc->tris[l.tri];
+  RfTriangle t = sc->tris[tri];
   float2 b = sample_triangle_barycentrics(u1, u2);
   ls.p = f4_xyz(t.v0) + f4_xyz(t.e1) * b.x + f4_xyz(t.e2) * b.y;
   ls.n = tri_geometric_normal(t);
-  ls.pdf_area = l.pdf_select / l.area;
+  ls.pdf_area = lp->pdf_select / lp->area;
   ls.delta = 0;
   return ls;
 }
@@ -128,10 +131,7 @@ RF_FN float3 light_sample_cone(RfLightSample ls, float u1, float u2) {
 }
 
 /* Area-measure pdf of choosing point on emitter `li` by light_sample(). */
-RF_FN float light_pdf_area(const RfSceneView* sc, int li) {
-  RfLight l = sc->lights[li];
-  return l.pdf_select / l.area;
-}
+RF_FN float light_pdf_area(const RfSceneView* sc, int li) { return sc->lights[li].pdf_select / sc->lights[li].area; }
 
 /* Converts an area-measure pdf at a point seen at distance^2 `dist2` under cosine `cos_l`
    to solid angle at the viewer. */

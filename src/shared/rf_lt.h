@@ -146,7 +146,7 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
     return rec;
   }
   int delta = bsdf_is_delta(m.type);
-  RfFrame fr = bsdf_frame(m, surf);
+  RfFrame fr = bsdf_frame(sc, m, surf);
   float3 wl_w = -d;
   float3 wl = frame_to_local(fr, wl_w);
 

@@ -25,8 +25,8 @@ typedef struct {
   float3 ng;       /* geometric normal, facing the incoming ray */
   float3 ns;       /* shading normal, same side as ng */
   float3 ns_front; /* shading normal on the triangle's front side (outside, for a closed mesh) */
-  float2 uv;       /* texture coordinates */
-  float3 dpdu;     /* dp/du of the triangle's parameterization (zero without uv) */
+  int tri;         /* the triangle and the barycentrics of the hit (texture coordinates are */
+  float b1, b2;    /* looked up only where a material needs them: surface_uv()) */
   int material;
   int light; /* emitter index or -1 */
   int front; /* 1: the ray hit the triangle's front (emitting) side */
@@ -53,19 +53,33 @@ RF_FN RfSurface surface_at(const RfSceneView* sc, RfHit h, float3 o, float3 d) {
   s.ns = ns;
   s.material = tri_material(t);
   s.light = tri_light(t);
-  RfTriUV tu = sc->uvs[h.tri];
+  s.tri = h.tri;
+  s.b1 = h.b1;
+  s.b2 = h.b2;
+  return s;
+}
+
+/* Texture coordinates at the hit, interpolated from the triangle's vertices. */
+RF_FN float2 surface_uv(const RfSceneView* sc, RfSurface s) {
+  RfTriUV tu = sc->uvs[s.tri];
+  return make_float2(tu.uv01.x + (tu.uv01.z - tu.uv01.x) * s.b1 + (tu.uv2.x - tu.uv01.x) * s.b2,
+                     tu.uv01.y + (tu.uv01.w - tu.uv01.y) * s.b1 + (tu.uv2.y - tu.uv01.y) * s.b2);
+}
+
+/* dp/du of the triangle's texture parameterization (zero without texture coordinates). */
+RF_FN float3 surface_dpdu(const RfSceneView* sc, RfSurface s) {
+  RfTriUV tu = sc->uvs[s.tri];
+  RfTriangle t = sc->tris[s.tri];
   float du1 = tu.uv01.z - tu.uv01.x, dv1 = tu.uv01.w - tu.uv01.y;
   float du2 = tu.uv2.x - tu.uv01.x, dv2 = tu.uv2.y - tu.uv01.y;
-  s.uv = make_float2(tu.uv01.x + du1 * h.b1 + du2 * h.b2, tu.uv01.y + dv1 * h.b1 + dv2 * h.b2);
   float det = du1 * dv2 - du2 * dv1;
-  s.dpdu = det != 0.0f ? (f4_xyz(t.e1) * dv2 - f4_xyz(t.e2) * dv1) * (1.0f / det) : f3_splat(0.0f);
-  return s;
+  return det != 0.0f ? (f4_xyz(t.e1) * dv2 - f4_xyz(t.e2) * dv1) * (1.0f / det) : f3_splat(0.0f);
 }
 
 /* The material at a surface point, its textured reflectance looked up. */
 RF_FN RfMaterial material_at(const RfSceneView* sc, RfSurface s) {
   RfMaterial m = sc->materials[s.material];
-  if (m.texture >= 0) m.albedo = f3_to_f4(texture_eval(sc->textures, sc->data, m.texture, s.uv), 0.0f);
+  if (m.texture >= 0) m.albedo = f3_to_f4(texture_eval(sc->textures, sc->data, m.texture, surface_uv(sc, s)), 0.0f);
   return m;
 }
 
@@ -77,11 +91,12 @@ RF_FN float3 bsdf_frame_normal(RfMaterial m, RfSurface s) { return bsdf_is_diele
 /* The shading frame. Anisotropic roughness needs the tangent: along dp/du where the mesh has
    texture coordinates, else the frame of the front normal (as Mitsuba); seen from the back
    the normal flips and the tangents stay. */
-RF_FN RfFrame bsdf_frame(RfMaterial m, RfSurface s) {
+RF_FN RfFrame bsdf_frame(const RfSceneView* sc, RfMaterial m, RfSurface s) {
   if (m.alpha_u == m.alpha_v) return frame_from_normal(bsdf_frame_normal(m, s));
   float3 n = s.ns_front;
   RfFrame f = frame_from_normal(n);
-  float3 t = s.dpdu - n * dot(n, s.dpdu);
+  float3 dpdu = surface_dpdu(sc, s);
+  float3 t = dpdu - n * dot(n, dpdu);
   float tl = dot(t, t);
   if (tl > 1e-20f) {
     f.s = t * (1.0f / sqrt(tl));
@@ -168,7 +183,7 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
 
     /* S_j for this vertex; a specular first vertex cannot be connected to the camera */
     if (with_lt) S = depth == 0 ? (delta ? 0.0f : 1.0f / r_area) : T_prev / r_area;
-    RfFrame fr = bsdf_frame(m, surf);
+    RfFrame fr = bsdf_frame(sc, m, surf);
     float3 wo = frame_to_local(fr, -d);
     uint dim = RF_PT_FIRST_DIM + RF_PT_DIMS_PER_BOUNCE * (uint)depth;
 
