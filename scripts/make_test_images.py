@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes the images the parity scenes use: tests/scenes/checker.png (an sRGB texture) and
 tests/scenes/sky.exr (a small latitude-longitude environment map with a bright sun).
-Run once: python3 scripts/make_test_images.py (needs numpy and mitsuba for the writers)."""
+Run once: python3 scripts/make_test_images.py (needs numpy and mitsuba for the writers).
+Also tests/scenes/checker.jpg, the PNG as a JPEG, for the image reader's tests."""
 import os
 
 import mitsuba as mi
@@ -17,7 +18,9 @@ for y in range(32):
     for x in range(32):
         c = colors[((x // 8) + 2 * (y // 8)) % 4]
         tex[y, x] = c * (0.55 + 0.45 * (x + y) / 62.0)
-mi.Bitmap((tex * 255 + 0.5).astype(np.uint8), mi.Bitmap.PixelFormat.RGB).write(os.path.join(root, "checker.png"))
+tex8 = mi.Bitmap((tex * 255 + 0.5).astype(np.uint8), mi.Bitmap.PixelFormat.RGB)
+tex8.write(os.path.join(root, "checker.png"))
+tex8.write(os.path.join(root, "checker.jpg"), quality=95)  # the same texture through libjpeg
 
 # 64x32 sky: a blue gradient above the horizon, dark ground below, and a sun of radiance ~40
 # at 50 degrees from the zenith (Mitsuba's envmap: +y up, u = atan2(x, -z) / 2 pi).

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "chi2.h"
+#include "scene/image_io.h"
 #include "scene/mitsuba_xml.h"
 #include "test_util.h"
 
@@ -206,6 +207,59 @@ TEST(SceneFiles, DefaultsSubstitutionAndDefines) {
   };
   EXPECT_NEAR(extent(a), 0.5f, 1e-3f);
   EXPECT_NEAR(extent(b), 2.0f, 1e-3f);  // -D overrides <default>
+}
+
+// Texture images decode to linear RGB as Mitsuba does: checker.png's texels are known from the
+// script that wrote them (scripts/make_test_images.py), sRGB-decoded unless raw; the JPEG is the
+// same image through a lossy codec; the EXR is read at float precision.
+TEST(SceneFiles, TextureImagesDecodeToLinear) {
+  const std::string dir = std::string(RF_SOURCE_DIR) + "/tests/scenes/";
+  Image png = read_image(dir + "checker.png", "test", false), raw = read_image(dir + "checker.png", "test", true);
+  ASSERT_EQ(png.width, 32);
+  ASSERT_EQ(png.height, 32);
+  const float colors[4][3] = {{0.9f, 0.2f, 0.1f}, {0.1f, 0.7f, 0.2f}, {0.2f, 0.3f, 0.9f}, {0.9f, 0.85f, 0.2f}};
+  auto decode = [](float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); };
+  for (int y : {0, 5, 13, 31})
+    for (int x : {0, 9, 20, 31})
+      for (int c = 0; c < 3; ++c) {
+        float v = colors[((x / 8) + 2 * (y / 8)) % 4][c] * (0.55f + 0.45f * (x + y) / 62.0f);
+        float byte = std::floor(v * 255.0f + 0.5f) / 255.0f;
+        size_t i = 3 * (static_cast<size_t>(y) * 32 + x) + c;
+        EXPECT_NEAR(raw.rgb[i], byte, 1e-6f) << x << " " << y;
+        EXPECT_NEAR(png.rgb[i], decode(byte), 1e-6f) << x << " " << y;
+      }
+  Image jpg = read_image(dir + "checker.jpg", "test", false);
+  ASSERT_EQ(jpg.width, 32);
+  ASSERT_EQ(jpg.height, 32);
+  // Lossy (4:2:0 chroma averaged in gamma space darkens sharp color tiles by a few percent; Mitsuba
+  // decodes this file to the same values), but a decoder that skipped the sRGB curve or swapped
+  // channels would be off by 0.1 or more.
+  double diff = 0, mean_png[3] = {0, 0, 0}, mean_jpg[3] = {0, 0, 0};
+  for (size_t i = 0; i < png.rgb.size(); ++i) {
+    diff += std::fabs(jpg.rgb[i] - png.rgb[i]);
+    mean_png[i % 3] += png.rgb[i] / (32 * 32);
+    mean_jpg[i % 3] += jpg.rgb[i] / (32 * 32);
+  }
+  EXPECT_LT(diff / png.rgb.size(), 0.05);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean_jpg[c], mean_png[c], 0.03) << c;
+  Image sky = read_image(dir + "sky.exr", "test", false);
+  ASSERT_EQ(sky.width, 64);
+  ASSERT_EQ(sky.height, 32);
+  // the bottom row is ground, (0.18, 0.14, 0.10), far from the sun; float32, not half
+  EXPECT_NEAR(sky.rgb[3 * (31 * 64 + 10)], 0.18f, 1e-7f);
+  EXPECT_NEAR(sky.rgb[3 * (31 * 64 + 10) + 2], 0.10f, 1e-7f);
+  for (const char* bad : {"cbox.xml", "nope.png"}) {
+    try {
+      read_image(dir + bad, "here:3", false);
+      ADD_FAILURE() << bad << " read";
+    } catch (const SceneError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("here:3: ", 0), 0u) << e.what();
+    }
+  }
+  // A file that claims to be a PNG but is not.
+  std::string fake = ::testing::TempDir() + "/rf_fake.png";
+  std::ofstream(fake) << "not a png";
+  EXPECT_THROW(read_image(fake, "here:4", false), SceneError);
 }
 
 namespace {

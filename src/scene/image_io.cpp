@@ -1,7 +1,9 @@
 #include "scene/image_io.h"
 
-#include <ImfArray.h>
-#include <ImfRgbaFile.h>
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
 #include <jpeglib.h>
 #include <png.h>
 
@@ -33,26 +35,35 @@ struct FileCloser {
 
 Image read_exr(const std::string& path, const std::string& where) {
   try {
-    Imf::RgbaInputFile in(path.c_str());
-    Imath::Box2i dw = in.dataWindow();
+    // Float slices (not Imf::Rgba, which is half): float32 maps keep their precision and range.
+    Imf::InputFile in(path.c_str());
+    Imath::Box2i dw = in.header().dataWindow();
     int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
-    Imf::Array2D<Imf::Rgba> px(h, w);
-    in.setFrameBuffer(&px[0][0] - dw.min.x - dw.min.y * w, 1, w);
-    in.readPixels(dw.min.y, dw.max.y);
+    const Imf::ChannelList& ch = in.header().channels();
+    bool rgb = ch.findChannel("R") && ch.findChannel("G") && ch.findChannel("B");
+    if (!rgb && !ch.findChannel("Y"))
+      throw SceneError(where + ": image " + path + " has neither R, G, B nor Y channels");
     Image img;
     img.width = w;
     img.height = h;
-    img.rgb.resize(static_cast<size_t>(w) * h * 3);
-    bool grey = !(in.channels() & Imf::WRITE_RGB);
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        const Imf::Rgba& p = px[y][x];
-        float* o = &img.rgb[3 * (static_cast<size_t>(y) * w + x)];
-        o[0] = p.r;
-        o[1] = grey ? float(p.r) : float(p.g);
-        o[2] = grey ? float(p.r) : float(p.b);
-      }
+    img.rgb.assign(static_cast<size_t>(w) * h * 3, 0.0f);
+    Imf::FrameBuffer fb;
+    char* base = reinterpret_cast<char*>(img.rgb.data()) -
+                 (static_cast<ptrdiff_t>(dw.min.x) + static_cast<ptrdiff_t>(dw.min.y) * w) * 3 * sizeof(float);
+    const size_t xs = 3 * sizeof(float), ys = xs * w;
+    if (rgb) {
+      for (int c = 0; c < 3; ++c)
+        fb.insert(std::string(1, "RGB"[c]), Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys));
+    } else {
+      fb.insert("Y", Imf::Slice(Imf::FLOAT, base, xs, ys));
+    }
+    in.setFrameBuffer(fb);
+    in.readPixels(dw.min.y, dw.max.y);
+    if (!rgb)
+      for (size_t i = 0; i < img.rgb.size(); i += 3) img.rgb[i + 1] = img.rgb[i + 2] = img.rgb[i];
     return img;
+  } catch (const SceneError&) {
+    throw;
   } catch (const std::exception& e) {
     throw SceneError(where + ": cannot read image " + path + ": " + e.what());
   }
