@@ -784,17 +784,22 @@ class Loader {
       for (uint32_t f = 0; f < 6; ++f)
         mesh.indices.insert(mesh.indices.end(), {4 * f, 4 * f + 1, 4 * f + 2, 4 * f + 3, 4 * f, 4 * f + 2});
     } else if (s.type == "disk") {
+      // Mitsuba's uv: (radius, angle / 2 pi). The rim's first vertex is repeated at angle 2 pi
+      // and the centre once per segment (at its middle angle), so that v does not wrap inside a
+      // triangle.
       const int n = 128;
-      mesh.positions.push_back({0, 0, 0});
-      mesh.normals.push_back({0, 0, 1});
-      mesh.uvs.push_back({0, 0});
-      for (int k = 0; k < n; ++k) {
+      for (int k = 0; k <= n; ++k) {
         float a = 2.0f * RF_PI * k / n;
-        mesh.positions.push_back({std::cos(a), std::sin(a), 0});
+        mesh.positions.push_back({k == n ? 1.0f : std::cos(a), k == n ? 0.0f : std::sin(a), 0});
         mesh.normals.push_back({0, 0, 1});
-        mesh.uvs.push_back({1.0f, static_cast<float>(k) / n});  // (radius, angle / 2 pi)
-        mesh.indices.insert(mesh.indices.end(),
-                            {0u, static_cast<uint32_t>(1 + k), static_cast<uint32_t>(1 + (k + 1) % n)});
+        mesh.uvs.push_back({1.0f, static_cast<float>(k) / n});
+      }
+      for (int k = 0; k < n; ++k) {
+        uint32_t c = static_cast<uint32_t>(mesh.positions.size());
+        mesh.positions.push_back({0, 0, 0});
+        mesh.normals.push_back({0, 0, 1});
+        mesh.uvs.push_back({0.0f, (k + 0.5f) / n});
+        mesh.indices.insert(mesh.indices.end(), {c, static_cast<uint32_t>(k), static_cast<uint32_t>(k + 1)});
       }
     } else if (s.type == "sphere") {
       Property* cp = find(s, "center", {"point"});
