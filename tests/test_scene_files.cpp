@@ -262,6 +262,27 @@ TEST(SceneFiles, TextureImagesDecodeToLinear) {
   EXPECT_THROW(read_image(fake, "here:4", false), SceneError);
 }
 
+// A black environment map is a scene without that light (Mitsuba renders it black too), not an
+// error, and a bright one becomes an emitter.
+TEST(SceneFiles, BlackEnvironmentMapEmitsNothing) {
+  Scene s;
+  TextureDesc t;
+  t.width = 4;
+  t.height = 3;
+  t.texels.assign(4 * 3 * 3, 0.0f);
+  s.textures = {t};
+  s.environment.present = true;
+  s.environment.texture = 0;
+  s.materials = {MaterialDesc{}};
+  CompiledScene black = test::compile_with_one_triangle(s);
+  EXPECT_EQ(black.env_light, -1);
+  EXPECT_TRUE(black.lights.empty());
+  s.textures[0].texels[7] = 1.0f;
+  CompiledScene lit = test::compile_with_one_triangle(s);
+  ASSERT_EQ(lit.env_light, 0);
+  EXPECT_EQ(lit.lights[0].tri, RF_LIGHT_ENV);
+}
+
 namespace {
 
 // The reference image of a parity scene, and its samples per pixel.

@@ -111,8 +111,8 @@ RfMaterial compile_material(const MaterialDesc& md, const Scene& scene, std::vec
 }
 
 // The sampling distribution of an environment map (rf_texture.h): per bilinear cell, the
-// brightest of its four texels times the cell's solid angle.
-void build_env_distribution(const TextureDesc& t, std::vector<float>& data, RfLight& l) {
+// brightest of its four texels times the cell's solid angle. False for a black map (no light).
+bool build_env_distribution(const TextureDesc& t, std::vector<float>& data, RfLight& l) {
   const int W = t.width, R = t.height - 1;
   l.env_width = W;
   l.env_height = R;
@@ -132,7 +132,7 @@ void build_env_distribution(const TextureDesc& t, std::vector<float>& data, RfLi
   }
   double total = 0;
   for (double r : row) total += r;
-  if (!(total > 0)) throw std::invalid_argument("the environment map is black");
+  if (!(total > 0)) return false;
   double acc = 0;
   for (int y = 0; y < R; ++y) {
     acc += row[y];
@@ -148,6 +148,7 @@ void build_env_distribution(const TextureDesc& t, std::vector<float>& data, RfLi
     }
     data[start + W - 1] = 1.0f;
   }
+  return true;
 }
 
 }  // namespace
@@ -320,7 +321,7 @@ CompiledScene compile_scene(const Scene& scene) {
       if (env.texture >= 0) {
         const TextureDesc& t = scene.textures.at(env.texture);
         if (t.width < 2 || t.height < 3) throw std::invalid_argument("an environment map needs at least 2x3 texels");
-        build_env_distribution(t, cs.data, l);
+        if (!build_env_distribution(t, cs.data, l)) mean_lum = 0.0f;  // black: emits nothing
         mean_lum *= luminance(to_f3(t.mean()));
       }
       // the flux through the disk from one hemisphere of the average radiance
