@@ -1,8 +1,10 @@
 #include "scene/scene.h"
 
 #include <cmath>
+#include <map>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "scene/bvh.h"
 #include "shared/rf_bsdf.h"
@@ -43,7 +45,7 @@ float fresnel_diffuse_reflectance(float eta) {
 // distribution's own sampler reweighted to the visible normals where it samples D cos.
 void rough_interface_albedo(const RfMaterial& m, float mu, float& R, float& T) {
   RfMicrofacet md = material_microfacet(m);
-  mu = std::max(mu, 1e-4f);  // below, float precision fails and both limits are 0
+  mu = std::max(mu, 1e-4f);  // below, the grazing direction loses float precision
   float3 wo = make_float3(std::sqrt(std::max(0.0f, 1.0f - mu * mu)), 0.0f, mu);
   const int g = 128;
   double r = 0, t = 0;
@@ -67,7 +69,10 @@ void rough_interface_albedo(const RfMaterial& m, float mu, float& R, float& T) {
   T = static_cast<float>(t / (g * g));
 }
 
-RfMaterial compile_material(const MaterialDesc& md, const Scene& scene, std::vector<float>& data) {
+// Rough plastics with the same coat share one table: (distribution, alpha, ior) -> (offset, Fdr).
+using CoatCache = std::map<std::tuple<int, float, float>, std::pair<int, float>>;
+
+RfMaterial compile_material(const MaterialDesc& md, const Scene& scene, std::vector<float>& data, CoatCache& coats) {
   RfMaterial m{};
   m.albedo = make_float4(md.albedo.x, md.albedo.y, md.albedo.z, 0.0f);
   m.type = md.type;
@@ -90,6 +95,13 @@ RfMaterial compile_material(const MaterialDesc& md, const Scene& scene, std::vec
     if (md.type == RF_MAT_PLASTIC) {
       m.fdr_int = fresnel_diffuse_reflectance(1.0f / md.ior);
     } else {
+      auto key = std::make_tuple(md.distribution, md.alpha_u, md.ior);
+      auto it = coats.find(key);
+      if (it != coats.end()) {
+        m.table = it->second.first;
+        m.fdr_int = it->second.second;
+        return m;
+      }
       // The coating's transmittance at 64 cosines, and its internal reflectance: the mean of
       // R(mu) mu over the same cosines, seen from inside (1 / eta), times 2 (Mitsuba's).
       m.table = static_cast<int>(data.size());
@@ -105,6 +117,7 @@ RfMaterial compile_material(const MaterialDesc& md, const Scene& scene, std::vec
         internal += R * mu;
       }
       m.fdr_int = static_cast<float>(2.0 * internal / RF_ROUGH_TABLE_SIZE);
+      coats[key] = {m.table, m.fdr_int};
     }
   }
   return m;
@@ -226,10 +239,11 @@ CompiledScene compile_scene(const Scene& scene) {
     }
     cs.textures.push_back(t);
   }
+  CoatCache coats;
   for (const MaterialDesc& md : scene.materials) {
     if (md.texture >= static_cast<int>(scene.textures.size()))
       throw std::invalid_argument("material texture index out of range");
-    cs.materials.push_back(compile_material(md, scene, cs.data));
+    cs.materials.push_back(compile_material(md, scene, cs.data, coats));
   }
   const size_t n = bvh.order.size();
   cs.tris.resize(n);
