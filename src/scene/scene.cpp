@@ -60,8 +60,7 @@ void rough_interface_albedo(const RfMaterial& m, float mu, float& R, float& T) {
       float3 wr = h * (2.0f * c) - wo;
       r += w * F * microfacet_g1(md, wr, h);
       if (F < 1.0f) {
-        float eta_ti = 1.0f / m.ior;
-        float3 wt = f3_normalize(h * (c * eta_ti - cos_t) - wo * eta_ti);
+        float3 wt = refract_facet(wo, h, c, cos_t, m.ior);
         t += w * (1.0f - F) * microfacet_g1(md, wt, h);
       }
     }

@@ -65,6 +65,14 @@ RF_FN float fresnel_r(float cos_i, float eta) {
   return fresnel_dielectric(cos_i, eta, &ct);
 }
 
+/* wo refracted through a (micro)facet of normal h (upper hemisphere), ci = wo.h, cos_t the
+   transmitted cosine from fresnel_dielectric(ci, ior, ...); eta = ior inside / outside. */
+RF_FN float3 refract_facet(float3 wo, float3 h, float ci, float cos_t, float ior) {
+  float eta_ti = ci > 0.0f ? 1.0f / ior : ior;
+  float ct = ci > 0.0f ? -cos_t : cos_t;
+  return f3_normalize(h * (ci * eta_ti + ct) - wo * eta_ti);
+}
+
 RF_FN RfMicrofacet material_microfacet(RfMaterial m) { return microfacet_make(m.distribution, m.alpha_u, m.alpha_v); }
 
 /* Thin dielectric: reflectance including the inter-reflections inside the sheet. */
@@ -304,9 +312,7 @@ RF_FN RfBsdfSample bsdf_sample(RfMaterial m, RF_GLOBAL const float* data, float3
         s.wi = h * (2.0f * ci) - wo;
         if (s.wi.z * wo.z <= 0.0f) break;
       } else {
-        float eta_ti = ci > 0.0f ? 1.0f / m.ior : m.ior;
-        float ct = ci > 0.0f ? -cos_t : cos_t;
-        s.wi = f3_normalize(h * (ci * eta_ti + ct) - wo * eta_ti);
+        s.wi = refract_facet(wo, h, ci, cos_t, m.ior);
         if (s.wi.z * wo.z >= 0.0f) break;
         s.transmitted = 1;
       }

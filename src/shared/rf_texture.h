@@ -35,6 +35,14 @@ RF_FN float3 texel_fetch(RF_GLOBAL const float* data, int offset, int width, int
   return make_float3(p[0], p[1], p[2]);
 }
 
+/* Bilinear blend of texels (x0, y0), (x1, y0), (x0, y1), (x1, y1) with weights (wx, wy). */
+RF_FN float3 texel_bilinear(RF_GLOBAL const float* data, int offset, int width, int x0, int x1, int y0, int y1,
+                            float wx, float wy) {
+  float3 a = texel_fetch(data, offset, width, x0, y0) * (1.0f - wx) + texel_fetch(data, offset, width, x1, y0) * wx;
+  float3 b = texel_fetch(data, offset, width, x0, y1) * (1.0f - wx) + texel_fetch(data, offset, width, x1, y1) * wx;
+  return a * (1.0f - wy) + b * wy;
+}
+
 RF_FN float3 texture_eval(RF_GLOBAL const RfTexture* texs, RF_GLOBAL const float* data, int ti, float2 uv_in) {
   RfTexture t = texs[ti];
   float u = t.uv_row0.x * uv_in.x + t.uv_row0.y * uv_in.y + t.uv_row0.z;
@@ -55,11 +63,7 @@ RF_FN float3 texture_eval(RF_GLOBAL const RfTexture* texs, RF_GLOBAL const float
   float wx = x - fx, wy = y - fy;
   int x0 = texel_wrap((int)fx, t.width, t.wrap), x1 = texel_wrap((int)fx + 1, t.width, t.wrap);
   int y0 = texel_wrap((int)fy, t.height, t.wrap), y1 = texel_wrap((int)fy + 1, t.height, t.wrap);
-  float3 a =
-      texel_fetch(data, t.offset, t.width, x0, y0) * (1.0f - wx) + texel_fetch(data, t.offset, t.width, x1, y0) * wx;
-  float3 b =
-      texel_fetch(data, t.offset, t.width, x0, y1) * (1.0f - wx) + texel_fetch(data, t.offset, t.width, x1, y1) * wx;
-  return a * (1.0f - wy) + b * wy;
+  return texel_bilinear(data, t.offset, t.width, x0, x1, y0, y1, wx, wy);
 }
 
 /* ---- environment ---- */
@@ -92,10 +96,8 @@ RF_FN float3 env_radiance(RF_GLOBAL const RfTexture* texs, RF_GLOBAL const float
   if (iy > H - 2) iy = H - 2;
   float wx = x - (float)ix, wy = y - (float)iy;
   int ix1 = ix + 1 == W ? 0 : ix + 1;
-  float3 a = texel_fetch(data, t.offset, W, ix, iy) * (1.0f - wx) + texel_fetch(data, t.offset, W, ix1, iy) * wx;
-  float3 b =
-      texel_fetch(data, t.offset, W, ix, iy + 1) * (1.0f - wx) + texel_fetch(data, t.offset, W, ix1, iy + 1) * wx;
-  return (a * (1.0f - wy) + b * wy) * f4_xyz(l.radiance); /* radiance holds the scale */
+  /* radiance holds the scale */
+  return texel_bilinear(data, t.offset, W, ix, ix1, iy, iy + 1, wx, wy) * f4_xyz(l.radiance);
 }
 
 RF_FN float env_cdf_at(RF_GLOBAL const float* cdf, int i) { return i < 0 ? 0.0f : cdf[i]; }
