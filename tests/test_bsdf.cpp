@@ -244,8 +244,8 @@ TEST(Bsdf, GlassObeysSnellAndConservesEnergy) {
         // radiance scaling (eta_o / eta_i)^2 across the interface; none for importance
         EXPECT_NEAR(t.weight.x, (eta_o / eta_i) * (eta_o / eta_i), 1e-5f);
         EXPECT_NEAR(bsdf_sample(c.m, nullptr, wo, 0.9999999f, 0.5f, 0.5f, RF_IMPORTANCE).weight.x, 1.0f, 1e-6f);
-        EXPECT_NEAR(bsdf_delta_lobe_prob(c.m, nullptr, wo, t.wi), 1.0f - F, 1e-6f);
-        EXPECT_NEAR(bsdf_delta_lobe_prob(c.m, nullptr, t.wi, wo), 1.0f - F, 1e-4f);
+        EXPECT_NEAR(bsdf_delta_lobe_prob(c.m, nullptr, wo, t.wi, 0), 1.0f - F, 1e-6f);
+        EXPECT_NEAR(bsdf_delta_lobe_prob(c.m, nullptr, t.wi, wo, 0), 1.0f - F, 1e-4f);
       }
     }
   }

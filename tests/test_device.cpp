@@ -25,7 +25,7 @@ TEST(Device, StructLayoutMatchesHost) {
   cl_mem o = out.get();
   set_args(k.get(), o);
   test::run_kernel(k.get(), 1);
-  auto v = download<cl_uint>(o, 25);
+  auto v = download<cl_uint>(o, 26);
   const size_t expect[] = {sizeof(RfBvhNode),
                            offsetof(RfBvhNode, offset),
                            offsetof(RfBvhNode, count),
@@ -50,8 +50,10 @@ TEST(Device, StructLayoutMatchesHost) {
                            sizeof(RfTexture),
                            offsetof(RfTexture, bilinear),
                            sizeof(RfTriUV),
-                           offsetof(RfBatchParams, env_light)};
-  for (int i = 0; i < 25; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
+                           offsetof(RfBatchParams, env_light),
+                           offsetof(RfMaterial, opacity_texture)};
+  static_assert(sizeof(expect) / sizeof(expect[0]) == 26);
+  for (size_t i = 0; i < 26; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
 }
 
 TEST(Device, SobolMatchesHostBitForBit) {

@@ -7,9 +7,11 @@
 static_assert(sizeof(RfBvhNode) == 32 && offsetof(RfBvhNode, offset) == 12 && offsetof(RfBvhNode, count) == 28);
 static_assert(sizeof(RfTriangle) == 48 && offsetof(RfTriangle, e2) == 32);
 static_assert(sizeof(RfTriNormals) == 48);
-static_assert(sizeof(RfMaterial) == 112 && offsetof(RfMaterial, spec) == 48 && offsetof(RfMaterial, type) == 64 &&
-              offsetof(RfMaterial, ior) == 68 && offsetof(RfMaterial, two_sided) == 72 &&
-              offsetof(RfMaterial, texture) == 88 && offsetof(RfMaterial, nonlinear) == 100);
+static_assert(sizeof(RfMaterial) == 128 && offsetof(RfMaterial, flags) == 104 &&
+              offsetof(RfMaterial, opacity_texture) == 112 && offsetof(RfMaterial, spec) == 48 &&
+              offsetof(RfMaterial, type) == 64 && offsetof(RfMaterial, ior) == 68 &&
+              offsetof(RfMaterial, two_sided) == 72 && offsetof(RfMaterial, texture) == 88 &&
+              offsetof(RfMaterial, nonlinear) == 100);
 static_assert(sizeof(RfLight) == 144 && offsetof(RfLight, tri) == 112 && offsetof(RfLight, cdf) == 124 &&
               offsetof(RfLight, env_height) == 140);
 static_assert(sizeof(RfTexture) == 96 && offsetof(RfTexture, type) == 64 && offsetof(RfTexture, bilinear) == 84);

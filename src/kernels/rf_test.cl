@@ -40,6 +40,7 @@ __kernel void layout_probe(__global uint* out) {
   out[i++] = offsetof(RfTexture, bilinear);
   out[i++] = sizeof(RfTriUV);
   out[i++] = offsetof(RfBatchParams, env_light);
+  out[i++] = offsetof(RfMaterial, opacity_texture);
 }
 
 __kernel void sobol_probe(__global const ulong* index, __global const uint* dim, uint seed, __global float* out,

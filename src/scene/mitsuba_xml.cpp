@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "scene/image_io.h"
+#include "shared/rf_bsdf.h"
 #include "shared/rf_math.h"
 
 namespace rf {
@@ -605,7 +606,11 @@ class Loader {
       check_children(b, {"bsdf"});
       if (inner.size() != 1) fail(b, "needs exactly one nested <bsdf> (different front and back are not supported)");
       md = bsdf(*inner[0], true);
-      if (bsdf_is_two_sided_type(md.type))
+      RfMaterial probe{};
+      probe.type = md.type;
+      probe.opacity = 1.0f;
+      probe.opacity_texture = -1;
+      if (bsdf_flags(probe) & RF_BSDF_TWO_SIDED)
         fail(*inner[0], "a dielectric is two-sided already; twosided is for opaque BSDFs");
       md.two_sided = true;
     } else {
@@ -621,9 +626,6 @@ class Loader {
              "a texture here must be named '" + std::string(slot) + "', not '" + b.child_names[i] + "'");
     check_used(b);
     return md;
-  }
-  static bool bsdf_is_two_sided_type(int t) {
-    return t == RF_MAT_GLASS || t == RF_MAT_ROUGH_DIELECTRIC || t == RF_MAT_THIN_DIELECTRIC;
   }
 
   // ---------------------------------------------------------------- textures

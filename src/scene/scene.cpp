@@ -86,6 +86,9 @@ RfMaterial compile_material(const MaterialDesc& md, const Scene& scene, std::vec
   m.k = make_float4(md.k.x, md.k.y, md.k.z, 0.0f);
   m.spec = make_float4(md.spec.x, md.spec.y, md.spec.z, 0.0f);
   m.nonlinear = md.nonlinear ? 1 : 0;
+  m.opacity = md.opacity;
+  m.opacity_texture = md.opacity_texture;
+  m.flags = bsdf_flags(m);
   if (md.type == RF_MAT_PLASTIC || md.type == RF_MAT_ROUGH_PLASTIC) {
     // Sample the coating in proportion to the mean specular and diffuse reflectances (Mitsuba).
     Vec3 d = md.texture >= 0 ? scene.textures.at(md.texture).mean() : md.albedo;
@@ -240,7 +243,8 @@ CompiledScene compile_scene(const Scene& scene) {
   }
   CoatCache coats;
   for (const MaterialDesc& md : scene.materials) {
-    if (md.texture >= static_cast<int>(scene.textures.size()))
+    if (md.texture >= static_cast<int>(scene.textures.size()) ||
+        md.opacity_texture >= static_cast<int>(scene.textures.size()))
       throw std::invalid_argument("material texture index out of range");
     cs.materials.push_back(compile_material(md, scene, cs.data, coats));
   }

@@ -28,6 +28,8 @@ struct MaterialDesc {
   Vec3 eta{0, 0, 0}, k{1, 1, 1};  // conductors: complex index of refraction per channel (0 + 1i: a mirror)
   Vec3 spec{1, 1, 1};             // dielectrics: specular transmittance; plastics: specular reflectance
   bool nonlinear = false;         // plastics
+  float opacity = 1.0f;           // Mitsuba's `mask`: probability of scattering (1: opaque)
+  int opacity_texture = -1;       // Scene::textures index of `opacity` (its luminance), -1: constant
 };
 
 // An image or procedural texture; texels are linear RGB, row 0 the image's top row.

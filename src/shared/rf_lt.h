@@ -141,11 +141,11 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
   float g_prev = (n == 1 && st->mis.w == 3.0f) ? 1.0f : cos_prev / dist2;
 
   RfMaterial m = material_at(sc, surf);
-  if (!surf.front && !bsdf_is_two_sided(m)) {
+  if (!material_facing(&m, surf)) {
     st->alive = 0; /* the back of a one-sided surface absorbs */
     return rec;
   }
-  int delta = bsdf_is_delta(m.type);
+  int delta = bsdf_is_delta(m);
   RfFrame fr = bsdf_frame(sc, m, surf);
   float3 wl_w = -d;
   float3 wl = frame_to_local(fr, wl_w);
@@ -159,7 +159,7 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
     float cos_c = dot(cc.dir, surf.ng);
     float3 wc = frame_to_local(fr, cc.dir);
     /* the camera behind the surface only through a transmitting lobe (as for NEE in rf_pt.h) */
-    int ok = cos_c < 0.0f ? (bsdf_has_glossy_transmission(m.type) && wc.z * wl.z < 0.0f) : wc.z * wl.z > 0.0f;
+    int ok = cos_c < 0.0f ? ((m.flags & RF_BSDF_TRANSMISSION) != 0u && wc.z * wl.z < 0.0f) : wc.z * wl.z > 0.0f;
     if (cc.valid && ok) {
       float3 f = bsdf_eval(m, sc->data, wl, wc, RF_IMPORTANCE) * shading_correction(wl_w, cc.dir, surf.ng, surf.ns);
       if (!f3_is_zero(f)) {
@@ -202,11 +202,12 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
     return rec;
   }
   beta = beta * bs.weight * shading_correction(wl_w, wi_w, surf.ng, surf.ns);
-  float pdf_w = bs.is_delta ? bsdf_delta_lobe_prob(m, sc->data, wl, bs.wi) : bs.pdf;
+  float pdf_w = bs.pdf; /* for a delta lobe, its probability */
   if (mis) {
     /* r(y_n): the camera side's pdf of sampling toward y_(n-1), arriving from y_(n+1) */
     float r_here =
-        (bs.is_delta ? bsdf_delta_lobe_prob(m, sc->data, bs.wi, wl) : bsdf_pdf(m, sc->data, bs.wi, wl)) * g_prev;
+        (bs.is_delta ? bsdf_delta_lobe_prob(m, sc->data, bs.wi, wl, bs.null_lobe) : bsdf_pdf(m, sc->data, bs.wi, wl)) *
+        g_prev;
     if (n == 1) {
       r1 = r_here;
       spec1 = bs.is_delta;

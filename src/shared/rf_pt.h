@@ -76,17 +76,34 @@ RF_FN float3 surface_dpdu(const RfSceneView* sc, RfSurface s) {
   return det != 0.0f ? (f4_xyz(t.e1) * dv2 - f4_xyz(t.e2) * dv1) * (1.0f / det) : f3_splat(0.0f);
 }
 
-/* The material at a surface point, its textured reflectance looked up. */
+/* The material at a surface point, its textured reflectance and opacity looked up. */
 RF_FN RfMaterial material_at(const RfSceneView* sc, RfSurface s) {
   RfMaterial m = sc->materials[s.material];
-  if (m.texture >= 0) m.albedo = f3_to_f4(texture_eval(sc->textures, sc->data, m.texture, surface_uv(sc, s)), 0.0f);
+  if ((m.flags & RF_BSDF_NEEDS_UV) == 0u) return m;
+  float2 uv = surface_uv(sc, s);
+  if (m.texture >= 0) m.albedo = f3_to_f4(texture_eval(sc->textures, sc->data, m.texture, uv), 0.0f);
+  if (m.opacity_texture >= 0)
+    m.opacity = clamp(luminance(texture_eval(sc->textures, sc->data, m.opacity_texture, uv)), 0.0f, 1.0f);
   return m;
+}
+
+/* The material as the side of the surface that was hit sees it: one-sided BSDFs absorb on
+   their back (Mitsuba's convention), where an opacity mask still lets light pass. Returns 0
+   when nothing scatters there. */
+RF_FN int material_facing(RfMaterial* m, RfSurface s) {
+  if (s.front || (m->flags & RF_BSDF_TWO_SIDED) != 0u) return 1;
+  if ((m->flags & RF_BSDF_NULL) == 0u) return 0;
+  m->type = RF_MAT_NONE;
+  m->flags &= ~RF_BSDF_SMOOTH;
+  return 1;
 }
 
 /* The normal of the shading frame a material is evaluated in. Diffuse and mirror surfaces are
    two-sided: the frame faces the arriving ray. A dielectric must know which side is inside:
    its frame keeps the mesh's front (outward) side, so wo.z < 0 means the ray is in the glass. */
-RF_FN float3 bsdf_frame_normal(RfMaterial m, RfSurface s) { return bsdf_is_dielectric(m.type) ? s.ns_front : s.ns; }
+RF_FN float3 bsdf_frame_normal(RfMaterial m, RfSurface s) {
+  return (m.flags & RF_BSDF_ORIENTED) != 0u ? s.ns_front : s.ns;
+}
 
 /* The shading frame. Anisotropic roughness needs the tangent: along dp/du where the mesh has
    texture coordinates, else the frame of the front normal (as Mitsuba); seen from the back
@@ -153,10 +170,10 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
     }
     RfSurface surf = surface_at(sc, h, o, d);
     RfMaterial m = material_at(sc, surf);
-    int delta = bsdf_is_delta(m.type);
     float t2 = h.t * h.t;
-    /* the back of a one-sided surface neither emits nor scatters */
-    if (!surf.front && !bsdf_is_two_sided(m)) break;
+    /* the back of a one-sided surface neither emits nor scatters (but for an opacity mask) */
+    if (!material_facing(&m, surf)) break;
+    int delta = bsdf_is_delta(m);
     float cos_in = fabs(dot(d, surf.ng));
     /* area pdf with which the camera side reached this vertex (x_(depth+1)) */
     float r_area = depth == 0 ? camera_pdf_dir(cam, dot(dir_cam, f4_xyz(cam.w))) * cos_in / t2 : prev_pdf * cos_in / t2;
@@ -204,7 +221,7 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
       /* behind the surface only through a transmitting lobe, on the same side for the geometric
          and the shading normal (no leaks through shading normals) */
       int behind = cos_x < 0.0f;
-      int ok = behind ? (bsdf_has_glossy_transmission(m.type) && wi.z * wo.z < 0.0f) : wi.z * wo.z > 0.0f;
+      int ok = behind ? ((m.flags & RF_BSDF_TRANSMISSION) != 0u && wi.z * wo.z < 0.0f) : wi.z * wo.z > 0.0f;
       cos_x = fabs(cos_x);
       if (cos_l > 0.0f && ok) {
         float3 f = bsdf_eval(m, sc->data, wo, wi, RF_RADIANCE);
@@ -244,15 +261,15 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
     if (with_lt) {
       /* T_j = S_j q_j: q_j is the light side's pdf at this vertex toward the previous one. A
          first vertex that followed a delta lobe cannot be connected to the camera. */
-      float q = depth == 0
-                    ? (bs.is_delta ? 0.0f : 1.0f)
-                    : (bs.is_delta ? bsdf_delta_lobe_prob(m, sc->data, bs.wi, wo) : bsdf_pdf(m, sc->data, bs.wi, wo)) *
-                          cos_prev_out / t2;
+      float q = depth == 0 ? (bs.is_delta ? 0.0f : 1.0f)
+                           : (bs.is_delta ? bsdf_delta_lobe_prob(m, sc->data, bs.wi, wo, bs.null_lobe)
+                                          : bsdf_pdf(m, sc->data, bs.wi, wo)) *
+                                 cos_prev_out / t2;
       T_prev = S * q;
     }
     beta *= bs.weight;
     prev_delta = bs.is_delta;
-    prev_pdf = bs.is_delta ? bsdf_delta_lobe_prob(m, sc->data, wo, bs.wi) : bs.pdf;
+    prev_pdf = bs.pdf; /* for a delta lobe, its probability */
     cos_prev_out = fabs(dot(wi_w, surf.ng));
     o = offset_origin(surf.p, surf.ng, wi_w, sc->epsilon);
     d = wi_w;

@@ -32,6 +32,8 @@ typedef struct {
   float4 n2;
 } RfTriNormals;
 
+/* Material types: one per BSDF header (rf_bsdf_*.h), dispatched by rf_bsdf.h. */
+#define RF_MAT_NONE -1 /* absorbs everything (the back of a masked one-sided surface) */
 #define RF_MAT_DIFFUSE 0
 #define RF_MAT_MIRROR 1 /* smooth conductor (Fresnel from eta, k; eta 0, k 1: an ideal mirror) */
 #define RF_MAT_GLASS 2  /* smooth dielectric */
@@ -41,26 +43,38 @@ typedef struct {
 #define RF_MAT_PLASTIC 6
 #define RF_MAT_ROUGH_PLASTIC 7
 
+/* Material flags (RfMaterial.flags), computed once on the host by bsdf_flags(). */
+#define RF_BSDF_SMOOTH 1u       /* a non-delta lobe: next-event estimation and connections use it */
+#define RF_BSDF_DELTA 2u        /* a delta lobe, reached only by sampling */
+#define RF_BSDF_TRANSMISSION 4u /* a non-delta lobe crosses the surface: lights and the camera behind connect */
+#define RF_BSDF_TWO_SIDED 8u    /* scatters seen from either side (else the back absorbs, as in Mitsuba) */
+#define RF_BSDF_ORIENTED 16u    /* knows inside from outside: its frame keeps the mesh's front side */
+#define RF_BSDF_NULL 32u        /* an opacity mask: a pass-through delta lobe of probability 1 - opacity */
+#define RF_BSDF_NEEDS_UV 64u    /* reads texture coordinates (a texture, or an anisotropic tangent frame) */
+
 #define RF_DIST_GGX 0
 #define RF_DIST_BECKMANN 1
 
 typedef struct {
-  float4 albedo;    /* diffuse reflectance (diffuse, plastics), or specular reflectance */
-  float4 eta;       /* conductor: real part of the complex index of refraction, per channel */
-  float4 k;         /* conductor: imaginary part (absorption), per channel */
-  float4 spec;      /* dielectrics: specular transmittance; plastics: specular reflectance
-                       (w: the probability of sampling the specular lobe at normal incidence) */
-  int type;         /* RF_MAT_* */
-  float ior;        /* interior / exterior index of refraction (dielectrics, plastics) */
-  int two_sided;    /* 0: black seen from the back, as Mitsuba's BSDFs without `twosided` */
-  float alpha_u;    /* microfacet roughness along the tangent (rough materials) */
-  float alpha_v;    /* and along the bitangent (alpha_u for an isotropic surface) */
-  int distribution; /* RF_DIST_* */
-  int texture;      /* texture of `albedo` (RfTexture index), -1: constant */
-  int table;        /* rough plastic: offset in the scene's float data of its transmittance table */
-  float fdr_int;    /* plastics: diffuse reflectance of the interface seen from inside */
-  int nonlinear;    /* plastics: Mitsuba's `nonlinear` (internal scattering tints the color) */
-  int pad0, pad1;
+  float4 albedo;       /* diffuse reflectance (diffuse, plastics), or specular reflectance */
+  float4 eta;          /* conductor: real part of the complex index of refraction, per channel */
+  float4 k;            /* conductor: imaginary part (absorption), per channel */
+  float4 spec;         /* dielectrics: specular transmittance; plastics: specular reflectance
+                          (w: the probability of sampling the specular lobe at normal incidence) */
+  int type;            /* RF_MAT_* */
+  float ior;           /* interior / exterior index of refraction (dielectrics, plastics) */
+  int two_sided;       /* 0: black seen from the back, as Mitsuba's BSDFs without `twosided` */
+  float alpha_u;       /* microfacet roughness along the tangent (rough materials) */
+  float alpha_v;       /* and along the bitangent (alpha_u for an isotropic surface) */
+  int distribution;    /* RF_DIST_* */
+  int texture;         /* texture of `albedo` (RfTexture index), -1: constant */
+  int table;           /* rough plastic: offset in the scene's float data of its transmittance table */
+  float fdr_int;       /* plastics: diffuse reflectance of the interface seen from inside */
+  int nonlinear;       /* plastics: Mitsuba's `nonlinear` (internal scattering tints the color) */
+  uint flags;          /* RF_BSDF_*, from bsdf_flags() */
+  float opacity;       /* opacity mask: probability of scattering (1: opaque) */
+  int opacity_texture; /* texture of `opacity` (its luminance), -1: constant */
+  int pad0, pad1, pad2;
 } RfMaterial;
 
 /* A texture: an image in the scene's float data (RGB per texel, row 0 at v = 0 after
