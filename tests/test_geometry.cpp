@@ -19,7 +19,7 @@ rf::Scene random_soup(int n, unsigned seed) {
   s.materials = {rf::MaterialDesc{}};
   rf::Mesh m;
   for (int i = 0; i < n; ++i) {
-    rf::Vec3 c{U(rng), U(rng), U(rng)};
+    float3 c{U(rng), U(rng), U(rng)};
     for (int k = 0; k < 3; ++k) m.positions.push_back({c.x + S(rng), c.y + S(rng), c.z + S(rng)});
     m.indices.insert(m.indices.end(), {uint32_t(3 * i), uint32_t(3 * i + 1), uint32_t(3 * i + 2)});
   }
@@ -89,7 +89,7 @@ TEST(Scene, TeapotStaysInsideItsControlHull) {
   EXPECT_EQ(t.positions.size(), t.normals.size());
   EXPECT_EQ(t.indices.size(), 32u * 8 * 8 * 6);
   // Bezier control hull bounds: |x| <= 3.525, |y| <= 2, 0 <= z <= 3.15.
-  for (const rf::Vec3& p : t.positions) {
+  for (const float3& p : t.positions) {
     EXPECT_LE(std::fabs(p.x), 3.53f);
     EXPECT_LE(std::fabs(p.y), 2.01f);
     EXPECT_GE(p.z, -0.01f);

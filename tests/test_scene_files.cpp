@@ -202,7 +202,7 @@ TEST(SceneFiles, DefaultsSubstitutionAndDefines) {
   Scene b = load_mitsuba_xml(path, {{"r", "2"}});
   auto extent = [](const Scene& s) {
     float m = 0;
-    for (const Vec3& p : s.meshes.back().positions) m = std::fmax(m, std::fabs(p.x));
+    for (const float3& p : s.meshes.back().positions) m = std::fmax(m, std::fabs(p.x));
     return m;
   };
   EXPECT_NEAR(extent(a), 0.5f, 1e-3f);

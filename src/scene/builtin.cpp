@@ -11,17 +11,17 @@ namespace {
 
 #include "scene/teapot_data.inc"
 
-Vec3 v3(float x, float y, float z) { return Vec3{x, y, z}; }
+float3 v3(float x, float y, float z) { return float3{x, y, z}; }
 
 // Quad p0 p1 p2 p3 (counter-clockwise seen from the front, where the normal points).
-void add_quad(Mesh& m, Vec3 p0, Vec3 p1, Vec3 p2, Vec3 p3) {
+void add_quad(Mesh& m, float3 p0, float3 p1, float3 p2, float3 p3) {
   uint32_t b = static_cast<uint32_t>(m.positions.size());
   m.positions.insert(m.positions.end(), {p0, p1, p2, p3});
   m.indices.insert(m.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
 }
 
 // An axis-aligned box of half-size (hx, hy, hz) rotated by `deg` about y, centred at c.
-Mesh make_box(Vec3 c, float hx, float hy, float hz, float deg, int material) {
+Mesh make_box(float3 c, float hx, float hy, float hz, float deg, int material) {
   float a = deg * RF_PI / 180.0f, ca = std::cos(a), sa = std::sin(a);
   auto P = [&](float x, float y, float z) { return v3(c.x + ca * x + sa * z, c.y + y, c.z - sa * x + ca * z); };
   Mesh m;
@@ -37,7 +37,7 @@ Mesh make_box(Vec3 c, float hx, float hy, float hz, float deg, int material) {
 
 // The Cornell box shell: floor y=0, ceiling y=2, back z=-1, red left, green right, open
 // front; the light a small quad under the ceiling. Reflectances are the measured ones used by
-MaterialDesc diffuse(Vec3 albedo) {
+MaterialDesc diffuse(float3 albedo) {
   MaterialDesc m;
   m.albedo = albedo;
   return m;
@@ -77,11 +77,11 @@ Scene cornell_shell(const std::string& name) {
   return s;
 }
 
-Vec3 bezier3(const Vec3 p[4], float t, Vec3* deriv) {
+float3 bezier3(const float3 p[4], float t, float3* deriv) {
   float s = 1.0f - t;
   float b[4] = {s * s * s, 3 * t * s * s, 3 * t * t * s, t * t * t};
   float db[4] = {-3 * s * s, 3 * s * s - 6 * t * s, 6 * t * s - 3 * t * t, 3 * t * t};
-  Vec3 r{}, d{};
+  float3 r{}, d{};
   for (int i = 0; i < 4; ++i) {
     r.x += b[i] * p[i].x, r.y += b[i] * p[i].y, r.z += b[i] * p[i].z;
     d.x += db[i] * p[i].x, d.y += db[i] * p[i].y, d.z += db[i] * p[i].z;
@@ -91,14 +91,14 @@ Vec3 bezier3(const Vec3 p[4], float t, Vec3* deriv) {
 }
 
 // A UV sphere with smooth normals, outward.
-Mesh make_sphere(Vec3 c, float r, int rings, int segments, int material) {
+Mesh make_sphere(float3 c, float r, int rings, int segments, int material) {
   Mesh m;
   m.material = material;
   for (int i = 0; i <= rings; ++i) {
     float th = RF_PI * static_cast<float>(i) / rings;
     for (int j = 0; j <= segments; ++j) {
       float ph = 2.0f * RF_PI * static_cast<float>(j) / segments;
-      Vec3 n = v3(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+      float3 n = v3(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
       m.positions.push_back(v3(c.x + r * n.x, c.y + r * n.y, c.z + r * n.z));
       m.normals.push_back(n);
     }
@@ -117,7 +117,7 @@ Mesh make_sphere(Vec3 c, float r, int rings, int segments, int material) {
 Mesh tessellate_teapot(int n) {
   Mesh m;
   for (int pi = 0; pi < 32; ++pi) {
-    Vec3 cp[4][4];
+    float3 cp[4][4];
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j) {
         const float* p = k_teapot_points[k_teapot_patches[pi][4 * i + j] - 1];
@@ -126,11 +126,11 @@ Mesh tessellate_teapot(int n) {
     uint32_t base = static_cast<uint32_t>(m.positions.size());
     // The surface normal du x dv at (u, v); zero where a derivative vanishes (rows of equal
     // control points: the lid's knob, the bottom's centre, some patch seams).
-    auto normal_at = [&](float u, float v, Vec3* pos_out) {
-      Vec3 rows[4], drows[4];
+    auto normal_at = [&](float u, float v, float3* pos_out) {
+      float3 rows[4], drows[4];
       for (int i = 0; i < 4; ++i) rows[i] = bezier3(cp[i], v, &drows[i]);
-      Vec3 du, dv;
-      Vec3 pos = bezier3(rows, u, &du);
+      float3 du, dv;
+      float3 pos = bezier3(rows, u, &du);
       dv = bezier3(drows, u, nullptr);  // the rows' v-derivatives, interpolated in u
       if (pos_out) *pos_out = pos;
       return cross(make_float3(du.x, du.y, du.z), make_float3(dv.x, dv.y, dv.z));
@@ -139,7 +139,7 @@ Mesh tessellate_teapot(int n) {
     for (int a = 0; a <= n; ++a) {
       for (int b = 0; b <= n; ++b) {
         float u = static_cast<float>(a) / n, v = static_cast<float>(b) / n;
-        Vec3 pos;
+        float3 pos;
         float3 nn = normal_at(u, v, &pos);
         float len = length(nn);
         degenerate.push_back(!(len > 1e-5f));
@@ -150,7 +150,7 @@ Mesh tessellate_teapot(int n) {
     }
     // Where du x dv vanishes, the normal of the surrounding grid cells, oriented as du x dv.
     auto P = [&](int a, int b) {
-      Vec3 q = m.positions[base + a * (n + 1) + b];
+      float3 q = m.positions[base + a * (n + 1) + b];
       return make_float3(q.x, q.y, q.z);
     };
     for (int a = 0; a <= n; ++a)
@@ -192,9 +192,9 @@ Scene builtin_scene(const std::string& name) {
     // z-up to y-up (a rotation about x), scaled to the box, turned 30 degrees to show the spout.
     const float scale = 0.24f, a = 30.0f * RF_PI / 180.0f, ca = std::cos(a), sa = std::sin(a);
     for (size_t i = 0; i < t.positions.size(); ++i) {
-      Vec3 p = t.positions[i], n = t.normals[i];
-      Vec3 q = v3((p.x - 0.26f) * scale, p.z * scale, -p.y * scale);
-      Vec3 nq = v3(n.x, n.z, -n.y);
+      float3 p = t.positions[i], n = t.normals[i];
+      float3 q = v3((p.x - 0.26f) * scale, p.z * scale, -p.y * scale);
+      float3 nq = v3(n.x, n.z, -n.y);
       t.positions[i] = v3(ca * q.x + sa * q.z, q.y, -sa * q.x + ca * q.z - 0.1f);
       t.normals[i] = v3(ca * nq.x + sa * nq.z, nq.y, -sa * nq.x + ca * nq.z);
     }

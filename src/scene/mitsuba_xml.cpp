@@ -35,36 +35,36 @@ Mat4 mul(const Mat4& a, const Mat4& b) {
   return r;
 }
 
-Vec3 xform_point(const Mat4& m, Vec3 p) {
+float3 xform_point(const Mat4& m, float3 p) {
   float w = m[12] * p.x + m[13] * p.y + m[14] * p.z + m[15];
-  return Vec3{(m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3]) / w, (m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7]) / w,
-              (m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]) / w};
+  return float3{(m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3]) / w, (m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7]) / w,
+                (m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]) / w};
 }
-Vec3 xform_vector(const Mat4& m, Vec3 v) {
-  return Vec3{m[0] * v.x + m[1] * v.y + m[2] * v.z, m[4] * v.x + m[5] * v.y + m[6] * v.z,
-              m[8] * v.x + m[9] * v.y + m[10] * v.z};
+float3 xform_vector(const Mat4& m, float3 v) {
+  return float3{m[0] * v.x + m[1] * v.y + m[2] * v.z, m[4] * v.x + m[5] * v.y + m[6] * v.z,
+                m[8] * v.x + m[9] * v.y + m[10] * v.z};
 }
 // Normals transform by the inverse transpose of the upper 3x3: the cofactor matrix does the same
 // up to a positive scale when the determinant is positive (and flips sign otherwise, which
 // matches the flipped winding of a mirroring transform).
-Vec3 xform_normal(const Mat4& m, Vec3 n) {
+float3 xform_normal(const Mat4& m, float3 n) {
   const float a = m[0], b = m[1], c = m[2], d = m[4], e = m[5], f = m[6], g = m[8], h = m[9], i = m[10];
   const float c00 = e * i - f * h, c01 = f * g - d * i, c02 = d * h - e * g;
   const float c10 = c * h - b * i, c11 = a * i - c * g, c12 = b * g - a * h;
   const float c20 = b * f - c * e, c21 = c * d - a * f, c22 = a * e - b * d;
   // (M^-1)^T = cofactor(M) / det(M): row i of the cofactor matrix gives component i.
-  Vec3 r{c00 * n.x + c01 * n.y + c02 * n.z, c10 * n.x + c11 * n.y + c12 * n.z, c20 * n.x + c21 * n.y + c22 * n.z};
+  float3 r{c00 * n.x + c01 * n.y + c02 * n.z, c10 * n.x + c11 * n.y + c12 * n.z, c20 * n.x + c21 * n.y + c22 * n.z};
   float l = std::sqrt(r.x * r.x + r.y * r.y + r.z * r.z);
-  return l > 0 ? Vec3{r.x / l, r.y / l, r.z / l} : r;
+  return l > 0 ? float3{r.x / l, r.y / l, r.z / l} : r;
 }
 float det3(const Mat4& m) {
   return m[0] * (m[5] * m[10] - m[6] * m[9]) - m[1] * (m[4] * m[10] - m[6] * m[8]) + m[2] * (m[4] * m[9] - m[5] * m[8]);
 }
 
-Vec3 sub(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-Vec3 crossv(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-float dotv(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-Vec3 normv(Vec3 a) {
+float3 sub(float3 a, float3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+float3 crossv(float3 a, float3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+float dotv(float3 a, float3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+float3 normv(float3 a) {
   float l = std::sqrt(dotv(a, a));
   return {a.x / l, a.y / l, a.z / l};
 }
@@ -86,7 +86,7 @@ const std::map<std::string, float>& ior_presets() {
 struct Property {
   std::string kind;  // element name: float, integer, boolean, string, rgb, spectrum, point, vector, transform
   std::string value;
-  Vec3 vec;
+  float3 vec;
   Mat4 matrix;
   int line = 0;
   bool used = false;
@@ -199,7 +199,7 @@ class Loader {
     }
     return out;
   }
-  Vec3 parse_vec3(const std::string& file, int line, const std::string& s) const {
+  float3 parse_vec3(const std::string& file, int line, const std::string& s) const {
     auto v = parse_list(file, line, s);
     if (v.size() == 1) return {v[0], v[0], v[0]};
     if (v.size() != 3) fail(file, line, "'" + s + "': expected 1 or 3 numbers");
@@ -215,7 +215,7 @@ class Loader {
       Mat4 step = identity();
       if (tag == "translate" || tag == "scale") {
         auto a = attributes(file, c, {"x", "y", "z", "value"});
-        Vec3 v = tag == "scale" ? Vec3{1, 1, 1} : Vec3{0, 0, 0};
+        float3 v = tag == "scale" ? float3{1, 1, 1} : float3{0, 0, 0};
         if (a.count("value")) {
           if (a.size() > 1) fail(file, line, "<" + tag + ">: give either value or x, y, z");
           v = parse_vec3(file, line, a["value"]);
@@ -232,7 +232,7 @@ class Loader {
         }
       } else if (tag == "rotate") {
         auto a = attributes(file, c, {"x", "y", "z", "value", "angle"});
-        Vec3 axis{0, 0, 0};
+        float3 axis{0, 0, 0};
         if (a.count("value")) axis = parse_vec3(file, line, a["value"]);
         if (a.count("x")) axis.x = parse_float(file, line, a["x"]);
         if (a.count("y")) axis.y = parse_float(file, line, a["y"]);
@@ -240,7 +240,7 @@ class Loader {
         float ang = parse_float(file, line, required(file, c, a, "angle")) * RF_PI / 180.0f;
         float len = std::sqrt(dotv(axis, axis));
         if (!(len > 0)) fail(file, line, "<rotate>: the axis is zero");
-        Vec3 k{axis.x / len, axis.y / len, axis.z / len};
+        float3 k{axis.x / len, axis.y / len, axis.z / len};
         float cs = std::cos(ang), sn = std::sin(ang), t1 = 1 - cs;
         // Rodrigues' rotation formula, counter-clockwise about the axis (as Mitsuba).
         step = {t1 * k.x * k.x + cs,
@@ -271,16 +271,16 @@ class Loader {
         }
       } else if (tag == "lookat") {
         auto a = attributes(file, c, {"origin", "target", "up"});
-        Vec3 o = parse_vec3(file, line, required(file, c, a, "origin"));
-        Vec3 tg = parse_vec3(file, line, required(file, c, a, "target"));
-        Vec3 up = a.count("up") ? parse_vec3(file, line, a["up"]) : Vec3{0, 1, 0};
-        Vec3 dir = sub(tg, o);
+        float3 o = parse_vec3(file, line, required(file, c, a, "origin"));
+        float3 tg = parse_vec3(file, line, required(file, c, a, "target"));
+        float3 up = a.count("up") ? parse_vec3(file, line, a["up"]) : float3{0, 1, 0};
+        float3 dir = sub(tg, o);
         if (!(dotv(dir, dir) > 0)) fail(file, line, "<lookat>: origin and target coincide");
         dir = normv(dir);
-        Vec3 left = crossv(up, dir);
+        float3 left = crossv(up, dir);
         if (!(dotv(left, left) > 1e-12f)) fail(file, line, "<lookat>: up is parallel to the view direction");
         left = normv(left);
-        Vec3 nup = crossv(dir, left);
+        float3 nup = crossv(dir, left);
         // Mitsuba's look-at frame: columns left, up, forward, origin.
         step = {left.x, nup.x, dir.x, o.x, left.y, nup.y, dir.y, o.y, left.z, nup.z, dir.z, o.z, 0, 0, 0, 1};
       } else {
@@ -450,7 +450,7 @@ class Loader {
   }
   // A color: rgb (1 or 3 values), a constant spectrum, or a float. Where `tex` is given, a
   // nested or referenced <texture> of that name is accepted too (its index lands in *tex).
-  Vec3 get_color(Object& o, const std::string& name, Vec3 def, int* tex = nullptr) {
+  float3 get_color(Object& o, const std::string& name, float3 def, int* tex = nullptr) {
     Property* p = find(o, name, {"rgb", "spectrum", "float"});
     for (size_t i = 0; i < o.children.size(); ++i)
       if (o.child_names[i] == name && o.children[i]->tag == "texture") {
@@ -462,7 +462,7 @@ class Loader {
     if (!p) return def;
     if (p->kind == "spectrum" && p->value.find(':') != std::string::npos)
       fail(o.file, p->line, "spectra given by wavelength are not supported; use <rgb> or a constant <spectrum>");
-    Vec3 c = p->kind == "float" ? Vec3{1, 1, 1} : parse_vec3(o.file, p->line, p->value);
+    float3 c = p->kind == "float" ? float3{1, 1, 1} : parse_vec3(o.file, p->line, p->value);
     if (p->kind == "float") c.x = c.y = c.z = parse_float(o.file, p->line, p->value);
     if (c.x < 0 || c.y < 0 || c.z < 0) fail(o.file, p->line, "parameter '" + name + "' must not be negative");
     return c;
@@ -552,7 +552,7 @@ class Loader {
     } else {
       struct Metal {
         const char* name;
-        Vec3 eta, k;
+        float3 eta, k;
       };
       static const Metal metals[] = {
 #include "scene/metals.inc"
@@ -686,8 +686,8 @@ class Loader {
     if (!axes.count(c.fov_axis)) fail(s, "fov_axis '" + c.fov_axis + "' is not x, y, diagonal, smaller or larger");
     Mat4 m = get_transform(s, "to_world");
     c.eye = xform_point(m, {0, 0, 0});
-    Vec3 fwd = normv(xform_vector(m, {0, 0, 1})), up = normv(xform_vector(m, {0, 1, 0}));
-    Vec3 left = normv(xform_vector(m, {1, 0, 0}));
+    float3 fwd = normv(xform_vector(m, {0, 0, 1})), up = normv(xform_vector(m, {0, 1, 0}));
+    float3 left = normv(xform_vector(m, {1, 0, 0}));
     c.target = {c.eye.x + fwd.x, c.eye.y + fwd.y, c.eye.z + fwd.z};
     c.up = up;
     // A mirroring to_world turns Mitsuba's left vector into our right one.
@@ -805,7 +805,7 @@ class Loader {
       }
     } else if (s.type == "sphere") {
       Property* cp = find(s, "center", {"point"});
-      Vec3 c = cp ? cp->vec : Vec3{0, 0, 0};
+      float3 c = cp ? cp->vec : float3{0, 0, 0};
       float r = get_float(s, "radius", 1.0f);
       if (!(r > 0)) fail(s, "radius must be positive");
       const int rings = 64, segs = 128;
@@ -813,7 +813,7 @@ class Loader {
         float th = RF_PI * i / rings;
         for (int j = 0; j <= segs; ++j) {
           float ph = 2.0f * RF_PI * j / segs;
-          Vec3 nn{std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)};
+          float3 nn{std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)};
           mesh.positions.push_back({c.x + r * nn.x, c.y + r * nn.y, c.z + r * nn.z});
           mesh.normals.push_back(nn);
           mesh.uvs.push_back(
@@ -828,12 +828,12 @@ class Loader {
     } else {
       fail(s, "unsupported shape (supported: obj, ply, rectangle, cube, sphere, disk)");
     }
-    for (Vec3& p : mesh.positions) p = xform_point(m, p);
-    for (Vec3& n : mesh.normals) n = xform_normal(m, n);
+    for (float3& p : mesh.positions) p = xform_point(m, p);
+    for (float3& n : mesh.normals) n = xform_normal(m, n);
     if (det3(m) < 0) flip = !flip;  // a mirroring transform reverses the winding
     if (flip) {
       for (size_t i = 0; i < mesh.indices.size(); i += 3) std::swap(mesh.indices[i + 1], mesh.indices[i + 2]);
-      for (Vec3& n : mesh.normals) n = {-n.x, -n.y, -n.z};
+      for (float3& n : mesh.normals) n = {-n.x, -n.y, -n.z};
     }
     auto bsdfs = children_of(s, "bsdf");
     if (bsdfs.size() > 1) fail(s, "more than one <bsdf>");
@@ -1012,23 +1012,23 @@ Mesh load_mesh_file(const std::string& path, const std::string& where, bool flip
     // As Mitsuba does for meshes without normals (unless face_normals is set): vertex normals
     // from the adjacent faces weighted by their angle at the vertex (Thuermer and Wuethrich,
     // "Computing vertex normals from polygonal facets", JGT 1998).
-    m.normals.assign(m.positions.size(), Vec3{0, 0, 0});
+    m.normals.assign(m.positions.size(), float3{0, 0, 0});
     for (size_t i = 0; i < m.indices.size(); i += 3) {
       const uint32_t id[3] = {m.indices[i], m.indices[i + 1], m.indices[i + 2]};
-      Vec3 n = crossv(sub(m.positions[id[1]], m.positions[id[0]]), sub(m.positions[id[2]], m.positions[id[0]]));
+      float3 n = crossv(sub(m.positions[id[1]], m.positions[id[0]]), sub(m.positions[id[2]], m.positions[id[0]]));
       if (!(dotv(n, n) > 0)) continue;
       n = normv(n);
       for (int k = 0; k < 3; ++k) {
-        Vec3 a = sub(m.positions[id[(k + 1) % 3]], m.positions[id[k]]);
-        Vec3 b = sub(m.positions[id[(k + 2) % 3]], m.positions[id[k]]);
+        float3 a = sub(m.positions[id[(k + 1) % 3]], m.positions[id[k]]);
+        float3 b = sub(m.positions[id[(k + 2) % 3]], m.positions[id[k]]);
         float la = std::sqrt(dotv(a, a)), lb = std::sqrt(dotv(b, b));
         if (!(la > 0 && lb > 0)) continue;
         float angle = std::acos(std::fmax(-1.0f, std::fmin(1.0f, dotv(a, b) / (la * lb))));
-        Vec3& acc = m.normals[id[k]];
+        float3& acc = m.normals[id[k]];
         acc = {acc.x + n.x * angle, acc.y + n.y * angle, acc.z + n.z * angle};
       }
     }
-    for (Vec3& n : m.normals) n = dotv(n, n) > 0 ? normv(n) : Vec3{0, 0, 0};
+    for (float3& n : m.normals) n = dotv(n, n) > 0 ? normv(n) : float3{0, 0, 0};
   }
   return m;
 }
@@ -1048,13 +1048,13 @@ Scene load_mesh_scene(const std::string& path) {
   md.two_sided = true;
   s.materials = {md, MaterialDesc{}};
   mesh.material = 0;
-  Vec3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
-  for (const Vec3& p : mesh.positions) {
+  float3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
+  for (const float3& p : mesh.positions) {
     lo = {std::fmin(lo.x, p.x), std::fmin(lo.y, p.y), std::fmin(lo.z, p.z)};
     hi = {std::fmax(hi.x, p.x), std::fmax(hi.y, p.y), std::fmax(hi.z, p.z)};
   }
-  Vec3 c{(lo.x + hi.x) / 2, (lo.y + hi.y) / 2, (lo.z + hi.z) / 2};
-  Vec3 ext = sub(hi, lo);
+  float3 c{(lo.x + hi.x) / 2, (lo.y + hi.y) / 2, (lo.z + hi.z) / 2};
+  float3 ext = sub(hi, lo);
   float radius = 0.5f * std::sqrt(dotv(ext, ext));
   if (!(radius > 0)) throw SceneError(path + ": the mesh has no extent");
   // Camera on +z of the bounding sphere (y up), far enough for the sphere to fill the view.
@@ -1067,16 +1067,16 @@ Scene load_mesh_scene(const std::string& path) {
   Mesh light;
   light.material = 1;
   light.emission = {3.0f, 3.0f, 3.0f};
-  Vec3 lc{c.x + 0.5f * dist, c.y + 1.2f * dist, c.z + dist};
-  Vec3 w = normv(sub(c, lc)), u = normv(crossv(w, Vec3{0, 1, 0})), v = crossv(u, w);
+  float3 lc{c.x + 0.5f * dist, c.y + 1.2f * dist, c.z + dist};
+  float3 w = normv(sub(c, lc)), u = normv(crossv(w, float3{0, 1, 0})), v = crossv(u, w);
   float hs = radius;
   auto P = [&](float a, float b) {
-    return Vec3{lc.x + a * u.x + b * v.x, lc.y + a * u.y + b * v.y, lc.z + a * u.z + b * v.z};
+    return float3{lc.x + a * u.x + b * v.x, lc.y + a * u.y + b * v.y, lc.z + a * u.z + b * v.z};
   };
   light.positions = {P(-hs, -hs), P(-hs, hs), P(hs, hs), P(hs, -hs)};
   light.indices = {0, 1, 2, 0, 2, 3};
   // wind so that the normal cross(e1, e2) points along w (toward the mesh)
-  Vec3 e1 = sub(light.positions[1], light.positions[0]), e2 = sub(light.positions[2], light.positions[0]);
+  float3 e1 = sub(light.positions[1], light.positions[0]), e2 = sub(light.positions[2], light.positions[0]);
   if (dotv(crossv(e1, e2), w) < 0) light.indices = {0, 2, 1, 0, 3, 2};
   s.meshes = {mesh, light};
   return s;

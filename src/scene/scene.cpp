@@ -12,10 +12,10 @@
 
 namespace rf {
 
-static float3 to_f3(Vec3 v) { return make_float3(v.x, v.y, v.z); }
-static float mean3(Vec3 v) { return (v.x + v.y + v.z) / 3.0f; }
+static float3 to_f3(float3 v) { return make_float3(v.x, v.y, v.z); }
+static float mean3(float3 v) { return (v.x + v.y + v.z) / 3.0f; }
 
-Vec3 TextureDesc::mean() const {
+float3 TextureDesc::mean() const {
   if (type == RF_TEX_CHECKER)
     return {0.5f * (color0.x + color1.x), 0.5f * (color0.y + color1.y), 0.5f * (color0.z + color1.z)};
   double acc[3] = {0, 0, 0};
@@ -91,7 +91,7 @@ RfMaterial compile_material(const MaterialDesc& md, const Scene& scene, std::vec
   m.flags = bsdf_flags(m);
   if (md.type == RF_MAT_PLASTIC || md.type == RF_MAT_ROUGH_PLASTIC) {
     // Sample the coating in proportion to the mean specular and diffuse reflectances (Mitsuba).
-    Vec3 d = md.texture >= 0 ? scene.textures.at(md.texture).mean() : md.albedo;
+    float3 d = md.texture >= 0 ? scene.textures.at(md.texture).mean() : md.albedo;
     float s_mean = mean3(md.spec), d_mean = mean3(d);
     m.spec.w = s_mean + d_mean > 0.0f ? s_mean / (s_mean + d_mean) : 0.5f;
     if (md.type == RF_MAT_PLASTIC) {
@@ -206,11 +206,11 @@ CompiledScene compile_scene(const Scene& scene) {
         if (m.normals.empty()) {
           vnormals.insert(vnormals.end(), {0.0f, 0.0f, 0.0f});
         } else {
-          Vec3 n = m.normals[m.indices[i + k]];
+          float3 n = m.normals[m.indices[i + k]];
           vnormals.insert(vnormals.end(), {n.x, n.y, n.z});
         }
-        Vec2 uv = m.uvs.empty() ? Vec2{} : m.uvs[m.indices[i + k]];
-        vuvs.insert(vuvs.end(), {uv.u, uv.v});
+        float2 uv = m.uvs.empty() ? float2{} : m.uvs[m.indices[i + k]];
+        vuvs.insert(vuvs.end(), {uv.x, uv.y});
       }
       tri_mesh.push_back(static_cast<int>(mi));
     }

@@ -9,27 +9,19 @@
 
 namespace rf {
 
-struct Vec3 {
-  float x = 0, y = 0, z = 0;
-};
-
-struct Vec2 {
-  float u = 0, v = 0;
-};
-
 struct MaterialDesc {
   int type = RF_MAT_DIFFUSE;
-  Vec3 albedo{0.5f, 0.5f, 0.5f};         // diffuse reflectance, or specular reflectance
+  float3 albedo{0.5f, 0.5f, 0.5f};       // diffuse reflectance, or specular reflectance
   int texture = -1;                      // Scene::textures index of `albedo`, -1: constant
   float ior = 1.5f;                      // interior / exterior
   bool two_sided = true;                 // scene files follow Mitsuba: one-sided unless wrapped in `twosided`
   float alpha_u = 0.1f, alpha_v = 0.1f;  // microfacet roughness (tangent, bitangent)
   int distribution = RF_DIST_GGX;
-  Vec3 eta{0, 0, 0}, k{1, 1, 1};  // conductors: complex index of refraction per channel (0 + 1i: a mirror)
-  Vec3 spec{1, 1, 1};             // dielectrics: specular transmittance; plastics: specular reflectance
-  bool nonlinear = false;         // plastics
-  float opacity = 1.0f;           // Mitsuba's `mask`: probability of scattering (1: opaque)
-  int opacity_texture = -1;       // Scene::textures index of `opacity` (its luminance), -1: constant
+  float3 eta{0, 0, 0}, k{1, 1, 1};  // conductors: complex index of refraction per channel (0 + 1i: a mirror)
+  float3 spec{1, 1, 1};             // dielectrics: specular transmittance; plastics: specular reflectance
+  bool nonlinear = false;           // plastics
+  float opacity = 1.0f;             // Mitsuba's `mask`: probability of scattering (1: opaque)
+  int opacity_texture = -1;         // Scene::textures index of `opacity` (its luminance), -1: constant
 };
 
 // An image or procedural texture; texels are linear RGB, row 0 the image's top row.
@@ -39,46 +31,46 @@ struct TextureDesc {
   std::vector<float> texels;  // width * height * 3
   int wrap = RF_WRAP_REPEAT;
   bool bilinear = true;
-  Vec3 color0{0.4f, 0.4f, 0.4f}, color1{0.2f, 0.2f, 0.2f};  // checkerboard
-  float to_uv[6] = {1, 0, 0, 0, 1, 0};                      // rows of the 2x3 uv transform
-  Vec3 mean() const;                                        // average color (sampling weights)
+  float3 color0{0.4f, 0.4f, 0.4f}, color1{0.2f, 0.2f, 0.2f};  // checkerboard
+  float to_uv[6] = {1, 0, 0, 0, 1, 0};                        // rows of the 2x3 uv transform
+  float3 mean() const;                                        // average color (sampling weights)
 };
 
 // The environment: constant radiance, or a latitude-longitude map times `radiance`.
 struct EnvironmentDesc {
   bool present = false;
-  Vec3 radiance{1, 1, 1};                           // constant: the radiance; map: the scale
+  float3 radiance{1, 1, 1};                         // constant: the radiance; map: the scale
   int texture = -1;                                 // Scene::textures index of the map, -1: constant
   float to_local[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // world-to-map rotation, row-major
 };
 
 struct Mesh {
-  std::vector<Vec3> positions;
-  std::vector<Vec3> normals;  // per vertex, optional (empty: flat shading)
-  std::vector<Vec2> uvs;      // per vertex, optional
+  std::vector<float3> positions;
+  std::vector<float3> normals;  // per vertex, optional (empty: flat shading)
+  std::vector<float2> uvs;      // per vertex, optional
   std::vector<uint32_t> indices;
   int material = 0;
-  Vec3 emission;  // uniform radiance on the front side; zero: not an emitter
+  float3 emission;  // uniform radiance on the front side; zero: not an emitter
 };
 
 struct PointLightDesc {
-  Vec3 position;
-  Vec3 intensity;  // radiant intensity, W/sr per channel
+  float3 position;
+  float3 intensity;  // radiant intensity, W/sr per channel
   // A spot light (Mitsuba's `spot`): beam axis and angles in degrees; cutoff 180: a point light.
-  Vec3 axis{0, 0, 1};
+  float3 axis{0, 0, 1};
   float cutoff_degrees = 180.0f;
   float beam_degrees = 180.0f;
 };
 
 struct DirectionalLightDesc {
-  Vec3 direction{0, -1, 0};  // the direction light travels
-  Vec3 irradiance{1, 1, 1};  // W/m^2 on a surface facing it
+  float3 direction{0, -1, 0};  // the direction light travels
+  float3 irradiance{1, 1, 1};  // W/m^2 on a surface facing it
 };
 
 struct CameraDesc {
-  Vec3 eye{0, 0, 5};
-  Vec3 target{0, 0, 0};
-  Vec3 up{0, 1, 0};
+  float3 eye{0, 0, 5};
+  float3 target{0, 0, 0};
+  float3 up{0, 1, 0};
   float fov_degrees = 40.0f;    // field of view along fov_axis
   std::string fov_axis = "x";   // Mitsuba's: x, y, diagonal, smaller, larger
   bool mirror = false;          // a mirroring sensor transform flips the image horizontally

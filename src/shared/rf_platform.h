@@ -60,11 +60,12 @@ using std::fmin;
 using std::log;
 using std::sqrt;
 
+/* Zero by default, so that host-side descriptions (scene.h) start out defined. */
 struct float2 {
-  float x, y;
+  float x = 0, y = 0;
 };
 struct float3 {
-  float x, y, z;
+  float x = 0, y = 0, z = 0;
 };
 struct alignas(16) float4 {
   float x, y, z, w;
