@@ -18,11 +18,15 @@ endif()
 find_package(OpenCL REQUIRED)
 find_package(OpenEXR REQUIRED CONFIG)
 find_package(PNG REQUIRED)
-find_package(JPEG REQUIRED)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 find_package(tinyxml2 REQUIRED CONFIG)
-find_package(assimp REQUIRED CONFIG)
+# OpenImageIO through pkg-config: Debian 12's CMake package of it names the command-line tools of
+# another package (openimageio-tools) and fails without them.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(tinyobjloader REQUIRED CONFIG)
+find_package(ZLIB REQUIRED)
 
 # Kernel sources are embedded into the binary (STYLE 3).
 file(GLOB RF_KERNEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/shared/*.h ${CMAKE_SOURCE_DIR}/src/kernels/*.cl)
@@ -43,8 +47,19 @@ add_library(rayfilm_core STATIC
   src/scene/scene.cpp
   src/scene/bvh.cpp
   src/scene/builtin.cpp
-  src/scene/mitsuba_xml.cpp
+  src/scene/shapes.cpp
+  src/scene/mesh_io.cpp
   src/scene/image_io.cpp
+  src/scene/mitsuba_xml.cpp
+  src/scene/mitsuba/xml.cpp
+  src/scene/mitsuba/transform.cpp
+  src/scene/mitsuba/spectrum.cpp
+  src/scene/mitsuba/builder.cpp
+  src/scene/mitsuba/bsdfs.cpp
+  src/scene/mitsuba/textures.cpp
+  src/scene/mitsuba/emitters.cpp
+  src/scene/mitsuba/shapes.cpp
+  src/scene/mitsuba/sensors.cpp
   src/film/film.cpp
   src/film/output.cpp
   src/render/device_scene.cpp
@@ -55,8 +70,8 @@ add_library(rayfilm_core STATIC
   ${RF_EMBEDDED})
 target_include_directories(rayfilm_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(rayfilm_core PUBLIC CL_TARGET_OPENCL_VERSION=120)
-target_link_libraries(rayfilm_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXR PNG::PNG JPEG::JPEG Threads::Threads tinyxml2::tinyxml2
-                                          assimp::assimp)
+target_link_libraries(rayfilm_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXR PNG::PNG Threads::Threads tinyxml2::tinyxml2
+                                          PkgConfig::OpenImageIO tinyobjloader::tinyobjloader ZLIB::ZLIB)
 
 add_executable(rayfilm src/app/main.cpp)
 target_link_libraries(rayfilm PRIVATE rayfilm_core CLI11::CLI11)

@@ -6,9 +6,9 @@ set -euo pipefail
 DEBIAN_PACKAGES=(
   build-essential cmake pkg-config
   ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo pocl-opencl-icd
-  libopenexr-dev libimath-dev libpng-dev libjpeg-dev zlib1g-dev
+  libopenexr-dev libimath-dev libpng-dev zlib1g-dev libopenimageio-dev
   libcli11-dev libgtest-dev libbenchmark-dev
-  libtinyxml2-dev libassimp-dev
+  libtinyxml2-dev libtinyobjloader-dev
   python3 python3-pip
 )
 # Python packages used only by tests and table generation (SciPy's Sobol is the oracle).

@@ -180,15 +180,15 @@ TEST(Integrators, LightTracerDeviceMatchesHost) {
   s.max_depth = 4;
   auto dev = render_scene(scene, w, h, s);
   CompiledScene cs = compile_scene(scene);
-  RfCamera cam = make_camera(scene.camera, w, h);
+  RfCamera cam = make_camera(scene.camera, w, h, scene.filter);
   RfSceneView sc = host_view(cs);
   Film host(w, h);
   for (uint64_t i = 0; i < s.samples; ++i) {
     RfLightPath st;
-    float4 rec = lt_start(&sc, cam, i, s.seed, 0, s.max_depth, &st);
+    float4 rec = lt_start(&sc, cam, i, s.seed, 0, s.max_depth, 0, &st);
     host.contribute(&rec, 1);
     for (int b = 1; b < s.max_depth; ++b) {
-      rec = lt_bounce(&sc, cam, s.seed, 0, s.max_depth, s.rr_depth, &st);
+      rec = lt_bounce(&sc, cam, s.seed, 0, s.max_depth, s.rr_depth, 0, &st);
       host.contribute(&rec, 1);
     }
   }
@@ -210,7 +210,7 @@ TEST(Integrators, LightTracerDeviceMatchesHost) {
 TEST(Integrators, LightTracingMissesOnlySpecularFirstVertices) {
   Scene scene = builtin_scene("cornell-glass");
   CompiledScene cs = compile_scene(scene);
-  RfCamera cam = make_camera(scene.camera, kRes, kRes);
+  RfCamera cam = make_camera(scene.camera, kRes, kRes, scene.filter);
   RfSceneView sc = host_view(cs);
   // Blocks any of whose pixels (at 4x4 sub-positions) sees the glass directly.
   std::vector<int> glass_block(kBlocks, 0);

@@ -158,15 +158,11 @@ TEST(Physics, DeviceMatchesTheHostReferenceIntegrator) {
   auto dev = render_scene(scene, w, h, s);
   // The same samples through the same shared code compiled for the host.
   CompiledScene cs = compile_scene(scene);
-  RfCamera cam = make_camera(scene.camera, w, h);
+  RfCamera cam = make_camera(scene.camera, w, h, scene.filter);
   RfSceneView sc = host_view(cs);
   Film host(w, h);
   for (uint64_t i = 0; i < s.samples; ++i) {
-    float2 p = image_position(i, s.seed, 0, w, h);
-    RfSampler smp = sampler_make(i, s.seed, RF_PT_FIRST_DIM);
-    float3 L =
-        pt_radiance(&sc, cam, f4_xyz(cam.pos), camera_direction(cam, p.x, p.y), &smp, s.max_depth, s.rr_depth, 0);
-    float4 rec = record_make(L, image_pixel(p.x, w), image_pixel(p.y, h));
+    float4 rec = pt_sample(&sc, cam, i, s.seed, 0, s.max_depth, s.rr_depth, 0, 0);
     host.contribute(&rec, 1);
   }
   host.add_paths(Estimator::Camera, s.samples);

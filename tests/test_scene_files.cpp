@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "chi2.h"
@@ -30,14 +31,20 @@ const char* kSensor =
     R"(<sensor type="perspective"><film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film></sensor>)";
 const char* kShape = R"(<shape type="cube"/>)";
 
+// A valid scene around `body`. Definitions are built where something uses them, so a BSDF
+// with id "b" gets a shape that uses it, and a texture "t" a BSDF that does.
 std::string scene_with(const std::string& body, bool sensor = true, bool shape = true) {
+  std::string users;
+  if (body.find("id=\"b\"") != std::string::npos) users += "<shape type=\"rectangle\"><ref id=\"b\"/></shape>\n";
+  if (body.find("id=\"t\"") != std::string::npos)
+    users += "<shape type=\"rectangle\"><bsdf type=\"diffuse\"><ref name=\"reflectance\" id=\"t\"/></bsdf></shape>\n";
   return std::string("<scene version=\"3.0.0\">\n") + (sensor ? kSensor : "") + "\n" + (shape ? kShape : "") + "\n" +
-         body + "\n</scene>\n";
+         body + "\n" + users + "</scene>\n";
 }
 
-std::string write_temp(const std::string& name, const std::string& text) {
-  std::string path = ::testing::TempDir() + "/rf_scene_" + name + ".xml";
-  std::ofstream(path) << text;
+std::string write_temp(const std::string& name, const std::string& text, const std::string& ext = ".xml") {
+  std::string path = ::testing::TempDir() + "/rf_scene_" + name + ext;
+  std::ofstream(path, std::ios::binary) << text;
   return path;
 }
 
@@ -47,6 +54,26 @@ int marker_line(const std::string& text) {
   for (int n = 1; std::getline(in, line); ++n)
     if (line.find("<!--X-->") != std::string::npos) return n;
   return 0;
+}
+
+// Loads `text` (with the variables it uses among `vars`) and expects one SceneError line
+// that starts with FILE:LINE of the marked line and contains `message`.
+void expect_located_error(const std::string& name, const std::string& text, const std::string& message,
+                          const std::map<std::string, std::string>& vars = {}) {
+  std::string path = write_temp(name, text);
+  int line = marker_line(text);
+  std::map<std::string, std::string> used;
+  for (const auto& [k, v] : vars)
+    if (text.find("$" + k) != std::string::npos) used[k] = v;
+  try {
+    load_mitsuba_xml(path, used);
+    ADD_FAILURE() << name << ": loaded without an error";
+  } catch (const SceneError& e) {
+    std::string msg = e.what();
+    EXPECT_EQ(msg.find(path + ":" + std::to_string(line) + ":"), 0u) << name << ": " << msg;
+    EXPECT_NE(msg.find(message), std::string::npos) << name << ": " << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << name << ": one line";
+  }
 }
 
 }  // namespace
@@ -71,14 +98,23 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
       {"undefined_ref", "<shape type=\"cube\">\n<ref id=\"nope\"/> <!--X-->\n</shape>", "no object with id 'nope'"},
       {"duplicate_id", "<bsdf type=\"diffuse\" id=\"a\"/>\n<bsdf type=\"diffuse\" id=\"a\"/> <!--X-->",
        "defined twice"},
+      {"reference_cycle", "<bsdf type=\"twosided\" id=\"b\">\n<ref id=\"b\"/> <!--X-->\n</bsdf>", "reference cycle"},
       {"undefined_variable", "<shape type=\"sphere\">\n<float name=\"radius\" value=\"$r\"/> <!--X-->\n</shape>",
        "undefined variable '$r'"},
       {"missing_mesh", "<shape type=\"obj\"> <!--X-->\n<string name=\"filename\" value=\"nope.obj\"/>\n</shape>",
        "does not exist"},
+      {"mesh_format", "<shape type=\"ply\"> <!--X-->\n<string name=\"filename\" value=\"$self\"/>\n</shape>",
+       "not a PLY file"},
       {"missing_include", "<include filename=\"nope.xml\"/> <!--X-->", "does not exist"},
+      {"self_include", "<include filename=\"$self\"/> <!--X-->", "nested more than 15 deep"},
+      {"missing_path", "<path value=\"no/such/folder\"/> <!--X-->", "folder no/such/folder does not exist"},
+      {"nested_path", "<shape type=\"cube\">\n<path value=\".\"/> <!--X-->\n</shape>", "only allowed directly inside"},
+      {"alias_source", "<alias id=\"nope\" as=\"b2\"/> <!--X-->", "no object with id 'nope'"},
       {"transform_op",
        "<shape type=\"cube\">\n<transform name=\"to_world\">\n<shear value=\"1\"/> <!--X-->\n</transform>\n</shape>",
        "not a transform operation"},
+      {"transform_outside", "<shape type=\"cube\">\n<rotate angle=\"3\"/> <!--X-->\n</shape>",
+       "belongs inside <transform>"},
       {"matrix_size",
        "<shape type=\"cube\">\n<transform name=\"to_world\">\n<matrix value=\"1 2 3\"/> "
        "<!--X-->\n</transform>\n</shape>",
@@ -87,8 +123,12 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "<shape type=\"cube\">\n<transform name=\"to_world\">\n<lookat origin=\"1,1,1\" target=\"1,1,1\"/> <!--X-->\n"
        "</transform>\n</shape>",
        "coincide"},
+      {"rotate_zero_axis",
+       "<shape type=\"cube\">\n<transform name=\"to_world\">\n<rotate angle=\"30\"/> <!--X-->\n</transform>\n</shape>",
+       "the axis is zero"},
       {"two_environments", "<emitter type=\"constant\"/>\n<emitter type=\"constant\"/> <!--X-->",
        "more than one environment emitter"},
+      {"lonely_area_emitter", "<emitter type=\"area\"/> <!--X-->", "must be nested in a <shape>"},
       {"texture_type", "<texture type=\"noise\" id=\"t\"/> <!--X-->", "unsupported texture"},
       {"missing_bitmap",
        "<texture type=\"bitmap\" id=\"t\"> <!--X-->\n<string name=\"filename\" value=\"nope.png\"/>\n</texture>",
@@ -106,7 +146,7 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "wrap_mode 'tile'"},
       {"texture_name",
        "<bsdf type=\"diffuse\" id=\"b\">\n<texture type=\"checkerboard\" name=\"reflectanse\"/> <!--X-->\n</bsdf>",
-       "must be named 'reflectance'"},
+       "'reflectanse' is not a parameter that takes a texture"},
       {"anisotropic_plastic",
        "<bsdf type=\"roughplastic\" id=\"b\"> <!--X-->\n<float name=\"alpha_u\" value=\"0.1\"/>\n"
        "<float name=\"alpha_v\" value=\"0.2\"/>\n</bsdf>",
@@ -117,18 +157,32 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
       {"distribution",
        "<bsdf type=\"roughdielectric\" id=\"b\"> <!--X-->\n<string name=\"distribution\" value=\"phong\"/>\n</bsdf>",
        "unknown microfacet distribution"},
+      {"mask_opacity",
+       "<bsdf type=\"mask\" id=\"b\"> <!--X-->\n<float name=\"opacity\" value=\"1.5\"/>\n<bsdf "
+       "type=\"diffuse\"/>\n</bsdf>",
+       "opacity must be between 0 and 1"},
+      {"mask_empty", "<bsdf type=\"mask\" id=\"b\"/> <!--X-->", "exactly one nested"},
       {"envmap_scaled",
        "<emitter type=\"envmap\"> <!--X-->\n<string name=\"filename\" value=\"$exr\"/>\n<transform "
        "name=\"to_world\"><scale value=\"2\"/></transform>\n</emitter>",
        "must be a rotation"},
       {"rfilter",
-       "<sensor type=\"perspective\"><film type=\"hdrfilm\">\n<rfilter type=\"gaussian\"/> <!--X-->\n</film></sensor>",
+       "<sensor type=\"perspective\"><film type=\"hdrfilm\">\n<rfilter type=\"mitchell\"/> <!--X-->\n</film></sensor>",
        "unsupported reconstruction filter"},
-      {"integrator_type", "<integrator type=\"volpath\"/> <!--X-->", "unsupported integrator"},
+      {"gaussian_stddev",
+       "<sensor type=\"perspective\"><film type=\"hdrfilm\">\n<rfilter type=\"gaussian\"> <!--X-->\n<float "
+       "name=\"stddev\" value=\"-1\"/></rfilter>\n</film></sensor>",
+       "stddev must be"},
+      {"crop_window",
+       "<sensor type=\"perspective\"><film type=\"hdrfilm\"> <!--X-->\n<integer name=\"crop_width\" "
+       "value=\"4\"/>\n</film></sensor>",
+       "crop windows are not supported"},
+      {"integrator_type", "<integrator type=\"stokes\"/> <!--X-->", "unsupported integrator"},
+      {"two_integrators", "<integrator type=\"path\"/>\n<integrator type=\"path\"/> <!--X-->",
+       "more than one <integrator>"},
       {"max_depth_zero",
        "<integrator type=\"path\"> <!--X-->\n<integer name=\"max_depth\" value=\"0\"/>\n</integrator>",
        "max_depth must be"},
-      {"two_sensors", "<sensor type=\"perspective\"/> <!--X-->", "more than one <sensor>"},
       {"given_twice",
        "<shape type=\"sphere\">\n<float name=\"radius\" value=\"1\"/>\n<float name=\"radius\" value=\"2\"/> "
        "<!--X-->\n</shape>",
@@ -136,20 +190,42 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
       {"negative_color",
        "<bsdf type=\"diffuse\" id=\"b\">\n<rgb name=\"reflectance\" value=\"-1, 0, 0\"/> <!--X-->\n</bsdf>",
        "must not be negative"},
+      {"reflectance_above_one",
+       "<bsdf type=\"diffuse\" id=\"b\">\n<rgb name=\"reflectance\" value=\"1.5, 0, 0\"/> <!--X-->\n</bsdf>",
+       "between 0 and 1"},
       {"ior_name",
        "<bsdf type=\"dielectric\" id=\"b\">\n<string name=\"int_ior\" value=\"unobtainium\"/> <!--X-->\n</bsdf>",
        "unknown index of refraction"},
       {"conductor_metal",
        "<bsdf type=\"conductor\" id=\"b\"> <!--X-->\n<string name=\"material\" value=\"Unobtainium\"/>\n</bsdf>",
        "unknown conductor material"},
-      {"spectrum_wavelengths",
-       "<bsdf type=\"diffuse\" id=\"b\">\n<spectrum name=\"reflectance\" value=\"400:0.1, 700:0.9\"/> "
+      {"spectrum_pairs",
+       "<bsdf type=\"diffuse\" id=\"b\">\n<spectrum name=\"reflectance\" value=\"400:0.1, 700:abc\"/> "
        "<!--X-->\n</bsdf>",
-       "given by wavelength"},
+       "is not a wavelength:value pair"},
+      {"spectrum_order",
+       "<bsdf type=\"diffuse\" id=\"b\">\n<spectrum name=\"reflectance\" value=\"500:0.1, 400:0.2\"/> "
+       "<!--X-->\n</bsdf>",
+       "must increase"},
       {"unknown_property_element", "<shape type=\"cube\">\n<color name=\"c\" value=\"1\"/> <!--X-->\n</shape>",
        "unknown element inside <shape>"},
       {"twosided_empty", "<bsdf type=\"twosided\" id=\"b\"/> <!--X-->", "exactly one nested"},
-      {"thinlens", "<sensor type=\"thinlens\"/> <!--X-->", "needs aperture_radius and focus_distance"},
+      {"thinlens", "<sensor type=\"thinlens\"/> <!--X-->", "needs aperture_radius"},
+      {"fov_and_focal_length",
+       "<sensor type=\"perspective\"> <!--X-->\n<float name=\"fov\" value=\"30\"/>\n<string name=\"focal_length\" "
+       "value=\"35mm\"/>\n</sensor>",
+       "give fov or focal_length"},
+      {"focal_length",
+       "<sensor type=\"perspective\"> <!--X-->\n<string name=\"focal_length\" value=\"long\"/>\n</sensor>",
+       "focal_length 'long'"},
+      {"clip_planes",
+       "<sensor type=\"perspective\"> <!--X-->\n<float name=\"near_clip\" value=\"5\"/>\n<float "
+       "name=\"far_clip\" value=\"1\"/>\n</sensor>",
+       "near_clip < far_clip"},
+      {"sensor_scale",
+       "<sensor type=\"perspective\"> <!--X-->\n<transform name=\"to_world\"><scale "
+       "value=\"2\"/></transform>\n</sensor>",
+       "must not scale"},
       {"sensor_type", "<sensor type=\"irradiancemeter\"/> <!--X-->", "unsupported sensor"},
       {"film_size",
        "<sensor type=\"perspective\"><film type=\"hdrfilm\"> <!--X-->\n<integer name=\"width\" "
@@ -158,25 +234,22 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
       {"missing_type", "<shape/> <!--X-->", "missing attribute 'type'"},
       {"emitter_type_on_shape", "<shape type=\"cube\">\n<emitter type=\"point\"/> <!--X-->\n</shape>",
        "only area emitters"},
+      {"medium",
+       "<medium type=\"homogeneous\" id=\"m\"/>\n<shape type=\"cube\">\n<ref name=\"interior\" id=\"m\"/> "
+       "<!--X-->\n</shape>",
+       "participating media"},
+      {"instance_without_group", "<shape type=\"instance\"/> <!--X-->", "needs one <shapegroup>"},
   };
-  ASSERT_GE(cases.size(), 25u);
+  ASSERT_GE(cases.size(), 60u);
+  const std::string data = std::string(RF_SOURCE_DIR) + "/tests/scenes/";
   for (const BadScene& c : cases) {
-    // The "two sensors" and "thinlens"/"rfilter"/"film" cases bring their own sensor.
+    // The sensor cases bring their own sensor.
     std::string n = c.name;
-    bool own_sensor = n == "thinlens" || n == "sensor_type" || n == "rfilter" || n == "film_size";
+    bool own_sensor = c.body.find("<sensor") != std::string::npos;
     std::string text = scene_with(c.body, !own_sensor);
-    std::string path = write_temp(c.name, text);
-    int line = marker_line(text);
-    const std::string data = std::string(RF_SOURCE_DIR) + "/tests/scenes/";
-    try {
-      load_mitsuba_xml(path, {{"self", path}, {"png", data + "checker.png"}, {"exr", data + "sky.exr"}});
-      ADD_FAILURE() << c.name << ": loaded without an error";
-    } catch (const SceneError& e) {
-      std::string msg = e.what();
-      EXPECT_EQ(msg.find(path + ":" + std::to_string(line) + ":"), 0u) << c.name << ": " << msg;
-      EXPECT_NE(msg.find(c.message), std::string::npos) << c.name << ": " << msg;
-      EXPECT_EQ(msg.find('\n'), std::string::npos) << c.name << ": one line";
-    }
+    std::string path = ::testing::TempDir() + "/rf_scene_" + n + ".xml";
+    expect_located_error(n, text, c.message,
+                         {{"self", path}, {"png", data + "checker.png"}, {"exr", data + "sky.exr"}});
   }
   // Errors that belong to the whole file.
   for (auto [body, sensor, message] : {std::tuple{"", false, "no <sensor>"}}) {
@@ -188,9 +261,15 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
       EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
     }
   }
-  {
-    std::string path = write_temp("version", "<scene version=\"2.1.0\">\n</scene>\n");
-    EXPECT_THROW(load_mitsuba_xml(path), SceneError);
+  expect_located_error("version", "<scene version=\"three\"> <!--X-->\n</scene>\n", "is not a version number");
+  expect_located_error("no_version", "<scene> <!--X-->\n</scene>\n", "missing attribute 'version'");
+  // A -D that no attribute uses is a typo (Mitsuba refuses it too).
+  std::string path = write_temp("unused_define", scene_with(""));
+  try {
+    load_mitsuba_xml(path, {{"sppp", "4"}});
+    ADD_FAILURE() << "unused -D accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("-D sppp=4: the scene has no parameter $sppp"), std::string::npos) << e.what();
   }
 }
 

@@ -67,7 +67,7 @@ struct Rendered {
 
 inline Rendered render_scene(const Scene& scene, int w, int h, RenderSettings s) {
   CompiledScene cs = compile_scene(scene);
-  RfCamera cam = make_camera(scene.camera, w, h);
+  RfCamera cam = make_camera(scene.camera, w, h, scene.filter);
   Rendered r;
   r.film = std::make_unique<Film>(w, h);
   s.quiet = true;

@@ -82,6 +82,8 @@ struct RenderArgs {
   uint32_t batch = 0;
   float exposure = 0.0f;
   bool quiet = false;
+  bool hide_emitters = false;
+  std::string filter;
 };
 
 int cmd_render(const RenderArgs& a, const CLI::App& sub) {
@@ -135,7 +137,8 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   if (sub.count("--samples") && a.samples == 0) throw std::invalid_argument("--samples must be at least 1");
   uint64_t spp = sub.count("--spp") ? a.spp : (hint.spp ? hint.spp : 16);
   uint64_t samples = sub.count("--samples") ? a.samples : spp * static_cast<uint64_t>(r.w) * r.h;
-  if (max_depth < 1 || max_depth > 1024) throw std::invalid_argument("--max-depth must be between 1 and 1024");
+  if (max_depth == -1) max_depth = rf::kUnlimitedDepth;
+  if (max_depth < 1) throw std::invalid_argument("--max-depth must be at least 1, or -1 (unlimited)");
   rf::RenderSettings s;
   s.integrator = integrator;
   s.samples = samples;
@@ -160,6 +163,19 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   if (sub.count("--batch") && a.batch == 0) throw std::invalid_argument("--batch must be at least 1");
   s.batch = a.batch;
   s.quiet = a.quiet;
+  s.hide_emitters = a.hide_emitters || hint.hide_emitters;
+  if (!a.filter.empty()) {
+    static const std::map<std::string, rf::FilterType> filters = {
+        {"box", rf::FilterType::Box}, {"tent", rf::FilterType::Tent}, {"gaussian", rf::FilterType::Gaussian}};
+    auto it = filters.find(a.filter);
+    if (it == filters.end()) throw std::invalid_argument("--filter " + a.filter + ": expected box, tent or gaussian");
+    rf::FilterDesc f;  // Mitsuba's default parameters
+    f.type = it->second;
+    f.radius = f.type == rf::FilterType::Box ? 0.5f : (f.type == rf::FilterType::Tent ? 1.0f : 2.0f);
+    f.stddev = 0.5f;
+    f.sample_border = scene.filter.sample_border;
+    scene.filter = f;
+  }
 
   std::string output = a.output;
   if (s.film == rf::FilmMode::Discard && (!a.output.empty() || !a.png.empty()))
@@ -178,9 +194,10 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   auto devices = rf::list_devices();
   rf::DeviceInfo dev = rf::select_device(devices, a.device);
   rf::CompiledScene cs = rf::compile_scene(scene);
-  RfCamera cam = rf::make_camera(scene.camera, r.w, r.h);
+  RfCamera cam = rf::make_camera(scene.camera, r.w, r.h, scene.filter);
   rf::Film film(r.w, r.h, !a.no_huge_pages);
   rf::DeviceContext ctx(dev);
+  for (const std::string& w : scene.warnings) std::fprintf(stderr, "rayfilm: warning: %s\n", w.c_str());
   if (!a.quiet)
     std::fprintf(stderr, "rayfilm: rendering %s (%zu triangles, %zu emitters) at %dx%d, %llu samples on %s\n",
                  scene.name.c_str(), cs.tris.size(), cs.lights.size(), r.w, r.h,
@@ -235,8 +252,13 @@ int main(int argc, char** argv) {
                      "one camera and one light path each");
   render->add_option("--samples", a.samples, "Total samples (paths) over the whole image (instead of --spp)");
   render->add_option("--res", a.res, "Image size WxH, 1..65535 each (default: the scene file's film, else 512x512)");
-  render->add_option("--max-depth", a.max_depth, "Maximum path segments (1 = emitters seen directly)")
+  render->add_option("--max-depth", a.max_depth, "Maximum path segments (1 = emitters seen directly; -1: unlimited)")
       ->capture_default_str();
+  render->add_flag("--hide-emitters", a.hide_emitters,
+                   "The camera sees through area emitters and not the environment (Mitsuba's hide_emitters)");
+  render->add_option("--filter", a.filter,
+                     "Reconstruction filter: box, tent, gaussian (default: the scene file's, whose default is "
+                     "Mitsuba's gaussian; box for built-in scenes and meshes)");
   render->add_option("--rr-depth", a.rr_depth, "Russian roulette from this depth on (default: off)");
   render->add_option("--device", a.device, "Device index or name substring (default: first GPU, else first device)");
   render->add_option("-o,--output", a.output,

@@ -41,6 +41,8 @@ __kernel void layout_probe(__global uint* out) {
   out[i++] = sizeof(RfTriUV);
   out[i++] = offsetof(RfBatchParams, env_light);
   out[i++] = offsetof(RfMaterial, opacity_texture);
+  out[i++] = offsetof(RfCamera, sample_border);
+  out[i++] = offsetof(RfBatchParams, bounce);
 }
 
 __kernel void sobol_probe(__global const ulong* index, __global const uint* dim, uint seed, __global float* out,

@@ -164,11 +164,15 @@ RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamer
   Kernel trace = create_kernel(prog.get(), "pt_trace");
   Kernel lt_start = create_kernel(prog.get(), "lt_start_kernel");
   Kernel lt_bounce = create_kernel(prog.get(), "lt_bounce_kernel");
-  Mem light_paths;
+  Mem light_paths, alive;
+  // The light pass's alive flags (rf_types.h, RF_ALIVE_SLOTS), read back one bounce behind.
+  std::vector<cl_uint> alive_host(RF_ALIVE_SLOTS, 1u);
+  std::vector<Event> alive_read(RF_ALIVE_SLOTS);
   if (do_light) {
     light_paths = ctx.create_buffer(static_cast<size_t>(batch) * sizeof(RfLightPath), CL_MEM_READ_WRITE, nullptr,
                                     "light path state");
-    st.sampling_bytes += static_cast<size_t>(batch) * sizeof(RfLightPath);
+    alive = ctx.create_buffer(RF_ALIVE_SLOTS * sizeof(cl_uint), CL_MEM_READ_WRITE, nullptr, "light path alive flags");
+    st.sampling_bytes += static_cast<size_t>(batch) * sizeof(RfLightPath) + RF_ALIVE_SLOTS * sizeof(cl_uint);
   }
 
   RfBatchParams bp{};
@@ -181,6 +185,7 @@ RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamer
   bp.scene_epsilon = dscene.epsilon;
   bp.env_light = dscene.env_light;
   bp.mis = s.integrator == "ibpt" ? 1 : 0;
+  bp.hide_emitters = s.hide_emitters ? 1 : 0;
 
   Progress progress(s.samples, s.integrator == "lt" ? "light paths" : "samples", s.quiet);
   auto t_loop = std::chrono::steady_clock::now();
@@ -192,6 +197,13 @@ RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamer
     Event e;
     RF_CL_CHECK(clEnqueueNDRangeKernel(ctx.compute(), k, 1, nullptr, &global, nullptr, 0, nullptr, e.out()));
     events.push_back({std::move(e), stage});
+  };
+  double flag_wait = 0;  // the host waiting for the light pass's alive flags
+  auto wait_event = [](Event& e) {
+    if (!e) return;
+    cl_event h = e.get();
+    RF_CL_CHECK(clWaitForEvents(1, &h));
+    e.reset();
   };
   for (uint64_t done = 0; done < s.samples;) {
     const uint32_t n = static_cast<uint32_t>(std::min<uint64_t>(batch, s.samples - done));
@@ -211,16 +223,36 @@ RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamer
     if (do_light) {
       // Light pass (figure 4): one kernel per bounce, each bounce's records in their own
       // slot, so the records of bounce k are moved while bounce k+1 computes.
-      cl_mem paths = light_paths.get();
+      // A batch's bounces end at max_depth, or once a bounce leaves no path alive: its flag
+      // is read back while the next bounce computes, so at most one bounce runs idle (and an
+      // unlimited depth costs only the bounces the paths use).
+      cl_mem paths = light_paths.get(), flags = alive.get();
+      constexpr int kFlagLag = 2;
       for (int b = 0; b < s.max_depth; ++b) {
+        if (b >= kFlagLag) {
+          auto tw = std::chrono::steady_clock::now();
+          wait_event(alive_read[(b - kFlagLag) % RF_ALIVE_SLOTS]);
+          flag_wait += seconds_since(tw);
+          if (alive_host[(b - kFlagLag) % RF_ALIVE_SLOTS] == 0u) break;
+        }
+        const int slot_index = b % RF_ALIVE_SLOTS;
+        const cl_uint zero = 0u;
+        RF_CL_CHECK(clEnqueueFillBuffer(ctx.compute(), flags, &zero, sizeof(zero), slot_index * sizeof(cl_uint),
+                                        sizeof(cl_uint), 0, nullptr, nullptr));
         RecordPipeline::Slot& slot = pipe.acquire();
         StageEvents events;
         cl_mem rec = slot.dev.get();
         cl_kernel k = b == 0 ? lt_start.get() : lt_bounce.get();
-        set_args(k, nodes, tris, normals, mats, lights, uvs, texs, data, camera, bp, paths, rec);
+        bp.bounce = b;
+        set_args(k, nodes, tris, normals, mats, lights, uvs, texs, data, camera, bp, paths, rec, flags);
         enqueue(k, n, events, b == 0 ? "light path start" : "light path bounces");
+        RF_CL_CHECK(clEnqueueReadBuffer(ctx.compute(), flags, CL_FALSE, slot_index * sizeof(cl_uint), sizeof(cl_uint),
+                                        &alive_host[slot_index], 0, nullptr, alive_read[slot_index].out()));
         pipe.submit(slot, n, std::move(events), Estimator::Light, b == 0 ? n : 0);
+        st.light_bounces += 1;
       }
+      // the flags of this batch's last bounces are read before the next batch reuses them
+      for (Event& e : alive_read) wait_event(e);
     }
     done += n;
     st.batches += 1;
@@ -245,6 +277,7 @@ RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamer
   double copy_extra = st.pipeline.copy_seconds;
   st.pipeline = pipe.stats();
   st.pipeline.copy_seconds += copy_extra;
+  st.pipeline.wait_seconds += flag_wait;
   st.samples = s.samples;
   st.host_film_bytes = film.bytes();
   st.seconds = seconds_since(t_loop);

@@ -16,14 +16,16 @@ struct RenderSettings {
   uint64_t first_index = 0;  // global index of the first sample (resume / split by range)
   int max_depth = 6;
   int rr_depth = 1 << 30;  // Russian roulette from this depth; default off
+                           // (max_depth may be kUnlimitedDepth: paths end by roulette or escape)
   uint32_t seed = 0;
   FilmMode film = FilmMode::Host;
   TransferMode transfer = TransferMode::Auto;
   bool morton = true;
   bool random_image = false;
   int staging_buffers = 3;
-  uint32_t batch = 0;  // 0: chosen for the device
-  bool quiet = false;  // no progress output
+  uint32_t batch = 0;          // 0: chosen for the device
+  bool quiet = false;          // no progress output
+  bool hide_emitters = false;  // the camera sees through area emitters and not the environment
 };
 
 // The most staging memory the ring may use (the paper's 8-16 MB).
@@ -37,6 +39,7 @@ struct RenderStats {
   uint64_t samples = 0;
   uint32_t batch = 0;
   uint64_t batches = 0;
+  uint64_t light_bounces = 0;  // light-pass kernels run (over all batches)
   PipelineStats pipeline;
   TransferMode transfer = TransferMode::Auto;
   size_t staging_bytes = 0;   // the record ring

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "scene/shapes.h"
 #include "shared/rf_math.h"
 
 namespace rf {
@@ -20,18 +21,16 @@ void add_quad(Mesh& m, float3 p0, float3 p1, float3 p2, float3 p3) {
   m.indices.insert(m.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
 }
 
-// An axis-aligned box of half-size (hx, hy, hz) rotated by `deg` about y, centred at c.
+// Mitsuba's cube (scene/shapes.h, faces wound outward) of half-size (hx, hy, hz), rotated by
+// `deg` about y, centred at c.
 Mesh make_box(float3 c, float hx, float hy, float hz, float deg, int material) {
   float a = deg * RF_PI / 180.0f, ca = std::cos(a), sa = std::sin(a);
-  auto P = [&](float x, float y, float z) { return v3(c.x + ca * x + sa * z, c.y + y, c.z - sa * x + ca * z); };
-  Mesh m;
+  Mesh m = shapes::cube();
+  for (float3& p : m.positions) {
+    float x = hx * p.x, y = hy * p.y, z = hz * p.z;
+    p = v3(c.x + ca * x + sa * z, c.y + y, c.z - sa * x + ca * z);
+  }
   m.material = material;
-  add_quad(m, P(-hx, hy, -hz), P(-hx, hy, hz), P(hx, hy, hz), P(hx, hy, -hz));      // top (+y)
-  add_quad(m, P(-hx, -hy, -hz), P(hx, -hy, -hz), P(hx, -hy, hz), P(-hx, -hy, hz));  // bottom
-  add_quad(m, P(-hx, -hy, hz), P(hx, -hy, hz), P(hx, hy, hz), P(-hx, hy, hz));      // +z
-  add_quad(m, P(hx, -hy, -hz), P(-hx, -hy, -hz), P(-hx, hy, -hz), P(hx, hy, -hz));  // -z
-  add_quad(m, P(hx, -hy, hz), P(hx, -hy, -hz), P(hx, hy, -hz), P(hx, hy, hz));      // +x
-  add_quad(m, P(-hx, -hy, -hz), P(-hx, -hy, hz), P(-hx, hy, hz), P(-hx, hy, -hz));  // -x
   return m;
 }
 
@@ -90,25 +89,11 @@ float3 bezier3(const float3 p[4], float t, float3* deriv) {
   return r;
 }
 
-// A UV sphere with smooth normals, outward.
+// A sphere (Mitsuba's tessellation, scene/shapes.h) at c of radius r.
 Mesh make_sphere(float3 c, float r, int rings, int segments, int material) {
-  Mesh m;
+  Mesh m = shapes::sphere(rings, segments);
+  for (float3& p : m.positions) p = c + p * r;
   m.material = material;
-  for (int i = 0; i <= rings; ++i) {
-    float th = RF_PI * static_cast<float>(i) / rings;
-    for (int j = 0; j <= segments; ++j) {
-      float ph = 2.0f * RF_PI * static_cast<float>(j) / segments;
-      float3 n = v3(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
-      m.positions.push_back(v3(c.x + r * n.x, c.y + r * n.y, c.z + r * n.z));
-      m.normals.push_back(n);
-    }
-  }
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      uint32_t a = i * (segments + 1) + j, b = a + segments + 1;
-      // counter-clockwise seen from outside
-      m.indices.insert(m.indices.end(), {a, a + 1, b, a + 1, b + 1, b});
-    }
   return m;
 }
 

@@ -1,5 +1,7 @@
-// image_io.h: reading texture images (OpenEXR, PNG, JPEG) into linear RGB float texels.
+// image_io.h: texture and environment images (through OpenImageIO: EXR, HDR, PFM, PNG, JPEG,
+// TIFF, TGA, BMP and more) as linear RGB float texels. docs/assets.md says why this reader.
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -7,12 +9,15 @@ namespace rf {
 
 struct Image {
   int width = 0, height = 0;
-  std::vector<float> rgb;  // width * height * 3, row 0 = the image's top row
+  std::vector<float> rgb;       // width * height * 3, row 0 = the image's top row
+  uint64_t clamped_texels = 0;  // negative values read as 0 (callers say so)
 };
 
-// Reads `path` by its extension (.exr, .png, .jpg/.jpeg). 8- and 16-bit images are sRGB-encoded
-// and decoded to linear unless `raw` (Mitsuba's bitmap `raw`); EXR is linear. Grey and alpha
-// channels are handled (alpha is dropped). Throws SceneError naming `where` and the file.
+// 8- and 16-bit images are sRGB-encoded and decoded to linear unless `raw` (Mitsuba's bitmap
+// `raw`); float images (EXR, HDR, PFM) are linear. Grey images are spread to RGB, alpha is
+// dropped. A missing, truncated, corrupt or implausible file (more pixels than its size can
+// hold, non-finite texels) is a SceneError naming `where` and the file, before any large
+// allocation.
 Image read_image(const std::string& path, const std::string& where, bool raw);
 
 }  // namespace rf

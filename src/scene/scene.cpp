@@ -248,6 +248,14 @@ CompiledScene compile_scene(const Scene& scene) {
       throw std::invalid_argument("material texture index out of range");
     cs.materials.push_back(compile_material(md, scene, cs.data, coats));
   }
+  std::map<int, float3> emission_means;  // textured emitters: the mean of each texture
+  for (const Mesh& m : scene.meshes)
+    if (m.emission_texture >= 0) {
+      if (m.emission_texture >= static_cast<int>(scene.textures.size()))
+        throw std::invalid_argument("emission texture index out of range");
+      if (!emission_means.count(m.emission_texture))
+        emission_means[m.emission_texture] = scene.textures[m.emission_texture].mean();
+    }
   const size_t n = bvh.order.size();
   cs.tris.resize(n);
   cs.normals.resize(n);
@@ -277,8 +285,12 @@ CompiledScene compile_scene(const Scene& scene) {
       RfLight l{};
       l.radiance = f3_to_f4(le, 0.0f);
       l.tri = static_cast<int>(i);
+      l.texture = m.emission_texture;
       l.area = 0.5f * length(cross(e1, e2));
-      float power = RF_PI * l.area * luminance(le);  // radiant power of a Lambertian emitter
+      // radiant power of a Lambertian emitter (of the texture's mean radiance: any positive
+      // weight keeps NEE unbiased, this one keeps it close to proportional)
+      float3 mean = m.emission_texture >= 0 ? le * to_f3(emission_means.at(m.emission_texture)) : le;
+      float power = RF_PI * l.area * luminance(mean);
       if (!(power > 0.0f)) continue;
       total_power += power;
       l.pdf_select = power;  // normalized below
@@ -288,6 +300,7 @@ CompiledScene compile_scene(const Scene& scene) {
   }
   for (const PointLightDesc& pl : scene.point_lights) {
     RfLight l{};
+    l.texture = -1;
     l.radiance = f3_to_f4(to_f3(pl.intensity), 0.0f);
     l.position = f3_to_f4(to_f3(pl.position), 0.0f);
     l.tri = -1;
@@ -314,6 +327,7 @@ CompiledScene compile_scene(const Scene& scene) {
     float R = 0.5f * length(hi - lo) * 1.01f + 1e-4f;
     for (const DirectionalLightDesc& dl : scene.directional_lights) {
       RfLight l{};
+      l.texture = -1;
       l.radiance = f3_to_f4(to_f3(dl.irradiance), 0.0f);
       l.position = f3_to_f4(normalize(to_f3(dl.direction)), 0.0f);
       l.spot_axis = f3_to_f4(c, R);
@@ -333,7 +347,7 @@ CompiledScene compile_scene(const Scene& scene) {
       l.env_row0 = make_float4(env.to_local[0], env.to_local[1], env.to_local[2], 0.0f);
       l.env_row1 = make_float4(env.to_local[3], env.to_local[4], env.to_local[5], 0.0f);
       l.env_row2 = make_float4(env.to_local[6], env.to_local[7], env.to_local[8], 0.0f);
-      l.env_texture = env.texture;
+      l.texture = env.texture;
       float mean_lum = luminance(to_f3(env.radiance));
       if (env.texture >= 0) {
         const TextureDesc& t = scene.textures.at(env.texture);
@@ -377,7 +391,7 @@ RfSceneView host_view(const CompiledScene& cs) {
   return v;
 }
 
-RfCamera make_camera(const CameraDesc& desc, int width, int height) {
+RfCamera make_camera(const CameraDesc& desc, int width, int height, const FilterDesc& filter) {
   float3 eye = to_f3(desc.eye);
   float3 w = normalize(to_f3(desc.target) - eye);
   float3 u = normalize(cross(w, to_f3(desc.up)));
@@ -403,8 +417,27 @@ RfCamera make_camera(const CameraDesc& desc, int width, int height) {
   if (desc.mirror) c.u = f3_to_f4(-u, 0.0f);
   c.lens_radius = desc.lens_radius;
   c.focus_distance = desc.focus_distance;
+  c.near_clip = desc.near_clip;
+  c.far_clip = desc.far_clip;
   c.width = width;
   c.height = height;
+  switch (filter.type) {
+    case FilterType::Box:
+      c.filter = RF_FILTER_BOX;
+      c.filter_radius = 0.5f;
+      break;
+    case FilterType::Tent:
+      c.filter = RF_FILTER_TENT;
+      c.filter_radius = filter.radius;
+      break;
+    case FilterType::Gaussian:
+      c.filter = RF_FILTER_GAUSSIAN;
+      c.filter_radius = 4.0f * filter.stddev;  // Mitsuba's cut-off
+      c.filter_alpha = -1.0f / (2.0f * filter.stddev * filter.stddev);
+      c.filter_bias = std::exp(c.filter_alpha * c.filter_radius * c.filter_radius);
+      break;
+  }
+  c.sample_border = filter.sample_border ? 1 : 0;
   return c;
 }
 

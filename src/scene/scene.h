@@ -50,7 +50,8 @@ struct Mesh {
   std::vector<float2> uvs;      // per vertex, optional
   std::vector<uint32_t> indices;
   int material = 0;
-  float3 emission;  // uniform radiance on the front side; zero: not an emitter
+  float3 emission;            // radiance on the front side (times the texture's); zero: not an emitter
+  int emission_texture = -1;  // Scene::textures index of a textured radiance, -1: uniform
 };
 
 struct PointLightDesc {
@@ -76,7 +77,23 @@ struct CameraDesc {
   bool mirror = false;          // a mirroring sensor transform flips the image horizontally
   float lens_radius = 0.0f;     // thin lens aperture radius (0: a pinhole)
   float focus_distance = 1.0f;  // thin lens: distance of the plane in focus
+  float near_clip = 1e-2f;      // camera rays see only what lies between the clip planes
+  float far_clip = 1e4f;        // (depth along the view axis; Mitsuba's defaults)
 };
+
+// The reconstruction filter of the film (Mitsuba's rfilter): pixel p's value is the
+// filter-weighted mean of the image around its centre (docs/estimators.md, "Filters").
+enum class FilterType { Box, Tent, Gaussian };
+struct FilterDesc {
+  FilterType type = FilterType::Box;  // (a Mitsuba file without an rfilter gets Mitsuba's gaussian)
+  float radius = 0.5f;                // support half-width in pixels (box 0.5, tent 1, gaussian 4 stddev)
+  float stddev = 0.5f;                // gaussian
+  bool sample_border = false;         // hdrfilm's sample_border: samples beyond the image edge count too
+};
+
+// max_depth -1 (Mitsuba's "unlimited"): paths end by Russian roulette or by leaving the
+// scene, and the light pass ends its batch when the last path has ended.
+constexpr int kUnlimitedDepth = 1 << 30;
 
 // What a scene file asks of the render (the command line overrides each).
 struct RenderHints {
@@ -86,6 +103,7 @@ struct RenderHints {
   uint64_t spp = 0;        // 0: not given
   uint32_t seed = 0;
   bool has_seed = false;
+  bool hide_emitters = false;  // camera rays pass through area emitters, and see no environment
 };
 
 struct Scene {
@@ -98,8 +116,10 @@ struct Scene {
   std::vector<TextureDesc> textures;
   EnvironmentDesc environment;
   CameraDesc camera;
+  FilterDesc filter;
   int default_width = 512;
   int default_height = 512;
+  std::vector<std::string> warnings;  // what a loader skipped or changed, one line each
 };
 
 struct CompiledScene {
@@ -121,7 +141,8 @@ struct CompiledScene {
 // Throws std::invalid_argument for an unusable scene (no triangles, bad indices).
 CompiledScene compile_scene(const Scene& scene);
 
-RfCamera make_camera(const CameraDesc& desc, int width, int height);
+// The device camera for an image of width x height with the film's reconstruction filter.
+RfCamera make_camera(const CameraDesc& desc, int width, int height, const FilterDesc& filter = FilterDesc{});
 
 // The compiled scene as the shared integrator code sees it, on the host (reference integrators
 // and tests run the kernels' functions on it).

@@ -56,7 +56,7 @@ RF_FN uint bsdf_flags(RfMaterial m) {
       break;
   }
   if (m.two_sided) f |= RF_BSDF_TWO_SIDED;
-  if (m.opacity < 1.0f || m.opacity_texture >= 0) f |= RF_BSDF_NULL | RF_BSDF_DELTA | RF_BSDF_TWO_SIDED;
+  if (m.opacity < 1.0f || m.opacity_texture >= 0) f |= RF_BSDF_NULL | RF_BSDF_DELTA;
   if (m.texture >= 0 || m.opacity_texture >= 0 || m.alpha_u != m.alpha_v) f |= RF_BSDF_NEEDS_UV;
   return f;
 }

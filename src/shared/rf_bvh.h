@@ -50,7 +50,8 @@ RF_FN float3 safe_inverse(float3 d) {
 /* Traversal shared by closest-hit (any_hit = 0) and occlusion (any_hit = 1) queries. Both
    children's boxes are tested at their parent; the nearer hit child is visited first and the
    farther one pushed only if it was hit, so missed subtrees cost one box test and no load. */
-RF_FN RfHit bvh_traverse(const RfSceneView* sc, float3 o, float3 d, float tmin, float tmax, int any_hit) {
+RF_FN RfHit bvh_traverse(const RfSceneView* sc, float3 o, float3 d, float tmin, float tmax, int any_hit,
+                         int skip_emitters) {
   RfHit hit;
   hit.t = tmax;
   hit.tri = -1;
@@ -67,8 +68,9 @@ RF_FN RfHit bvh_traverse(const RfSceneView* sc, float3 o, float3 d, float tmin, 
       int first = n->offset, last = n->offset + n->count;
       for (int i = first; i < last; ++i) {
         float b1, b2;
-        float t = intersect_triangle(sc->tris[i], o, d, tmin, hit.t, &b1, &b2);
-        if (t > 0.0f) {
+        RfTriangle tri = sc->tris[i];
+        float t = intersect_triangle(tri, o, d, tmin, hit.t, &b1, &b2);
+        if (t > 0.0f && !(skip_emitters && tri_light(tri) >= 0)) {
           hit.t = t;
           hit.tri = i;
           hit.b1 = b1;
@@ -107,11 +109,19 @@ RF_FN RfHit bvh_traverse(const RfSceneView* sc, float3 o, float3 d, float tmin, 
 }
 
 RF_FN RfHit scene_intersect(const RfSceneView* sc, float3 o, float3 d) {
-  return bvh_traverse(sc, o, d, 0.0f, RF_INF, 0);
+  return bvh_traverse(sc, o, d, 0.0f, RF_INF, 0, 0);
 }
 /* 1 when the open segment from o along d up to tmax is blocked. */
 RF_FN int scene_occluded(const RfSceneView* sc, float3 o, float3 d, float tmax) {
-  return bvh_traverse(sc, o, d, 0.0f, tmax, 1).tri >= 0;
+  return bvh_traverse(sc, o, d, 0.0f, tmax, 1, 0).tri >= 0;
+}
+/* What the camera sees: hits in (tmin, tmax) (its clip planes), area emitters passed through
+   when they are hidden (Mitsuba's hide_emitters). */
+RF_FN RfHit camera_intersect(const RfSceneView* sc, float3 o, float3 d, float tmin, float tmax, int hide_emitters) {
+  return bvh_traverse(sc, o, d, tmin, tmax, 0, hide_emitters);
+}
+RF_FN int camera_occluded(const RfSceneView* sc, float3 o, float3 d, float tmax, int hide_emitters) {
+  return bvh_traverse(sc, o, d, 0.0f, tmax, 1, hide_emitters).tri >= 0;
 }
 
 #endif

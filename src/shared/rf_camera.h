@@ -1,5 +1,6 @@
-/* rf_camera.h: the pinhole camera: primary rays, and the importance that light paths need
- * (docs/estimators.md, "Camera importance").
+/* rf_camera.h: the pinhole and thin-lens camera: primary rays, and the importance that
+ * light paths need (docs/estimators.md, "Camera importance"), with the clip planes and the
+ * film's reconstruction filter (rf_filter.h).
  *
  * The image plane sits at distance 1 along w and spans A = 4 tan_x tan_y. Importance is
  * normalized over the whole image: We(w) = 1 / (A cos^4 theta) inside the frustum, so that
@@ -8,6 +9,7 @@
  */
 #ifndef RF_CAMERA_H
 #define RF_CAMERA_H
+#include "rf_filter.h"
 #include "rf_math.h"
 #include "rf_sampling.h"
 #include "rf_types.h"
@@ -44,33 +46,42 @@ RF_FN float camera_pdf_dir(RfCamera c, float cos_cam) {
   return 1.0f / (camera_plane_area(c) * cos_cam * cos_cam * cos_cam);
 }
 
-/* A connection from a scene point to the pinhole. */
+/* The part of a primary ray from lens point `lens` along d (unit) that the camera sees: t in
+   (near, far) / cos, the clip planes being depths along the view axis (Mitsuba's). */
+RF_FN float2 camera_clip(RfCamera c, float3 d) {
+  float dz = dot(d, f4_xyz(c.w));
+  return make_float2(c.near_clip / dz, c.far_clip / dz);
+}
+
+/* A connection from a scene point to the camera. */
 typedef struct {
-  int valid;   /* 0: behind the camera or outside the image */
-  uint px, py; /* pixel */
-  float3 dir;  /* unit, from the point toward the camera */
-  float dist;
+  int valid;     /* 0: behind the camera, outside its clip planes, or outside the film */
+  uint px, py;   /* pixel (chosen by the filter: rf_filter.h) */
+  float3 dir;    /* unit, from the point toward the camera */
+  float dist;    /* to the lens point */
+  float seen;    /* the length of the segment from the point that the camera sees (to the near plane) */
   float cos_cam; /* cosine at the camera */
-  float we;      /* importance We = 1 / (A cos^4) */
+  float we;      /* importance We = 1 / (A cos^4), times the filter's record weight */
 } RfCameraConnection;
 
-/* Connects scene point p to lens point `lens` (camera_lens_point). For a thin lens the pixel is
-   where the ray from the lens point through p crosses the plane in focus, seen from the lens
-   centre; importance per lens point is the pinhole's (the 1 / lens area of We cancels the lens
-   point's pdf). */
-RF_FN RfCameraConnection camera_connect(RfCamera c, float3 p, float3 lens) {
+/* The camera's view along unit direction d (lens point toward the scene) from lens point
+   `lens`: the film position it images, the pixel u_filter chooses among those whose filter
+   reaches it, and the importance. For a thin lens the film position is where the ray from the
+   lens point crosses the plane in focus, seen from the lens centre; importance per lens point
+   is the pinhole's (the 1 / lens area of We cancels the lens point's pdf). dist and seen are
+   left to the caller. */
+RF_FN RfCameraConnection camera_connect_direction(RfCamera c, float3 d, float3 lens, float u_filter) {
   RfCameraConnection k;
   k.valid = 0;
   k.px = 0u;
   k.py = 0u;
-  float3 v = p - lens;
-  k.dist = f3_length(v);
-  float3 d = v * (1.0f / k.dist);
   k.dir = -d;
+  k.dist = RF_INF;
+  k.seen = RF_INF;
   k.cos_cam = dot(d, f4_xyz(c.w));
   k.we = 0.0f;
   if (!(k.cos_cam > 1e-6f)) return k;
-  float3 q = d; /* the direction from the lens centre that images p */
+  float3 q = d; /* the direction from the lens centre that images the point */
   if (c.lens_radius > 0.0f) q = lens + d * (c.focus_distance / k.cos_cam) - f4_xyz(c.pos);
   float qz = dot(q, f4_xyz(c.w));
   if (!(qz > 0.0f)) return k;
@@ -78,14 +89,32 @@ RF_FN RfCameraConnection camera_connect(RfCamera c, float3 p, float3 lens) {
   float sy = dot(q, f4_xyz(c.v)) / qz / c.tan_y;
   float fx = (sx + 1.0f) * 0.5f * (float)c.width;
   float fy = (1.0f - sy) * 0.5f * (float)c.height;
-  if (!(fx >= 0.0f && fx < (float)c.width && fy >= 0.0f && fy < (float)c.height)) return k;
-  k.px = (uint)fx;
-  k.py = (uint)fy;
-  if (k.px >= (uint)c.width) k.px = (uint)c.width - 1u;
-  if (k.py >= (uint)c.height) k.py = (uint)c.height - 1u;
+  /* with sample_border, film positions up to the filter's reach past the edge count too */
+  float margin = c.sample_border ? maxf(0.0f, c.filter_radius - 0.5f) : 0.0f;
+  if (!(fx >= -margin && fx < (float)c.width + margin && fy >= -margin && fy < (float)c.height + margin)) return k;
+  float weight = 1.0f;
+  int x = filter_choose_pixel(c, fx, c.width, &u_filter, &weight);
+  int y = filter_choose_pixel(c, fy, c.height, &u_filter, &weight);
+  if (x < 0 || y < 0) return k;
+  k.px = (uint)x;
+  k.py = (uint)y;
   float c2 = k.cos_cam * k.cos_cam;
-  k.we = 1.0f / (camera_plane_area(c) * c2 * c2);
+  k.we = weight / (camera_plane_area(c) * c2 * c2);
   k.valid = 1;
+  return k;
+}
+
+/* Connects scene point p to lens point `lens` (camera_lens_point): invalid outside the clip
+   planes; `seen` is the length of the segment from p that camera rays would test (up to the
+   near plane). */
+RF_FN RfCameraConnection camera_connect(RfCamera c, float3 p, float3 lens, float u_filter) {
+  float3 v = p - lens;
+  float dist = f3_length(v);
+  RfCameraConnection k = camera_connect_direction(c, v * (1.0f / dist), lens, u_filter);
+  k.dist = dist;
+  float depth = dot(p - f4_xyz(c.pos), f4_xyz(c.w));
+  if (!(depth >= c.near_clip && depth <= c.far_clip)) k.valid = 0;
+  k.seen = dist * (1.0f - c.near_clip / depth);
   return k;
 }
 

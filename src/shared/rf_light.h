@@ -79,7 +79,19 @@ RF_FN RfLightSample light_sample(const RfSceneView* sc, float u_select, float u1
   ls.n = tri_geometric_normal(t);
   ls.pdf_area = lp->pdf_select / lp->area;
   ls.delta = 0;
+  int tex = lp->texture;
+  if (tex >= 0) ls.radiance = ls.radiance * texture_eval(sc->textures, sc->data, tex, tri_uv(sc, tri, b.x, b.y));
   return ls;
+}
+
+/* The radiance an area emitter `li` sends from barycentrics (b1, b2) of triangle `tri`
+   toward its front side. */
+RF_FN float3 light_emitted(const RfSceneView* sc, int li, int tri, float b1, float b2) {
+  RF_GLOBAL const RfLight* lp = sc->lights + li;
+  float3 le = f4_xyz(lp->radiance);
+  int tex = lp->texture;
+  if (tex >= 0) le = le * texture_eval(sc->textures, sc->data, tex, tri_uv(sc, tri, b1, b2));
+  return le;
 }
 
 /* The environment's radiance toward the scene from world direction w (pointing away from the

@@ -9,8 +9,13 @@
  * whole image (rf_camera.h), so the film's W H / N (N = light paths) gives pixel radiance.
  * With `mis` the record is weighted against the camera-side strategies of IBPT.
  *
- * Dimensions: 0 emitter, 1-2 point, 3-4 direction, 5-6 lens point; then 6 per vertex n >= 1
- * from RF_LT_FIRST_BOUNCE_DIM: lobe, direction (2), Russian roulette, lens point (2).
+ * Dimensions: 0 emitter, 1-2 point, 3-4 direction, 5-6 lens point, 7 the filter's pixel
+ * choice (rf_filter.h); then 7 per vertex n >= 1 from RF_LT_FIRST_BOUNCE_DIM: lobe, direction
+ * (2), Russian roulette, lens point (2), pixel choice.
+ *
+ * With hide_emitters the camera sees through area emitters (and not the environment): an
+ * emitter is not connected to the camera, nor a vertex on one, and emitters do not block a
+ * connection.
  */
 #ifndef RF_LT_H
 #define RF_LT_H
@@ -18,9 +23,10 @@
 #include "rf_pt.h"
 #include "rf_record.h"
 
-#define RF_LT_LENS_DIM 5u /* 5-6: the lens point of the emitter's connection */
-#define RF_LT_FIRST_BOUNCE_DIM 7u
-#define RF_LT_DIMS_PER_BOUNCE 6u /* lobe, direction (2), roulette, lens point (2) */
+#define RF_LT_LENS_DIM 5u   /* 5-6: the lens point of the emitter's connection */
+#define RF_LT_FILTER_DIM 7u /* its pixel choice */
+#define RF_LT_FIRST_BOUNCE_DIM 8u
+#define RF_LT_DIMS_PER_BOUNCE 7u /* lobe, direction (2), roulette, lens point (2), pixel choice */
 /* Light paths use their own scramble so that they do not replay the camera paths' points. */
 #define RF_LT_SEED_SALT 0x4c54u
 
@@ -33,7 +39,7 @@ RF_FN float shading_correction(float3 wl, float3 wout, float3 ng, float3 ns) {
 
 /* Starts light path `index`; returns the record of the emitter point seen by the camera. */
 RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint seed, int mis, int max_depth,
-                      RfLightPath* st) {
+                      int hide_emitters, RfLightPath* st) {
   RfSampler smp = sampler_make(index, seed ^ RF_LT_SEED_SALT, 0u);
   st->index = index;
   st->depth = 0;
@@ -50,25 +56,26 @@ RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint se
   /* A point light seen directly would put its whole image in one pixel; camera paths can never
      see it, and Mitsuba shows none: point lights are invisible to the camera, as there. */
   float3 lens0 = camera_lens_point(cam, sampler_get(&smp, RF_LT_LENS_DIM), sampler_get(&smp, RF_LT_LENS_DIM + 1u));
-  if (ls.env) {
+  float u_filter = sampler_get(&smp, RF_LT_FILTER_DIM);
+  if (ls.env && !hide_emitters) {
     /* The environment seen directly: its sampled direction, from the lens, as Mitsuba's
-       particle tracer does; a point far along it stands for the point at infinity. */
+       particle tracer does; the camera ray along it must see nothing within its clip range. */
     float3 w = -ls.n;
-    float far = 1e4f * (1.0f + ls.spot_axis.w + f3_length(lens0 - f4_xyz(ls.spot_axis)));
-    RfCameraConnection ce = camera_connect(cam, lens0 + w * far, lens0);
-    if (ce.valid && !f3_is_zero(ls.radiance) && !scene_occluded(sc, lens0, w, RF_INF)) {
+    RfCameraConnection ce = camera_connect_direction(cam, w, lens0, u_filter);
+    float2 clip = camera_clip(cam, w);
+    if (ce.valid && !f3_is_zero(ls.radiance) && camera_intersect(sc, lens0, w, clip.x, clip.y, 0).tri < 0) {
       float3 c = ls.radiance * (ce.we * ce.cos_cam / ls.pdf_area);
       if (mis) c = c * mis_power(ls.pdf_area, camera_pdf_dir(cam, ce.cos_cam));
       rec = record_make(c, ce.px, ce.py);
     }
   }
-  RfCameraConnection cc = camera_connect(cam, ls.p, lens0);
+  RfCameraConnection cc = camera_connect(cam, ls.p, lens0, u_filter);
   float cos_l = light_cos(ls, cc.dir);
-  if (cc.valid && cos_l > 0.0f && !ls.delta && !ls.env) {
+  if (cc.valid && cos_l > 0.0f && !ls.delta && !ls.env && !hide_emitters) {
     float3 org = ls.delta ? ls.p : offset_origin(ls.p, ls.n, cc.dir, sc->epsilon);
     float3 seg = lens0 - org;
     float len = f3_length(seg);
-    if (!scene_occluded(sc, org, seg * (1.0f / len), len)) {
+    if (!scene_occluded(sc, org, seg * (1.0f / len), len - (cc.dist - cc.seen))) {
       float g = cos_l * cc.cos_cam / (cc.dist * cc.dist);
       float3 c = ls.radiance * (g * cc.we / ls.pdf_area);
       if (mis) {
@@ -115,7 +122,7 @@ RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint se
 /* Traces the path's next segment to vertex y_(n+1), connects it to the camera, and samples
    the direction onward. Returns that vertex's record (or the empty one). */
 RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, int max_depth, int rr_depth,
-                       RfLightPath* st) {
+                       int hide_emitters, RfLightPath* st) {
   float4 rec = record_empty();
   if (!st->alive) return rec;
   float3 o = f4_xyz(st->o), d = f4_xyz(st->d);
@@ -153,9 +160,10 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
   /* Connect to the camera: a path of n + 1 segments. */
   RfSampler smp = sampler_make(st->index, seed ^ RF_LT_SEED_SALT, 0u);
   uint dim = RF_LT_FIRST_BOUNCE_DIM + RF_LT_DIMS_PER_BOUNCE * (uint)(n - 1);
-  if (!delta && n + 1 <= max_depth) {
+  /* (a hidden emitter's surface is not seen by the camera) */
+  if (!delta && n + 1 <= max_depth && !(hide_emitters && surf.light >= 0)) {
     float3 lens = camera_lens_point(cam, sampler_get(&smp, dim + 4u), sampler_get(&smp, dim + 5u));
-    RfCameraConnection cc = camera_connect(cam, surf.p, lens);
+    RfCameraConnection cc = camera_connect(cam, surf.p, lens, sampler_get(&smp, dim + 6u));
     float cos_c = dot(cc.dir, surf.ng);
     float3 wc = frame_to_local(fr, cc.dir);
     /* the camera behind the surface only through a transmitting lobe (as for NEE in rf_pt.h) */
@@ -166,7 +174,7 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
         float3 org = offset_origin(surf.p, surf.ng, cc.dir, sc->epsilon);
         float3 seg = lens - org;
         float len = f3_length(seg);
-        if (!scene_occluded(sc, org, seg * (1.0f / len), len)) {
+        if (!camera_occluded(sc, org, seg * (1.0f / len), len - (cc.dist - cc.seen), hide_emitters)) {
           float3 c = beta * f * (cc.we * cc.cos_cam / (cc.dist * cc.dist));
           if (mis) {
             float p_cam = camera_pdf_dir(cam, cc.cos_cam) * fabs(cos_c) / (cc.dist * cc.dist);

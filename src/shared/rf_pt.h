@@ -14,6 +14,7 @@
 #include "rf_bvh.h"
 #include "rf_camera.h"
 #include "rf_light.h"
+#include "rf_record.h"
 #include "rf_sobol.h"
 #include "rf_texture.h"
 
@@ -60,11 +61,7 @@ RF_FN RfSurface surface_at(const RfSceneView* sc, RfHit h, float3 o, float3 d) {
 }
 
 /* Texture coordinates at the hit, interpolated from the triangle's vertices. */
-RF_FN float2 surface_uv(const RfSceneView* sc, RfSurface s) {
-  RfTriUV tu = sc->uvs[s.tri];
-  return make_float2(tu.uv01.x + (tu.uv01.z - tu.uv01.x) * s.b1 + (tu.uv2.x - tu.uv01.x) * s.b2,
-                     tu.uv01.y + (tu.uv01.w - tu.uv01.y) * s.b1 + (tu.uv2.y - tu.uv01.y) * s.b2);
-}
+RF_FN float2 surface_uv(const RfSceneView* sc, RfSurface s) { return tri_uv(sc, s.tri, s.b1, s.b2); }
 
 /* dp/du of the triangle's texture parameterization (zero without texture coordinates). */
 RF_FN float3 surface_dpdu(const RfSceneView* sc, RfSurface s) {
@@ -129,7 +126,7 @@ RF_FN float3 offset_origin(float3 p, float3 ng, float3 d, float eps) {
   return p + ng * (dot(d, ng) > 0.0f ? scale : -scale);
 }
 
-/* Radiance arriving at the camera along (o, d) for the sample `smp`.
+/* Radiance arriving at the camera along (o, d) for the sample `smp` (o on the lens).
  *
  * with_lt = 0: path tracing, BSDF sampling and NEE combined by the power heuristic.
  * with_lt = 1: the camera pass of IBPT: the same two strategies, each weighted also against
@@ -137,7 +134,7 @@ RF_FN float3 offset_origin(float3 p, float3 ng, float3 d, float eps) {
  * strategy, traced by rf_lt.h). The running ratios S and T are those of docs/estimators.md,
  * section "IBPT"; `cam` is only read for them. */
 RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d, RfSampler* smp, int max_depth,
-                         int rr_depth, int with_lt) {
+                         int rr_depth, int with_lt, int hide_emitters) {
   float3 L = f3_splat(0.0f);
   float3 beta = f3_splat(1.0f);
   int prev_delta = 1;        /* the camera vertex counts as specular: no NEE from the pinhole */
@@ -147,7 +144,15 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
   float S = 0.0f;            /* IBPT: S_j of the current vertex */
   float3 dir_cam = d;
   for (int depth = 0; depth < max_depth; ++depth) {
-    RfHit h = scene_intersect(sc, o, d);
+    RfHit h;
+    if (depth == 0) {
+      /* the camera sees what lies between its clip planes, through hidden emitters */
+      float2 clip = camera_clip(cam, d);
+      h = camera_intersect(sc, o, d, clip.x, clip.y, hide_emitters);
+      if (h.tri < 0 && hide_emitters) break;
+    } else {
+      h = scene_intersect(sc, o, d);
+    }
     if (h.tri < 0) {
       /* The environment, found by BSDF sampling (or seen directly): weighted against NEE and,
          in IBPT, against the light path from the environment's disk (docs/estimators.md). */
@@ -180,7 +185,7 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
 
     /* Emission found by BSDF sampling (or seen directly), weighted against NEE (and LT). */
     if (surf.light >= 0 && surf.front) {
-      float3 Le = f4_xyz(sc->lights[surf.light].radiance);
+      float3 Le = light_emitted(sc, surf.light, surf.tri, surf.b1, surf.b2);
       float pl = light_pdf_area(sc, surf.light);
       float w = 1.0f;
       if (depth == 0) {
@@ -282,6 +287,21 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
     }
   }
   return L;
+}
+
+/* One camera sample from its index to its record (the body of kernels/rf_pt.cl, which tests
+   call on the host): the image position (Sobol dimensions 0-1) chooses the pixel, the
+   pixel's filter kernel the film position (rf_filter.h), dimensions 2-3 the lens point. */
+RF_FN float4 pt_sample(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint seed, int random_image, int max_depth,
+                       int rr_depth, int with_lt, int hide_emitters) {
+  float2 pos = image_position(index, seed, random_image, cam.width, cam.height);
+  uint px = image_pixel(pos.x, cam.width), py = image_pixel(pos.y, cam.height);
+  float fx = filter_camera_position(cam, pos.x, px, cam.width), fy = filter_camera_position(cam, pos.y, py, cam.height);
+  RfSampler smp = sampler_make(index, seed, RF_PT_FIRST_DIM);
+  float3 lens = camera_lens_point(cam, sampler_get(&smp, 2u), sampler_get(&smp, 3u));
+  float3 d = camera_ray_direction(cam, fx, fy, lens);
+  float3 L = pt_radiance(sc, cam, lens, d, &smp, max_depth, rr_depth, with_lt, hide_emitters);
+  return f3_is_zero(L) ? record_empty() : record_make(L, px, py);
 }
 
 #endif

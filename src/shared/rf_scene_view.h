@@ -21,4 +21,11 @@ typedef struct {
 RF_FN int tri_material(RfTriangle t) { return as_int(t.v0.w); }
 RF_FN int tri_light(RfTriangle t) { return as_int(t.e1.w); }
 
+/* Texture coordinates at barycentrics (b1, b2) of triangle `tri`. */
+RF_FN float2 tri_uv(const RfSceneView* sc, int tri, float b1, float b2) {
+  RfTriUV tu = sc->uvs[tri];
+  return make_float2(tu.uv01.x + (tu.uv01.z - tu.uv01.x) * b1 + (tu.uv2.x - tu.uv01.x) * b2,
+                     tu.uv01.y + (tu.uv01.w - tu.uv01.y) * b1 + (tu.uv2.y - tu.uv01.y) * b2);
+}
+
 #endif

@@ -86,8 +86,8 @@ RF_FN float2 env_cell_uv(RfLight l, float3 d) {
 
 /* Radiance arriving from world direction d (pointing away from the scene). */
 RF_FN float3 env_radiance(RF_GLOBAL const RfTexture* texs, RF_GLOBAL const float* data, RfLight l, float3 d) {
-  if (l.env_texture < 0) return f4_xyz(l.radiance);
-  RfTexture t = texs[l.env_texture];
+  if (l.texture < 0) return f4_xyz(l.radiance);
+  RfTexture t = texs[l.texture];
   float2 c = env_cell_uv(l, env_to_local(l, d));
   int W = t.width, H = t.height;
   float x = c.x * (float)W, y = c.y * (float)(H - 1);
@@ -105,7 +105,7 @@ RF_FN float env_cdf_at(RF_GLOBAL const float* cdf, int i) { return i < 0 ? 0.0f 
 /* Solid-angle density of env_sample_dir() choosing world direction d (not counting the
    emitter's selection probability). */
 RF_FN float env_pdf(RF_GLOBAL const float* data, RfLight l, float3 d) {
-  if (l.env_texture < 0) return 0.25f * RF_INV_PI;
+  if (l.texture < 0) return 0.25f * RF_INV_PI;
   float3 dl = env_to_local(l, d);
   float2 c = env_cell_uv(l, dl);
   int W = l.env_width, R = l.env_height; /* R = H - 1 rows of cells */
@@ -121,7 +121,7 @@ RF_FN float env_pdf(RF_GLOBAL const float* data, RfLight l, float3 d) {
 
 /* A world direction toward the environment (pointing away from the scene) and its density. */
 RF_FN float3 env_sample_dir(RF_GLOBAL const float* data, RfLight l, float u1, float u2, float* pdf) {
-  if (l.env_texture < 0) {
+  if (l.texture < 0) {
     *pdf = 0.25f * RF_INV_PI;
     return sample_uniform_sphere(u1, u2);
   }

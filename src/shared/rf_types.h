@@ -104,12 +104,12 @@ typedef struct {
   float4 uv2;
 } RfTriUV;
 
-/* An emitter, chosen by power: an emitting triangle with uniform radiance on its front side
-   (tri >= 0), a point or spot light at `position` (tri = -1, radiance holds the intensity; a
-   point light is a spot light whose cone is the whole sphere), a directional light
-   (tri = -2: position.xyz is the direction of travel, radiance the irradiance), or the
-   environment (tri = -3: constant radiance, or an importance-sampled map, see rf_env.h).
-   For the last two spot_axis holds the scene's bounding sphere. */
+/* An emitter, chosen by power: an emitting triangle with radiance on its front side (tri >=
+   0; uniform, or `radiance` times a texture at the triangle's uv), a point or spot light at `position` (tri = -1,
+   radiance holds the intensity; a point light is a spot light whose cone is the whole sphere), a directional light (tri
+   = -2: position.xyz is the direction of travel, radiance the irradiance), or the environment (tri = -3: constant
+   radiance, or an importance-sampled map, see rf_env.h). For the last two spot_axis holds the scene's bounding sphere.
+ */
 #define RF_LIGHT_POINT -1
 #define RF_LIGHT_DIRECTIONAL -2
 #define RF_LIGHT_ENV -3
@@ -125,14 +125,18 @@ typedef struct {
   float area;
   float pdf_select; /* probability of choosing this emitter */
   float cdf;        /* inclusive cumulative selection probability */
-  int env_texture;  /* environment map: its RfTexture, -1: constant radiance */
+  int texture;      /* textured radiance (an environment map, or an area emitter's): its RfTexture, -1: uniform */
   int env_dist;     /* offset in the float data of the map's sampling distribution */
   int env_width;    /* the distribution's columns and rows */
   int env_height;
 } RfLight;
 
-/* Pinhole or thin-lens camera. A film position (x, y) in pixels maps to the pinhole direction
+/* Pinhole or thin-lens camera, with its clip planes and the film's reconstruction filter
+   (rf_filter.h). A film position (x, y) in pixels maps to the pinhole direction
    w + (2x/W - 1) * tan_x * u + (1 - 2y/H) * tan_y * v. */
+#define RF_FILTER_BOX 0
+#define RF_FILTER_TENT 1
+#define RF_FILTER_GAUSSIAN 2
 typedef struct {
   float4 pos;
   float4 u;
@@ -144,9 +148,19 @@ typedef struct {
   int height;
   float lens_radius;    /* thin lens aperture radius; 0: a pinhole */
   float focus_distance; /* thin lens: distance of the plane in focus, along w */
-  int pad0;
-  int pad1;
+  float near_clip;      /* camera rays see what lies between these depths along w */
+  float far_clip;
+  int filter;          /* RF_FILTER_* */
+  float filter_radius; /* pixels */
+  float filter_alpha;  /* gaussian: -1 / (2 stddev^2) */
+  float filter_bias;   /* gaussian: exp(alpha radius^2), subtracted so that it ends at zero */
+  int sample_border;   /* 1: film positions within the filter's reach beyond the edge are sampled */
+  int pad0, pad1, pad2;
 } RfCamera;
+
+/* The light pass raises flag (bounce % RF_ALIVE_SLOTS) of a small buffer while any of its
+   paths is still alive after that bounce; the host ends a batch's bounces at a cleared one. */
+#define RF_ALIVE_SLOTS 64
 
 /* Per-batch parameters of the camera-sample kernels. */
 typedef struct {
@@ -161,6 +175,9 @@ typedef struct {
   float scene_epsilon; /* ray offset scale */
   int mis;             /* 1: IBPT, weight each strategy against all three (docs/estimators.md) */
   int env_light;       /* index of the environment emitter, -1: none */
+  int hide_emitters;   /* 1: the camera sees through area emitters and not the environment */
+  int bounce;          /* light pass: the bounce this kernel computes (alive flag slot) */
+  int pad0, pad1;
 } RfBatchParams;
 
 /* The state of a light path between bounce kernels (light tracing and IBPT's light pass).

@@ -1,0 +1,227 @@
+// bsdfs.cpp: <bsdf> plugins. Each parser fills a MaterialDesc from Mitsuba's parameters;
+// wrappers (twosided, mask) parse their nested BSDF through Builder::bsdf().
+#include <functional>
+#include <map>
+
+#include "scene/mitsuba/builder.h"
+#include "shared/rf_bsdf.h"
+
+namespace rf::mitsuba {
+namespace {
+
+using BsdfParser = std::function<void(Builder&, Object&, MaterialDesc&)>;
+
+// Indices of refraction of Mitsuba's named dielectrics (its `ior` presets, at 589 nm).
+const std::map<std::string, float>& ior_presets() {
+  static const std::map<std::string, float> m = {
+      {"vacuum", 1.0f},      {"helium", 1.00004f},         {"hydrogen", 1.00013f},
+      {"air", 1.00028f},     {"carbon dioxide", 1.00045f}, {"water", 1.3330f},
+      {"acetone", 1.36f},    {"ethanol", 1.361f},          {"carbon tetrachloride", 1.461f},
+      {"glycerol", 1.4729f}, {"benzene", 1.501f},          {"silicone oil", 1.52045f},
+      {"bromine", 1.661f},   {"water ice", 1.31f},         {"fused quartz", 1.458f},
+      {"pyrex", 1.470f},     {"acrylic glass", 1.49f},     {"polypropylene", 1.49f},
+      {"bk7", 1.5046f},      {"sodium chloride", 1.544f},  {"amber", 1.55f},
+      {"pet", 1.5750f},      {"diamond", 2.419f}};
+  return m;
+}
+
+// Index of refraction: a number or one of Mitsuba's named dielectrics.
+float get_ior(Object& b, const std::string& name, float def) {
+  Property* p = b.find(name, {"float", "string"});
+  if (!p) return def;
+  if (p->kind == "float") return parse_number(p->file, p->line, p->value);
+  auto it = ior_presets().find(p->value);
+  if (it == ior_presets().end()) b.fail_at(*p, "unknown index of refraction '" + p->value + "'");
+  return it->second;
+}
+
+// Mitsuba's defaults: bk7 glass (1.5046) for dielectrics, polypropylene (1.49) for plastics.
+float relative_ior(Object& b, float int_default = 1.5046f) {
+  float int_ior = get_ior(b, "int_ior", int_default), ext_ior = get_ior(b, "ext_ior", 1.000277f);
+  if (!(int_ior > 0 && ext_ior > 0)) b.fail("indices of refraction must be positive");
+  if (int_ior == ext_ior) b.fail("int_ior and ext_ior are equal: the interface would be invisible");
+  return int_ior / ext_ior;
+}
+
+// Microfacet parameters: distribution (Mitsuba's default beckmann), alpha or alpha_u/alpha_v.
+void roughness(Object& b, MaterialDesc& md, bool anisotropic_ok) {
+  std::string dist = b.get_string("distribution", "beckmann");
+  if (dist == "ggx")
+    md.distribution = RF_DIST_GGX;
+  else if (dist == "beckmann")
+    md.distribution = RF_DIST_BECKMANN;
+  else
+    b.fail("unknown microfacet distribution '" + dist + "' (ggx, beckmann)");
+  b.get_bool("sample_visible", true);  // either way the same image
+  bool has_uv = b.has("alpha_u") || b.has("alpha_v");
+  if (has_uv) {
+    if (!anisotropic_ok) b.fail("anisotropic roughness (alpha_u, alpha_v) is not supported by " + b.type);
+    if (b.has("alpha")) b.fail("give alpha or alpha_u and alpha_v, not both");
+    if (!b.has("alpha_u") || !b.has("alpha_v")) b.fail("give both alpha_u and alpha_v");
+    md.alpha_u = b.get_float("alpha_u", 0.1f);
+    md.alpha_v = b.get_float("alpha_v", 0.1f);
+  } else {
+    md.alpha_u = md.alpha_v = b.get_float("alpha", 0.1f);
+  }
+  if (!(md.alpha_u > 0.0f && md.alpha_u <= 1.0f && md.alpha_v > 0.0f && md.alpha_v <= 1.0f))
+    b.fail("roughness must be in (0, 1]");
+}
+
+// Conductor optics: a named metal, "none" (a perfect mirror, Mitsuba's default), or eta and k.
+void conductor_optics(Builder& bl, Object& b, MaterialDesc& md) {
+  bool has_eta = b.has("eta"), has_k = b.has("k");
+  std::string mat = b.get_string("material", has_eta || has_k ? "" : "none");
+  if (!mat.empty() && (has_eta || has_k)) b.fail("give material or eta and k, not both");
+  if (mat.empty()) {
+    if (!(has_eta && has_k)) b.fail("give both eta and k");
+    md.eta = bl.color(b, "eta", {0, 0, 0}, SpectrumUse::Unbounded);
+    md.k = bl.color(b, "k", {1, 1, 1}, SpectrumUse::Unbounded);
+  } else if (mat == "none") {
+    md.eta = {0, 0, 0};
+    md.k = {1, 1, 1};
+  } else {
+    struct Metal {
+      const char* name;
+      float3 eta, k;
+    };
+    static const Metal metals[] = {
+#include "scene/metals.inc"
+    };
+    const Metal* found = nullptr;
+    for (const Metal& m : metals)
+      if (mat == m.name) found = &m;
+    if (!found) b.fail("unknown conductor material '" + mat + "'");
+    md.eta = found->eta;
+    md.k = found->k;
+  }
+  md.albedo = bl.color(b, "specular_reflectance", {1, 1, 1}, SpectrumUse::Reflectance);
+}
+
+void parse_diffuse(Builder& bl, Object& b, MaterialDesc& md) {
+  b.check_children({"texture"});
+  md.type = RF_MAT_DIFFUSE;
+  md.albedo = bl.color(b, "reflectance", {0.5f, 0.5f, 0.5f}, SpectrumUse::Reflectance, &md.texture);
+}
+
+void parse_dielectric(Builder& bl, Object& b, MaterialDesc& md) {
+  b.check_children({});
+  md.type = b.type == "dielectric" ? RF_MAT_GLASS
+                                   : (b.type == "thindielectric" ? RF_MAT_THIN_DIELECTRIC : RF_MAT_ROUGH_DIELECTRIC);
+  md.ior = relative_ior(b);
+  md.albedo = bl.color(b, "specular_reflectance", {1, 1, 1}, SpectrumUse::Reflectance);
+  md.spec = bl.color(b, "specular_transmittance", {1, 1, 1}, SpectrumUse::Reflectance);
+  if (md.type == RF_MAT_ROUGH_DIELECTRIC) roughness(b, md, true);
+}
+
+void parse_conductor(Builder& bl, Object& b, MaterialDesc& md) {
+  b.check_children({});
+  md.type = b.type == "conductor" ? RF_MAT_MIRROR : RF_MAT_ROUGH_CONDUCTOR;
+  if (md.type == RF_MAT_ROUGH_CONDUCTOR) roughness(b, md, true);
+  conductor_optics(bl, b, md);
+}
+
+void parse_plastic(Builder& bl, Object& b, MaterialDesc& md) {
+  b.check_children({"texture"});
+  md.type = b.type == "plastic" ? RF_MAT_PLASTIC : RF_MAT_ROUGH_PLASTIC;
+  md.ior = relative_ior(b, 1.49f);
+  md.albedo = bl.color(b, "diffuse_reflectance", {0.5f, 0.5f, 0.5f}, SpectrumUse::Reflectance, &md.texture);
+  md.spec = bl.color(b, "specular_reflectance", {1, 1, 1}, SpectrumUse::Reflectance);
+  md.nonlinear = b.get_bool("nonlinear", false);
+  if (md.type == RF_MAT_ROUGH_PLASTIC) roughness(b, md, false);
+}
+
+// The one nested BSDF of a wrapper.
+Object& nested_bsdf(Object& b) {
+  auto inner = b.children_of("bsdf");
+  if (inner.size() != 1) b.fail("needs exactly one nested <bsdf> (different front and back are not supported)");
+  return *inner[0];
+}
+
+void parse_twosided(Builder& bl, Object& b, MaterialDesc& md) {
+  b.check_children({"bsdf"});
+  Object& inner = nested_bsdf(b);
+  if (inner.type == "twosided") inner.fail("twosided inside twosided");
+  md = bl.bsdf(inner);
+  RfMaterial probe{};
+  probe.type = md.type;
+  probe.opacity = 1.0f;
+  probe.opacity_texture = -1;
+  if (bsdf_flags(probe) & RF_BSDF_TWO_SIDED)
+    inner.fail("a dielectric is two-sided already; twosided is for opaque BSDFs");
+  md.two_sided = true;
+}
+
+// Mitsuba's mask: the nested BSDF where the opacity says so, a pass-through elsewhere.
+void parse_mask(Builder& bl, Object& b, MaterialDesc& md) {
+  b.check_children({"bsdf", "texture"});
+  Object& inner = nested_bsdf(b);
+  if (inner.type == "mask" || inner.type == "null") inner.fail("a mask needs an opaque BSDF inside");
+  md = bl.bsdf(inner);
+  md.opacity = bl.scalar(b, "opacity", 0.5f, &md.opacity_texture);
+  if (!(md.opacity >= 0.0f && md.opacity <= 1.0f)) b.fail("opacity must be between 0 and 1");
+}
+
+// Mitsuba's null: a surface that light passes through unchanged (an emitter's invisible
+// carrier): a mask of opacity 0.
+void parse_null(Builder&, Object& b, MaterialDesc& md) {
+  b.check_children({});
+  md.type = RF_MAT_NONE;
+  md.opacity = 0.0f;
+}
+
+const std::map<std::string, BsdfParser>& bsdf_parsers() {
+  static const std::map<std::string, BsdfParser> t = {{"diffuse", parse_diffuse},
+                                                      {"dielectric", parse_dielectric},
+                                                      {"thindielectric", parse_dielectric},
+                                                      {"roughdielectric", parse_dielectric},
+                                                      {"conductor", parse_conductor},
+                                                      {"roughconductor", parse_conductor},
+                                                      {"plastic", parse_plastic},
+                                                      {"roughplastic", parse_plastic},
+                                                      {"twosided", parse_twosided},
+                                                      {"mask", parse_mask},
+                                                      {"null", parse_null}};
+  return t;
+}
+
+std::string supported_list() {
+  std::string s;
+  for (const auto& [name, p] : bsdf_parsers()) s += (s.empty() ? "" : ", ") + name;
+  return s;
+}
+
+}  // namespace
+
+MaterialDesc Builder::bsdf(Object& b) {
+  auto p = bsdf_parsers().find(b.type);
+  if (p == bsdf_parsers().end()) b.fail("unsupported BSDF (supported: " + supported_list() + ")");
+  MaterialDesc md;
+  md.two_sided = false;
+  p->second(*this, b, md);
+  b.check_used();
+  return md;
+}
+
+int Builder::material(const ObjectPtr& b) {
+  auto it = m_materials.find(b.get());
+  if (it != m_materials.end()) return it->second;
+  m_scene.materials.push_back(bsdf(*b));
+  int idx = static_cast<int>(m_scene.materials.size()) - 1;
+  m_materials[b.get()] = idx;
+  return idx;
+}
+
+int Builder::default_material(bool emits) {
+  int& def = emits ? m_default_emitter_material : m_default_material;
+  if (def < 0) {
+    // Mitsuba's default: diffuse, reflectance 0.5, one-sided; black on an emitter.
+    MaterialDesc md;
+    md.two_sided = false;
+    if (emits) md.albedo = {0, 0, 0};
+    m_scene.materials.push_back(md);
+    def = static_cast<int>(m_scene.materials.size()) - 1;
+  }
+  return def;
+}
+
+}  // namespace rf::mitsuba

@@ -1,0 +1,62 @@
+// builder.h: the loader's second stage: a parsed Document (xml.h) becomes a Scene. Each
+// plugin family has its own file and a table from plugin name to parser:
+//   bsdfs.cpp      <bsdf>          textures.cpp  <texture>
+//   emitters.cpp   <emitter>       shapes.cpp    <shape>
+//   sensors.cpp    <sensor>, <film>, <rfilter>, <sampler>, <integrator>
+// A plugin reads its parameters through Object's typed access and ends with check_used():
+// a parameter it did not read is an error (unsupported, or a typo), as in Mitsuba.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "scene/mitsuba/spectrum.h"
+#include "scene/mitsuba/xml.h"
+#include "scene/scene.h"
+
+namespace rf::mitsuba {
+
+class Builder {
+ public:
+  Builder(Document& doc, Scene& scene) : m_doc(doc), m_scene(scene) {}
+  void build();
+
+  // ---- plugin families
+  int material(const ObjectPtr& b);  // bsdfs.cpp: index into Scene::materials (each object once)
+  MaterialDesc bsdf(Object& b);      // bsdfs.cpp: one <bsdf> (wrappers recurse)
+  int texture(const ObjectPtr& t);   // textures.cpp: index into Scene::textures
+  void shape(Object& s, const Mat4& instance = identity());  // shapes.cpp
+  void emitter(Object& e);                                   // emitters.cpp: an emitter that is not attached to a shape
+  void area_emitter(Object& e, Mesh& mesh);                  // emitters.cpp: one attached to `mesh`
+  void sensor(Object& s);                                    // sensors.cpp (and its film, rfilter and sampler)
+  void integrator(Object& i);                                // sensors.cpp
+
+  // ---- shared parameter readers
+  // A color: <rgb> (1 or 3 values), <spectrum> (a constant, wavelength:value pairs or a file,
+  // reduced to RGB as Mitsuba's RGB variants do for `use`) or <float>. Where `tex` is given,
+  // a nested or referenced <texture> of that name is accepted too (its index lands in *tex).
+  float3 color(Object& o, const std::string& name, float3 def, SpectrumUse use, int* tex = nullptr);
+  // A number that may also be a texture (its luminance is used, as Mitsuba's eval_1).
+  float scalar(Object& o, const std::string& name, float def, int* tex);
+  // The child objects named `name` that are textures; at most one.
+  ObjectPtr texture_child(Object& o, const std::string& name);
+
+  void warn(const std::string& what) { m_scene.warnings.push_back(what); }
+  Document& doc() { return m_doc; }
+  Scene& scene() { return m_scene; }
+  // An asset named by `o`'s parameter: searched along the scene's search path.
+  std::string resolve(const std::string& name) const { return m_doc.search.resolve(name); }
+  std::string where(const Object& o) const { return o.file + ":" + std::to_string(o.line); }
+
+ private:
+  Document& m_doc;
+  Scene& m_scene;
+  std::map<const Object*, int> m_materials, m_textures;
+  int m_default_material = -1, m_default_emitter_material = -1;
+  bool m_have_sensor = false, m_have_integrator = false;
+
+ public:
+  int default_material(bool emits);  // Mitsuba's: diffuse 0.5 one-sided; black on an emitter
+};
+
+}  // namespace rf::mitsuba

@@ -1,0 +1,617 @@
+#include "scene/mitsuba/xml.h"
+
+#include <sys/stat.h>
+#include <tinyxml2.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <set>
+
+#include "scene/mitsuba/transform.h"
+
+namespace rf::mitsuba {
+namespace {
+
+// Mitsuba's limit on nested includes (ParserConfig::max_include_depth), and rayfilm's on
+// their total, so that a fan-out of includes cannot take all memory.
+constexpr int kMaxIncludeDepth = 15;
+constexpr int kMaxFiles = 4096;
+constexpr size_t kMaxTotalBytes = size_t{1} << 30;
+
+bool file_exists(const std::string& p) {
+  struct stat sb;
+  return stat(p.c_str(), &sb) == 0 && S_ISREG(sb.st_mode);
+}
+bool dir_exists(const std::string& p) {
+  struct stat sb;
+  return stat(p.c_str(), &sb) == 0 && S_ISDIR(sb.st_mode);
+}
+std::string dir_of(const std::string& path) {
+  size_t s = path.find_last_of('/');
+  if (s == std::string::npos) return ".";
+  return s == 0 ? "/" : path.substr(0, s);
+}
+std::string join(const std::string& dir, const std::string& name) {
+  if (dir.empty() || dir == ".") return name;
+  return dir.back() == '/' ? dir + name : dir + "/" + name;
+}
+
+[[noreturn]] void fail_at(const std::string& file, int line, const std::string& what) {
+  throw SceneError(file + ":" + std::to_string(line) + ": " + what);
+}
+
+// Mitsuba's camel_to_underscore_case (files of version < 2.0): "intIOR" -> "int_ior".
+std::string camel_to_underscore(const std::string& in) {
+  std::string r;
+  for (size_t i = 0; i < in.size(); ++i) {
+    char c = in[i];
+    if (i > 0 && std::islower(static_cast<unsigned char>(in[i - 1])) && std::isupper(static_cast<unsigned char>(c))) {
+      r += '_';
+      r += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      while (i + 1 < in.size() && std::isupper(static_cast<unsigned char>(in[i + 1])))
+        r += static_cast<char>(std::tolower(static_cast<unsigned char>(in[++i])));
+    } else {
+      r += c;
+    }
+  }
+  return r;
+}
+
+struct Version {
+  int major = 0, minor = 0, patch = 0;
+};
+bool parse_version(const std::string& s, Version& v) {
+  int parts[3] = {0, 0, 0}, n = 0;
+  size_t i = 0;
+  while (i < s.size() && n < 3) {
+    if (!std::isdigit(static_cast<unsigned char>(s[i]))) return false;
+    long x = 0;
+    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) {
+      x = x * 10 + (s[i++] - '0');
+      if (x > 100000) return false;
+    }
+    parts[n++] = static_cast<int>(x);
+    if (i < s.size() && s[i] == '.')
+      ++i;
+    else
+      break;
+  }
+  if (i != s.size() || n == 0) return false;
+  v = {parts[0], parts[1], parts[2]};
+  return true;
+}
+
+const std::set<std::string>& object_tags() {
+  static const std::set<std::string> t = {"shape",   "bsdf",    "texture",    "emitter", "sensor", "film",
+                                          "rfilter", "sampler", "integrator", "medium",  "phase",  "volume"};
+  return t;
+}
+const std::set<std::string>& property_tags() {
+  static const std::set<std::string> t = {"float",    "integer", "boolean", "string",   "rgb",
+                                          "spectrum", "point",   "vector",  "transform"};
+  return t;
+}
+
+// The parameters given on the command line and by <default>s, substituted as Mitsuba does.
+struct Parameter {
+  std::string key;  // "$name"
+  std::string value;
+  bool from_command_line = false;
+  bool used = false;
+};
+
+class Parser {
+ public:
+  Parser(Document& doc, const std::map<std::string, std::string>& defines) : m_doc(doc) {
+    for (const auto& [k, v] : defines) add_parameter(k, v, true);
+  }
+
+  void parse_main(const std::string& path) {
+    m_doc.main_file = path;
+    if (!file_exists(path)) throw SceneError(path + ": scene file does not exist");
+    m_doc.search.prepend(dir_of(path));
+    parse_file(path, m_doc.search, nullptr, "", 0);
+    resolve_references();
+    for (const Parameter& p : m_params)
+      if (p.from_command_line && !p.used)
+        throw SceneError(path + ": -D " + p.key.substr(1) + "=" + p.value + ": the scene has no parameter " + p.key);
+  }
+
+ private:
+  // ---------------------------------------------------------------- parameters
+  void add_parameter(const std::string& name, const std::string& value, bool cli) {
+    Parameter p{"$" + name, value, cli, false};
+    auto at =
+        std::find_if(m_params.begin(), m_params.end(), [&](const Parameter& q) { return q.key.size() < p.key.size(); });
+    m_params.insert(at, p);
+  }
+  bool has_parameter(const std::string& name) const {
+    for (const Parameter& p : m_params)
+      if (p.key.compare(1, std::string::npos, name) == 0) return true;
+    return false;
+  }
+  std::string substitute(const std::string& file, int line, std::string v) {
+    if (v.find('$') == std::string::npos) return v;
+    for (Parameter& p : m_params) {
+      size_t pos = 0;
+      while ((pos = v.find(p.key, pos)) != std::string::npos) {
+        if (pos > 0 && v[pos - 1] == '\\') {
+          pos += p.key.size();
+          continue;
+        }
+        v.replace(pos, p.key.size(), p.value);
+        p.used = true;
+        pos += p.value.size();
+      }
+    }
+    for (size_t pos = 0; (pos = v.find('$', pos)) != std::string::npos; ++pos) {
+      if (pos > 0 && v[pos - 1] == '\\') continue;
+      size_t end = pos + 1;
+      while (end < v.size() && (std::isalnum(static_cast<unsigned char>(v[end])) || v[end] == '_')) ++end;
+      fail_at(file, line, "undefined variable '" + v.substr(pos, end - pos) + "' (give it a <default> or -D)");
+    }
+    for (size_t pos = 0; (pos = v.find("\\$", pos)) != std::string::npos; ++pos) v.erase(pos, 1);
+    return v;
+  }
+
+  // Checks that `e` has only the attributes in `allowed`; returns them substituted.
+  std::map<std::string, std::string> attributes(const std::string& file, const tinyxml2::XMLElement* e,
+                                                std::initializer_list<const char*> allowed) {
+    std::map<std::string, std::string> a;
+    for (const tinyxml2::XMLAttribute* at = e->FirstAttribute(); at; at = at->Next()) {
+      bool ok = false;
+      for (const char* k : allowed) ok = ok || std::string(k) == at->Name();
+      if (!ok)
+        fail_at(file, e->GetLineNum(), "<" + std::string(e->Name()) + ">: unknown attribute '" + at->Name() + "'");
+      a[at->Name()] = substitute(file, e->GetLineNum(), at->Value());
+    }
+    return a;
+  }
+  static std::string required(const std::string& file, const tinyxml2::XMLElement* e,
+                              const std::map<std::string, std::string>& a, const char* key) {
+    auto it = a.find(key);
+    if (it == a.end())
+      fail_at(file, e->GetLineNum(), "<" + std::string(e->Name()) + ">: missing attribute '" + key + "'");
+    return it->second;
+  }
+
+  // ---------------------------------------------------------------- files
+  // Parses one file into `parent` (nullptr: the scene's top level). `search` is the search
+  // path in effect for this file: <path> adds to it, and for an include it is a copy that
+  // also holds the including file's folder (Mitsuba's), dropped when the include ends.
+  void parse_file(const std::string& path, SearchPath& search, Object* parent, const std::string& name, int depth) {
+    if (++m_files > kMaxFiles)
+      throw SceneError(path + ": more than " + std::to_string(kMaxFiles) + " scene files included");
+    struct stat sb;
+    if (stat(path.c_str(), &sb) == 0) m_bytes += static_cast<size_t>(sb.st_size);
+    if (m_bytes > kMaxTotalBytes) throw SceneError(path + ": the scene's files exceed 1 GiB in all (includes)");
+    auto doc = std::make_unique<tinyxml2::XMLDocument>();
+    if (doc->LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) {
+      std::string err = doc->ErrorStr() ? doc->ErrorStr() : "unreadable";
+      throw SceneError(path + ":" + std::to_string(doc->ErrorLineNum()) + ": malformed XML: " + err);
+    }
+    const tinyxml2::XMLElement* root = doc->RootElement();
+    if (!root) fail_at(path, 1, "the file has no root element");
+    std::string tag = root->Name();
+    const bool is_scene = tag == "scene";
+    if (!is_scene && !object_tags().count(tag))
+      fail_at(path, root->GetLineNum(), "<" + tag + ">: the root element must be <scene> or a plugin element");
+    if (!parent && depth == 0 && !is_scene) fail_at(path, root->GetLineNum(), "the root element must be <scene>");
+    const char* version_attr = root->Attribute("version");
+    if (!version_attr)
+      fail_at(path, root->GetLineNum(),
+              "<" + tag + ">: missing attribute 'version' (Mitsuba requires it, e.g. \"3.0.0\")");
+    Version v;
+    std::string vs = substitute(path, root->GetLineNum(), version_attr);
+    if (!parse_version(vs, v)) fail_at(path, root->GetLineNum(), "<" + tag + ">: '" + vs + "' is not a version number");
+    const bool upgrade = v.major < 2;  // Mitsuba 0.x files: parameter names as Mitsuba renames them
+    if (is_scene) {
+      attributes(path, root, {"version"});
+      for (const tinyxml2::XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement())
+        parse_element(path, e, search, parent, depth, upgrade, true);
+    } else {
+      ObjectPtr o = parse_object(path, root, search, depth, upgrade, /*root_version=*/true);
+      o->name = o->name.empty() ? name : o->name;
+      attach(parent, o, path, root->GetLineNum());
+    }
+    m_docs.push_back(std::move(doc));
+  }
+
+  void attach(Object* parent, const ObjectPtr& o, const std::string& file, int line) {
+    if (parent)
+      parent->children.push_back(Child{o->name, o, "", file, line});
+    else
+      m_doc.top.push_back(o);
+  }
+
+  // An element directly inside <scene> (parent null) or inside an object.
+  void parse_element(const std::string& file, const tinyxml2::XMLElement* e, SearchPath& search, Object* parent,
+                     int depth, bool upgrade, bool scene_level) {
+    std::string tag = e->Name();
+    int line = e->GetLineNum();
+    if (tag == "default") {
+      auto a = attributes(file, e, {"name", "value"});
+      std::string name = required(file, e, a, "name"), value = required(file, e, a, "value");
+      if (name.empty()) fail_at(file, line, "<default>: the name is empty");
+      if (!has_parameter(name)) add_parameter(name, value, false);
+      return;
+    }
+    if (tag == "include") {
+      auto a = attributes(file, e, {"filename", "name"});
+      std::string fn = required(file, e, a, "filename");
+      if (depth + 1 >= kMaxIncludeDepth)
+        fail_at(file, line,
+                "<include>: includes nested more than " + std::to_string(kMaxIncludeDepth) + " deep (a cycle?)");
+      SearchPath inner = search;
+      inner.prepend(dir_of(file));
+      std::string inc = inner.resolve(fn);
+      if (!file_exists(inc))
+        fail_at(file, line, "<include>: file " + fn + " does not exist (searched " + inner.describe() + ")");
+      parse_file(inc, inner, parent, a.count("name") ? a["name"] : "", depth + 1);
+      return;
+    }
+    if (tag == "path") {
+      auto a = attributes(file, e, {"value"});
+      if (!scene_level || parent) fail_at(file, line, "<path>: only allowed directly inside <scene>");
+      std::string p = required(file, e, a, "value");
+      std::string dir = p;
+      if (p.empty() || p[0] != '/') {
+        dir = join(dir_of(file), p);
+        if (!dir_exists(dir)) dir = search.resolve(p);
+      }
+      if (!dir_exists(dir)) fail_at(file, line, "<path>: folder " + p + " does not exist");
+      search.prepend(dir);
+      return;
+    }
+    if (tag == "alias") {
+      auto a = attributes(file, e, {"id", "as"});
+      std::string id = required(file, e, a, "id"), as = required(file, e, a, "as");
+      m_aliases.push_back({id, as, file, line});
+      return;
+    }
+    if (tag == "ref") {
+      if (!parent) fail_at(file, line, "<ref>: a reference belongs inside an object (a <shape>, <bsdf>, ...)");
+      auto a = attributes(file, e, {"id", "name"});
+      parent->children.push_back(
+          Child{a.count("name") ? a["name"] : "", nullptr, required(file, e, a, "id"), file, line});
+      if (e->FirstChildElement()) fail_at(file, line, "<ref>: unexpected child element");
+      return;
+    }
+    if (object_tags().count(tag)) {
+      ObjectPtr o = parse_object(file, e, search, depth, upgrade, false);
+      attach(parent, o, file, line);
+      return;
+    }
+    if (property_tags().count(tag)) {
+      if (!parent) fail_at(file, line, "<" + tag + ">: a parameter belongs inside an object, not directly in <scene>");
+      parse_property(file, e, *parent, upgrade, search);
+      return;
+    }
+    if (tag == "translate" || tag == "rotate" || tag == "scale" || tag == "lookat" || tag == "matrix")
+      fail_at(file, line, "<" + tag + ">: a transform operation belongs inside <transform>");
+    if (!parent)
+      fail_at(file, line,
+              "<" + tag +
+                  ">: not allowed at the top level of a scene (supported: shape, bsdf, texture, emitter, sensor, " +
+                  "integrator, default, include, path, alias)");
+    fail_at(file, line, "<" + tag + ">: unknown element inside <" + parent->tag + ">");
+  }
+
+  ObjectPtr parse_object(const std::string& file, const tinyxml2::XMLElement* e, SearchPath& search, int depth,
+                         bool upgrade, bool root_version) {
+    auto o = std::make_shared<Object>();
+    o->tag = e->Name();
+    o->line = e->GetLineNum();
+    o->file = file;
+    auto a = root_version ? attributes(file, e, {"type", "id", "name", "version"})
+                          : attributes(file, e, {"type", "id", "name"});
+    o->type = required(file, e, a, "type");
+    o->id = a.count("id") ? a["id"] : "";
+    o->name = a.count("name") ? a["name"] : "";
+    if (!o->id.empty()) {
+      auto it = m_doc.ids.find(o->id);
+      if (it != m_doc.ids.end())
+        o->fail("id '" + o->id + "' is defined twice (first at " + it->second->file + ":" +
+                std::to_string(it->second->line) + ")");
+      m_doc.ids[o->id] = o;
+    }
+    for (const tinyxml2::XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement())
+      parse_element(file, c, search, o.get(), depth, upgrade, false);
+    if (upgrade) upgrade_from_v1(*o);
+    return o;
+  }
+
+  void parse_property(const std::string& file, const tinyxml2::XMLElement* c, Object& o, bool upgrade,
+                      const SearchPath& search) {
+    std::string tag = c->Name();
+    int line = c->GetLineNum();
+    Property p;
+    p.kind = tag;
+    p.line = line;
+    p.file = file;
+    std::string name;
+    if (tag == "point" || tag == "vector") {
+      auto pa = attributes(file, c, {"name", "value", "x", "y", "z"});
+      name = required(file, c, pa, "name");
+      if (pa.count("value")) {
+        if (pa.count("x") || pa.count("y") || pa.count("z"))
+          fail_at(file, line, "<" + tag + ">: give either value or x, y, z");
+        p.vec = parse_vec3(file, line, pa["value"]);
+      } else {
+        p.vec = {pa.count("x") ? parse_number(file, line, pa["x"]) : 0.0f,
+                 pa.count("y") ? parse_number(file, line, pa["y"]) : 0.0f,
+                 pa.count("z") ? parse_number(file, line, pa["z"]) : 0.0f};
+      }
+    } else if (tag == "transform") {
+      auto pa = attributes(file, c, {"name"});
+      name = required(file, c, pa, "name");
+      p.matrix = identity();
+      for (const tinyxml2::XMLElement* op = c->FirstChildElement(); op; op = op->NextSiblingElement()) {
+        std::map<std::string, std::string> oa;
+        for (const tinyxml2::XMLAttribute* at = op->FirstAttribute(); at; at = at->Next())
+          oa[at->Name()] = substitute(file, op->GetLineNum(), at->Value());
+        if (op->FirstChildElement())
+          fail_at(file, op->GetLineNum(), "<" + std::string(op->Name()) + ">: unexpected child element");
+        p.matrix = mul(transform_operation(file, op->GetLineNum(), op->Name(), oa), p.matrix);
+      }
+    } else if (tag == "spectrum") {
+      auto pa = attributes(file, c, {"name", "value", "filename"});
+      name = required(file, c, pa, "name");
+      if (pa.count("value") == pa.count("filename")) fail_at(file, line, "<spectrum>: give either value or filename");
+      if (pa.count("filename")) {
+        p.kind = "spectrum_file";
+        p.value = search.resolve(pa["filename"]);
+        if (!file_exists(p.value))
+          fail_at(file, line,
+                  "<spectrum>: file " + pa["filename"] + " does not exist (searched " + search.describe() + ")");
+      } else {
+        p.value = pa["value"];
+      }
+    } else {
+      auto pa = attributes(file, c, {"name", "value"});
+      name = required(file, c, pa, "name");
+      p.value = required(file, c, pa, "value");
+    }
+    if (tag != "transform" && c->FirstChildElement()) fail_at(file, line, "<" + tag + ">: unexpected child element");
+    if (upgrade) name = camel_to_underscore(name);
+    if (o.props.count(name)) fail_at(file, line, "parameter '" + name + "' is given twice");
+    o.props[name] = p;
+  }
+
+  // Mitsuba's upgrade of objects from files of version < 2.0 (besides the camelCase names).
+  static void upgrade_from_v1(Object& o) {
+    if (o.type == "diffuse" && o.props.count("diffuse_reflectance") && !o.props.count("reflectance")) {
+      o.props["reflectance"] = o.props["diffuse_reflectance"];
+      o.props.erase("diffuse_reflectance");
+    }
+    for (Child& c : o.children)
+      if (o.type == "diffuse" && c.name == "diffuse_reflectance") c.name = "reflectance";
+    const char* uv[4] = {"uoffset", "voffset", "uscale", "vscale"};
+    bool any = false;
+    for (const char* k : uv) any = any || o.props.count(k);
+    if (!any) return;
+    double v[4] = {0, 0, 1, 1};
+    int line = 0;
+    std::string file = o.file;
+    for (int i = 0; i < 4; ++i) {
+      auto it = o.props.find(uv[i]);
+      if (it == o.props.end()) continue;
+      line = it->second.line;
+      v[i] = parse_number(it->second.file, it->second.line, it->second.value);
+      o.props.erase(it);
+    }
+    Property t;
+    t.kind = "transform";
+    t.file = file;
+    t.line = line;
+    t.matrix = mul(scale_matrix(v[2], v[3], 1.0), translate_matrix(v[0], v[1], 0.0));
+    o.props["to_uv"] = t;
+  }
+
+  // ---------------------------------------------------------------- references
+  void resolve_references() {
+    for (const auto& al : m_aliases) {
+      auto it = m_doc.ids.find(al.id);
+      if (it == m_doc.ids.end()) fail_at(al.file, al.line, "<alias>: no object with id '" + al.id + "'");
+      if (m_doc.ids.count(al.as)) fail_at(al.file, al.line, "<alias>: id '" + al.as + "' exists already");
+      m_doc.ids[al.as] = it->second;
+    }
+    std::function<void(Object&)> resolve = [&](Object& o) {
+      for (Child& c : o.children) {
+        if (c.object) {
+          resolve(*c.object);
+          continue;
+        }
+        auto it = m_doc.ids.find(c.ref_id);
+        if (it == m_doc.ids.end()) fail_at(c.file, c.line, "<ref>: no object with id '" + c.ref_id + "'");
+        c.object = it->second;
+        c.object->references += 1;
+      }
+    };
+    for (auto& o : m_doc.top) resolve(*o);
+    // A reference cycle (a bsdf that names itself, directly or not) would recurse forever.
+    std::map<const Object*, int> state;  // 1: on the path, 2: done
+    std::function<void(const Object&)> visit = [&](const Object& o) {
+      state[&o] = 1;
+      for (const Child& c : o.children) {
+        int s = state[c.object.get()];
+        if (s == 1) fail_at(c.file, c.line, "<ref>: '" + c.ref_id + "' refers back to itself (a reference cycle)");
+        if (s == 0) visit(*c.object);
+      }
+      state[&o] = 2;
+    };
+    for (auto& o : m_doc.top)
+      if (state[o.get()] == 0) visit(*o);
+  }
+
+  struct Alias {
+    std::string id, as, file;
+    int line;
+  };
+  Document& m_doc;
+  std::vector<Parameter> m_params;  // longest key first
+  std::vector<Alias> m_aliases;
+  std::vector<std::unique_ptr<tinyxml2::XMLDocument>> m_docs;
+  int m_files = 0;
+  size_t m_bytes = 0;
+};
+
+}  // namespace
+
+float parse_number(const std::string& file, int line, const std::string& s) {
+  const char* b = s.c_str();
+  char* end = nullptr;
+  errno = 0;
+  float v = std::strtof(b, &end);
+  while (end && *end && std::isspace(static_cast<unsigned char>(*end))) ++end;
+  if (end == b || (end && *end) || errno == ERANGE || !std::isfinite(v))
+    fail_at(file, line, "'" + s + "' is not a number");
+  return v;
+}
+
+std::vector<float> parse_list(const std::string& file, int line, const std::string& s) {
+  std::vector<float> out;
+  std::string cur;
+  for (char c : s + ",") {
+    if (c == ',' || std::isspace(static_cast<unsigned char>(c))) {
+      if (!cur.empty()) out.push_back(parse_number(file, line, cur));
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  return out;
+}
+
+float3 parse_vec3(const std::string& file, int line, const std::string& s) {
+  auto v = parse_list(file, line, s);
+  if (v.size() == 1) return {v[0], v[0], v[0]};
+  if (v.size() != 3) fail_at(file, line, "'" + s + "': expected 1 or 3 numbers");
+  return {v[0], v[1], v[2]};
+}
+
+std::string SearchPath::resolve(const std::string& name) const {
+  if (!name.empty() && name[0] == '/') return name;
+  for (const std::string& d : dirs) {
+    std::string p = join(d, name);
+    struct stat sb;
+    if (stat(p.c_str(), &sb) == 0) return p;
+  }
+  return dirs.empty() ? name : join(dirs.back(), name);
+}
+
+std::string SearchPath::describe() const {
+  std::string s;
+  for (const std::string& d : dirs) s += (s.empty() ? "" : ", ") + d;
+  return s.empty() ? "." : s;
+}
+
+void Object::fail(const std::string& what) const {
+  mitsuba::fail_at(file, line, "<" + tag + (type.empty() ? "" : " type=\"" + type + "\"") + ">: " + what);
+}
+void Object::fail_at(const Property& p, const std::string& what) const {
+  mitsuba::fail_at(p.file, p.line, "<" + tag + " type=\"" + type + "\">: " + what);
+}
+
+Property* Object::find(const std::string& name, std::initializer_list<const char*> kinds) {
+  auto it = props.find(name);
+  if (it == props.end()) return nullptr;
+  Property& p = it->second;
+  bool ok = false;
+  std::string k;
+  for (const char* kind : kinds) {
+    ok = ok || p.kind == kind || (p.kind == "spectrum_file" && std::string(kind) == "spectrum");
+    k += (k.empty() ? "" : " or ") + std::string(kind);
+  }
+  if (!ok) fail_at(p, "parameter '" + name + "' must be " + k + ", not " + p.kind);
+  p.used = true;
+  return &p;
+}
+
+float Object::get_float(const std::string& name, float def) {
+  Property* p = find(name, {"float", "integer"});
+  return p ? parse_number(p->file, p->line, p->value) : def;
+}
+
+int Object::get_int(const std::string& name, int def) {
+  Property* p = find(name, {"integer"});
+  if (!p) return def;
+  const char* b = p->value.c_str();
+  while (std::isspace(static_cast<unsigned char>(*b))) ++b;
+  char* end = nullptr;
+  errno = 0;
+  long v = std::strtol(b, &end, 10);
+  while (end && std::isspace(static_cast<unsigned char>(*end))) ++end;
+  if (end == b || *end || errno == ERANGE || v < -2147483647L || v > 2147483647L)
+    fail_at(*p, "'" + p->value + "' is not an integer");
+  return static_cast<int>(v);
+}
+
+bool Object::get_bool(const std::string& name, bool def) {
+  Property* p = find(name, {"boolean"});
+  if (!p) return def;
+  std::string v = p->value;
+  for (char& c : v) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (v == "true") return true;
+  if (v == "false") return false;
+  fail_at(*p, "'" + p->value + "' is not a boolean (true or false)");
+}
+
+std::string Object::get_string(const std::string& name, const std::string& def) {
+  Property* p = find(name, {"string"});
+  return p ? p->value : def;
+}
+
+Mat4 Object::get_transform(const std::string& name) {
+  Property* p = find(name, {"transform"});
+  return p ? p->matrix : identity();
+}
+
+void Object::accept(std::initializer_list<const char*> names) {
+  for (const char* n : names) {
+    auto it = props.find(n);
+    if (it != props.end()) it->second.used = true;
+  }
+}
+
+void Object::check_used() const {
+  for (const auto& [name, p] : props)
+    if (!p.used) fail_at(p, "unused parameter '" + name + "' (not supported, or misspelt)");
+  for (const Child& c : children)
+    if (!c.used && c.object->tag == "texture")
+      mitsuba::fail_at(c.file, c.line,
+                       "<" + tag + " type=\"" + type + "\">: '" + c.name +
+                           "' is not a parameter that takes a texture here (not supported, or misspelt)");
+}
+
+std::vector<ObjectPtr> Object::children_of(const std::string& t) const {
+  std::vector<ObjectPtr> r;
+  for (const Child& c : children)
+    if (c.object->tag == t) r.push_back(c.object);
+  return r;
+}
+
+void Object::check_children(std::initializer_list<const char*> tags) const {
+  for (const Child& c : children) {
+    bool ok = false;
+    for (const char* t : tags) ok = ok || c.object->tag == t;
+    if (ok) continue;
+    if (!c.ref_id.empty())
+      mitsuba::fail_at(c.file, c.line,
+                       "<ref id=\"" + c.ref_id + "\">: a <" + c.object->tag + "> is not allowed inside <" + tag +
+                           " type=\"" + type + "\">");
+    c.object->fail("not allowed inside <" + tag + " type=\"" + type + "\">");
+  }
+}
+
+Document parse_document(const std::string& path, const std::map<std::string, std::string>& defines) {
+  Document doc;
+  Parser(doc, defines).parse_main(path);
+  return doc;
+}
+
+}  // namespace rf::mitsuba
