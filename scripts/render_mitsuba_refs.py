@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
-"""Renders the parity scenes (tests/scenes/*.xml) with Mitsuba 3 into reference EXRs
-(tests/data/mitsuba/NAME.exr) that tests/test_scene_files.cpp compares rayfilm against.
+"""Renders the parity scenes (tests/scenes/*.xml, tests/scenes/real/*.xml) with Mitsuba 3 into reference
+EXRs (tests/data/mitsuba/NAME.exr, real_NAME.exr) that tests/test_scene_files.cpp compares rayfilm
+against.
 
-Mitsuba's scalar_rgb variant, the scene's own independent sampler and box filter, at
+Mitsuba's scalar_rgb variant, the scene's own independent sampler and filter, at
 REFERENCE_SPP samples per pixel; the spp of each reference is kept in refs.json so that the test
 knows the reference's noise level. Rerun after changing a parity scene:
 
@@ -20,7 +21,9 @@ import time
 import mitsuba as mi
 
 SCENES = ["cbox", "mirror", "meshes", "rough", "point", "spot", "sun", "dof", "teapot", "glass", "plastic",
-          "textured", "envlit"]
+          "textured", "envlit",
+          # the real-files corpus (tests/scenes/real; its assets from scripts/make_real_corpus.py)
+          "real/studio", "real/filter_tent", "real/filter_gaussian", "real/masked", "real/clipped", "real/sky"]
 REFERENCE_SPP = 4096
 
 
@@ -44,7 +47,7 @@ def main():
         t0 = time.time()
         img = mi.render(scene, seed=12345)
         mi.Bitmap(img).convert(mi.Bitmap.PixelFormat.RGB, mi.Struct.Type.Float32).write(
-            os.path.join(out_dir, name + ".exr"))
+            os.path.join(out_dir, name.replace("/", "_") + ".exr"))
         meta["scenes"][name] = {"spp": REFERENCE_SPP, "seconds": round(time.time() - t0, 1)}
         print(f"{name}: {time.time() - t0:.1f} s", file=sys.stderr)
     with open(meta_path, "w") as f:

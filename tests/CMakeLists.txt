@@ -9,7 +9,8 @@ add_executable(rayfilm_tests
   test_device.cpp
   test_render.cpp
   test_integrators.cpp
-  test_scene_files.cpp)
+  test_scene_files.cpp
+  test_filters.cpp)
 target_link_libraries(rayfilm_tests PRIVATE rayfilm_core GTest::gtest_main OpenEXR::OpenEXR)
 target_include_directories(rayfilm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rayfilm_tests PRIVATE RF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

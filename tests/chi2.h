@@ -1,4 +1,5 @@
-// chi2.h: the generic chi-square goodness-of-fit adapter for direction samplers (STYLE 6).
+// chi2.h: chi-square goodness of fit: of counts in bins (chi2_counts), and the adapter for
+// direction samplers (chi2_test, STYLE 6).
 //
 // A sampler maps (u1, u2) to a unit direction (or reports failure); a pdf gives the solid-
 // angle density it claims. Directions are binned on the sphere by (cos theta, phi); the
@@ -6,6 +7,7 @@
 // bins with low expectation are pooled; the statistic is compared with the chi-square
 // quantile at significance `alpha` (Wilson-Hilferty approximation).
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -53,6 +55,41 @@ inline double chi2_quantile(double alpha, int k) {
   return k * std::pow(1.0 - h + z * std::sqrt(h), 3.0);
 }
 
+// Pearson's statistic of observed against expected counts per bin; bins expected to hold
+// fewer than 5 samples are pooled. Fails outright for samples where the expectation is zero.
+inline Chi2Result chi2_counts(const std::vector<double>& observed, const std::vector<double>& expected,
+                              double alpha = 0.01) {
+  Chi2Result res;
+  double pooled_obs = 0, pooled_exp = 0;
+  int cells = 0;
+  for (size_t i = 0; i < observed.size(); ++i) {
+    if (expected[i] < 5.0) {
+      pooled_obs += observed[i];
+      pooled_exp += expected[i];
+      if (expected[i] == 0.0 && observed[i] > 0) {
+        res.message = "sample landed where the pdf is zero";
+        return res;
+      }
+      continue;
+    }
+    res.statistic += (observed[i] - expected[i]) * (observed[i] - expected[i]) / expected[i];
+    ++cells;
+  }
+  if (pooled_exp >= 5.0) {
+    res.statistic += (pooled_obs - pooled_exp) * (pooled_obs - pooled_exp) / pooled_exp;
+    ++cells;
+  } else if (pooled_obs > 5.0 * std::max(1.0, pooled_exp) + 10.0) {
+    res.message = "too many samples where the pdf is tiny";
+    return res;
+  }
+  res.dof = cells - 1;
+  res.threshold = chi2_quantile(alpha, std::max(1, res.dof));
+  res.passed = res.dof > 0 && res.statistic < res.threshold;
+  res.message = "chi2 " + std::to_string(res.statistic) + " vs threshold " + std::to_string(res.threshold) + " (dof " +
+                std::to_string(res.dof) + ")";
+  return res;
+}
+
 using DirSampler = std::function<bool(float u1, float u2, float3& dir)>;
 using DirPdf = std::function<float(float3 dir)>;
 
@@ -92,36 +129,7 @@ inline Chi2Result chi2_test(const DirSampler& sample, const DirPdf& pdf, int sam
         }
       expected[ti * phi_bins + pi] = acc / (sub * sub) * (4.0 * RF_PI / nb) * samples;
     }
-  // Pool bins expected to hold fewer than 5 samples.
-  Chi2Result res;
-  double pooled_obs = 0, pooled_exp = 0;
-  int cells = 0;
-  for (int i = 0; i < nb; ++i) {
-    if (expected[i] < 5.0) {
-      pooled_obs += observed[i];
-      pooled_exp += expected[i];
-      if (expected[i] == 0.0 && observed[i] > 0) {
-        res.message = "sample landed where the pdf is zero";
-        return res;
-      }
-      continue;
-    }
-    res.statistic += (observed[i] - expected[i]) * (observed[i] - expected[i]) / expected[i];
-    ++cells;
-  }
-  if (pooled_exp >= 5.0) {
-    res.statistic += (pooled_obs - pooled_exp) * (pooled_obs - pooled_exp) / pooled_exp;
-    ++cells;
-  } else if (pooled_obs > 5.0 * std::max(1.0, pooled_exp) + 10.0) {
-    res.message = "too many samples where the pdf is tiny";
-    return res;
-  }
-  res.dof = cells - 1;
-  res.threshold = chi2_quantile(alpha, res.dof);
-  res.passed = res.dof > 0 && res.statistic < res.threshold;
-  res.message = "chi2 " + std::to_string(res.statistic) + " vs threshold " + std::to_string(res.threshold) + " (dof " +
-                std::to_string(res.dof) + ")";
-  return res;
+  return chi2_counts(observed, expected, alpha);
 }
 
 }  // namespace rf::test

@@ -409,7 +409,10 @@ TEST_P(Parity, MatchesMitsuba) {
   const ParityCase& c = GetParam();
   const int kParityBlock = c.block;
   {
-    Reference ref = read_exr(dir + "data/mitsuba/" + c.scene + ".exr");
+    std::string ref_name = c.scene;
+    for (char& ch : ref_name)
+      if (ch == '/') ch = '_';
+    Reference ref = read_exr(dir + "data/mitsuba/" + ref_name + ".exr");
     Scene scene = load_mitsuba_xml(dir + "scenes/" + c.scene + ".xml");
     ASSERT_EQ(scene.default_width, ref.w);
     ASSERT_EQ(scene.default_height, ref.h);
@@ -434,6 +437,7 @@ TEST_P(Parity, MatchesMitsuba) {
         rs.samples = static_cast<uint64_t>(ref.w) * ref.h * spp;
         rs.max_depth = scene.hints.max_depth;
         rs.rr_depth = scene.hints.rr_depth;
+        rs.hide_emitters = scene.hints.hide_emitters;
         rs.seed = 40 + s;
         auto r = test::render_scene(scene, ref.w, ref.h, rs);
         runs.push_back(blocks_of([&](int x, int y) {
@@ -464,5 +468,16 @@ INSTANTIATE_TEST_SUITE_P(
                       ParityCase{"sun", {"pt", "lt", "ibpt"}}, ParityCase{"dof", {"pt", "lt", "ibpt"}, 4},
                       ParityCase{"teapot", {"pt", "lt", "ibpt"}}, ParityCase{"glass", {"pt", "ibpt"}},
                       ParityCase{"plastic", {"pt", "ibpt"}}, ParityCase{"textured", {"pt", "lt", "ibpt"}},
-                      ParityCase{"envlit", {"pt", "lt", "ibpt"}}),
-    [](const ::testing::TestParamInfo<ParityCase>& i) { return std::string(i.param.scene); });
+                      ParityCase{"envlit", {"pt", "lt", "ibpt"}},
+                      // the real-files corpus: scenes in the styles of Mitsuba's own files
+                      ParityCase{"real/studio", {"pt", "lt", "ibpt"}},
+                      ParityCase{"real/filter_tent", {"pt", "lt", "ibpt"}, 4},
+                      ParityCase{"real/filter_gaussian", {"pt", "lt", "ibpt"}, 4},
+                      ParityCase{"real/masked", {"pt", "ibpt"}}, ParityCase{"real/clipped", {"pt", "lt", "ibpt"}},
+                      ParityCase{"real/sky", {"pt", "ibpt"}}),
+    [](const ::testing::TestParamInfo<ParityCase>& i) {
+      std::string n = i.param.scene;
+      for (char& ch : n)
+        if (ch == '/') ch = '_';
+      return n;
+    });

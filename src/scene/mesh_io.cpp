@@ -9,7 +9,9 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <sstream>
+#include <tuple>
 #include <vector>
 
 #include "shared/rf_math.h"
@@ -374,13 +376,15 @@ Mesh load_obj(const std::string& path, const std::string& where, const MeshOptio
     if (!finite3({attrib.vertices[3 * i], attrib.vertices[3 * i + 1], attrib.vertices[3 * i + 2]}))
       fail(where, path, "vertex " + std::to_string(i + 1) + " is not finite");
   Mesh m;
-  // One mesh vertex per distinct (position, uv, normal) triple, as Mitsuba's OBJ reader.
+  // One mesh vertex per distinct (position, uv, normal) triple, as Mitsuba's OBJ reader; a
+  // face without texture coordinates gets uv (0, 0) there, and normals are the file's only if
+  // every face has them (else all are computed).
   std::map<std::tuple<int, int, int>, uint32_t> ids;
-  bool all_normals = !opt.face_normals, all_uvs = true;
+  bool all_normals = !opt.face_normals, any_uvs = false;
   for (const auto& s : objs)
     for (const auto& ix : s.mesh.indices) {
       all_normals = all_normals && ix.normal_index >= 0;
-      all_uvs = all_uvs && ix.texcoord_index >= 0;
+      any_uvs = any_uvs || ix.texcoord_index >= 0;
     }
   std::vector<uint32_t> poly;
   for (const auto& s : objs) {
@@ -402,7 +406,7 @@ Mesh load_obj(const std::string& path, const std::string& where, const MeshOptio
                "a face refers to texture coordinate " + std::to_string(ix.texcoord_index + 1) + " of " +
                    std::to_string(nt));
         auto key =
-            std::make_tuple(ix.vertex_index, all_uvs ? ix.texcoord_index : -1, all_normals ? ix.normal_index : -1);
+            std::make_tuple(ix.vertex_index, any_uvs ? ix.texcoord_index : -1, all_normals ? ix.normal_index : -1);
         auto it = ids.find(key);
         if (it == ids.end()) {
           uint32_t id = static_cast<uint32_t>(m.positions.size());
@@ -412,9 +416,12 @@ Mesh load_obj(const std::string& path, const std::string& where, const MeshOptio
             const float* nrm = &attrib.normals[3 * static_cast<size_t>(ix.normal_index)];
             m.normals.push_back({nrm[0], nrm[1], nrm[2]});
           }
-          if (all_uvs) {
-            const float* t = &attrib.texcoords[2 * static_cast<size_t>(ix.texcoord_index)];
-            m.uvs.push_back({t[0], opt.flip_v ? 1.0f - t[1] : t[1]});
+          if (any_uvs) {
+            float2 t{0, 0};
+            if (ix.texcoord_index >= 0)
+              t = {attrib.texcoords[2 * static_cast<size_t>(ix.texcoord_index)],
+                   attrib.texcoords[2 * static_cast<size_t>(ix.texcoord_index) + 1]};
+            m.uvs.push_back({t.x, opt.flip_v ? 1.0f - t.y : t.y});
           }
           it = ids.emplace(key, id).first;
         }
@@ -600,7 +607,7 @@ Mesh load_mesh_file(const std::string& path, const std::string& where, const Mes
   if (m.indices.empty()) throw SceneError(where + ": mesh " + path + " has no triangles");
   if (opt.face_normals)
     m.normals.clear();
-  else if (m.normals.empty())
+  else if (m.normals.empty() && opt.compute_normals)
     compute_vertex_normals(m);
   return m;
 }

@@ -14,15 +14,16 @@
 namespace rf {
 
 struct MeshOptions {
-  bool flip_v = false;        // texture v -> 1 - v (Mitsuba's flip_tex_coords)
-  bool face_normals = false;  // drop vertex normals: flat shading
-  int shape_index = 0;        // .serialized: which of the file's meshes
-  std::string format;         // "ply", "obj" or "serialized"; empty: by the file's extension
+  bool flip_v = false;          // texture v -> 1 - v (Mitsuba's flip_tex_coords)
+  bool face_normals = false;    // drop vertex normals: flat shading
+  int shape_index = 0;          // .serialized: which of the file's meshes
+  std::string format;           // "ply", "obj" or "serialized"; empty: by the file's extension
+  bool compute_normals = true;  // false: leave them to the caller (after its transform, as Mitsuba)
 };
 
-// Reads a mesh in opt.format, or by its extension (.ply, .obj, .serialized; case-insensitive). Polygons are
-// split into triangle fans, as Mitsuba does. Without vertex normals (and unless
-// face_normals), normals are computed as Mitsuba computes them.
+// Reads a mesh in opt.format, or by its extension (.ply, .obj, .serialized; case-insensitive).
+// Polygons are split into triangle fans, as Mitsuba does. Without vertex normals (and unless
+// face_normals), normals are computed as Mitsuba computes them (opt.compute_normals).
 Mesh load_mesh_file(const std::string& path, const std::string& where, const MeshOptions& opt = {});
 
 Mesh load_ply(const std::string& path, const std::string& where, const MeshOptions& opt);

@@ -25,11 +25,11 @@ class Builder {
   int material(const ObjectPtr& b);  // bsdfs.cpp: index into Scene::materials (each object once)
   MaterialDesc bsdf(Object& b);      // bsdfs.cpp: one <bsdf> (wrappers recurse)
   int texture(const ObjectPtr& t);   // textures.cpp: index into Scene::textures
-  void shape(Object& s, const Mat4& instance = identity());  // shapes.cpp
-  void emitter(Object& e);                                   // emitters.cpp: an emitter that is not attached to a shape
-  void area_emitter(Object& e, Mesh& mesh);                  // emitters.cpp: one attached to `mesh`
-  void sensor(Object& s);                                    // sensors.cpp (and its film, rfilter and sampler)
-  void integrator(Object& i);                                // sensors.cpp
+  void shape(Object& s, const Transform& instance = Transform{});  // shapes.cpp
+  void emitter(Object& e);                   // emitters.cpp: an emitter that is not attached to a shape
+  void area_emitter(Object& e, Mesh& mesh);  // emitters.cpp: one attached to `mesh`
+  void sensor(Object& s);                    // sensors.cpp (and its film, rfilter and sampler)
+  void integrator(Object& i);                // sensors.cpp
 
   // ---- shared parameter readers
   // A color: <rgb> (1 or 3 values), <spectrum> (a constant, wavelength:value pairs or a file,

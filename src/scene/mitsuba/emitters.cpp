@@ -16,7 +16,7 @@ using EmitterParser = std::function<void(Builder&, Object&)>;
 void parse_point_or_spot(Builder& b, Object& e) {
   PointLightDesc pl;
   Property* pos = e.type == "point" ? e.find("position", {"point"}) : nullptr;
-  Mat4 m = e.get_transform("to_world");
+  Mat4 m = e.get_transform("to_world").m;
   if (pos && e.has("to_world")) e.fail("give position or to_world, not both");
   pl.position = pos ? pos->vec : xform_point(m, {0, 0, 0});
   pl.intensity = b.color(e, "intensity", {1, 1, 1}, SpectrumUse::Emission);
@@ -35,7 +35,7 @@ void parse_point_or_spot(Builder& b, Object& e) {
 void parse_directional(Builder& b, Object& e) {
   DirectionalLightDesc dl;
   Property* dp = e.find("direction", {"vector"});
-  Mat4 m = e.get_transform("to_world");
+  Mat4 m = e.get_transform("to_world").m;
   if (dp && e.has("to_world")) e.fail("give direction or to_world, not both");
   dl.direction = dp ? dp->vec : xform_vector(m, {0, 0, 1});
   if (!(dot(dl.direction, dl.direction) > 0)) e.fail("the direction is zero");
@@ -68,7 +68,7 @@ void parse_environment(Builder& b, Object& e) {
   if (!(sc >= 0.0f)) e.fail("scale must not be negative");
   env.radiance = {sc, sc, sc};
   e.accept({"mis_compensation"});  // a different sampling density, the same image
-  Mat4 m = e.get_transform("to_world");
+  Mat4 m = e.get_transform("to_world").m;
   // to_world must be a rotation: its transpose maps world directions into the map's frame
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) {

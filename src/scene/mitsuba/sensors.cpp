@@ -106,7 +106,7 @@ void Builder::sensor(Object& s) {
   m_have_sensor = true;
   CameraDesc& c = m_scene.camera;
   field_of_view(s, c);
-  Mat4 m = s.get_transform("to_world");
+  Mat4 m = s.get_transform("to_world").m;
   for (int col = 0; col < 3; ++col) {
     double n2 = m[col] * m[col] + m[4 + col] * m[4 + col] + m[8 + col] * m[8 + col];
     if (std::fabs(n2 - 1.0) > 1e-3) s.fail("to_world of a sensor must not scale (Mitsuba refuses it too)");

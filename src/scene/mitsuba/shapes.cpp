@@ -13,10 +13,17 @@
 namespace rf::mitsuba {
 namespace {
 
-// A shape's mesh in its local frame, and the transform that places it.
-using ShapeParser = std::function<Mesh(Builder&, Object&, Mat4& to_world)>;
+// A shape's mesh in its local frame, and the transform that places it. A mesh file without
+// normals (and without face_normals) sets `smooth`: its normals are computed once it is
+// placed, from the placed vertices, as Mitsuba computes them (angle weights change under a
+// non-uniform scale).
+struct Placed {
+  Transform to_world;
+  bool smooth = false;
+};
+using ShapeParser = std::function<Mesh(Builder&, Object&, Placed&)>;
 
-Mesh parse_mesh_file(Builder& b, Object& s, Mat4& to_world) {
+Mesh parse_mesh_file(Builder& b, Object& s, Placed& placed) {
   std::string fn = s.get_string("filename", "");
   if (fn.empty()) s.fail("missing parameter 'filename'");
   MeshOptions opt;
@@ -25,38 +32,41 @@ Mesh parse_mesh_file(Builder& b, Object& s, Mat4& to_world) {
   opt.face_normals = s.get_bool("face_normals", false);
   if (s.type == "serialized") opt.shape_index = s.get_int("shape_index", 0);
   opt.format = s.type;  // as Mitsuba: the plugin, not the file name, says what the file is
-  to_world = s.get_transform("to_world");
+  opt.compute_normals = false;
+  placed.to_world = s.get_transform("to_world");
   std::string path = b.resolve(fn);
-  return load_mesh_file(path, b.where(s), opt);
+  Mesh m = load_mesh_file(path, b.where(s), opt);
+  placed.smooth = m.normals.empty() && !opt.face_normals;
+  return m;
 }
 
-Mesh parse_rectangle(Builder&, Object& s, Mat4& to_world) {
-  to_world = s.get_transform("to_world");
+Mesh parse_rectangle(Builder&, Object& s, Placed& placed) {
+  placed.to_world = s.get_transform("to_world");
   return shapes::rectangle();
 }
 
-Mesh parse_cube(Builder&, Object& s, Mat4& to_world) {
-  to_world = s.get_transform("to_world");
+Mesh parse_cube(Builder&, Object& s, Placed& placed) {
+  placed.to_world = s.get_transform("to_world");
   return shapes::cube();
 }
 
-Mesh parse_disk(Builder&, Object& s, Mat4& to_world) {
-  to_world = s.get_transform("to_world");
+Mesh parse_disk(Builder&, Object& s, Placed& placed) {
+  placed.to_world = s.get_transform("to_world");
   return shapes::disk();
 }
 
-Mesh parse_sphere(Builder&, Object& s, Mat4& to_world) {
+Mesh parse_sphere(Builder&, Object& s, Placed& placed) {
   Property* cp = s.find("center", {"point"});
   float3 c = cp ? cp->vec : float3{0, 0, 0};
   float r = s.get_float("radius", 1.0f);
   if (!(r > 0)) s.fail("radius must be positive");
   // Mitsuba: to_world applies after the centre and radius.
-  to_world = mul(s.get_transform("to_world"), mul(translate_matrix(c.x, c.y, c.z), scale_matrix(r, r, r)));
+  placed.to_world = s.get_transform("to_world") * affine(mul(translate_matrix(c.x, c.y, c.z), scale_matrix(r, r, r)));
   return shapes::sphere();
 }
 
 // Mitsuba's cylinder: from p0 to p1 (or the unit one along z placed by to_world), open ends.
-Mesh parse_cylinder(Builder&, Object& s, Mat4& to_world) {
+Mesh parse_cylinder(Builder&, Object& s, Placed& placed) {
   Property* a = s.find("p0", {"point"});
   Property* bp = s.find("p1", {"point"});
   float r = s.get_float("radius", 1.0f);
@@ -68,7 +78,7 @@ Mesh parse_cylinder(Builder&, Object& s, Mat4& to_world) {
   RfFrame f = frame_from_normal(axis * (1.0f / len));
   Mat4 frame = {f.s.x * r, f.t.x * r, axis.x, p0.x, f.s.y * r, f.t.y * r, axis.y, p0.y,
                 f.s.z * r, f.t.z * r, axis.z, p0.z, 0,         0,         0,      1};
-  to_world = mul(s.get_transform("to_world"), frame);
+  placed.to_world = s.get_transform("to_world") * affine(frame);
   return shapes::cylinder();
 }
 
@@ -82,13 +92,13 @@ const std::map<std::string, ShapeParser>& shape_parsers() {
 
 }  // namespace
 
-void Builder::shape(Object& s, const Mat4& instance) {
+void Builder::shape(Object& s, const Transform& instance) {
   if (s.type == "instance") {
     // An instance: every shape of its shapegroup, placed by the instance's to_world.
     s.check_children({"shape"});
     auto groups = s.children_of("shape");
     if (groups.size() != 1 || groups[0]->type != "shapegroup") s.fail("an instance needs one <shapegroup> (by ref)");
-    Mat4 m = mul(instance, s.get_transform("to_world"));
+    Transform m = instance * s.get_transform("to_world");
     s.check_used();
     Object& g = *groups[0];
     g.check_children({"shape"});
@@ -109,17 +119,19 @@ void Builder::shape(Object& s, const Mat4& instance) {
                        "\">: participating media (its " + (c.name.empty() ? std::string("medium") : c.name) +
                        ") are not supported");
   s.check_children({"bsdf", "emitter"});
-  Mat4 m;
-  Mesh mesh = p->second(*this, s, m);
-  m = mul(instance, m);
+  Placed placed;
+  Mesh mesh = p->second(*this, s, placed);
+  Transform t = instance * placed.to_world;
+  const Mat4& m = t.m;
   bool flip = s.get_bool("flip_normals", false);
   for (float3& v : mesh.positions) v = xform_point(m, v);
-  for (float3& n : mesh.normals) n = xform_normal(m, n);
+  for (float3& n : mesh.normals) n = xform_normal(t, n);
   if (det3(m) < 0) flip = !flip;  // a mirroring transform reverses the winding
   if (flip) {
     for (size_t i = 0; i < mesh.indices.size(); i += 3) std::swap(mesh.indices[i + 1], mesh.indices[i + 2]);
     for (float3& n : mesh.normals) n = -n;
   }
+  if (placed.smooth) compute_vertex_normals(mesh);
   auto bsdfs = s.children_of("bsdf");
   auto emitters = s.children_of("emitter");
   if (bsdfs.size() > 1) s.fail("more than one <bsdf>");

@@ -57,7 +57,7 @@ int Builder::texture(const ObjectPtr& t) {
   o.check_children({});
   TextureDesc td;
   p->second(*this, o, td);
-  Mat4 m = o.get_transform("to_uv");
+  Mat4 m = o.get_transform("to_uv").m;
   const float uv[6] = {static_cast<float>(m[0]), static_cast<float>(m[1]), static_cast<float>(m[3]),
                        static_cast<float>(m[4]), static_cast<float>(m[5]), static_cast<float>(m[7])};
   std::copy(uv, uv + 6, td.to_uv);

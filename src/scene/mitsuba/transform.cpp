@@ -75,13 +75,40 @@ Mat4 scale_matrix(double x, double y, double z) {
   return m;
 }
 
-Mat4 transform_operation(const std::string& file, int line, const std::string& tag,
-                         const std::map<std::string, std::string>& a) {
+Transform operator*(const Transform& a, const Transform& b) { return {mul(a.m, b.m), mul(a.normal, b.normal)}; }
+
+Mat4 inverse_transpose(const Mat4& m) {
+  const double a = m[0], b = m[1], c = m[2], d = m[4], e = m[5], f = m[6], g = m[8], h = m[9], i = m[10];
+  const double det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+  const double k = det != 0 ? 1.0 / det : 0.0;
+  // (M^-1)^T = cofactor(M) / det(M)
+  return {(e * i - f * h) * k,
+          (f * g - d * i) * k,
+          (d * h - e * g) * k,
+          0,
+          (c * h - b * i) * k,
+          (a * i - c * g) * k,
+          (b * g - a * h) * k,
+          0,
+          (b * f - c * e) * k,
+          (c * d - a * f) * k,
+          (a * e - b * d) * k,
+          0,
+          0,
+          0,
+          0,
+          1};
+}
+
+Transform affine(const Mat4& m) { return {m, inverse_transpose(m)}; }
+
+Transform transform_operation(const std::string& file, int line, const std::string& tag,
+                              const std::map<std::string, std::string>& a) {
   if (tag == "translate" || tag == "scale") {
     check_attributes(file, line, tag, a, {"x", "y", "z", "value"});
     double v[3];
     xyz(file, line, tag, a, tag == "scale" ? 1.0 : 0.0, v);
-    return tag == "translate" ? translate_matrix(v[0], v[1], v[2]) : scale_matrix(v[0], v[1], v[2]);
+    return affine(tag == "translate" ? translate_matrix(v[0], v[1], v[2]) : scale_matrix(v[0], v[1], v[2]));
   }
   if (tag == "rotate") {
     check_attributes(file, line, tag, a, {"x", "y", "z", "value", "angle"});
@@ -92,23 +119,25 @@ Mat4 transform_operation(const std::string& file, int line, const std::string& t
     if (k[0] == 0 && k[1] == 0 && k[2] == 0) fail(file, line, "<rotate>: the axis is zero");
     double ang = parse_number(file, line, an->second) * M_PI / 180.0;
     double s = std::sin(ang), c = std::cos(ang), t = 1 - c;
-    // Rodrigues' formula c I + (1 - c) k k^T + s [k]x with k as given, counter-clockwise.
-    return {t * k[0] * k[0] + c,
-            t * k[0] * k[1] - s * k[2],
-            t * k[0] * k[2] + s * k[1],
-            0,
-            t * k[0] * k[1] + s * k[2],
-            t * k[1] * k[1] + c,
-            t * k[1] * k[2] - s * k[0],
-            0,
-            t * k[0] * k[2] - s * k[1],
-            t * k[1] * k[2] + s * k[0],
-            t * k[2] * k[2] + c,
-            0,
-            0,
-            0,
-            0,
-            1};
+    // Rodrigues' formula c I + (1 - c) k k^T + s [k]x with k as given, counter-clockwise;
+    // Mitsuba takes it for its own inverse transpose.
+    Mat4 r = {t * k[0] * k[0] + c,
+              t * k[0] * k[1] - s * k[2],
+              t * k[0] * k[2] + s * k[1],
+              0,
+              t * k[0] * k[1] + s * k[2],
+              t * k[1] * k[1] + c,
+              t * k[1] * k[2] - s * k[0],
+              0,
+              t * k[0] * k[2] - s * k[1],
+              t * k[1] * k[2] + s * k[0],
+              t * k[2] * k[2] + c,
+              0,
+              0,
+              0,
+              0,
+              1};
+    return {r, r};
   }
   if (tag == "matrix") {
     check_attributes(file, line, tag, a, {"value"});
@@ -124,7 +153,7 @@ Mat4 transform_operation(const std::string& file, int line, const std::string& t
     } else {
       fail(file, line, "<matrix>: expected 9 or 16 numbers, got " + std::to_string(v.size()));
     }
-    return m;
+    return affine(m);
   }
   if (tag == "lookat") {
     check_attributes(file, line, tag, a, {"origin", "target", "up"});
@@ -139,7 +168,7 @@ Mat4 transform_operation(const std::string& file, int line, const std::string& t
     left = normalize(left);
     float3 nup = cross(dir, left);
     // Mitsuba's look-at frame: columns left, up, forward, origin.
-    return {left.x, nup.x, dir.x, o.x, left.y, nup.y, dir.y, o.y, left.z, nup.z, dir.z, o.z, 0, 0, 0, 1};
+    return affine({left.x, nup.x, dir.x, o.x, left.y, nup.y, dir.y, o.y, left.z, nup.z, dir.z, o.z, 0, 0, 0, 1});
   }
   fail(file, line, "<" + tag + ">: not a transform operation (translate, rotate, scale, matrix, lookat)");
 }
@@ -157,13 +186,10 @@ float3 xform_vector(const Mat4& m, float3 v) {
           static_cast<float>(m[8] * v.x + m[9] * v.y + m[10] * v.z)};
 }
 
-float3 xform_normal(const Mat4& m, float3 n) {
-  const double a = m[0], b = m[1], c = m[2], d = m[4], e = m[5], f = m[6], g = m[8], h = m[9], i = m[10];
-  // (M^-1)^T = cofactor(M) / det(M): row i of the cofactor matrix gives component i; the
-  // sign of det flips the normal of a mirroring transform, as its winding flips.
-  double r0 = (e * i - f * h) * n.x + (f * g - d * i) * n.y + (d * h - e * g) * n.z;
-  double r1 = (c * h - b * i) * n.x + (a * i - c * g) * n.y + (b * g - a * h) * n.z;
-  double r2 = (b * f - c * e) * n.x + (c * d - a * f) * n.y + (a * e - b * d) * n.z;
+float3 xform_normal(const Transform& t, float3 n) {
+  const Mat4& m = t.normal;
+  double r0 = m[0] * n.x + m[1] * n.y + m[2] * n.z, r1 = m[4] * n.x + m[5] * n.y + m[6] * n.z,
+         r2 = m[8] * n.x + m[9] * n.y + m[10] * n.z;
   double l = std::sqrt(r0 * r0 + r1 * r1 + r2 * r2);
   if (!(l > 0)) return {0, 0, 0};
   return {static_cast<float>(r0 / l), static_cast<float>(r1 / l), static_cast<float>(r2 / l)};

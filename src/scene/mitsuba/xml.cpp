@@ -349,14 +349,14 @@ class Parser {
     } else if (tag == "transform") {
       auto pa = attributes(file, c, {"name"});
       name = required(file, c, pa, "name");
-      p.matrix = identity();
+      p.matrix = Transform{};
       for (const tinyxml2::XMLElement* op = c->FirstChildElement(); op; op = op->NextSiblingElement()) {
         std::map<std::string, std::string> oa;
         for (const tinyxml2::XMLAttribute* at = op->FirstAttribute(); at; at = at->Next())
           oa[at->Name()] = substitute(file, op->GetLineNum(), at->Value());
         if (op->FirstChildElement())
           fail_at(file, op->GetLineNum(), "<" + std::string(op->Name()) + ">: unexpected child element");
-        p.matrix = mul(transform_operation(file, op->GetLineNum(), op->Name(), oa), p.matrix);
+        p.matrix = transform_operation(file, op->GetLineNum(), op->Name(), oa) * p.matrix;
       }
     } else if (tag == "spectrum") {
       auto pa = attributes(file, c, {"name", "value", "filename"});
@@ -408,7 +408,7 @@ class Parser {
     t.kind = "transform";
     t.file = file;
     t.line = line;
-    t.matrix = mul(scale_matrix(v[2], v[3], 1.0), translate_matrix(v[0], v[1], 0.0));
+    t.matrix = affine(mul(scale_matrix(v[2], v[3], 1.0), translate_matrix(v[0], v[1], 0.0)));
     o.props["to_uv"] = t;
   }
 
@@ -566,9 +566,9 @@ std::string Object::get_string(const std::string& name, const std::string& def) 
   return p ? p->value : def;
 }
 
-Mat4 Object::get_transform(const std::string& name) {
+Transform Object::get_transform(const std::string& name) {
   Property* p = find(name, {"transform"});
-  return p ? p->matrix : identity();
+  return p ? p->matrix : Transform{};
 }
 
 void Object::accept(std::initializer_list<const char*> names) {

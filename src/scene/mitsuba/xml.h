@@ -31,7 +31,7 @@ struct Property {
   std::string kind;   // the element's name
   std::string value;  // the substituted value attribute (float ... spectrum)
   float3 vec;         // point, vector
-  Mat4 matrix{};      // transform
+  Transform matrix;   // transform
   std::string file;
   int line = 0;
   bool used = false;  // read by a plugin; everything must be (typos are errors)
@@ -71,7 +71,7 @@ struct Object {
   int get_int(const std::string& name, int def);
   bool get_bool(const std::string& name, bool def);
   std::string get_string(const std::string& name, const std::string& def);
-  Mat4 get_transform(const std::string& name);
+  Transform get_transform(const std::string& name);
   // Reads and ignores parameters that change nothing rayfilm computes (output formats,
   // sampler internals): `names` is the plugin's own list.
   void accept(std::initializer_list<const char*> names);
