@@ -10,7 +10,9 @@ add_executable(rayfilm_tests
   test_render.cpp
   test_integrators.cpp
   test_scene_files.cpp
-  test_filters.cpp)
+  test_filters.cpp
+  test_lights.cpp
+  test_assets.cpp)
 target_link_libraries(rayfilm_tests PRIVATE rayfilm_core GTest::gtest_main OpenEXR::OpenEXR)
 target_include_directories(rayfilm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rayfilm_tests PRIVATE RF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

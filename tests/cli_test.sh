@@ -62,6 +62,19 @@ expect_error "unknown scene file format" render "$T/stdout" -o "$T/out/a.exr"
 expect_error "-D without name=value" render --scene cornell-box -D novalue -o "$T/out/a.exr"
 expect_error "device film too large" render --scene cornell-box --res 65535x65535 --samples 10 --film device -q -o "$T/out/a.exr"
 
+expect_error "unknown --filter" $R --filter mitchell -o "$T/out/a.exr"
+expect_error "--max-depth -2" $R --max-depth -2 -o "$T/out/a.exr"
+# Broken meshes, rendered directly and through a scene file: one located line, no crash.
+printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 9\n' > "$T/bad.ply"
+expect_error "mesh index out of range" render "$T/bad.ply" --res 8x8 --spp 1 -o "$T/out/a.exr"
+if grep -q "bad.ply: mesh $T/bad.ply: face 0 has vertex index 9, out of range for 3 vertices" "$T/stderr"; then ok; else bad "mesh error: $(cat "$T/stderr")"; fi
+head -c 200 "$T/bad.ply" > "$T/cut.ply"
+printf '<scene version="3.0.0">\n<sensor type="perspective"/>\n<shape type="ply">\n<string name="filename" value="cut.ply"/>\n</shape>\n</scene>\n' > "$T/cutmesh.xml"
+expect_error "truncated mesh in a scene" render "$T/cutmesh.xml" -o "$T/out/a.exr"
+if grep -q "cutmesh.xml:3: mesh" "$T/stderr"; then ok; else bad "truncated mesh error lacks file:line: $(cat "$T/stderr")"; fi
+printf '<scene version="3.0.0">\n<default name="spp" value="1"/>\n</scene>\n' > "$T/nodefine.xml"
+expect_error "-D that the scene does not use" render "$T/nodefine.xml" -D sppp=3 -o "$T/out/a.exr"
+
 # Without any OpenCL platform every command says so and names the package (ocl-icd reads its
 # vendor list from OCL_ICD_VENDORS: an empty directory means no platform).
 mkdir -p "$T/novendors"
@@ -83,6 +96,12 @@ for integ in lt ibpt; do
 done
 if [ "$(ls "$T/good" | grep -c partial)" -eq 0 ]; then ok; else bad "partial files left"; fi
 if grep -q "M samples/s" "$T/stdout" && grep -q "time split" "$T/stdout" && grep -q "device memory" "$T/stdout"; then ok; else bad "summary lacks throughput/time split/memory"; cat "$T/stdout"; fi
+
+# Warnings (a definition nothing uses) are printed, once, and the render goes on; unlimited
+# depth and a filter on the command line are accepted.
+printf '<scene version="2.1.0">\n<sensor type="perspective"/>\n<shape type="cube"/>\n<bsdf type="diffuse" id="spare"/>\n</scene>\n' > "$T/warn.xml"
+if "$RF" render "$T/warn.xml" --res 8x8 --spp 1 --max-depth -1 --rr-depth 2 --filter tent -o "$T/good/warn.exr" >/dev/null 2>"$T/stderr" && [ -s "$T/good/warn.exr" ] \
+   && [ "$(grep -c 'rayfilm: warning: .*warn.xml:4: <bsdf type="diffuse" id="spare">: skipped, nothing refers to it' "$T/stderr")" -eq 1 ]; then ok; else bad "warning line: $(cat "$T/stderr")"; fi
 
 # Progress goes to stderr as plain lines when it is not a terminal.
 "$RF" render --scene cornell-box --res 32x32 --spp 1 --no-output 2>"$T/stderr" >/dev/null

@@ -101,6 +101,42 @@ TEST(Integrators, FurnaceIsExactForLtAndIbpt) {
     }
 }
 
+// Unlimited depth (Mitsuba's max_depth -1) with Russian roulette converges to the furnace's
+// infinite series Le / (1 - a), and the light pass runs only the bounces its paths use: each
+// batch ends its bounce kernels (one behind the alive flags) once its last path has ended.
+TEST(Integrators, UnlimitedDepthCostsOnlyTheBouncesPathsUse) {
+  const float a = 0.5f;
+  Scene scene = furnace_scene(a, 1.0f);
+  for (const char* in : {"pt", "lt", "ibpt"}) {
+    RenderSettings s;
+    s.integrator = in;
+    s.samples = 64 * 64 * 16;
+    s.batch = 16384;
+    s.max_depth = kUnlimitedDepth;
+    s.rr_depth = 2;
+    auto r = render_scene(scene, 64, 64, s);
+    auto [mean, se] = rf::test::image_mean(*r.film);
+    EXPECT_NEAR(mean, 1.0 / (1.0 - a), 5.0 * se + 2e-3) << in;
+    if (std::string(in) != "pt") {
+      ASSERT_EQ(r.stats.batches, 4u);
+      // roulette ends every path within a few dozen bounces (survival at most a per bounce)
+      EXPECT_LT(r.stats.light_bounces, 4u * 64u) << in;
+      EXPECT_GT(r.stats.light_bounces, 4u * 5u) << in;
+      const uint64_t camera_records = std::string(in) == "ibpt" ? s.samples : 0;
+      EXPECT_EQ(r.stats.pipeline.records, uint64_t{16384} * r.stats.light_bounces + camera_records)
+          << "a record slot per path per bounce run";
+    }
+  }
+  // and a finite depth never runs more bounces than it allows
+  RenderSettings s;
+  s.integrator = "lt";
+  s.samples = 64 * 64 * 4;
+  s.batch = 16384;
+  s.max_depth = 5;
+  auto r = render_scene(scene, 64, 64, s);
+  EXPECT_EQ(r.stats.light_bounces, r.stats.batches * 5);
+}
+
 // A caustic (light -> glass -> diffuse floor -> camera) is what light paths are for: at
 // equal samples IBPT's error there is far below PT's.
 TEST(Integrators, IbptBeatsPtOnTheCaustic) {

@@ -8,12 +8,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include "chi2.h"
 #include "scene/image_io.h"
+#include "scene/mitsuba/spectrum.h"
 #include "scene/mitsuba_xml.h"
 #include "test_util.h"
 
@@ -481,3 +483,135 @@ INSTANTIATE_TEST_SUITE_P(
         if (ch == '/') ch = '_';
       return n;
     });
+
+namespace {
+
+std::string make_dir(const std::string& name) {
+  std::string d = ::testing::TempDir() + "/rf_dir_" + name;
+  std::string cmd = "mkdir -p '" + d + "/fragments' '" + d + "/assets/meshes'";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  return d;
+}
+
+void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+const char* kTetra = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+
+}  // namespace
+
+// Mitsuba's camera without fov: a 50 mm lens on 36 x 24 mm film, measured on the diagonal
+// (46.8 degrees); focal_length sets another lens.
+TEST(SceneFiles, DefaultFieldOfViewIsMitsubas50mmLens) {
+  for (auto [lens, mm] :
+       {std::pair<const char*, double>{"", 50.0}, {"<string name=\"focal_length\" value=\"28mm\"/>", 28.0}}) {
+    std::string text = std::string("<scene version=\"3.0.0\">\n<sensor type=\"perspective\">") + lens +
+                       "<film type=\"hdrfilm\"><integer name=\"width\" value=\"300\"/><integer name=\"height\" "
+                       "value=\"200\"/></film></sensor>\n<shape type=\"cube\"/>\n</scene>\n";
+    Scene s = load_mitsuba_xml(write_temp(std::string("fov") + std::to_string(static_cast<int>(mm)), text));
+    RfCamera c = make_camera(s.camera, 300, 200, s.filter);
+    // the half diagonal of the image plane at distance 1 is tan(fov / 2) = sqrt(36^2 + 24^2) / (2 mm)
+    double half_diag = std::sqrt(static_cast<double>(c.tan_x) * c.tan_x + static_cast<double>(c.tan_y) * c.tan_y);
+    EXPECT_NEAR(half_diag, std::sqrt(36.0 * 36 + 24 * 24) / (2 * mm), 1e-5) << mm;
+    EXPECT_NEAR(c.tan_x / c.tan_y, 1.5, 1e-5);
+  }
+}
+
+// <rotate> builds Rodrigues' matrix from the axis as given (Mitsuba's, drjit's rotate): a
+// non-unit axis scales as it turns. Normals follow that matrix too (Mitsuba takes a rotation
+// for its own inverse transpose).
+TEST(SceneFiles, RotationAboutANonUnitAxisIsMitsubas) {
+  std::string text =
+      "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"/>\n<shape type=\"rectangle\">\n<transform "
+      "name=\"to_world\"><rotate x=\"2\" y=\"0\" z=\"1\" angle=\"90\"/></transform>\n</shape>\n</scene>\n";
+  Scene s = load_mitsuba_xml(write_temp("rotate", text));
+  ASSERT_EQ(s.meshes.size(), 1u);
+  const double k[3] = {2, 0, 1};  // c = 0, s = 1: R = k k^T + [k]x
+  auto R = [&](float3 p) {
+    double v[3] = {p.x, p.y, p.z}, r[3];
+    const double K[3][3] = {{0, -k[2], k[1]}, {k[2], 0, -k[0]}, {-k[1], k[0], 0}};
+    for (int i = 0; i < 3; ++i) {
+      r[i] = 0;
+      for (int j = 0; j < 3; ++j) r[i] += (k[i] * k[j] + K[i][j]) * v[j];
+    }
+    return float3{static_cast<float>(r[0]), static_cast<float>(r[1]), static_cast<float>(r[2])};
+  };
+  const float3 corners[4] = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+  for (int i = 0; i < 4; ++i) {
+    float3 e = R(corners[i]), p = s.meshes[0].positions[i];
+    EXPECT_NEAR(p.x, e.x, 1e-5f);
+    EXPECT_NEAR(p.y, e.y, 1e-5f);
+    EXPECT_NEAR(p.z, e.z, 1e-5f);
+  }
+  // the length of the rotated x axis is not 1: the shape is scaled
+  EXPECT_GT(length(s.meshes[0].positions[1] - s.meshes[0].positions[0]), 2.5f);
+}
+
+// Includes are found from the including file's folder; the assets they name are found from the
+// main file's folder and its <path>s, not from the include's folder (as Mitsuba resolves them).
+TEST(SceneFiles, IncludedFilesNameAssetsFromTheMainFilesSearchPath) {
+  std::string d = make_dir("resolve");
+  write_text(d + "/assets/meshes/tetra.obj", kTetra);
+  write_text(d + "/fragments/shapes.xml",
+             "<scene version=\"2.0.0\">\n<shape type=\"obj\">\n<string name=\"filename\" "
+             "value=\"meshes/tetra.obj\"/>\n<ref id=\"late\"/>\n</shape>\n</scene>\n");
+  write_text(d + "/main.xml",
+             "<scene version=\"2.1.0\">\n<path value=\"assets\"/>\n<sensor type=\"perspective\"/>\n"
+             "<include filename=\"fragments/shapes.xml\"/>\n<bsdf type=\"diffuse\" id=\"late\"/>\n</scene>\n");
+  Scene s = load_mitsuba_xml(d + "/main.xml");  // and `late` is referenced before it is defined
+  ASSERT_EQ(s.meshes.size(), 1u);
+  EXPECT_EQ(s.meshes[0].indices.size(), 12u);
+  // The same mesh next to the include only, not on the main file's search path: not found.
+  std::string d2 = make_dir("resolve2");
+  EXPECT_EQ(std::system(("mkdir -p '" + d2 + "/fragments/meshes'").c_str()), 0);
+  write_text(d2 + "/fragments/meshes/tetra.obj", kTetra);
+  write_text(d2 + "/fragments/shapes.xml",
+             "<scene version=\"3.0.0\">\n<shape type=\"obj\">\n<string name=\"filename\" "
+             "value=\"meshes/tetra.obj\"/>\n</shape>\n</scene>\n");
+  write_text(d2 + "/main.xml",
+             "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"/>\n<include filename=\"fragments/shapes.xml\"/>\n"
+             "</scene>\n");
+  try {
+    load_mitsuba_xml(d2 + "/main.xml");
+    ADD_FAILURE() << "an asset next to the include was found";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(d2 + "/fragments/shapes.xml:2:", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+  }
+}
+
+// Spectra by wavelength become what Mitsuba 3.9.1's scalar_rgb makes of them
+// (mi.spectrum_list_to_srgb, noted when this test was written): reflectances integrated under
+// D65 and clamped to [0, 1], emission without D65; a constant emitter spectrum is Mitsuba's
+// purple-ish white, a constant reflectance a grey.
+TEST(SceneFiles, SpectraBecomeMitsubasRgb) {
+  using mitsuba::SpectrumUse;
+  auto near = [](float3 a, float3 b, float tol) {
+    EXPECT_NEAR(a.x, b.x, tol);
+    EXPECT_NEAR(a.y, b.y, tol);
+    EXPECT_NEAR(a.z, b.z, tol);
+  };
+  near(mitsuba::spectrum_value_to_rgb("400:0.78, 500:0.78, 600:0.78, 700:0.78", SpectrumUse::Reflectance),
+       {0.776368f, 0.779809f, 0.776029f}, 2e-4f);
+  near(mitsuba::spectrum_value_to_rgb("400:0, 500:8, 600:15.6, 700:18.4", SpectrumUse::Emission),
+       {20.7108f, 10.8546f, 2.77115f}, 2e-3f);
+  near(mitsuba::spectrum_value_to_rgb("1", SpectrumUse::Emission), {1.20479f, 0.948291f, 0.908916f}, 1e-5f);
+  near(mitsuba::spectrum_value_to_rgb("0.5", SpectrumUse::Reflectance), {0.5f, 0.5f, 0.5f}, 0.0f);
+}
+
+// Definitions nothing refers to are skipped, with one warning each, even of kinds rayfilm has
+// not (Mitsuba would not need them either); files of Mitsuba 0.x get Mitsuba's renames.
+TEST(SceneFiles, UnusedDefinitionsAreSkippedAndOldFilesUpgraded) {
+  std::string text =
+      "<scene version=\"0.6.0\">\n<sensor type=\"perspective\"/>\n"
+      "<texture type=\"volume\" id=\"smoke\"/>\n"
+      "<bsdf type=\"diffuse\" id=\"paint\"><rgb name=\"diffuseReflectance\" value=\"0.2\"/></bsdf>\n"
+      "<shape type=\"sphere\"><bsdf type=\"dielectric\"><float name=\"intIOR\" value=\"1.33\"/></bsdf></shape>\n"
+      "</scene>\n";
+  std::string path = write_temp("upgrade", text);
+  Scene s = load_mitsuba_xml(path);
+  ASSERT_EQ(s.warnings.size(), 2u);
+  EXPECT_EQ(s.warnings[0], path + ":3: <texture type=\"volume\" id=\"smoke\">: skipped, nothing refers to it");
+  EXPECT_EQ(s.warnings[1], path + ":4: <bsdf type=\"diffuse\" id=\"paint\">: skipped, nothing refers to it");
+  ASSERT_EQ(s.materials.size(), 1u);
+  EXPECT_NEAR(s.materials[0].ior, 1.33f / 1.000277f, 1e-5f);  // intIOR read as int_ior
+}

@@ -322,7 +322,8 @@ Mesh load_ply(const std::string& path, const std::string& where, const MeshOptio
           double n;
           if (!body.read(pr.count_type, n))
             bad("truncated at face " + std::to_string(r) + " of " + std::to_string(e.count));
-          if (n < 0 || n > kMaxPolygon) bad("face " + std::to_string(r) + " has " + std::to_string(n) + " vertices");
+          if (n < 0 || n > kMaxPolygon)
+            bad("face " + std::to_string(r) + " has " + std::to_string(static_cast<long long>(n)) + " vertices");
           const size_t cnt = static_cast<size_t>(n);
           if (static_cast<int>(k) == list) poly.assign(cnt, 0);
           for (size_t i = 0; i < cnt; ++i) {

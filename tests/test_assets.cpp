@@ -1,0 +1,341 @@
+// Mesh and image files (scene/mesh_io.h, scene/image_io.h): what the readers must read (PLY in
+// its three encodings with lists of any types, polygons and degenerate faces; OBJ with relative
+// indices; Mitsuba's serialized meshes written here by a helper, versions 3 and 4, several
+// meshes per file, single and double precision), and what they must refuse with a located
+// one-line error instead of crashing or allocating what the file cannot hold: the broken
+// meshes that crashed Assimp, headers that lie about their counts, truncated and corrupt
+// files, images that claim more pixels than their bytes, truncated JPEGs, non-finite texels.
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfOutputFile.h>
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "scene/image_io.h"
+#include "scene/mesh_io.h"
+#include "scene/mitsuba_xml.h"
+
+using namespace rf;
+
+namespace {
+
+std::string temp_path(const std::string& name) { return ::testing::TempDir() + "/rf_asset_" + name; }
+
+std::string write_file(const std::string& name, const std::string& bytes) {
+  std::string p = temp_path(name);
+  std::ofstream(p, std::ios::binary) << bytes;
+  return p;
+}
+
+template <typename T>
+void put(std::string& s, T v) {
+  s.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+// A binary little-endian PLY of `faces` polygons over `verts` (x, y, z), face lists of
+// (uchar count, int indices).
+std::string ply_binary(const std::vector<float3>& verts, const std::vector<std::vector<int>>& faces,
+                       int declared_faces = -1) {
+  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(verts.size()) +
+                  "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+                  std::to_string(declared_faces < 0 ? faces.size() : declared_faces) +
+                  "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const float3& v : verts) put(s, v.x), put(s, v.y), put(s, v.z);
+  for (const auto& f : faces) {
+    put(s, static_cast<uint8_t>(f.size()));
+    for (int i : f) put(s, static_cast<int32_t>(i));
+  }
+  return s;
+}
+
+const std::vector<float3> kQuad = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+
+// One mesh of Mitsuba's .serialized format (version 3 or 4): the uncompressed header, then a
+// zlib stream of flags, the name (version 4), counts, positions [, normals] [, uv], indices.
+std::string serialized_mesh(int version, const std::vector<float3>& P, const std::vector<uint32_t>& F,
+                            const std::vector<float3>* N, bool dbl, const std::string& name) {
+  std::string body;
+  uint32_t flags = (N ? 0x0001u : 0u) | (dbl ? 0x2000u : 0x1000u);
+  put(body, flags);
+  if (version == 4) body += name + std::string(1, '\0');
+  put(body, static_cast<uint64_t>(P.size()));
+  put(body, static_cast<uint64_t>(F.size() / 3));
+  auto floats = [&](const std::vector<float3>& v) {
+    for (const float3& p : v)
+      for (float c : {p.x, p.y, p.z}) dbl ? put(body, static_cast<double>(c)) : put(body, c);
+  };
+  floats(P);
+  if (N) floats(*N);
+  for (uint32_t i : F) put(body, i);
+  uLongf n = compressBound(body.size());
+  std::string z(n, '\0');
+  compress(reinterpret_cast<Bytef*>(z.data()), &n, reinterpret_cast<const Bytef*>(body.data()), body.size());
+  z.resize(n);
+  std::string head;
+  put(head, static_cast<uint16_t>(0x041C));
+  put(head, static_cast<uint16_t>(version));
+  return head + z;
+}
+
+std::string serialized_file(int version, const std::vector<std::string>& meshes) {
+  std::string s;
+  std::vector<uint64_t> offsets;
+  for (const std::string& m : meshes) {
+    offsets.push_back(s.size());
+    s += m;
+  }
+  for (uint64_t o : offsets) version == 4 ? put(s, o) : put(s, static_cast<uint32_t>(o));
+  put(s, static_cast<uint32_t>(meshes.size()));
+  return s;
+}
+
+// Expects a SceneError that is one line, starts with `where`, and contains `part`.
+template <typename F>
+void expect_error(const std::string& what, F f, const std::string& where, const std::string& part) {
+  try {
+    f();
+    ADD_FAILURE() << what << ": no error";
+  } catch (const SceneError& e) {
+    std::string m = e.what();
+    EXPECT_EQ(m.rfind(where, 0), 0u) << what << ": " << m;
+    EXPECT_NE(m.find(part), std::string::npos) << what << ": " << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << what << ": one line";
+  }
+}
+
+}  // namespace
+
+TEST(Assets, PlyEncodingsPolygonsAndDegenerateFaces) {
+  // ASCII with a quad and a degenerate triangle (as Mitsuba's LEGO meshes have, which stopped
+  // Assimp 5.2 in its triangulation), extra properties and comments.
+  std::string ascii =
+      "ply\nformat ascii 1.0\ncomment hi\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "property float nx\nproperty float ny\nproperty float nz\nproperty float s\nproperty float t\n"
+      "property uchar red\nelement face 2\nproperty list uchar int vertex_indices\nproperty uchar flags\n"
+      "end_header\n0 0 0 0 0 1 0 0 9\n1 0 0 0 0 1 1 0 9\n1 1 0 0 0 1 1 1 9\n0 1 0 0 0 1 0 1 9\n4 0 1 2 3 7\n3 0 0 2 "
+      "7\n";
+  Mesh a = load_ply(write_file("a.ply", ascii), "here", {});
+  EXPECT_EQ(a.positions.size(), 4u);
+  EXPECT_EQ(a.indices.size(), 9u);  // the quad as a fan of two, and the degenerate triangle
+  ASSERT_EQ(a.uvs.size(), 4u);
+  EXPECT_FLOAT_EQ(a.uvs[2].x, 1.0f);
+  ASSERT_EQ(a.normals.size(), 4u);
+  EXPECT_FLOAT_EQ(a.normals[1].z, 1.0f);
+  // Binary, both byte orders, lists with short counts and unsigned indices.
+  for (const char* order : {"binary_little_endian", "binary_big_endian"}) {
+    const bool big = std::string(order) == "binary_big_endian";
+    std::string s = std::string("ply\nformat ") + order +
+                    " 1.0\nelement vertex 4\nproperty double x\nproperty double y\nproperty double z\n"
+                    "element face 1\nproperty list ushort uint vertex_index\nend_header\n";
+    auto be = [&](auto v) {
+      char b[sizeof(v)];
+      std::memcpy(b, &v, sizeof(v));
+      if (big) std::reverse(b, b + sizeof(v));
+      s.append(b, sizeof(v));
+    };
+    for (const float3& v : kQuad)
+      be(static_cast<double>(v.x)), be(static_cast<double>(v.y)), be(static_cast<double>(v.z));
+    be(static_cast<uint16_t>(4));
+    for (uint32_t i : {0u, 1u, 2u, 3u}) be(i);
+    Mesh b = load_ply(write_file(std::string("b_") + order + ".ply", s), "here", {});
+    EXPECT_EQ(b.indices.size(), 6u) << order;
+    EXPECT_FLOAT_EQ(b.positions[2].y, 1.0f) << order;
+  }
+}
+
+TEST(Assets, BrokenMeshesGiveLocatedErrors) {
+  const std::vector<std::vector<int>> tri = {{0, 1, 2}};
+  struct Case {
+    const char* name;
+    std::string bytes;
+    const char* message;
+  };
+  std::string cut = ply_binary(kQuad, {{0, 1, 2}, {0, 2, 3}});
+  std::vector<Case> cases = {
+      {"index_out_of_range.ply", ply_binary(kQuad, {{0, 1, 7}}), "out of range for 4 vertices"},
+      {"negative_index.ply", ply_binary(kQuad, {{0, -1, 2}}), "out of range"},
+      {"cut_mid_faces.ply", cut.substr(0, cut.size() - 5), "truncated at face 1 of 2"},
+      {"list_longer_than_indices.ply",
+       ply_binary(kQuad, {{0, 1, 2}}).replace(ply_binary(kQuad, {{0, 1, 2}}).size() - 13, 1, std::string(1, '\x0a')),
+       "truncated at face 0 of 1"},
+      {"million_faces_one_face.ply", ply_binary(kQuad, tri, 1000000), "declares 1000000 face records"},
+      {"no_header_end.ply", "ply\nformat ascii 1.0\nelement vertex 3\n", "no end_header"},
+      {"not_ply.ply", "solid cube\n", "not a PLY file"},
+      {"trailing.ply", ply_binary(kQuad, tri) + "garbage", "content after the last element"},
+      {"nan_vertex.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n",
+       "vertex 1 is not finite"},
+  };
+  {  // a polygon of 5000 vertices (more than any mesh means: kMaxPolygon is 4096)
+    std::string s =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 1\nproperty list ushort int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n5000";
+    for (int i = 0; i < 5000; ++i) s += " 0";
+    cases.push_back({"huge_polygon.ply", s + "\n", "face 0 has 5000 vertices"});
+  }
+  for (const Case& c : cases) {
+    std::string path = write_file(c.name, c.bytes);
+    expect_error(
+        c.name, [&] { load_mesh_file(path, "scene.xml:12", {}); }, "scene.xml:12: mesh " + path, c.message);
+  }
+  // OBJ: an index past the vertices, relative indices reaching before the first vertex.
+  std::string obj_bad = write_file("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+  expect_error(
+      "obj index", [&] { load_mesh_file(obj_bad, "scene.xml:3", {}); }, "scene.xml:3: mesh", "vertex 9 of 3");
+  std::string obj_rel = write_file("rel.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -7\n");
+  expect_error(
+      "obj relative", [&] { load_mesh_file(obj_rel, "scene.xml:3", {}); }, "scene.xml:3: mesh", "refers to vertex");
+  // ... and relative indices that are right load.
+  Mesh rel = load_mesh_file(write_file("rel_ok.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf -4 -3 -2 -1\n"), "x", {});
+  EXPECT_EQ(rel.indices.size(), 6u);
+  // The same broken meshes through a scene file and through `render X.ply` name the
+  // referencing element, or the file.
+  std::string bad_ply = temp_path("index_out_of_range.ply");
+  std::string scene =
+      write_file("bad_mesh.xml", std::string("<scene version=\"3.0.0\">\n<sensor type=\"perspective\"/>\n") +
+                                     "<shape type=\"ply\">\n<string name=\"filename\" value=\"" + bad_ply +
+                                     "\"/>\n</shape>\n</scene>\n");
+  expect_error(
+      "in a scene", [&] { load_mitsuba_xml(scene); }, scene + ":3: mesh " + bad_ply, "out of range");
+  expect_error(
+      "as the scene", [&] { load_mesh_scene(bad_ply); }, bad_ply + ": mesh " + bad_ply, "out of range");
+}
+
+TEST(Assets, SerializedMeshesRoundTripAndBrokenOnesAreRefused) {
+  const std::vector<float3> P = {{0, 0, 0}, {2, 0, 0}, {2, 3, 0}, {0, 3, 0}};
+  const std::vector<float3> N = {{0, 0, 1}, {0, 0, 1}, {0, 0.6f, 0.8f}, {0, 0, 1}};
+  const std::vector<uint32_t> F = {0, 1, 2, 0, 2, 3};
+  for (int version : {3, 4}) {
+    std::string file = serialized_file(version, {serialized_mesh(version, P, F, &N, false, "a"),
+                                                 serialized_mesh(version, P, {0, 1, 2}, nullptr, true, "b")});
+    std::string path = write_file("m" + std::to_string(version) + ".serialized", file);
+    MeshOptions o;
+    Mesh a = load_serialized(path, "x", o);
+    ASSERT_EQ(a.positions.size(), 4u);
+    EXPECT_EQ(a.indices, F);
+    EXPECT_FLOAT_EQ(a.positions[2].y, 3.0f);
+    ASSERT_EQ(a.normals.size(), 4u);
+    EXPECT_FLOAT_EQ(a.normals[2].z, 0.8f);
+    o.shape_index = 1;
+    Mesh b = load_serialized(path, "x", o);
+    EXPECT_EQ(b.indices.size(), 3u);
+    EXPECT_TRUE(b.normals.empty());           // the file has none (the loader computes them later)
+    EXPECT_FLOAT_EQ(b.positions[1].x, 2.0f);  // double precision read
+    o.shape_index = 2;
+    expect_error(
+        "index", [&] { load_serialized(path, "s.xml:4", o); }, "s.xml:4: mesh", "out of range (the file has 2");
+    // cut inside the first mesh's zlib stream
+    std::string cut = write_file("cut.serialized", file.substr(0, 40));
+    expect_error(
+        "cut", [&] { load_serialized(cut, "s.xml:4", {}); }, "s.xml:4: mesh", "truncated or corrupt");
+  }
+  // indices past the vertices
+  {
+    std::string body = serialized_file(4, {serialized_mesh(4, P, {0, 1, 9}, nullptr, false, "a")});
+    expect_error(
+        "index", [&] { load_serialized(write_file("idx.serialized", body), "s.xml:1", {}); }, "s.xml:1: mesh",
+        "out of range for 4 vertices");
+  }
+  expect_error(
+      "magic", [&] { load_serialized(write_file("nope.serialized", "not a mesh"), "s.xml:1", {}); }, "s.xml:1: mesh",
+      "not a Mitsuba .serialized file");
+}
+
+namespace {
+
+std::string png_chunk(const std::string& type, const std::string& data) {
+  std::string s;
+  uint32_t n = static_cast<uint32_t>(data.size());
+  for (int i = 3; i >= 0; --i) s += static_cast<char>((n >> (8 * i)) & 0xFF);
+  std::string td = type + data;
+  uint32_t crc = crc32(0, reinterpret_cast<const Bytef*>(td.data()), td.size());
+  s += td;
+  for (int i = 3; i >= 0; --i) s += static_cast<char>((crc >> (8 * i)) & 0xFF);
+  return s;
+}
+
+void write_exr(const std::string& path, int w, int h, const std::vector<float>& rgb) {
+  Imf::Header header(w, h);
+  for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+  Imf::OutputFile out(path.c_str(), header);
+  Imf::FrameBuffer fb;
+  for (int c = 0; c < 3; ++c)
+    fb.insert(std::string(1, "RGB"[c]),
+              Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(rgb.data() + c)), 3 * sizeof(float),
+                         3 * sizeof(float) * w));
+  out.setFrameBuffer(fb);
+  out.writePixels(h);
+}
+
+}  // namespace
+
+TEST(Assets, HostileImagesGiveLocatedErrors) {
+  // PNGs of some 70 bytes that declare 20000 x 20000 and 12000 x 12000 pixels: refused from
+  // their headers, before any of their gigabytes could be allocated.
+  for (uint32_t side : {20000u, 12000u}) {
+    std::string ihdr;
+    for (uint32_t v : {side, side})
+      for (int i = 3; i >= 0; --i) ihdr += static_cast<char>((v >> (8 * i)) & 0xFF);
+    ihdr += std::string("\x08\x02\x00\x00\x00", 5);
+    std::string idat(11, '\0');
+    uLongf zn = 64;
+    std::string z(64, '\0');
+    compress(reinterpret_cast<Bytef*>(z.data()), &zn, reinterpret_cast<const Bytef*>(idat.data()), idat.size());
+    z.resize(zn);
+    std::string png =
+        std::string("\x89PNG\r\n\x1a\n", 8) + png_chunk("IHDR", ihdr) + png_chunk("IDAT", z) + png_chunk("IEND", "");
+    EXPECT_LT(png.size(), 80u);
+    std::string big = write_file("big" + std::to_string(side) + ".png", png);
+    expect_error(
+        "huge png", [&] { read_image(big, "t.xml:5", false); }, "t.xml:5: image " + big,
+        side == 20000u ? "20000x20000 is too large" : "more than its 68 bytes can hold");
+  }
+  // A JPEG cut in its scan data (libjpeg fills the rest with grey and only warns).
+  std::string jpeg;
+  {
+    std::ifstream in(std::string(RF_SOURCE_DIR) + "/tests/scenes/checker.jpg", std::ios::binary);
+    jpeg.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_GT(jpeg.size(), 400u);
+  std::string cut = write_file("cut.jpg", jpeg.substr(0, jpeg.size() * 2 / 3));
+  expect_error(
+      "cut jpeg", [&] { read_image(cut, "t.xml:6", false); }, "t.xml:6: image " + cut, "");
+  // Non-finite texels are refused; negative ones are read as zero and counted.
+  std::vector<float> px(4 * 3 * 3, 0.5f);
+  px[5] = std::nanf("");
+  std::string nan_exr = temp_path("nan.exr");
+  write_exr(nan_exr, 4, 3, px);
+  expect_error(
+      "nan exr", [&] { read_image(nan_exr, "t.xml:7", false); }, "t.xml:7: image " + nan_exr,
+      "texel (1, 0) is not finite");
+  px[5] = -2.0f;
+  px[9] = -0.5f;
+  std::string neg_exr = temp_path("neg.exr");
+  write_exr(neg_exr, 4, 3, px);
+  Image neg = read_image(neg_exr, "t.xml:8", false);
+  EXPECT_EQ(neg.clamped_texels, 2u);
+  EXPECT_EQ(neg.rgb[5], 0.0f);
+  EXPECT_EQ(neg.rgb[9], 0.0f);
+  EXPECT_EQ(neg.rgb[6], 0.5f);
+  // ... and a scene that uses such a map as its environment says so once, as a warning.
+  std::string scene = write_file("negenv.xml",
+                                 "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"/>\n<shape type=\"cube\"/>\n"
+                                 "<emitter type=\"envmap\">\n<string name=\"filename\" value=\"" +
+                                     neg_exr + "\"/>\n</emitter>\n</scene>\n");
+  Scene s = load_mitsuba_xml(scene);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find(scene + ":4: <emitter type=\"envmap\">: 2 negative texel values"), std::string::npos)
+      << s.warnings[0];
+  // Radiance HDR (RGBE) is read, linear.
+  Image hdr = read_image(std::string(RF_SOURCE_DIR) + "/tests/scenes/real/common/textures/sky.hdr", "x", false);
+  EXPECT_EQ(hdr.width, 32);
+  EXPECT_EQ(hdr.height, 16);
+  EXPECT_NEAR(hdr.rgb[3 * (3 * 32 + 9)], 30.0f, 0.5f);  // the sun texel written by make_real_corpus.py
+}
