@@ -12,7 +12,9 @@ __kernel void lt_start_kernel(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, __g
   RfLightPath st;
   records[j] = lt_start(&sc, cam, bp.index_base + j, bp.seed, bp.mis, bp.max_depth, bp.hide_emitters, &st);
   paths[j] = st;
-  if (st.alive) alive[bp.bounce % RF_ALIVE_SLOTS] = 1u; /* every writer writes the same value */
+  /* every writer writes the same value; reading first keeps the cache line shared (on a CPU
+     device, stores from every work-item to one line would bounce it between the cores) */
+  if (st.alive && alive[bp.bounce % RF_ALIVE_SLOTS] == 0u) alive[bp.bounce % RF_ALIVE_SLOTS] = 1u;
 }
 
 __kernel void lt_bounce_kernel(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, __global RfLightPath* paths,
@@ -23,5 +25,7 @@ __kernel void lt_bounce_kernel(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, __
   RfLightPath st = paths[j];
   records[j] = lt_bounce(&sc, cam, bp.seed, bp.mis, bp.max_depth, bp.rr_depth, bp.hide_emitters, &st);
   paths[j] = st;
-  if (st.alive) alive[bp.bounce % RF_ALIVE_SLOTS] = 1u; /* every writer writes the same value */
+  /* every writer writes the same value; reading first keeps the cache line shared (on a CPU
+     device, stores from every work-item to one line would bounce it between the cores) */
+  if (st.alive && alive[bp.bounce % RF_ALIVE_SLOTS] == 0u) alive[bp.bounce % RF_ALIVE_SLOTS] = 1u;
 }

@@ -120,8 +120,8 @@ RF_FN int scene_occluded(const RfSceneView* sc, float3 o, float3 d, float tmax) 
 RF_FN RfHit camera_intersect(const RfSceneView* sc, float3 o, float3 d, float tmin, float tmax, int hide_emitters) {
   return bvh_traverse(sc, o, d, tmin, tmax, 0, hide_emitters);
 }
-RF_FN int camera_occluded(const RfSceneView* sc, float3 o, float3 d, float tmax, int hide_emitters) {
-  return bvh_traverse(sc, o, d, 0.0f, tmax, 1, hide_emitters).tri >= 0;
+RF_FN int camera_occluded(const RfSceneView* sc, float3 o, float3 d, float tmin, float tmax, int hide_emitters) {
+  return bvh_traverse(sc, o, d, tmin, tmax, 1, hide_emitters).tri >= 0;
 }
 
 #endif

@@ -93,9 +93,15 @@ RF_FN RfCameraConnection camera_connect_direction(RfCamera c, float3 d, float3 l
   float margin = c.sample_border ? maxf(0.0f, c.filter_radius - 0.5f) : 0.0f;
   if (!(fx >= -margin && fx < (float)c.width + margin && fy >= -margin && fy < (float)c.height + margin)) return k;
   float weight = 1.0f;
-  int x = filter_choose_pixel(c, fx, c.width, &u_filter, &weight);
-  int y = filter_choose_pixel(c, fy, c.height, &u_filter, &weight);
-  if (x < 0 || y < 0) return k;
+  int x, y;
+  if (filter_needs_choice(c)) {
+    x = filter_choose_pixel(c, fx, c.width, &u_filter, &weight);
+    y = filter_choose_pixel(c, fy, c.height, &u_filter, &weight);
+    if (x < 0 || y < 0) return k;
+  } else { /* the box filter's pixel is the one the position falls in */
+    x = (int)fx < c.width ? (int)fx : c.width - 1;
+    y = (int)fy < c.height ? (int)fy : c.height - 1;
+  }
   k.px = (uint)x;
   k.py = (uint)y;
   float c2 = k.cos_cam * k.cos_cam;

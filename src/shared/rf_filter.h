@@ -73,6 +73,10 @@ RF_FN float filter_sample(RfCamera c, float u, float lo, float hi) {
   return x;
 }
 
+/* 1 when a light record's pixel is a choice among several (the box filter's is the pixel its
+   film position falls in: no random number is drawn for it). */
+RF_FN int filter_needs_choice(RfCamera c) { return c.filter != RF_FILTER_BOX || c.sample_border; }
+
 /* A camera sample's film position along one axis: the pixel its Sobol position `pos` falls
    in, then the offset from that pixel's centre drawn by the kernel with the position's
    fraction (the box filter keeps the position itself). */
@@ -86,7 +90,7 @@ RF_FN float filter_camera_position(RfCamera c, float pos, uint pixel, int size) 
 /* A light-path record's pixel along one axis for film coordinate f (pixels from the image's
    edge): returns the pixel and multiplies *weight by S (F3). `u` chooses and is rescaled for
    reuse on the next axis. -1 when no pixel's kernel reaches f. */
-RF_FN int filter_choose_pixel(RfCamera c, float f, int size, float* u, float* weight) {
+RF_NOINLINE int filter_choose_pixel(RfCamera c, float f, int size, float* u, float* weight) {
   float r = c.filter_radius;
   int first = (int)ceil(f - 0.5f - r), last = (int)floor(f - 0.5f + r);
   if (c.filter == RF_FILTER_BOX) first = last = (int)floor(f);

@@ -56,14 +56,14 @@ RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint se
   /* A point light seen directly would put its whole image in one pixel; camera paths can never
      see it, and Mitsuba shows none: point lights are invisible to the camera, as there. */
   float3 lens0 = camera_lens_point(cam, sampler_get(&smp, RF_LT_LENS_DIM), sampler_get(&smp, RF_LT_LENS_DIM + 1u));
-  float u_filter = sampler_get(&smp, RF_LT_FILTER_DIM);
+  float u_filter = filter_needs_choice(cam) ? sampler_get(&smp, RF_LT_FILTER_DIM) : 0.5f;
   if (ls.env && !hide_emitters) {
     /* The environment seen directly: its sampled direction, from the lens, as Mitsuba's
        particle tracer does; the camera ray along it must see nothing within its clip range. */
     float3 w = -ls.n;
     RfCameraConnection ce = camera_connect_direction(cam, w, lens0, u_filter);
     float2 clip = camera_clip(cam, w);
-    if (ce.valid && !f3_is_zero(ls.radiance) && camera_intersect(sc, lens0, w, clip.x, clip.y, 0).tri < 0) {
+    if (ce.valid && !f3_is_zero(ls.radiance) && !camera_occluded(sc, lens0, w, clip.x, clip.y, 0)) {
       float3 c = ls.radiance * (ce.we * ce.cos_cam / ls.pdf_area);
       if (mis) c = c * mis_power(ls.pdf_area, camera_pdf_dir(cam, ce.cos_cam));
       rec = record_make(c, ce.px, ce.py);
@@ -163,7 +163,8 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
   /* (a hidden emitter's surface is not seen by the camera) */
   if (!delta && n + 1 <= max_depth && !(hide_emitters && surf.light >= 0)) {
     float3 lens = camera_lens_point(cam, sampler_get(&smp, dim + 4u), sampler_get(&smp, dim + 5u));
-    RfCameraConnection cc = camera_connect(cam, surf.p, lens, sampler_get(&smp, dim + 6u));
+    float u_filter = filter_needs_choice(cam) ? sampler_get(&smp, dim + 6u) : 0.5f;
+    RfCameraConnection cc = camera_connect(cam, surf.p, lens, u_filter);
     float cos_c = dot(cc.dir, surf.ng);
     float3 wc = frame_to_local(fr, cc.dir);
     /* the camera behind the surface only through a transmitting lobe (as for NEE in rf_pt.h) */
@@ -174,7 +175,7 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
         float3 org = offset_origin(surf.p, surf.ng, cc.dir, sc->epsilon);
         float3 seg = lens - org;
         float len = f3_length(seg);
-        if (!camera_occluded(sc, org, seg * (1.0f / len), len - (cc.dist - cc.seen), hide_emitters)) {
+        if (!camera_occluded(sc, org, seg * (1.0f / len), 0.0f, len - (cc.dist - cc.seen), hide_emitters)) {
           float3 c = beta * f * (cc.we * cc.cos_cam / (cc.dist * cc.dist));
           if (mis) {
             float p_cam = camera_pdf_dir(cam, cc.cos_cam) * fabs(cos_c) / (cc.dist * cc.dist);

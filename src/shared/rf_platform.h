@@ -16,6 +16,9 @@
 /* ---------------------------------------------------------------- OpenCL C side */
 #define RF_DEVICE 1
 #define RF_FN static inline
+/* a function kept out of line in kernels (a rarely taken, long path that would crowd the hot
+   one); inline on the host */
+#define RF_NOINLINE static __attribute__((noinline))
 #define RF_GLOBAL __global
 #define RF_CONSTANT __constant
 #define RF_CONSTANT_TABLE __constant
@@ -42,6 +45,7 @@ RF_FN float4 f3_to_f4(float3 v, float w) { return (float4)(v.x, v.y, v.z, w); }
 
 #define RF_DEVICE 0
 #define RF_FN static inline
+#define RF_NOINLINE static inline
 #define RF_GLOBAL
 #define RF_CONSTANT
 #define RF_CONSTANT_TABLE static const
