@@ -243,6 +243,24 @@ TEST(Assets, SerializedMeshesRoundTripAndBrokenOnesAreRefused) {
         "index", [&] { load_serialized(write_file("idx.serialized", body), "s.xml:1", {}); }, "s.xml:1: mesh",
         "out of range for 4 vertices");
   }
+  {  // a header that declares a hundred million vertices in a file of a hundred bytes
+    std::string body;
+    put(body, 0x1000u);
+    body += std::string("big") + std::string(1, '\0');
+    put(body, uint64_t{100000000});
+    put(body, uint64_t{1});
+    uLongf n = compressBound(body.size());
+    std::string zz(n, '\0');
+    compress(reinterpret_cast<Bytef*>(zz.data()), &n, reinterpret_cast<const Bytef*>(body.data()), body.size());
+    zz.resize(n);
+    std::string head;
+    put(head, static_cast<uint16_t>(0x041C));
+    put(head, static_cast<uint16_t>(4));
+    std::string path = write_file("lying.serialized", head + zz);
+    expect_error(
+        "lying counts", [&] { load_serialized(path, "s.xml:2", {}); }, "s.xml:2: mesh",
+        "declares 100000000 vertices and 1 triangles, more than the file can hold");
+  }
   expect_error(
       "magic", [&] { load_serialized(write_file("nope.serialized", "not a mesh"), "s.xml:1", {}); }, "s.xml:1: mesh",
       "not a Mitsuba .serialized file");

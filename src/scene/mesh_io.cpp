@@ -534,23 +534,39 @@ Mesh load_serialized(const std::string& path, const std::string& where, const Me
   if (nv > 0xFFFFFFFFull || need > backing)
     bad("the header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
         " triangles, more than the file can hold");
+  // Arrays grow with the data that actually inflates, a million values at a time, so that a
+  // count that passed the bound above but that the stream does not hold costs no more memory
+  // than the stream backs.
+  const size_t chunk = size_t{1} << 20;
   auto read_floats = [&](std::vector<float>& out, size_t n) {
-    out.resize(n);
-    if (!dbl) {
-      if (!z.read(out.data(), n * 4)) bad("truncated or corrupt zlib data");
-      return;
+    std::vector<double> d;
+    for (size_t done = 0; done < n;) {
+      size_t k = std::min(chunk, n - done);
+      out.resize(done + k);
+      bool ok;
+      if (dbl) {
+        d.resize(k);
+        ok = z.read(d.data(), k * 8);
+        for (size_t i = 0; ok && i < k; ++i) out[done + i] = static_cast<float>(d[i]);
+      } else {
+        ok = z.read(out.data() + done, k * 4);
+      }
+      if (!ok) bad("truncated or corrupt zlib data");
+      done += k;
     }
-    std::vector<double> d(n);
-    if (!z.read(d.data(), n * 8)) bad("truncated or corrupt zlib data");
-    for (size_t i = 0; i < n; ++i) out[i] = static_cast<float>(d[i]);
   };
   std::vector<float> pos, nrm, uv, col;
   read_floats(pos, nv * 3);
   if (flags & kHasNormals) read_floats(nrm, nv * 3);
   if (flags & kHasTexcoords) read_floats(uv, nv * 2);
   if (flags & kHasColors) read_floats(col, nv * 3);
-  std::vector<uint32_t> idx(nf * 3);
-  if (!z.read(idx.data(), idx.size() * 4)) bad("truncated or corrupt zlib data");
+  std::vector<uint32_t> idx;
+  for (size_t done = 0; done < nf * 3;) {
+    size_t k = std::min(chunk, nf * 3 - done);
+    idx.resize(done + k);
+    if (!z.read(idx.data() + done, k * 4)) bad("truncated or corrupt zlib data");
+    done += k;
+  }
   Mesh m;
   m.positions.resize(nv);
   for (size_t i = 0; i < nv; ++i) {
