@@ -10,11 +10,16 @@ void print_summary(FILE* out, const std::string& device, const RenderSettings& s
   const double sec = st.seconds > 0 ? st.seconds : 1e-9;
   std::fprintf(out, "rayfilm summary\n");
   std::fprintf(out, "  device          %s\n", device.c_str());
-  std::fprintf(out, "  integrator      %s, max depth %d, %dx%d, film %s, transfer %s, morton %s, image sampler %s\n",
-               s.integrator.c_str(), s.max_depth, width, height, film_mode_name(s.film),
+  const std::string depth = s.max_depth >= kUnlimitedDepth ? "unlimited" : std::to_string(s.max_depth);
+  std::fprintf(out, "  integrator      %s, max depth %s, %dx%d, film %s, transfer %s, morton %s, image sampler %s\n",
+               s.integrator.c_str(), depth.c_str(), width, height, film_mode_name(s.film),
                transfer_mode_name(st.transfer), s.morton ? "on" : "off", s.random_image ? "random" : "sobol");
-  std::fprintf(out, "  samples         %llu in %llu batches of %u\n", static_cast<unsigned long long>(st.samples),
+  std::fprintf(out, "  samples         %llu in %llu batches of %u", static_cast<unsigned long long>(st.samples),
                static_cast<unsigned long long>(st.batches), st.batch);
+  if (st.light_bounces > 0)
+    std::fprintf(out, ", %llu light-pass kernels (%.1f per batch)", static_cast<unsigned long long>(st.light_bounces),
+                 static_cast<double>(st.light_bounces) / static_cast<double>(st.batches > 0 ? st.batches : 1));
+  std::fprintf(out, "\n");
   std::fprintf(out, "  time            %.3f s render, %.3f s setup (kernels %s in %.3f s)\n", st.seconds,
                st.setup_seconds, st.kernels_from_cache ? "from cache" : "built", st.kernel_build_seconds);
   std::fprintf(out, "  throughput      %.3f M samples/s, %.3f M records/s\n", st.samples / sec * 1e-6,
