@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DEMO_ARGS ?= --scene cornell-teapot --res 512x512 --spp 64 --max-depth 6
 
-.PHONY: all deps build demo test bench clean
+.PHONY: all deps build demo test test-quick bench clean
 
 all: build
 
@@ -24,6 +24,10 @@ demo: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j 2
+
+# The tests that run in seconds (label `quick`); `make test` runs these and the slow ones.
+test-quick: build
+	cd $(BUILD) && ctest --output-on-failure -j 2 -L quick
 
 bench: build
 	bash bench/run.sh baselines 3 && bash bench/run.sh integrators 3 && $(BUILD)/bench/film_bench

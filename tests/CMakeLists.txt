@@ -16,7 +16,13 @@ add_executable(rayfilm_tests
 target_link_libraries(rayfilm_tests PRIVATE rayfilm_core GTest::gtest_main OpenEXR::OpenEXR)
 target_include_directories(rayfilm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rayfilm_tests PRIVATE RF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-gtest_discover_tests(rayfilm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# Label `quick` what runs in seconds (`make test-quick` while working) and `slow` the renders
+# that converge images (parity with Mitsuba, integrator agreement, filter profiles); `make test`
+# runs both.
+set(RF_SLOW_TESTS
+    "SceneFiles/Parity.*:Integrators.*:Filters.SharpEdgeProfileIsTheKernelsMass:Pipeline.EverySampleIsCountedOnce:Pipeline.CopyAndMapTransfersGiveTheSameImage:Sampling.SobolImagePositionsBeatRandomOnesAtEqualSamples")
+gtest_discover_tests(rayfilm_tests TEST_FILTER "-${RF_SLOW_TESTS}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS quick)
+gtest_discover_tests(rayfilm_tests TEST_FILTER "${RF_SLOW_TESTS}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS slow)
 
 add_executable(sobol_dump sobol_dump.cpp)
 target_include_directories(sobol_dump PRIVATE ${CMAKE_SOURCE_DIR}/src)
@@ -24,7 +30,8 @@ target_include_directories(sobol_dump PRIVATE ${CMAKE_SOURCE_DIR}/src)
 # `python3` from PATH: the interpreter scripts/install-deps.sh installed SciPy for.
 add_test(NAME Sobol.EqualsScipyJoeKuo COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_sobol_scipy.py $<TARGET_FILE:sobol_dump>)
 add_test(NAME Cli.BadInputAndOutputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rayfilm>)
-set_tests_properties(Cli.BadInputAndOutputs PROPERTIES TIMEOUT 600)
+set_tests_properties(Cli.BadInputAndOutputs PROPERTIES TIMEOUT 600 LABELS slow)
+set_tests_properties(Sobol.EqualsScipyJoeKuo PROPERTIES LABELS quick)
 
 # Writes the teapot mesh of the teapot parity scene (scripts/render_mitsuba_refs.py).
 add_executable(teapot_ply teapot_ply.cpp)
