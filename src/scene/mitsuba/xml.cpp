@@ -439,13 +439,38 @@ class Parser {
       state[&o] = 1;
       for (const Child& c : o.children) {
         int s = state[c.object.get()];
-        if (s == 1) fail_at(c.file, c.line, "<ref>: '" + c.ref_id + "' refers back to itself (a reference cycle)");
+        if (s == 1) {
+          const std::string file = c.file, id = c.ref_id;
+          const int line = c.line;
+          unlink_references();
+          fail_at(file, line, "<ref>: '" + id + "' refers back to itself (a reference cycle)");
+        }
         if (s == 0) visit(*c.object);
       }
       state[&o] = 2;
     };
     for (auto& o : m_doc.top)
       if (state[o.get()] == 0) visit(*o);
+  }
+
+  // Drops what every <ref> points to, so that a cycle of shared objects is freed when the
+  // document is (before the error that reports the cycle).
+  void unlink_references() {
+    std::vector<ObjectPtr> all;
+    for (auto& kv : m_doc.ids) all.push_back(kv.second);
+    for (auto& o : m_doc.top) all.push_back(o);
+    std::set<const Object*> seen;
+    while (!all.empty()) {
+      ObjectPtr o = all.back();
+      all.pop_back();
+      if (!o || !seen.insert(o.get()).second) continue;
+      for (Child& c : o->children) {
+        if (!c.ref_id.empty())
+          c.object.reset();
+        else
+          all.push_back(c.object);
+      }
+    }
   }
 
   struct Alias {
