@@ -27,6 +27,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(tinyobjloader REQUIRED CONFIG)
 find_package(ZLIB REQUIRED)
+find_package(embree 3 REQUIRED CONFIG)
 
 # Kernel sources are embedded into the binary (STYLE 3).
 file(GLOB RF_KERNEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/shared/*.h ${CMAKE_SOURCE_DIR}/src/kernels/*.cl)
@@ -44,6 +45,13 @@ add_library(rayfilm_core STATIC
   src/device/device.cpp
   src/device/program.cpp
   src/device/layout_check.cpp
+  src/device/backend.cpp
+  src/device/opencl_backend.cpp
+  src/device/opencl_scene.cpp
+  src/device/opencl_sort.cpp
+  src/device/native_backend.cpp
+  src/device/embree_scene.cpp
+  src/device/work_queue.cpp
   src/scene/scene.cpp
   src/scene/bvh.cpp
   src/scene/builtin.cpp
@@ -62,7 +70,7 @@ add_library(rayfilm_core STATIC
   src/scene/mitsuba/sensors.cpp
   src/film/film.cpp
   src/film/output.cpp
-  src/render/device_scene.cpp
+  src/render/integrator.cpp
   src/render/record_pipeline.cpp
   src/render/render.cpp
   src/render/progress.cpp
@@ -71,7 +79,14 @@ add_library(rayfilm_core STATIC
 target_include_directories(rayfilm_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(rayfilm_core PUBLIC CL_TARGET_OPENCL_VERSION=120)
 target_link_libraries(rayfilm_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXR PNG::PNG Threads::Threads tinyxml2::tinyxml2
-                                          PkgConfig::OpenImageIO tinyobjloader::tinyobjloader ZLIB::ZLIB)
+                                          PkgConfig::OpenImageIO tinyobjloader::tinyobjloader ZLIB::ZLIB embree)
+
+# The native device's passes are compiled for the build machine's vector instructions
+# (RAYFILM_NATIVE_ARCH=OFF: for the baseline x86-64, a binary that runs on any x86-64).
+option(RAYFILM_NATIVE_ARCH "Compile the native CPU device for this machine's instruction set" ON)
+if(RAYFILM_NATIVE_ARCH)
+  set_source_files_properties(src/device/native_backend.cpp PROPERTIES COMPILE_OPTIONS "-march=native")
+endif()
 
 add_executable(rayfilm src/app/main.cpp)
 target_link_libraries(rayfilm PRIVATE rayfilm_core CLI11::CLI11)

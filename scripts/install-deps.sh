@@ -9,6 +9,7 @@ DEBIAN_PACKAGES=(
   libopenexr-dev libimath-dev libpng-dev zlib1g-dev libopenimageio-dev
   libcli11-dev libgtest-dev libbenchmark-dev
   libtinyxml2-dev libtinyobjloader-dev
+  libembree-dev
   python3 python3-pip
 )
 # Python packages used only by tests and table generation (SciPy's Sobol is the oracle).

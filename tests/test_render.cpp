@@ -98,7 +98,7 @@ TEST(Pipeline, HostDeviceAndDiscardFilmsAgree) {
   EXPECT_EQ(dev.film->paths(Estimator::Camera), s.samples);
   EXPECT_EQ(dis.film->paths(Estimator::Camera), s.samples);
   EXPECT_EQ(mean_value(*dis.film), 0.0);
-  EXPECT_GT(dev.stats.device_film_bytes, 0u);
+  EXPECT_GT(dev.stats.device.device_film_bytes, 0u);
 }
 
 TEST(Pipeline, MortonOrderChangesOnlyTheOrderOfAdditions) {
@@ -119,9 +119,9 @@ TEST(Pipeline, StagingMemoryDoesNotGrowWithResolution) {
   s.max_depth = 1;
   auto small = render_scene(scene, 64, 64, s);
   auto large = render_scene(scene, 8192, 8192, s);
-  EXPECT_EQ(small.stats.staging_bytes, large.stats.staging_bytes);
-  EXPECT_EQ(small.stats.sampling_bytes, large.stats.sampling_bytes);
-  EXPECT_LE(small.stats.staging_bytes, kMaxStagingBytes);
+  EXPECT_EQ(small.stats.device.staging_bytes, large.stats.device.staging_bytes);
+  EXPECT_EQ(small.stats.device.sampling_bytes, large.stats.device.sampling_bytes);
+  EXPECT_LE(small.stats.device.staging_bytes, kMaxStagingBytes);
   EXPECT_EQ(large.film->paths(Estimator::Camera), s.samples);
 }
 

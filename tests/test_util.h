@@ -7,7 +7,9 @@
 #include <memory>
 #include <vector>
 
+#include "device/backend.h"
 #include "device/device.h"
+#include "device/native_backend.h"
 #include "device/program.h"
 #include "film/film.h"
 #include "render/render.h"
@@ -65,13 +67,27 @@ struct Rendered {
   RenderStats stats;
 };
 
-inline Rendered render_scene(const Scene& scene, int w, int h, RenderSettings s) {
+// The devices renders run on: the default OpenCL device (PoCL in CI) and the native CPU
+// device. No device is a test failure, never a skip.
+enum class On { OpenCL, Native };
+inline const char* on_name(On on) { return on == On::OpenCL ? "opencl" : "native"; }
+inline Backend& backend(On on) {
+  static std::unique_ptr<Backend> cl = [] {
+    for (const DeviceDesc& d : list_all_devices())
+      if (d.kind == "opencl") return open_backend(d);
+    throw std::runtime_error("no OpenCL device: the tests need one (PoCL: apt-get install pocl-opencl-icd)");
+  }();
+  static std::unique_ptr<Backend> native = open_backend(describe_native_device());
+  return on == On::OpenCL ? *cl : *native;
+}
+
+inline Rendered render_scene(const Scene& scene, int w, int h, RenderSettings s, On on = On::OpenCL) {
   CompiledScene cs = compile_scene(scene);
   RfCamera cam = make_camera(scene.camera, w, h, scene.filter);
   Rendered r;
   r.film = std::make_unique<Film>(w, h);
   s.quiet = true;
-  r.stats = render(device(), cs, cam, s, *r.film);
+  r.stats = render(backend(on), cs, cam, s, *r.film);
   return r;
 }
 

@@ -6,12 +6,14 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "app/summary.h"
-#include "device/device.h"
+#include "device/backend.h"
 #include "film/output.h"
+#include "render/integrator.h"
 #include "render/render.h"
 #include "scene/builtin.h"
 #include "scene/mitsuba_xml.h"
@@ -19,7 +21,6 @@
 namespace {
 
 constexpr int kExitUsage = 2;
-constexpr int kExitNoOpenCL = 3;
 constexpr int kExitDevice = 4;
 
 [[noreturn]] void fail(int code, const std::string& msg) {
@@ -46,15 +47,15 @@ Resolution parse_resolution(const std::string& s) {
 }
 
 int cmd_devices() {
-  auto devices = rf::list_devices();
-  auto def = rf::select_device(devices, "");
+  auto devices = rf::list_all_devices();
+  auto def = rf::select_device_desc(devices, "");
   for (const auto& d : devices) {
-    std::printf(
-        "[%d]%s %s\n     platform: %s\n     type %s, %u compute units, %.1f GiB memory, max buffer %.1f GiB, %s, "
-        "driver %s%s\n",
-        d.index, d.index == def.index ? " (default)" : "", d.name.c_str(), d.platform_name.c_str(), d.type.c_str(),
-        d.compute_units, d.global_mem / 1073741824.0, d.max_alloc / 1073741824.0, d.version.c_str(), d.driver.c_str(),
-        d.host_unified_memory ? ", memory shared with the host" : "");
+    std::printf("[%d]%s %s%s\n     platform: %s\n     type %s, %u %s, %.1f GiB memory", d.index,
+                d.index == def.index ? " (default)" : "", d.kind == "native" ? "(--device cpu) " : "", d.name.c_str(),
+                d.platform.c_str(), d.type.c_str(), d.compute_units, d.kind == "native" ? "threads" : "compute units",
+                d.global_mem / 1073741824.0);
+    if (d.kind != "native") std::printf(", max buffer %.1f GiB", d.max_alloc / 1073741824.0);
+    std::printf(", %s\n", d.details.c_str());
   }
   return 0;
 }
@@ -69,6 +70,7 @@ struct RenderArgs {
   int max_depth = 6;
   int rr_depth = -1;
   std::string device;
+  int threads = 0;
   std::string output;
   std::string png;
   bool no_output = false;
@@ -122,13 +124,16 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   int max_depth = sub.count("--max-depth") || hint.max_depth == 0 ? a.max_depth : hint.max_depth;
   int rr_depth = sub.count("--rr-depth") || hint.rr_depth < 0 ? a.rr_depth : hint.rr_depth;
   uint32_t seed = sub.count("--seed") || !hint.has_seed ? a.seed : hint.seed;
-  if (integrator != "pt" && integrator != "lt" && integrator != "ibpt")
-    throw std::invalid_argument("--integrator " + integrator + ": unknown integrator (available: pt, lt, ibpt)");
-  if (integrator == "lt") {
+  if (!rf::find_integrator(integrator))
+    throw std::invalid_argument("--integrator " + integrator + ": unknown integrator (available: " +
+                                rf::integrator_names() + ")");
+  if (!rf::find_integrator(integrator)->camera_paths()) {
     // Light paths never sample the image plane: the camera-sample options cannot apply.
-    if (a.no_morton) throw std::invalid_argument("--no-morton does not apply to --integrator lt (no camera samples)");
+    if (a.no_morton)
+      throw std::invalid_argument("--no-morton does not apply to --integrator " + integrator + " (no camera samples)");
     if (sub.count("--image-sampler"))
-      throw std::invalid_argument("--image-sampler does not apply to --integrator lt (no camera samples)");
+      throw std::invalid_argument("--image-sampler does not apply to --integrator " + integrator +
+                                  " (no camera samples)");
   }
   Resolution r{scene.default_width, scene.default_height};
   if (!a.res.empty()) r = parse_resolution(a.res);
@@ -191,18 +196,24 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     rf::check_output_path(a.png, "--png");
   }
 
-  auto devices = rf::list_devices();
-  rf::DeviceInfo dev = rf::select_device(devices, a.device);
+  if (sub.count("--threads") && (a.threads < 1 || a.threads > 4096))
+    throw std::invalid_argument("--threads must be between 1 and 4096");
+  auto devices = rf::list_all_devices();
+  rf::DeviceDesc desc = rf::select_device_desc(devices, a.device);
+  if (sub.count("--threads") && desc.kind != "native")
+    throw std::invalid_argument("--threads applies to the native CPU device (--device cpu), not to " + desc.name);
+  if (desc.kind == "native" && sub.count("--transfer"))
+    throw std::invalid_argument("--transfer applies to OpenCL devices: the native device writes records in host memory");
   rf::CompiledScene cs = rf::compile_scene(scene);
   RfCamera cam = rf::make_camera(scene.camera, r.w, r.h, scene.filter);
   rf::Film film(r.w, r.h, !a.no_huge_pages);
-  rf::DeviceContext ctx(dev);
+  std::unique_ptr<rf::Backend> dev = rf::open_backend(desc, a.threads);
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "rayfilm: warning: %s\n", w.c_str());
   if (!a.quiet)
     std::fprintf(stderr, "rayfilm: rendering %s (%zu triangles, %zu emitters) at %dx%d, %llu samples on %s\n",
                  scene.name.c_str(), cs.tris.size(), cs.lights.size(), r.w, r.h,
-                 static_cast<unsigned long long>(samples), dev.name.c_str());
-  rf::RenderStats st = rf::render(ctx, cs, cam, s, film);
+                 static_cast<unsigned long long>(samples), dev->desc().name.c_str());
+  rf::RenderStats st = rf::render(*dev, cs, cam, s, film);
 
   if (write) {
     rf::OutputOptions opt;
@@ -212,12 +223,12 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     opt.metadata["rayfilm:spp"] = std::to_string(static_cast<double>(samples) / (static_cast<double>(r.w) * r.h));
     opt.metadata["rayfilm:max_depth"] = std::to_string(s.max_depth);
     opt.metadata["rayfilm:seconds"] = std::to_string(st.seconds);
-    opt.metadata["rayfilm:device"] = dev.name;
+    opt.metadata["rayfilm:device"] = dev->desc().name;
     opt.metadata["rayfilm:scene"] = scene.name;
     rf::write_image(film, output, opt);
     if (!a.png.empty()) rf::write_image(film, a.png, opt);
   }
-  rf::print_summary(stdout, dev.name + " (" + dev.platform_name + ")", s, st, r.w, r.h);
+  rf::print_summary(stdout, dev->desc(), s, st, r.w, r.h);
   if (write) std::printf("  output          %s%s%s\n", output.c_str(), a.png.empty() ? "" : ", ", a.png.c_str());
   return 0;
 }
@@ -232,7 +243,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "rayfilm 0.1");
 
-  CLI::App* devices = app.add_subcommand("devices", "List OpenCL platforms and devices");
+  CLI::App* devices = app.add_subcommand("devices", "List the devices: the native CPU device and every OpenCL device");
 
   RenderArgs a;
   CLI::App* render = app.add_subcommand("render", "Render a scene");
@@ -260,7 +271,9 @@ int main(int argc, char** argv) {
                      "Reconstruction filter: box, tent, gaussian (default: the scene file's, whose default is "
                      "Mitsuba's gaussian; box for built-in scenes and meshes)");
   render->add_option("--rr-depth", a.rr_depth, "Russian roulette from this depth on (default: off)");
-  render->add_option("--device", a.device, "Device index or name substring (default: first GPU, else first device)");
+  render->add_option("--device", a.device,
+                     "cpu (the native device), a device index or a name substring (default: the first GPU, else cpu)");
+  render->add_option("--threads", a.threads, "Threads of the native CPU device (default: every core)");
   render->add_option("-o,--output", a.output,
                      "Output image: .exr (float32, with metadata), .pfm or .png (default SCENE.exr)");
   render->add_option("--png", a.png, "Also write a tone-mapped sRGB PNG here");
@@ -295,8 +308,6 @@ int main(int argc, char** argv) {
   try {
     if (devices->parsed()) return cmd_devices();
     if (render->parsed()) return cmd_render(a, *render);
-  } catch (const rf::NoOpenCLError& e) {
-    fail(kExitNoOpenCL, e.what());
   } catch (const std::invalid_argument& e) {
     fail(kExitUsage, e.what());
   } catch (const rf::DeviceError& e) {

@@ -4,33 +4,40 @@ namespace rf {
 
 static double mib(size_t b) { return static_cast<double>(b) / (1024.0 * 1024.0); }
 
-void print_summary(FILE* out, const std::string& device, const RenderSettings& s, const RenderStats& st, int width,
+void print_summary(FILE* out, const DeviceDesc& device, const RenderSettings& s, const RenderStats& st, int width,
                    int height) {
   const PipelineStats& p = st.pipeline;
+  const DeviceStats& d = st.device;
   const double sec = st.seconds > 0 ? st.seconds : 1e-9;
   std::fprintf(out, "rayfilm summary\n");
-  std::fprintf(out, "  device          %s\n", device.c_str());
+  const bool is_native = device.kind == "native";
+  std::fprintf(out, "  device          %s (%s)\n", device.name.c_str(),
+               is_native ? device.details.c_str() : device.platform.c_str());
   const std::string depth = s.max_depth >= kUnlimitedDepth ? "unlimited" : std::to_string(s.max_depth);
   std::fprintf(out, "  integrator      %s, max depth %s, %dx%d, film %s, transfer %s, morton %s, image sampler %s\n",
                s.integrator.c_str(), depth.c_str(), width, height, film_mode_name(s.film),
-               transfer_mode_name(st.transfer), s.morton ? "on" : "off", s.random_image ? "random" : "sobol");
+               is_native ? "none" : transfer_mode_name(d.transfer), s.morton ? "on" : "off", s.random_image ? "random" : "sobol");
   std::fprintf(out, "  samples         %llu in %llu batches of %u", static_cast<unsigned long long>(st.samples),
                static_cast<unsigned long long>(st.batches), st.batch);
   if (st.light_bounces > 0)
-    std::fprintf(out, ", %llu light-pass kernels (%.1f per batch)", static_cast<unsigned long long>(st.light_bounces),
+    std::fprintf(out, ", %llu light passes (%.1f per batch)", static_cast<unsigned long long>(st.light_bounces),
                  static_cast<double>(st.light_bounces) / static_cast<double>(st.batches > 0 ? st.batches : 1));
   std::fprintf(out, "\n");
-  std::fprintf(out, "  time            %.3f s render, %.3f s setup (kernels %s in %.3f s)\n", st.seconds,
-               st.setup_seconds, st.kernels_from_cache ? "from cache" : "built", st.kernel_build_seconds);
+  if (is_native)
+    std::fprintf(out, "  time            %.3f s render, %.3f s setup (ray queries built in %.3f s)\n", st.seconds,
+                 st.setup_seconds, d.build_seconds);
+  else
+    std::fprintf(out, "  time            %.3f s render, %.3f s setup (kernels %s in %.3f s)\n", st.seconds,
+                 st.setup_seconds, d.from_cache ? "from cache" : "built", d.build_seconds);
   std::fprintf(out, "  throughput      %.3f M samples/s, %.3f M records/s\n", st.samples / sec * 1e-6,
                p.records / sec * 1e-6);
   std::fprintf(out,
                "  time split      device compute %.3f s, record copy %.3f s, host contribution %.3f s, waits %.3f s\n",
-               p.device_seconds, p.copy_seconds, p.contribute_seconds, p.wait_seconds);
-  if (!p.stage_seconds.empty()) {
-    std::fprintf(out, "  kernels        ");
-    for (size_t i = 0; i < p.stage_seconds.size(); ++i)
-      std::fprintf(out, "%s %s %.3f s", i ? "," : "", p.stage_seconds[i].first.c_str(), p.stage_seconds[i].second);
+               d.device_seconds, d.copy_seconds, p.contribute_seconds, p.wait_seconds);
+  if (!d.stage_seconds.empty()) {
+    std::fprintf(out, is_native ? "  passes         " : "  kernels        ");
+    for (size_t i = 0; i < d.stage_seconds.size(); ++i)
+      std::fprintf(out, "%s %s %.3f s", i ? "," : "", d.stage_seconds[i].first.c_str(), d.stage_seconds[i].second);
     std::fprintf(out, "\n");
   }
   std::fprintf(out,
@@ -41,9 +48,9 @@ void print_summary(FILE* out, const std::string& device, const RenderSettings& s
                static_cast<unsigned long long>(p.film.rejected_coords + p.film.rejected_nonfinite),
                static_cast<unsigned long long>(p.film.rejected_coords),
                static_cast<unsigned long long>(p.film.rejected_nonfinite));
-  std::fprintf(out, "  device memory   staging %.2f MiB, sampling %.2f MiB, scene %.2f MiB", mib(st.staging_bytes),
-               mib(st.sampling_bytes), mib(st.scene_bytes));
-  if (st.device_film_bytes) std::fprintf(out, ", device film %.2f MiB", mib(st.device_film_bytes));
+  std::fprintf(out, "  device memory   staging %.2f MiB, sampling %.2f MiB, scene %.2f MiB", mib(d.staging_bytes),
+               mib(d.sampling_bytes), mib(d.scene_bytes));
+  if (d.device_film_bytes) std::fprintf(out, ", device film %.2f MiB", mib(d.device_film_bytes));
   std::fprintf(out, "\n  host memory     film %.2f MiB\n", mib(st.host_film_bytes));
   std::fflush(out);
 }

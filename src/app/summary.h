@@ -7,7 +7,7 @@
 
 namespace rf {
 
-void print_summary(FILE* out, const std::string& device, const RenderSettings& s, const RenderStats& st, int width,
+void print_summary(FILE* out, const DeviceDesc& device, const RenderSettings& s, const RenderStats& st, int width,
                    int height);
 
 }  // namespace rf

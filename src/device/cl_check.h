@@ -4,16 +4,11 @@
 #define CL_TARGET_OPENCL_VERSION 120
 #include <CL/cl.h>
 
-#include <stdexcept>
 #include <string>
 
-namespace rf {
+#include "device/device_error.h"
 
-// A failure of the OpenCL runtime or device (not of user input).
-class DeviceError : public std::runtime_error {
- public:
-  explicit DeviceError(const std::string& what) : std::runtime_error(what) {}
-};
+namespace rf {
 
 const char* cl_error_name(cl_int err);
 [[noreturn]] void throw_cl_error(cl_int err, const char* call, const char* file, int line);

@@ -1,9 +1,9 @@
-// render.h: running an integrator over a sample-index range into a film.
+// render.h: running an integrator over a sample-index range into a film, on any device.
 #pragma once
 #include <cstdint>
 #include <string>
 
-#include "device/device.h"
+#include "device/backend.h"
 #include "film/film.h"
 #include "render/record_pipeline.h"
 #include "scene/scene.h"
@@ -28,34 +28,21 @@ struct RenderSettings {
   bool hide_emitters = false;  // the camera sees through area emitters and not the environment
 };
 
-// The most staging memory the ring may use (the paper's 8-16 MB).
-constexpr size_t kMaxStagingBytes = size_t{16} << 20;
-
 struct RenderStats {
   double seconds = 0;        // the render loop, to the last record in the film
-  double setup_seconds = 0;  // kernel build, scene upload, buffers
-  double kernel_build_seconds = 0;
-  bool kernels_from_cache = false;
+  double setup_seconds = 0;  // scene upload, kernels or ray-query structure, buffers
   uint64_t samples = 0;
   uint32_t batch = 0;
   uint64_t batches = 0;
-  uint64_t light_bounces = 0;  // light-pass kernels run (over all batches)
-  PipelineStats pipeline;
-  TransferMode transfer = TransferMode::Auto;
-  size_t staging_bytes = 0;   // the record ring
-  size_t sampling_bytes = 0;  // sort keys/values and histograms
-  size_t scene_bytes = 0;
-  size_t device_film_bytes = 0;
+  uint64_t light_bounces = 0;  // light passes run (over all batches)
+  PipelineStats pipeline;      // the host's side: contribution, waits, records
+  DeviceStats device;          // the device's side: compute, copies, memory
   size_t host_film_bytes = 0;
 };
 
-// Batch size for a device: enough work items to fill it, a power of two (Sobol blocks),
-// and small enough that `slots` staging buffers fit in kMaxStagingBytes.
-uint32_t choose_batch(const DeviceInfo& dev, int slots);
-
-// Renders settings.samples camera paths into `film` (adds to what it holds).
+// Renders settings.samples paths into `film` (adds to what it holds).
 // Throws std::invalid_argument for settings that cannot work on this device.
-RenderStats render(DeviceContext& ctx, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
+RenderStats render(Backend& device, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
                    Film& film);
 
 }  // namespace rf

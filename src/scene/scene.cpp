@@ -1,5 +1,6 @@
 #include "scene/scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -260,10 +261,12 @@ CompiledScene compile_scene(const Scene& scene) {
   cs.tris.resize(n);
   cs.normals.resize(n);
   cs.uvs.resize(n);
+  cs.positions.resize(9 * n);
   double total_power = 0.0;
   for (size_t i = 0; i < n; ++i) {
     int t = bvh.order[i];
     const float* v = &verts[9 * t];
+    std::copy(v, v + 9, &cs.positions[9 * i]);
     const float* vn = &vnormals[9 * t];
     const Mesh& m = scene.meshes[tri_mesh[t]];
     float3 p0 = make_float3(v[0], v[1], v[2]);

@@ -131,6 +131,9 @@ struct CompiledScene {
   std::vector<RfTriUV> uvs;
   std::vector<RfTexture> textures;
   std::vector<float> data;  // texels, environment distributions, rough plastic tables
+  // Host only: the three vertices (9 floats) of each triangle of `tris`, exactly as the meshes
+  // give them (not rebuilt from the edges), for ray engines that want shared vertices to match.
+  std::vector<float> positions;
   int env_light = -1;
   float epsilon = 1e-4f;
   int bvh_depth = 0;

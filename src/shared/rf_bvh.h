@@ -47,11 +47,22 @@ RF_FN float3 safe_inverse(float3 d) {
                      1.0f / (fabs(d.z) > 1e-20f ? d.z : 1e-20f));
 }
 
+#if !RF_DEVICE
+/* On the host, a scene view may carry another ray engine (the native device's Embree scene),
+   which then answers every query below with the same contract as bvh_traverse. */
+struct RfRayEngine;
+RfHit rf_engine_query(const struct RfRayEngine* engine, float3 o, float3 d, float tmin, float tmax, int any_hit,
+                      int skip_emitters);
+#endif
+
 /* Traversal shared by closest-hit (any_hit = 0) and occlusion (any_hit = 1) queries. Both
    children's boxes are tested at their parent; the nearer hit child is visited first and the
    farther one pushed only if it was hit, so missed subtrees cost one box test and no load. */
 RF_FN RfHit bvh_traverse(const RfSceneView* sc, float3 o, float3 d, float tmin, float tmax, int any_hit,
                          int skip_emitters) {
+#if !RF_DEVICE
+  if (sc->engine) return rf_engine_query(sc->engine, o, d, tmin, tmax, any_hit, skip_emitters);
+#endif
   RfHit hit;
   hit.t = tmax;
   hit.tri = -1;

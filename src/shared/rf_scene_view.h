@@ -16,6 +16,10 @@ typedef struct {
   int num_lights;
   float epsilon;
   int env_light; /* index of the environment emitter in `lights`, -1: none */
+#if !RF_DEVICE
+  /* the native device's ray engine (Embree, src/device/embree_scene.h); null: the BVH above */
+  const struct RfRayEngine* engine;
+#endif
 } RfSceneView;
 
 RF_FN int tri_material(RfTriangle t) { return as_int(t.v0.w); }

@@ -1,4 +1,4 @@
-// device_scene.h: a compiled scene uploaded to device buffers once per render.
+// opencl_scene.h: a compiled scene uploaded to OpenCL buffers once per render.
 #pragma once
 #include "device/device.h"
 #include "scene/scene.h"

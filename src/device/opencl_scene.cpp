@@ -1,4 +1,4 @@
-#include "render/device_scene.h"
+#include "device/opencl_scene.h"
 
 namespace rf {
 

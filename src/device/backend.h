@@ -1,0 +1,116 @@
+// backend.h: the device seam. A backend runs the integrators' passes over ranges of sample
+// indices and hands back the records they write; render() (src/render/) drives any backend
+// through this interface alone and holds no device type. docs/devices.md says what a device
+// must provide. Two exist: OpenCL (any OpenCL device: a GPU, or the CPU through PoCL) and
+// native (the host's cores running the shared kernel code, with Embree for ray queries).
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "device/device_error.h"
+#include "scene/scene.h"
+#include "shared/rf_types.h"
+
+namespace rf {
+
+class Film;
+
+// Where records are added (DESIGN section 4 and its baselines).
+enum class FilmMode { Host, Device, Discard };
+// How records reach the host (an OpenCL device's choice; the native device writes host memory).
+enum class TransferMode { Auto, Copy, Map };
+const char* film_mode_name(FilmMode m);
+const char* transfer_mode_name(TransferMode m);
+
+// A device as `rayfilm devices` lists it and --device selects it.
+struct DeviceDesc {
+  int index = 0;              // position in list_all_devices()
+  std::string kind;           // "native" or "opencl"
+  std::string name;           // the device
+  std::string platform;       // the OpenCL platform, or "rayfilm native"
+  std::string type;           // "GPU", "CPU", "accelerator", "other"
+  unsigned compute_units = 0; // cores, or OpenCL compute units
+  uint64_t global_mem = 0;
+  uint64_t max_alloc = 0;
+  bool is_gpu = false;
+  std::string details;        // one line: version, driver, instruction set, ...
+  int opencl_index = -1;      // for kind "opencl": the index among OpenCL devices
+};
+
+// What one render asks of a device, fixed before its first pass.
+struct PassSetup {
+  uint32_t batch = 0;  // samples (or light paths) per pass, at most
+  int slots = 3;       // staging slots in the record ring
+  FilmMode film = FilmMode::Host;
+  TransferMode transfer = TransferMode::Auto;
+  bool camera_paths = false;  // the integrator traces camera paths (needs the sort when morton)
+  bool light_paths = false;   // ... light paths (needs their state between bounces)
+  bool morton = true;
+  bool random_image = false;
+  uint32_t seed = 0;
+};
+
+// What a device measured of itself, for the summary.
+struct DeviceStats {
+  double device_seconds = 0;                                  // compute time of the passes
+  std::vector<std::pair<std::string, double>> stage_seconds;  // the same, by stage, first-seen order
+  double copy_seconds = 0;                                    // record copies (or maps) to the host
+  double build_seconds = 0;                                   // kernels (OpenCL) or ray-query structure (native)
+  bool from_cache = false;                                    // OpenCL kernels from the binary cache
+  TransferMode transfer = TransferMode::Auto;                 // the transfer actually used
+  size_t staging_bytes = 0;
+  size_t sampling_bytes = 0;  // sort buffers, light path state
+  size_t scene_bytes = 0;
+  size_t device_film_bytes = 0;
+  uint64_t device_film_rejected = 0;  // --film device: records outside the image or not finite
+  void add_stage(const std::string& stage, double seconds);
+};
+
+// One device, driven by render(): begin(), then passes into staging slots, each slot waited
+// for and released in the order the passes were started, then end().
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual const DeviceDesc& desc() const = 0;
+  // Samples per pass that keep this device busy with `slots` staging slots of at most
+  // kMaxStagingBytes in all.
+  virtual uint32_t default_batch(int slots) const = 0;
+  // Uploads the scene and allocates what the passes need. Throws std::invalid_argument for a
+  // setup the device cannot run (a device film larger than its memory), DeviceError on failure.
+  virtual void begin(const CompiledScene& scene, const RfCamera& camera, const PassSetup& setup) = 0;
+  // Starts a camera pass over samples [bp.index_base, + bp.count) that writes one record per
+  // sample into staging slot `slot` (PT; IBPT's camera paths with bp.mis).
+  virtual void camera_pass(int slot, const RfBatchParams& bp) = 0;
+  // Starts bounce bp.bounce of the light paths of the batch (bounce 0 starts them), at most one
+  // record per path into `slot`.
+  virtual void light_pass(int slot, const RfBatchParams& bp) = 0;
+  // Whether any light path of the current batch went on after bounce `bounce` (blocks until
+  // known; render() asks a few bounces behind the one it starts).
+  virtual bool light_paths_alive(int bounce) = 0;
+  // Blocks until the records of `slot` are readable on the host and returns them, or nullptr
+  // where the film mode consumed them on the device (device, discard).
+  virtual const float4* wait_records(int slot, uint32_t count) = 0;
+  // The host is done with the records of `slot`: the next pass may write it.
+  virtual void release(int slot) = 0;
+  // Finishes every pass; with --film device adds the device's image into `film`.
+  virtual void end(Film& film) = 0;
+  virtual DeviceStats stats() const = 0;
+};
+
+// The most staging memory the ring may use (the paper's 8-16 MB).
+constexpr size_t kMaxStagingBytes = size_t{16} << 20;
+
+// Every device of this machine: the native CPU device first, then the OpenCL devices (none
+// where no OpenCL platform is installed).
+std::vector<DeviceDesc> list_all_devices();
+// `spec` empty: the first GPU, else the native CPU device. Otherwise "cpu" (or "native"), an
+// index into the list, or a case-insensitive substring of a device or platform name. Throws
+// std::invalid_argument naming --device.
+DeviceDesc select_device_desc(const std::vector<DeviceDesc>& devices, const std::string& spec);
+// Opens a device. `threads` applies to the native device (0: every core).
+std::unique_ptr<Backend> open_backend(const DeviceDesc& desc, int threads = 0);
+
+}  // namespace rf

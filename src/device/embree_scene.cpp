@@ -1,0 +1,164 @@
+#include "device/embree_scene.h"
+
+#include <embree3/rtcore.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "device/device_error.h"
+#include "shared/rf_bvh.h"
+
+// The engine behind RfSceneView.engine: two Embree geometries, the triangles that emit and the
+// rest, so that only the emitters carry a filter (Mitsuba's hide_emitters lets camera rays
+// pass through them; every other query pays nothing for it).
+struct RfRayEngine {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  std::vector<int> tri_of[2];  // geometry id, primitive id -> index into CompiledScene::tris
+  ~RfRayEngine() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+};
+
+namespace {
+
+// The ray context a query passes to the emitters' filter.
+struct QueryContext {
+  RTCIntersectContext rtc;  // first: Embree hands the filter a pointer to it
+  int skip_emitters;
+};
+
+void skip_emitters_filter(const RTCFilterFunctionNArguments* args) {
+  const QueryContext* ctx = reinterpret_cast<const QueryContext*>(args->context);
+  if (ctx->skip_emitters)
+    for (unsigned i = 0; i < args->N; ++i) args->valid[i] = 0;
+}
+
+std::string embree_error_text(RTCError e) {
+  switch (e) {
+    case RTC_ERROR_NONE:
+      return "no error";
+    case RTC_ERROR_INVALID_ARGUMENT:
+      return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION:
+      return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY:
+      return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU:
+      return "this CPU is not supported";
+    case RTC_ERROR_CANCELLED:
+      return "cancelled";
+    default:
+      return "unknown error";
+  }
+}
+
+void check(RTCDevice dev, const char* what) {
+  RTCError e = rtcGetDeviceError(dev);
+  if (e != RTC_ERROR_NONE) throw rf::DeviceError(std::string("Embree: ") + what + ": " + embree_error_text(e));
+}
+
+}  // namespace
+
+RfHit rf_engine_query(const RfRayEngine* engine, float3 o, float3 d, float tmin, float tmax, int any_hit,
+                      int skip_emitters) {
+  QueryContext ctx;
+  rtcInitIntersectContext(&ctx.rtc);
+  ctx.skip_emitters = skip_emitters;
+  RfHit hit;
+  hit.t = tmax;
+  hit.tri = -1;
+  hit.b1 = 0.0f;
+  hit.b2 = 0.0f;
+  if (any_hit) {
+    RTCRay ray;
+    ray.org_x = o.x, ray.org_y = o.y, ray.org_z = o.z;
+    ray.dir_x = d.x, ray.dir_y = d.y, ray.dir_z = d.z;
+    ray.tnear = tmin;
+    ray.tfar = tmax;
+    ray.time = 0.0f;
+    ray.mask = 0xFFFFFFFFu;
+    ray.id = 0;
+    ray.flags = 0;
+    rtcOccluded1(engine->scene, &ctx.rtc, &ray);
+    if (ray.tfar < 0.0f) hit.tri = 0;  // occluded: any triangle will do (callers test tri >= 0)
+    return hit;
+  }
+  RTCRayHit rh;
+  rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
+  rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
+  rh.ray.tnear = tmin;
+  rh.ray.tfar = tmax;
+  rh.ray.time = 0.0f;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(engine->scene, &ctx.rtc, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
+  hit.t = rh.ray.tfar;
+  hit.tri = engine->tri_of[rh.hit.geomID][rh.hit.primID];
+  hit.b1 = rh.hit.u;  // Embree's u, v weigh vertices 1 and 2, as rayfilm's b1, b2 do
+  hit.b2 = rh.hit.v;
+  return hit;
+}
+
+namespace rf {
+
+EmbreeScene::EmbreeScene(const CompiledScene& cs) {
+  auto t0 = std::chrono::steady_clock::now();
+  auto engine = std::make_unique<RfRayEngine>();
+  engine->device = rtcNewDevice(nullptr);
+  if (!engine->device) throw DeviceError("Embree: could not create a device: " + embree_error_text(rtcGetDeviceError(nullptr)));
+  RTCDevice dev = engine->device;
+  engine->scene = rtcNewScene(dev);
+  rtcSetSceneBuildQuality(engine->scene, RTC_BUILD_QUALITY_HIGH);
+  check(dev, "rtcNewScene");
+  const size_t n = cs.tris.size();
+  for (int emitting = 0; emitting < 2; ++emitting) {
+    std::vector<int>& tris = engine->tri_of[emitting];
+    for (size_t i = 0; i < n; ++i)
+      if ((tri_light(cs.tris[i]) >= 0) == (emitting == 1)) tris.push_back(static_cast<int>(i));
+    if (tris.empty()) continue;  // ids 0 and 1 keep their meaning: a missing one is never hit
+    const size_t m = tris.size();
+    RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
+    // 3 vertices per triangle, unshared, copied from the meshes' own positions: triangles
+    // that share a vertex give Embree the same coordinates, so its watertight test holds.
+    // (Embree may read 16 bytes from the last vertex: one float of padding.)
+    float* v = static_cast<float*>(
+        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * m + 1));
+    unsigned* idx = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m));
+    check(dev, "geometry buffers");
+    for (size_t k = 0; k < m; ++k) {
+      const float* p = &cs.positions[9 * static_cast<size_t>(tris[k])];
+      for (int c = 0; c < 9; ++c) v[9 * k + c] = p[c];
+      idx[3 * k] = static_cast<unsigned>(3 * k);
+      idx[3 * k + 1] = static_cast<unsigned>(3 * k + 1);
+      idx[3 * k + 2] = static_cast<unsigned>(3 * k + 2);
+    }
+    v[9 * m] = v[9 * m + 1] = v[9 * m + 2] = 0.0f;
+    if (emitting) {
+      rtcSetGeometryIntersectFilterFunction(g, skip_emitters_filter);
+      rtcSetGeometryOccludedFilterFunction(g, skip_emitters_filter);
+    }
+    rtcCommitGeometry(g);
+    rtcAttachGeometryByID(engine->scene, g, static_cast<unsigned>(emitting));
+    rtcReleaseGeometry(g);
+    check(dev, "triangle geometry");
+    m_bytes += (3 * m + 1) * 3 * sizeof(float) + m * 3 * sizeof(unsigned) + m * sizeof(int);
+  }
+  rtcCommitScene(engine->scene);
+  check(dev, "building the scene");
+  m_engine = engine.release();
+  m_build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+EmbreeScene::~EmbreeScene() { delete m_engine; }
+
+}  // namespace rf

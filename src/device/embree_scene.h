@@ -1,0 +1,33 @@
+// embree_scene.h: the native device's ray queries through Embree 3, built from a compiled
+// scene's triangles in the order of `tris`, so that a hit names the same triangle as
+// rayfilm's own BVH would (rf_bvh.h routes a host scene view's queries here when its `engine`
+// is set).
+#pragma once
+#include <cstddef>
+
+#include "scene/scene.h"
+
+namespace rf {
+
+class EmbreeScene {
+ public:
+  // Builds the acceleration structure. Throws DeviceError when Embree fails.
+  explicit EmbreeScene(const CompiledScene& cs);
+  ~EmbreeScene();
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  // What RfSceneView.engine points to.
+  const struct RfRayEngine* engine() const { return m_engine; }
+  double build_seconds() const { return m_build_seconds; }
+  // Host memory of the vertex and index buffers and of the triangle maps (Embree's own BVH
+  // memory is not reported by its API).
+  size_t bytes() const { return m_bytes; }
+
+ private:
+  struct RfRayEngine* m_engine = nullptr;
+  double m_build_seconds = 0;
+  size_t m_bytes = 0;
+};
+
+}  // namespace rf

@@ -1,0 +1,320 @@
+#include "device/native_backend.h"
+
+#include <embree3/rtcore.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "device/embree_scene.h"
+#include "device/work_queue.h"
+#include "film/film.h"
+#include "shared/rf_lt.h"
+#include "shared/rf_morton.h"
+#include "shared/rf_pt.h"
+
+namespace rf {
+namespace {
+
+// Items per chunk a thread takes: small enough to balance the threads' load at the end of a
+// pass, large enough that taking one costs nothing against tracing it.
+constexpr uint32_t kGrain = 256;
+
+std::string cpu_model() {
+  std::ifstream f("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("model name", 0) == 0) {
+      size_t c = line.find(':');
+      if (c != std::string::npos) return line.substr(c + 2);
+    }
+  return "host CPU";
+}
+
+std::string instruction_set() {
+#if defined(__AVX512F__)
+  return "AVX-512";
+#elif defined(__AVX2__)
+  return "AVX2";
+#elif defined(__AVX__)
+  return "AVX";
+#elif defined(__SSE4_2__)
+  return "SSE4.2";
+#else
+  return "baseline x86-64";
+#endif
+}
+
+int hardware_threads() { return std::max(1u, std::thread::hardware_concurrency()); }
+
+// LSD radix sort of (key, value) pairs on 8-bit digits, over the low `key_bits` bits.
+void radix_sort(std::vector<uint32_t>& keys, std::vector<uint32_t>& vals, uint32_t n, int key_bits,
+                std::vector<uint32_t>& tmp_keys, std::vector<uint32_t>& tmp_vals) {
+  tmp_keys.resize(keys.size());
+  tmp_vals.resize(vals.size());
+  for (int shift = 0; shift < key_bits; shift += 8) {
+    uint32_t count[257] = {};
+    for (uint32_t i = 0; i < n; ++i) count[((keys[i] >> shift) & 0xFFu) + 1] += 1;
+    for (int b = 0; b < 256; ++b) count[b + 1] += count[b];
+    for (uint32_t i = 0; i < n; ++i) {
+      uint32_t d = (keys[i] >> shift) & 0xFFu;
+      uint32_t to = count[d]++;
+      tmp_keys[to] = keys[i];
+      tmp_vals[to] = vals[i];
+    }
+    keys.swap(tmp_keys);
+    vals.swap(tmp_vals);
+  }
+}
+
+class NativeBackend final : public Backend {
+ public:
+  NativeBackend(const DeviceDesc& desc, int threads) : m_desc(desc), m_queue(threads) {}
+  ~NativeBackend() override {
+    try {
+      m_queue.wait_all();
+    } catch (...) {
+    }
+  }
+
+  const DeviceDesc& desc() const override { return m_desc; }
+
+  uint32_t default_batch(int slots) const override {
+    // 32768 samples per thread, as for a CPU OpenCL device, within the staging limit
+    const uint64_t max_by_staging = kMaxStagingBytes / (sizeof(float4) * static_cast<uint64_t>(std::max(1, slots)));
+    uint64_t want = static_cast<uint64_t>(m_queue.threads()) * 32768;
+    want = std::clamp<uint64_t>(want, 16384, max_by_staging);
+    uint32_t p = 1;
+    while (static_cast<uint64_t>(p) * 2 <= want) p *= 2;
+    return p;
+  }
+
+  void begin(const CompiledScene& scene, const RfCamera& camera, const PassSetup& setup) override {
+    m_queue.wait_all();  // an earlier render on this device is over; start from nothing
+    m_stats = DeviceStats{};
+    m_thread_seconds.clear();
+    m_slots.clear();
+    m_keys.clear();
+    m_order.clear();
+    m_paths.clear();
+    m_image.clear();
+    m_rejected = 0;
+    m_setup = setup;
+    m_camera = camera;
+    m_embree = std::make_unique<EmbreeScene>(scene);
+    m_stats.build_seconds = m_embree->build_seconds();
+    m_view = host_view(scene);
+    m_view.engine = m_embree->engine();
+    m_stats.scene_bytes = scene.device_bytes() + m_embree->bytes();
+    m_stats.transfer = TransferMode::Auto;  // records are written in host memory: nothing moves
+    m_slots.resize(static_cast<size_t>(setup.slots));
+    for (Slot& s : m_slots) {
+      s.records.resize(setup.batch);
+      m_stats.staging_bytes += static_cast<size_t>(setup.batch) * sizeof(float4);
+    }
+    if (setup.camera_paths && setup.morton) {
+      m_keys.resize(setup.batch);
+      m_order.resize(setup.batch);
+      m_stats.sampling_bytes += 4 * static_cast<size_t>(setup.batch) * sizeof(uint32_t);  // with the sort's scratch
+      int bits = 0;
+      while ((1 << bits) < std::max(camera.width, camera.height)) ++bits;
+      m_key_bits = std::max(2, 2 * bits);
+    }
+    if (setup.light_paths) {
+      m_paths.resize(setup.batch);
+      m_stats.sampling_bytes += static_cast<size_t>(setup.batch) * sizeof(RfLightPath);
+    }
+    if (setup.film == FilmMode::Device) {
+      m_image.assign(static_cast<size_t>(camera.width) * camera.height * 4, 0.0f);
+      m_stats.device_film_bytes = m_image.size() * sizeof(float);
+    }
+  }
+
+  void camera_pass(int slot, const RfBatchParams& bp) override {
+    Slot& s = m_slots[static_cast<size_t>(slot)];
+    const bool sorted = bp.sorted != 0 && !m_order.empty();
+    if (sorted) {
+      // the sample order of the batch: Morton codes of the samples' pixels, sorted (DESIGN M7)
+      submit(bp.count, "morton sort", [this, bp](uint32_t b, uint32_t e, int) {
+        for (uint32_t j = b; j < e; ++j) {
+          float2 pos = image_position(bp.index_base + j, m_setup.seed, bp.random_image, m_camera.width, m_camera.height);
+          m_keys[j] = morton_encode(image_pixel(pos.x, m_camera.width), image_pixel(pos.y, m_camera.height));
+          m_order[j] = j;
+        }
+      });
+      submit(1, "morton sort", [this, bp](uint32_t, uint32_t, int) {
+        radix_sort(m_keys, m_order, bp.count, m_key_bits, m_tmp_keys, m_tmp_vals);
+      });
+    }
+    const char* stage = bp.mis ? "ibpt camera paths" : "pt paths";
+    s.ticket = submit(bp.count, stage, [this, bp, sorted, &s](uint32_t b, uint32_t e, int) {
+      for (uint32_t j = b; j < e; ++j) {
+        const uint32_t local = sorted ? m_order[j] : j;
+        s.records[j] = pt_sample(&m_view, m_camera, bp.index_base + local, bp.seed, bp.random_image, bp.max_depth,
+                                 bp.rr_depth, bp.mis, bp.hide_emitters);
+      }
+      consume(s, b, e);
+    });
+  }
+
+  void light_pass(int slot, const RfBatchParams& bp) override {
+    Slot& s = m_slots[static_cast<size_t>(slot)];
+    const int flag = bp.bounce % RF_ALIVE_SLOTS;
+    const bool start = bp.bounce == 0;
+    // The flag holds the ticket of the last job that saw a path alive, so it needs no reset
+    // (jobs run one after the other: an older job never writes after a newer one).
+    const uint64_t ticket = m_last_ticket + 1;  // the ticket this pass's job gets
+    m_job_of_flag[flag] = ticket;
+    s.ticket = submit(bp.count, start ? "light path start" : "light path bounces",
+                      [this, bp, start, flag, ticket, &s](uint32_t b, uint32_t e, int) {
+                        bool alive = false;
+                        for (uint32_t j = b; j < e; ++j) {
+                          RfLightPath& st = m_paths[j];
+                          s.records[j] = start ? lt_start(&m_view, m_camera, bp.index_base + j, bp.seed, bp.mis,
+                                                          bp.max_depth, bp.hide_emitters, &st)
+                                               : lt_bounce(&m_view, m_camera, bp.seed, bp.mis, bp.max_depth,
+                                                           bp.rr_depth, bp.hide_emitters, &st);
+                          alive = alive || st.alive;
+                        }
+                        if (alive) m_alive[flag].store(ticket, std::memory_order_relaxed);
+                        consume(s, b, e);
+                      });
+  }
+
+  bool light_paths_alive(int bounce) override {
+    const int flag = bounce % RF_ALIVE_SLOTS;
+    m_queue.wait(m_job_of_flag[flag]);
+    return m_alive[flag].load(std::memory_order_relaxed) == m_job_of_flag[flag];
+  }
+
+  const float4* wait_records(int slot, uint32_t count) override {
+    Slot& s = m_slots[static_cast<size_t>(slot)];
+    m_queue.wait(s.ticket);
+    if (m_setup.film != FilmMode::Host || count == 0) return nullptr;
+    return s.records.data();
+  }
+
+  void release(int) override {}
+
+  void end(Film& film) override {
+    m_queue.wait_all();
+    if (m_setup.film != FilmMode::Device) return;
+    m_stats.device_film_rejected = m_rejected.load();
+    film.add_image(m_image.data());
+  }
+
+  DeviceStats stats() const override {
+    std::lock_guard<std::mutex> lock(m_stats_mutex);
+    DeviceStats st = m_stats;
+    st.device_seconds = 0;
+    st.stage_seconds.clear();
+    for (const auto& [stage, thread_seconds] : m_thread_seconds) {
+      const double t = thread_seconds / m_queue.threads();  // the pass's time on all threads
+      st.add_stage(stage, t);
+      st.device_seconds += t;
+    }
+    return st;
+  }
+
+ private:
+  struct Slot {
+    std::vector<float4> records;
+    uint64_t ticket = 0;
+  };
+
+  // Queues a job and times its chunks by stage; returns its ticket.
+  template <typename F>
+  uint64_t submit(uint32_t n, const char* stage, F body) {
+    auto timed = [this, stage, body](uint32_t b, uint32_t e, int thread) {
+      auto t0 = std::chrono::steady_clock::now();
+      body(b, e, thread);
+      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::lock_guard<std::mutex> lock(m_stats_mutex);
+      add_thread_seconds(stage, t);
+    };
+    m_last_ticket = m_queue.submit(n, kGrain, timed);
+    return m_last_ticket;
+  }
+
+  void add_thread_seconds(const char* stage, double t) {
+    for (auto& kv : m_thread_seconds)
+      if (std::strcmp(kv.first, stage) == 0) {
+        kv.second += t;
+        return;
+      }
+    m_thread_seconds.emplace_back(stage, t);
+  }
+
+  // What the film mode does with a chunk of fresh records: --film device adds them into the
+  // device image here (the atomic baseline), host leaves them for the pipeline, discard drops
+  // them.
+  void consume(Slot& s, uint32_t b, uint32_t e) {
+    if (m_setup.film != FilmMode::Device) return;
+    const int w = m_camera.width, h = m_camera.height;
+    for (uint32_t j = b; j < e; ++j) {
+      const float4 r = s.records[j];
+      const uint bits = record_bits(r);
+      if (bits == RF_RECORD_EMPTY_BITS) continue;
+      const uint x = record_pixel_x(bits), y = record_pixel_y(bits);
+      if (x >= static_cast<uint>(w) || y >= static_cast<uint>(h) || !std::isfinite(r.x) || !std::isfinite(r.y) ||
+          !std::isfinite(r.z)) {
+        m_rejected.fetch_add(1, std::memory_order_relaxed);
+        continue;
+      }
+      float* px = &m_image[4 * (static_cast<size_t>(y) * w + x)];
+      std::atomic_ref<float>(px[0]).fetch_add(r.x, std::memory_order_relaxed);
+      std::atomic_ref<float>(px[1]).fetch_add(r.y, std::memory_order_relaxed);
+      std::atomic_ref<float>(px[2]).fetch_add(r.z, std::memory_order_relaxed);
+    }
+  }
+
+  DeviceDesc m_desc;
+  WorkQueue m_queue;
+  PassSetup m_setup;
+  RfCamera m_camera{};
+  std::unique_ptr<EmbreeScene> m_embree;
+  RfSceneView m_view{};
+  std::vector<Slot> m_slots;
+  std::vector<uint32_t> m_keys, m_order, m_tmp_keys, m_tmp_vals;
+  int m_key_bits = 2;
+  std::vector<RfLightPath> m_paths;
+  std::atomic<uint64_t> m_alive[RF_ALIVE_SLOTS] = {};
+  uint64_t m_job_of_flag[RF_ALIVE_SLOTS] = {};
+  uint64_t m_last_ticket = 0;
+  std::vector<float> m_image;
+  std::atomic<uint64_t> m_rejected{0};
+  mutable std::mutex m_stats_mutex;
+  std::vector<std::pair<const char*, double>> m_thread_seconds;
+  DeviceStats m_stats;
+};
+
+}  // namespace
+
+DeviceDesc describe_native_device(int threads) {
+  DeviceDesc d;
+  d.kind = "native";
+  const int n = threads > 0 ? threads : hardware_threads();
+  d.name = "cpu: " + cpu_model();
+  d.platform = "rayfilm native";
+  d.type = "CPU";
+  d.compute_units = static_cast<unsigned>(n);
+  long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  d.global_mem = pages > 0 && page > 0 ? static_cast<uint64_t>(pages) * static_cast<uint64_t>(page) : 0;
+  d.max_alloc = d.global_mem;
+  d.details = std::string("shared kernels compiled for ") + instruction_set() + ", Embree " + RTC_VERSION_STRING;
+  return d;
+}
+
+std::unique_ptr<Backend> make_native_backend(const DeviceDesc& desc, int threads) {
+  return std::make_unique<NativeBackend>(desc, threads > 0 ? threads : hardware_threads());
+}
+
+}  // namespace rf
