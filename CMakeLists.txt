@@ -52,6 +52,7 @@ add_library(rayfilm_core STATIC
   src/device/native_backend.cpp
   src/device/embree_scene.cpp
   src/device/work_queue.cpp
+  src/shared/rf_sobol_host.cpp
   src/scene/scene.cpp
   src/scene/bvh.cpp
   src/scene/builtin.cpp

@@ -8,6 +8,7 @@ add_executable(rayfilm_tests
   test_film.cpp
   test_device.cpp
   test_render.cpp
+  test_native.cpp
   test_integrators.cpp
   test_scene_files.cpp
   test_filters.cpp
@@ -20,11 +21,11 @@ target_compile_definitions(rayfilm_tests PRIVATE RF_SOURCE_DIR="${CMAKE_SOURCE_D
 # that converge images (parity with Mitsuba, integrator agreement, filter profiles); `make test`
 # runs both.
 set(RF_SLOW_TESTS
-    "SceneFiles/Parity.*:Integrators.*:Filters.SharpEdgeProfileIsTheKernelsMass:Pipeline.EverySampleIsCountedOnce:Pipeline.CopyAndMapTransfersGiveTheSameImage:Sampling.SobolImagePositionsBeatRandomOnesAtEqualSamples")
+    "SceneFiles/Parity.*:Devices/NativeAgreement.*:Integrators.*:Filters.SharpEdgeProfileIsTheKernelsMass:Pipeline.EverySampleIsCountedOnce:Pipeline.CopyAndMapTransfersGiveTheSameImage:Sampling.SobolImagePositionsBeatRandomOnesAtEqualSamples")
 gtest_discover_tests(rayfilm_tests TEST_FILTER "-${RF_SLOW_TESTS}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS quick)
 gtest_discover_tests(rayfilm_tests TEST_FILTER "${RF_SLOW_TESTS}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS slow)
 
-add_executable(sobol_dump sobol_dump.cpp)
+add_executable(sobol_dump sobol_dump.cpp ${CMAKE_SOURCE_DIR}/src/shared/rf_sobol_host.cpp)
 target_include_directories(sobol_dump PRIVATE ${CMAKE_SOURCE_DIR}/src)
 
 # `python3` from PATH: the interpreter scripts/install-deps.sh installed SciPy for.

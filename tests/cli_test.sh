@@ -75,13 +75,13 @@ if grep -q "cutmesh.xml:3: mesh" "$T/stderr"; then ok; else bad "truncated mesh 
 printf '<scene version="3.0.0">\n<default name="spp" value="1"/>\n</scene>\n' > "$T/nodefine.xml"
 expect_error "-D that the scene does not use" render "$T/nodefine.xml" -D sppp=3 -o "$T/out/a.exr"
 
-# Without any OpenCL platform every command says so and names the package (ocl-icd reads its
-# vendor list from OCL_ICD_VENDORS: an empty directory means no platform).
+# Without any OpenCL platform (ocl-icd reads its vendor list from OCL_ICD_VENDORS: an empty
+# directory means none) the native CPU device is all there is, and renders.
 mkdir -p "$T/novendors"
 export OCL_ICD_VENDORS="$T/novendors"
-expect_error "no OpenCL platform (devices)" devices
-if grep -q "pocl-opencl-icd" "$T/stderr"; then ok; else bad "no-platform message does not name the package"; fi
-expect_error "no OpenCL platform (render)" $R -o "$T/out/a.exr"
+if "$RF" devices >"$T/stdout" 2>"$T/stderr" && [ "$(grep -c '^\[' "$T/stdout")" -eq 1 ] && grep -q "(--device cpu)" "$T/stdout"; then ok; else bad "devices without OpenCL: $(cat "$T/stdout" "$T/stderr")"; fi
+if "$RF" $R -o "$T/out/nocl.exr" >"$T/stdout" 2>"$T/stderr" && [ -s "$T/out/nocl.exr" ] && grep -q "device  *cpu: " "$T/stdout"; then ok; else bad "render without OpenCL: $(cat "$T/stderr")"; fi
+expect_error "--device 1 without OpenCL" $R --device 1 -o "$T/out/a.exr"
 unset OCL_ICD_VENDORS
 
 # A good render writes each format, atomically (no partial files left beside them).
@@ -109,7 +109,14 @@ if grep -q "^progress: 100.0%" "$T/stderr"; then ok; else bad "no plain progress
 
 # Help and devices.
 if "$RF" --help | grep -q "render" && "$RF" render --help | grep -q -- "--film"; then ok; else bad "help"; fi
-if "$RF" devices | grep -q "compute units"; then ok; else bad "devices listing"; fi
+if "$RF" devices | grep -q "threads, .*Embree"; then ok; else bad "devices listing lacks the native device"; fi
+if "$RF" devices | grep -q "compute units"; then ok; else bad "devices listing lacks the OpenCL device"; fi
+# --threads: the native device's worker count, checked; refused for an OpenCL device.
+if "$RF" $R --device cpu --threads 1 -o "$T/out/t1.exr" >"$T/stdout" 2>&1 && grep -q "device .*, 1 thread (" "$T/stdout"; then ok; else bad "--threads 1: $(cat "$T/stdout")"; fi
+expect_error "--threads 0" $R --device cpu --threads 0 -o "$T/out/a.exr"
+expect_error "--threads on OpenCL" $R --device 1 --threads 2 -o "$T/out/a.exr"
+expect_error "--transfer on the native device" $R --device cpu --transfer map -o "$T/out/a.exr"
+expect_error "--device with no match" $R --device nosuchdevice -o "$T/out/a.exr"
 
 # The staging memory does not depend on the resolution, up to 16384x16384.
 s1=$("$RF" render --scene cornell-box --res 512x512 --samples 1000000 --max-depth 1 --no-output -q | grep "device memory")

@@ -41,11 +41,13 @@ double max_rel_diff(const Film& a, const Film& b) {
 }  // namespace
 
 // Every sample is accounted for exactly once, whatever the ring size, the batch size (also
-// sizes that do not divide the count) and the transfer mode.
+// sizes that do not divide the count), the transfer mode and the device.
 TEST(Pipeline, EverySampleIsCountedOnce) {
   Scene scene = builtin_scene("cornell-box");
   const uint64_t samples = 100003;
-  for (TransferMode tm : {TransferMode::Map, TransferMode::Copy})
+  const std::pair<test::On, TransferMode> devices[] = {
+      {test::On::OpenCL, TransferMode::Map}, {test::On::OpenCL, TransferMode::Copy}, {test::On::Native, TransferMode::Auto}};
+  for (auto [on, tm] : devices)
     for (int slots : {1, 2, 3})
       for (uint32_t batch : {999u, 4096u, 65536u}) {
         RenderSettings s;
@@ -54,9 +56,9 @@ TEST(Pipeline, EverySampleIsCountedOnce) {
         s.staging_buffers = slots;
         s.transfer = tm;
         s.max_depth = 2;
-        auto r = render_scene(scene, 40, 30, s);
+        auto r = render_scene(scene, 40, 30, s, on);
         const PipelineStats& p = r.stats.pipeline;
-        SCOPED_TRACE(std::string(transfer_mode_name(tm)) + " slots " + std::to_string(slots) + " batch " +
+        SCOPED_TRACE(std::string(test::on_name(on)) + " " + transfer_mode_name(tm) + " slots " + std::to_string(slots) + " batch " +
                      std::to_string(batch));
         EXPECT_EQ(r.film->paths(Estimator::Camera), samples);
         EXPECT_EQ(p.records, samples);
@@ -82,94 +84,109 @@ TEST(Pipeline, CopyAndMapTransfersGiveTheSameImage) {
 }
 
 TEST(Pipeline, HostDeviceAndDiscardFilmsAgree) {
-  Scene scene = builtin_scene("cornell-box");
-  RenderSettings s;
-  s.samples = 64 * 64 * 8;
-  s.batch = 8192;
-  s.film = FilmMode::Host;
-  auto host = render_scene(scene, 64, 64, s);
-  s.film = FilmMode::Device;
-  auto dev = render_scene(scene, 64, 64, s);
-  s.film = FilmMode::Discard;
-  auto dis = render_scene(scene, 64, 64, s);
-  // The device adds with atomics in any order: equal up to float rounding of the sums.
-  EXPECT_LT(max_rel_diff(*host.film, *dev.film), 1e-4);
-  EXPECT_GT(mean_value(*host.film), 0.01);
-  EXPECT_EQ(dev.film->paths(Estimator::Camera), s.samples);
-  EXPECT_EQ(dis.film->paths(Estimator::Camera), s.samples);
-  EXPECT_EQ(mean_value(*dis.film), 0.0);
-  EXPECT_GT(dev.stats.device.device_film_bytes, 0u);
+  for (test::On on : {test::On::OpenCL, test::On::Native}) {
+    SCOPED_TRACE(test::on_name(on));
+    Scene scene = builtin_scene("cornell-box");
+    RenderSettings s;
+    s.samples = 64 * 64 * 8;
+    s.batch = 8192;
+    s.film = FilmMode::Host;
+    auto host = render_scene(scene, 64, 64, s, on);
+    s.film = FilmMode::Device;
+    auto dev = render_scene(scene, 64, 64, s, on);
+    s.film = FilmMode::Discard;
+    auto dis = render_scene(scene, 64, 64, s, on);
+    // The device adds with atomics in any order: equal up to float rounding of the sums.
+    EXPECT_LT(max_rel_diff(*host.film, *dev.film), 1e-4);
+    EXPECT_GT(mean_value(*host.film), 0.01);
+    EXPECT_EQ(dev.film->paths(Estimator::Camera), s.samples);
+    EXPECT_EQ(dis.film->paths(Estimator::Camera), s.samples);
+    EXPECT_EQ(mean_value(*dis.film), 0.0);
+    EXPECT_GT(dev.stats.device.device_film_bytes, 0u);
+  }
 }
 
 TEST(Pipeline, MortonOrderChangesOnlyTheOrderOfAdditions) {
-  Scene scene = builtin_scene("cornell-teapot");
-  RenderSettings s;
-  s.samples = 48 * 48 * 8;
-  s.morton = true;
-  auto sorted = render_scene(scene, 48, 48, s);
-  s.morton = false;
-  auto plain = render_scene(scene, 48, 48, s);
-  EXPECT_LT(max_rel_diff(*sorted.film, *plain.film), 1e-4);
+  for (test::On on : {test::On::OpenCL, test::On::Native}) {
+    SCOPED_TRACE(test::on_name(on));
+    Scene scene = builtin_scene("cornell-teapot");
+    RenderSettings s;
+    s.samples = 48 * 48 * 8;
+    s.morton = true;
+    auto sorted = render_scene(scene, 48, 48, s, on);
+    s.morton = false;
+    auto plain = render_scene(scene, 48, 48, s, on);
+    EXPECT_LT(max_rel_diff(*sorted.film, *plain.film), 1e-4);
+  }
 }
 
 TEST(Pipeline, StagingMemoryDoesNotGrowWithResolution) {
-  Scene scene = builtin_scene("cornell-box");
-  RenderSettings s;
-  s.samples = 300000;
-  s.max_depth = 1;
-  auto small = render_scene(scene, 64, 64, s);
-  auto large = render_scene(scene, 8192, 8192, s);
-  EXPECT_EQ(small.stats.device.staging_bytes, large.stats.device.staging_bytes);
-  EXPECT_EQ(small.stats.device.sampling_bytes, large.stats.device.sampling_bytes);
-  EXPECT_LE(small.stats.device.staging_bytes, kMaxStagingBytes);
-  EXPECT_EQ(large.film->paths(Estimator::Camera), s.samples);
+  for (test::On on : {test::On::OpenCL, test::On::Native}) {
+    SCOPED_TRACE(test::on_name(on));
+    Scene scene = builtin_scene("cornell-box");
+    RenderSettings s;
+    s.samples = 300000;
+    s.max_depth = 1;
+    auto small = render_scene(scene, 64, 64, s, on);
+    auto large = render_scene(scene, 8192, 8192, s, on);
+    EXPECT_EQ(small.stats.device.staging_bytes, large.stats.device.staging_bytes);
+    EXPECT_EQ(small.stats.device.sampling_bytes, large.stats.device.sampling_bytes);
+    EXPECT_LE(small.stats.device.staging_bytes, kMaxStagingBytes);
+    EXPECT_EQ(large.film->paths(Estimator::Camera), s.samples);
+  }
 }
 
 // A closed box, every surface diffuse with albedo a and emitting Le: the radiance everywhere
 // is Le * (1 + a + ... + a^(D-1)) for paths of at most D segments, Le / (1 - a) without limit.
 TEST(Physics, FurnaceMatchesTheAnalyticRadiance) {
-  const float a = 0.5f, le = 1.0f;
-  Scene scene = furnace_scene(a, le);
-  for (int depth : {1, 2, 6}) {
+  for (test::On on : {test::On::OpenCL, test::On::Native}) {
+    SCOPED_TRACE(test::on_name(on));
+    const float a = 0.5f, le = 1.0f;
+    Scene scene = furnace_scene(a, le);
+    for (int depth : {1, 2, 6}) {
+      RenderSettings s;
+      s.samples = 64 * 64 * 16;
+      s.max_depth = depth;
+      auto r = render_scene(scene, 64, 64, s, on);
+      MeanAndError m = image_mean(*r.film);
+      double expect = le * (1.0 - std::pow(a, depth)) / (1.0 - a);
+      // 5 standard errors plus float slack; a missing or doubled strategy is off by >= a^k.
+      EXPECT_NEAR(m.mean, expect, 5.0 * m.stderr_ + 1e-4) << "depth " << depth;
+    }
     RenderSettings s;
     s.samples = 64 * 64 * 16;
-    s.max_depth = depth;
-    auto r = render_scene(scene, 64, 64, s);
+    s.max_depth = 1000;
+    s.rr_depth = 2;  // Russian roulette keeps the infinite sum unbiased
+    auto r = render_scene(scene, 64, 64, s, on);
     MeanAndError m = image_mean(*r.film);
-    double expect = le * (1.0 - std::pow(a, depth)) / (1.0 - a);
-    // 5 standard errors plus float slack; a missing or doubled strategy is off by >= a^k.
-    EXPECT_NEAR(m.mean, expect, 5.0 * m.stderr_ + 1e-4) << "depth " << depth;
+    EXPECT_NEAR(m.mean, le / (1.0 - a), 5.0 * m.stderr_ + 1e-4);
   }
-  RenderSettings s;
-  s.samples = 64 * 64 * 16;
-  s.max_depth = 1000;
-  s.rr_depth = 2;  // Russian roulette keeps the infinite sum unbiased
-  auto r = render_scene(scene, 64, 64, s);
-  MeanAndError m = image_mean(*r.film);
-  EXPECT_NEAR(m.mean, le / (1.0 - a), 5.0 * m.stderr_ + 1e-4);
 }
 
 TEST(Physics, DeviceMatchesTheHostReferenceIntegrator) {
-  Scene scene = builtin_scene("cornell-teapot");
-  const int w = 32, h = 32;
-  RenderSettings s;
-  s.samples = w * h * 16;
-  s.seed = 3;
-  auto dev = render_scene(scene, w, h, s);
-  // The same samples through the same shared code compiled for the host.
-  CompiledScene cs = compile_scene(scene);
-  RfCamera cam = make_camera(scene.camera, w, h, scene.filter);
-  RfSceneView sc = host_view(cs);
-  Film host(w, h);
-  for (uint64_t i = 0; i < s.samples; ++i) {
-    float4 rec = pt_sample(&sc, cam, i, s.seed, 0, s.max_depth, s.rr_depth, 0, 0);
-    host.contribute(&rec, 1);
+  for (test::On on : {test::On::OpenCL, test::On::Native}) {
+    SCOPED_TRACE(test::on_name(on));
+    Scene scene = builtin_scene("cornell-teapot");
+    const int w = 32, h = 32;
+    RenderSettings s;
+    s.samples = w * h * 16;
+    s.seed = 3;
+    auto dev = render_scene(scene, w, h, s, on);
+    // The same samples through the same shared code compiled for the host.
+    CompiledScene cs = compile_scene(scene);
+    RfCamera cam = make_camera(scene.camera, w, h, scene.filter);
+    RfSceneView sc = host_view(cs);
+    Film host(w, h);
+    for (uint64_t i = 0; i < s.samples; ++i) {
+      float4 rec = pt_sample(&sc, cam, i, s.seed, 0, s.max_depth, s.rr_depth, 0, 0);
+      host.contribute(&rec, 1);
+    }
+    host.add_paths(Estimator::Camera, s.samples);
+    // Float differences (FMA, sqrt) can send a rare path elsewhere; the images must agree to
+    // well below their noise.
+    double diff = mse(host, *dev.film), level = mean_value(host);
+    EXPECT_LT(diff, 1e-4 * level * level) << "mse " << diff << " level " << level;
   }
-  host.add_paths(Estimator::Camera, s.samples);
-  // Float differences (FMA, sqrt) can send a rare path elsewhere; the images must agree to
-  // well below their noise.
-  double diff = mse(host, *dev.film), level = mean_value(host);
-  EXPECT_LT(diff, 1e-4 * level * level) << "mse " << diff << " level " << level;
 }
 
 // DESIGN M2: quasi-random image positions give a lower error than pseudo-random ones at

@@ -25,6 +25,16 @@ TEST(Sobol, FirstPointsOfDimensionOne) {
   EXPECT_EQ(sobol_bits(4, 1), 0xA0000000u);
 }
 
+// The host's byte tables give the bit loop's product (the OpenCL devices run the loop) for
+// every dimension, on indices that set each byte alone, all bits, and random ones.
+TEST(Sobol, HostByteTablesEqualTheBitLoop) {
+  std::vector<uint> idx = {0u, 1u, 255u, 256u, 65535u, 65536u, 0x00FF0000u, 0xFF000000u, 0xFFFFFFFFu, 0x80000001u};
+  uint x = 12345u;
+  for (int k = 0; k < 2000; ++k) idx.push_back(x = x * 1664525u + 1013904223u);
+  for (uint dim = 0; dim < RF_SOBOL_DIMS; ++dim)
+    for (uint i : idx) ASSERT_EQ(sobol_bits_reversed(i, dim), sobol_bits_reversed_loop(i, dim)) << "dim " << dim << " i " << i;
+}
+
 // Every Sobol dimension is a (0,1)-sequence: the first 2^m points put exactly one point in
 // each interval [k/2^m, (k+1)/2^m). Owen scrambling preserves it.
 TEST(Sobol, EachDimensionIsStratifiedBeforeAndAfterScrambling) {

@@ -406,9 +406,9 @@ struct ParityCase {
 void PrintTo(const ParityCase& c, std::ostream* os) { *os << c.scene; }
 class Parity : public ::testing::TestWithParam<ParityCase> {};
 
-TEST_P(Parity, MatchesMitsuba) {
+// The parity scene rendered with 4 seeds at 256 spp on device `on` against Mitsuba's reference.
+void check_parity(const ParityCase& c, test::On on) {
   const std::string dir = std::string(RF_SOURCE_DIR) + "/tests/";
-  const ParityCase& c = GetParam();
   const int kParityBlock = c.block;
   {
     std::string ref_name = c.scene;
@@ -441,7 +441,7 @@ TEST_P(Parity, MatchesMitsuba) {
         rs.rr_depth = scene.hints.rr_depth;
         rs.hide_emitters = scene.hints.hide_emitters;
         rs.seed = 40 + s;
-        auto r = test::render_scene(scene, ref.w, ref.h, rs);
+        auto r = test::render_scene(scene, ref.w, ref.h, rs, on);
         runs.push_back(blocks_of([&](int x, int y) {
           float3 v = r.film->value(x, y);
           return (v.x + v.y + v.z) / 3.0;
@@ -456,11 +456,15 @@ TEST_P(Parity, MatchesMitsuba) {
         double d = mean - mb[k];
         stat += d * d / (var_mean + var_ref + 1e-4 * mb[k] * mb[k] + 1e-12);
       }
-      RecordProperty(std::string("parity_chi2_") + c.scene + "_" + integ, std::to_string(stat));
-      EXPECT_LT(stat, 2.0 * test::chi2_quantile(0.001, nb)) << c.scene << " " << integ;
+      ::testing::Test::RecordProperty(std::string("parity_chi2_") + test::on_name(on) + "_" + c.scene + "_" + integ,
+                                      std::to_string(stat));
+      EXPECT_LT(stat, 2.0 * test::chi2_quantile(0.001, nb)) << c.scene << " " << integ << " on " << test::on_name(on);
     }
   }
 }
+
+TEST_P(Parity, MatchesMitsuba) { check_parity(GetParam(), test::On::OpenCL); }
+TEST_P(Parity, MatchesMitsubaOnNative) { check_parity(GetParam(), test::On::Native); }
 
 INSTANTIATE_TEST_SUITE_P(
     SceneFiles, Parity,

@@ -11,8 +11,11 @@ void print_summary(FILE* out, const DeviceDesc& device, const RenderSettings& s,
   const double sec = st.seconds > 0 ? st.seconds : 1e-9;
   std::fprintf(out, "rayfilm summary\n");
   const bool is_native = device.kind == "native";
-  std::fprintf(out, "  device          %s (%s)\n", device.name.c_str(),
-               is_native ? device.details.c_str() : device.platform.c_str());
+  if (is_native)
+    std::fprintf(out, "  device          %s, %u thread%s (%s)\n", device.name.c_str(), device.compute_units,
+                 device.compute_units == 1 ? "" : "s", device.details.c_str());
+  else
+    std::fprintf(out, "  device          %s (%s)\n", device.name.c_str(), device.platform.c_str());
   const std::string depth = s.max_depth >= kUnlimitedDepth ? "unlimited" : std::to_string(s.max_depth);
   std::fprintf(out, "  integrator      %s, max depth %s, %dx%d, film %s, transfer %s, morton %s, image sampler %s\n",
                s.integrator.c_str(), depth.c_str(), width, height, film_mode_name(s.film),

@@ -11,9 +11,10 @@
 #include "device/device_error.h"
 #include "shared/rf_bvh.h"
 
-// The engine behind RfSceneView.engine: two Embree geometries, the triangles that emit and the
-// rest, so that only the emitters carry a filter (Mitsuba's hide_emitters lets camera rays
-// pass through them; every other query pays nothing for it).
+// The engine behind RfSceneView.engine: two Embree geometries, the triangles that emit (id 1)
+// and the rest (id 0). A query that skips emitters (Mitsuba's hide_emitters lets camera rays
+// pass through them) carries a context filter that rejects geometry 1; every other query has
+// no filter and pays nothing for it.
 struct RfRayEngine {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
@@ -26,16 +27,11 @@ struct RfRayEngine {
 
 namespace {
 
-// The ray context a query passes to the emitters' filter.
-struct QueryContext {
-  RTCIntersectContext rtc;  // first: Embree hands the filter a pointer to it
-  int skip_emitters;
-};
+constexpr unsigned kEmitterGeometry = 1;
 
 void skip_emitters_filter(const RTCFilterFunctionNArguments* args) {
-  const QueryContext* ctx = reinterpret_cast<const QueryContext*>(args->context);
-  if (ctx->skip_emitters)
-    for (unsigned i = 0; i < args->N; ++i) args->valid[i] = 0;
+  for (unsigned i = 0; i < args->N; ++i)
+    if (RTCHitN_geomID(args->hit, args->N, i) == kEmitterGeometry) args->valid[i] = 0;
 }
 
 std::string embree_error_text(RTCError e) {
@@ -66,9 +62,9 @@ void check(RTCDevice dev, const char* what) {
 
 RfHit rf_engine_query(const RfRayEngine* engine, float3 o, float3 d, float tmin, float tmax, int any_hit,
                       int skip_emitters) {
-  QueryContext ctx;
-  rtcInitIntersectContext(&ctx.rtc);
-  ctx.skip_emitters = skip_emitters;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  if (skip_emitters) ctx.filter = skip_emitters_filter;
   RfHit hit;
   hit.t = tmax;
   hit.tri = -1;
@@ -84,7 +80,7 @@ RfHit rf_engine_query(const RfRayEngine* engine, float3 o, float3 d, float tmin,
     ray.mask = 0xFFFFFFFFu;
     ray.id = 0;
     ray.flags = 0;
-    rtcOccluded1(engine->scene, &ctx.rtc, &ray);
+    rtcOccluded1(engine->scene, &ctx, &ray);
     if (ray.tfar < 0.0f) hit.tri = 0;  // occluded: any triangle will do (callers test tri >= 0)
     return hit;
   }
@@ -99,7 +95,7 @@ RfHit rf_engine_query(const RfRayEngine* engine, float3 o, float3 d, float tmin,
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(engine->scene, &ctx.rtc, &rh);
+  rtcIntersect1(engine->scene, &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
   hit.t = rh.ray.tfar;
   hit.tri = engine->tri_of[rh.hit.geomID][rh.hit.primID];
@@ -118,6 +114,7 @@ EmbreeScene::EmbreeScene(const CompiledScene& cs) {
   RTCDevice dev = engine->device;
   engine->scene = rtcNewScene(dev);
   rtcSetSceneBuildQuality(engine->scene, RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneFlags(engine->scene, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   check(dev, "rtcNewScene");
   const size_t n = cs.tris.size();
   for (int emitting = 0; emitting < 2; ++emitting) {
@@ -143,12 +140,8 @@ EmbreeScene::EmbreeScene(const CompiledScene& cs) {
       idx[3 * k + 2] = static_cast<unsigned>(3 * k + 2);
     }
     v[9 * m] = v[9 * m + 1] = v[9 * m + 2] = 0.0f;
-    if (emitting) {
-      rtcSetGeometryIntersectFilterFunction(g, skip_emitters_filter);
-      rtcSetGeometryOccludedFilterFunction(g, skip_emitters_filter);
-    }
     rtcCommitGeometry(g);
-    rtcAttachGeometryByID(engine->scene, g, static_cast<unsigned>(emitting));
+    rtcAttachGeometryByID(engine->scene, g, emitting ? kEmitterGeometry : 0u);
     rtcReleaseGeometry(g);
     check(dev, "triangle geometry");
     m_bytes += (3 * m + 1) * 3 * sizeof(float) + m * 3 * sizeof(unsigned) + m * sizeof(int);

@@ -99,6 +99,13 @@ class NativeBackend final : public Backend {
 
   void begin(const CompiledScene& scene, const RfCamera& camera, const PassSetup& setup) override {
     m_queue.wait_all();  // an earlier render on this device is over; start from nothing
+    // The device film lives in host memory beside the host film the render ends in: both must fit.
+    const uint64_t image_bytes = static_cast<uint64_t>(camera.width) * camera.height * 4 * sizeof(float);
+    if (setup.film == FilmMode::Device && 2 * image_bytes > m_desc.global_mem)
+      throw std::invalid_argument("--film device: a " + std::to_string(camera.width) + "x" +
+                                  std::to_string(camera.height) + " image needs " + std::to_string(image_bytes >> 20) +
+                                  " MiB for the device film beside the host film, more than this machine's memory (" +
+                                  std::to_string(m_desc.global_mem >> 20) + " MiB) holds twice; use --film host");
     m_stats = DeviceStats{};
     m_thread_seconds.clear();
     m_slots.clear();

@@ -12,13 +12,26 @@
 #include "rf_sobol_table.h"
 
 /* Unscrambled Sobol point of index i (direct, not Gray-code, order) in dimension dim, as 32
-   fixed-point bits, bit-reversed (see the table). Branchless over the set bits of i. */
-RF_FN uint sobol_bits_reversed(uint i, uint dim) {
+   fixed-point bits, bit-reversed (see the table): the XOR of the matrix columns of the set bits
+   of i. Branchless over the set bits of i. */
+RF_FN uint sobol_bits_reversed_loop(uint i, uint dim) {
   uint r = 0u;
   RF_CONSTANT_TABLE_PTR uint* m = rf_sobol_matrix_rev + dim * RF_SOBOL_BITS;
   for (uint k = 0u; i != 0u; i >>= 1, ++k) r ^= m[k] & (0u - (i & 1u));
   return r;
 }
+#if RF_DEVICE
+RF_FN uint sobol_bits_reversed(uint i, uint dim) { return sobol_bits_reversed_loop(i, dim); }
+#else
+/* Host: the same XOR from byte tables, four lookups instead of a loop over up to 32 bits
+   (rf_sobol_host.cpp builds them at start-up; the loop was a quarter of the native device's
+   time, docs/devices.md). Entry [dim][b][v] is the XOR of the columns 8b..8b+7 selected by v. */
+extern uint rf_sobol_bytes[RF_SOBOL_DIMS * 4 * 256];
+RF_FN uint sobol_bits_reversed(uint i, uint dim) {
+  const uint* t = rf_sobol_bytes + dim * 1024u;
+  return t[i & 255u] ^ t[256u + ((i >> 8) & 255u)] ^ t[512u + ((i >> 16) & 255u)] ^ t[768u + (i >> 24)];
+}
+#endif
 
 RF_FN uint reverse_bits_u32(uint x) {
   x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);

@@ -1,0 +1,202 @@
+// test_native.cpp: the native CPU device against rayfilm's own BVH and against the OpenCL
+// device (PoCL in CI): the same queries answer the same, the same renders converge to the
+// same images.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "chi2.h"
+#include "device/embree_scene.h"
+#include "scene/mitsuba_xml.h"
+#include "shared/rf_bvh.h"
+#include "test_util.h"
+
+namespace rf {
+namespace {
+
+const std::string kScenes = std::string(RF_SOURCE_DIR) + "/tests/scenes/";
+
+Scene scene_named(const std::string& name) {
+  if (name.find('/') == std::string::npos && name.rfind("cornell", 0) == 0) return builtin_scene(name);
+  return load_mitsuba_xml(kScenes + name + ".xml");
+}
+
+// Random rays through the scene's bounds (origins in the box grown by a fifth, directions
+// uniform on the sphere): Embree's closest hits name rayfilm's triangle at rayfilm's distance,
+// its occlusion answers agree on both sides of the hit, and hidden emitters are passed through
+// alike. Ties (a ray through an edge or a vertex shared by two triangles) may name either
+// triangle at the same distance; they are counted and bounded.
+TEST(Native, EmbreeHitsMatchTheBvh) {
+  for (const char* name : {"cornell-box", "cornell-teapot", "cornell-glass", "meshes", "teapot", "textured",
+                           "real/studio", "envlit"}) {
+    SCOPED_TRACE(name);
+    const CompiledScene cs = compile_scene(scene_named(name));
+    EmbreeScene embree(cs);
+    RfSceneView own = host_view(cs), fast = own;
+    ASSERT_EQ(own.engine, nullptr);
+    fast.engine = embree.engine();
+
+    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t i = 0; i < cs.positions.size(); ++i) {
+      lo[i % 3] = std::min(lo[i % 3], cs.positions[i]);
+      hi[i % 3] = std::max(hi[i % 3], cs.positions[i]);
+    }
+    std::mt19937 rng(20261216);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    const int kRays = 20000;
+    int hits = 0, ties = 0, emitter_hits = 0;
+    for (int r = 0; r < kRays; ++r) {
+      float3 o;
+      float* oc = &o.x;
+      for (int k = 0; k < 3; ++k) oc[k] = lo[k] + (hi[k] - lo[k]) * (1.2f * u(rng) - 0.1f);
+      const float z = 1 - 2 * u(rng), phi = 6.2831853f * u(rng), s = std::sqrt(std::max(0.0f, 1 - z * z));
+      const float3 d = {s * std::cos(phi), s * std::sin(phi), z};
+      for (int skip = 0; skip < 2; ++skip) {
+        const RfHit a = bvh_traverse(&own, o, d, 0.0f, RF_INF, 0, skip);
+        const RfHit b = bvh_traverse(&fast, o, d, 0.0f, RF_INF, 0, skip);
+        ASSERT_EQ(a.tri >= 0, b.tri >= 0) << "ray " << r << " skip " << skip << ": t " << a.t << " vs " << b.t;
+        if (a.tri < 0) continue;
+        const float tol = 1e-4f * std::max(1.0f, a.t);
+        ASSERT_NEAR(a.t, b.t, tol) << "ray " << r;
+        if (a.tri != b.tri) {
+          // a tie: Embree's triangle must pass through the same point (a shared edge, or
+          // coplanar overlapping surfaces such as a light on a ceiling)
+          ++ties;
+          const float* v = &cs.positions[9 * static_cast<size_t>(b.tri)];
+          const float3 p0 = {v[0], v[1], v[2]}, p1 = {v[3], v[4], v[5]}, p2 = {v[6], v[7], v[8]};
+          const float3 x = o + d * b.t, e1 = p1 - p0, e2 = p2 - p0, n = cross(e1, e2);
+          const float nn = dot(n, n);
+          ASSERT_LT(std::fabs(dot(x - p0, n)) / std::sqrt(nn), tol) << "ray " << r << ": Embree's triangle is elsewhere";
+          const float b1 = dot(cross(x - p0, e2), n) / nn, b2 = dot(cross(e1, x - p0), n) / nn;
+          for (float w : {b1, b2, 1.0f - b1 - b2}) ASSERT_GE(w, -1e-3f) << "ray " << r << ": outside Embree's triangle";
+        } else {
+          EXPECT_NEAR(a.b1, b.b1, 1e-3f) << "ray " << r;
+          EXPECT_NEAR(a.b2, b.b2, 1e-3f) << "ray " << r;
+        }
+        if (skip) {
+          ASSERT_LT(tri_light(cs.tris[static_cast<size_t>(b.tri)]), 0) << "a hidden emitter was hit";
+        } else {
+          ++hits;
+          emitter_hits += tri_light(cs.tris[static_cast<size_t>(b.tri)]) >= 0;
+        }
+        // occlusion: nothing strictly before the hit, something up to just past it
+        if (a.t > 1e-2f && !skip) {
+          EXPECT_EQ(bvh_traverse(&fast, o, d, 0.0f, 0.99f * a.t, 1, 0).tri >= 0,
+                    bvh_traverse(&own, o, d, 0.0f, 0.99f * a.t, 1, 0).tri >= 0)
+              << "ray " << r;
+          EXPECT_GE(bvh_traverse(&fast, o, d, 0.0f, 1.01f * a.t, 1, 0).tri, 0) << "ray " << r;
+        }
+        // clip planes: a tmin past the first hit finds what the BVH finds beyond it
+        const RfHit ca = bvh_traverse(&own, o, d, 1.001f * a.t, RF_INF, 0, skip);
+        const RfHit cb = bvh_traverse(&fast, o, d, 1.001f * a.t, RF_INF, 0, skip);
+        ASSERT_EQ(ca.tri >= 0, cb.tri >= 0) << "ray " << r << " beyond the first hit";
+        if (ca.tri >= 0) {
+          ASSERT_NEAR(ca.t, cb.t, 1e-4f * std::max(1.0f, ca.t));
+        }
+      }
+    }
+    EXPECT_GT(hits, kRays / 10) << "the rays must mostly meet the scene for the test to mean anything";
+    RecordProperty(std::string("embree_ties_") + name, ties);
+    if (std::string(name).rfind("cornell", 0) == 0) {
+      EXPECT_GT(emitter_hits, 0) << "the light must be hit sometimes";
+    }
+  }
+}
+
+// Per-block means of an image, channel-averaged: the unit the agreement tests compare.
+std::vector<double> blocks_of(const Film& f, int block) {
+  const int bx = f.width() / block, by = f.height() / block;
+  std::vector<double> b(static_cast<size_t>(bx) * by, 0.0);
+  for (int y = 0; y < by * block; ++y)
+    for (int x = 0; x < bx * block; ++x) {
+      float3 v = f.value(x, y);
+      b[static_cast<size_t>(y / block) * bx + x / block] += (v.x + v.y + v.z) / 3.0 / (block * block);
+    }
+  return b;
+}
+
+struct AgreeCase {
+  const char* scene;
+  std::vector<const char*> integrators;
+};
+void PrintTo(const AgreeCase& c, std::ostream* os) { *os << c.scene; }
+class NativeAgreement : public ::testing::TestWithParam<AgreeCase> {};
+
+// The native device's images against PoCL's for the same scene, integrator and sample count,
+// four seeds on each device (independent seeds, so the test is the parity tests' two-sample
+// chi-square on 8x8 blocks: the block variance is estimated from the spread of the runs, plus
+// a 1 % relative floor; bound: twice the 0.001 quantile). Then the same seed on both devices:
+// the same sample sequence through the same physics gives the same image, up to the rare path
+// that float differences between the compilers and ray engines send elsewhere.
+TEST_P(NativeAgreement, MatchesOpenCL) {
+  const AgreeCase& c = GetParam();
+  const Scene scene = scene_named(c.scene);
+  const bool builtin = std::string(c.scene).rfind("cornell", 0) == 0;
+  const int w = builtin ? 64 : scene.default_width, h = builtin ? 64 : scene.default_height;
+  const int kBlock = 8, kSeeds = 4, kSpp = 128;
+  for (const char* integ : c.integrators) {
+    SCOPED_TRACE(integ);
+    RenderSettings rs;
+    rs.integrator = integ;
+    rs.samples = static_cast<uint64_t>(w) * h * kSpp;
+    if (!builtin) {
+      rs.max_depth = scene.hints.max_depth;
+      rs.rr_depth = scene.hints.rr_depth;
+      rs.hide_emitters = scene.hints.hide_emitters;
+    }
+    std::vector<std::vector<double>> runs[2];
+    std::unique_ptr<Film> first[2];
+    for (int dev = 0; dev < 2; ++dev)
+      for (int s = 0; s < kSeeds; ++s) {
+        rs.seed = 100 + 10 * dev + s;
+        auto r = test::render_scene(scene, w, h, rs, dev == 0 ? test::On::OpenCL : test::On::Native);
+        runs[dev].push_back(blocks_of(*r.film, kBlock));
+        if (s == 0 && dev == 1) first[1] = std::move(r.film);
+      }
+    const size_t nb = runs[0][0].size();
+    double stat = 0;
+    for (size_t k = 0; k < nb; ++k) {
+      double m[2] = {0, 0}, v[2] = {0, 0};
+      for (int dev = 0; dev < 2; ++dev) {
+        for (auto& r : runs[dev]) m[dev] += r[k] / kSeeds;
+        for (auto& r : runs[dev]) v[dev] += (r[k] - m[dev]) * (r[k] - m[dev]) / (kSeeds - 1);
+      }
+      const double d = m[0] - m[1], ref = 0.5 * (m[0] + m[1]);
+      stat += d * d / ((v[0] + v[1]) / kSeeds + 1e-4 * ref * ref + 1e-12);
+    }
+    RecordProperty(std::string("native_chi2_") + c.scene + "_" + integ, std::to_string(stat));
+    EXPECT_LT(stat, 2.0 * test::chi2_quantile(0.001, static_cast<int>(nb))) << c.scene << " " << integ;
+
+    // Same seed (the native device's first run, seed 110) on PoCL: most pixels equal.
+    rs.seed = 110;
+    auto cl = test::render_scene(scene, w, h, rs, test::On::OpenCL);
+    int same = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        float3 a = cl.film->value(x, y), b = first[1]->value(x, y);
+        const float ma = (a.x + a.y + a.z) / 3, mb = (b.x + b.y + b.z) / 3;
+        same += std::fabs(ma - mb) <= 1e-3f * std::max(std::fabs(ma), 1e-3f);
+      }
+    EXPECT_GE(same, w * h * 9 / 10) << "same seed, same samples: " << same << " of " << w * h << " pixels equal";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Devices, NativeAgreement,
+                         ::testing::Values(AgreeCase{"cornell-box", {"pt", "lt", "ibpt"}},
+                                           AgreeCase{"cornell-glass", {"pt", "lt", "ibpt"}},
+                                           AgreeCase{"meshes", {"pt", "lt", "ibpt"}},
+                                           AgreeCase{"textured", {"pt", "lt", "ibpt"}},
+                                           AgreeCase{"envlit", {"pt", "lt", "ibpt"}},
+                                           AgreeCase{"spot", {"pt", "lt", "ibpt"}},
+                                           AgreeCase{"real/clipped", {"pt", "lt", "ibpt"}}),
+                         [](const ::testing::TestParamInfo<AgreeCase>& i) {
+                           std::string n = i.param.scene;
+                           for (char& ch : n)
+                             if (ch == '/' || ch == '-') ch = '_';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace rf
