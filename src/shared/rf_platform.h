@@ -16,6 +16,7 @@
 /* ---------------------------------------------------------------- OpenCL C side */
 #define RF_DEVICE 1
 #define RF_FN static inline
+#define RF_FN_HOT static inline
 /* a function kept out of line in kernels (a rarely taken, long path that would crowd the hot
    one); inline on the host */
 #define RF_NOINLINE static __attribute__((noinline))
@@ -45,6 +46,9 @@ RF_FN float4 f3_to_f4(float3 v, float w) { return (float4)(v.x, v.y, v.z, w); }
 
 #define RF_DEVICE 0
 #define RF_FN static inline
+/* A small function on a hot path that the host compiler must inline (so that its latency
+   chain overlaps the caller's work); OpenCL compilers inline everything anyway. */
+#define RF_FN_HOT static inline __attribute__((always_inline))
 #define RF_NOINLINE static inline
 #define RF_GLOBAL
 #define RF_CONSTANT

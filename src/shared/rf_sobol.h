@@ -63,13 +63,32 @@ RF_FN uint owen_scramble_reversed(uint x_rev, uint seed) {
 RF_FN uint sobol_bits(uint i, uint dim) { return reverse_bits_u32(sobol_bits_reversed(i, dim)); }
 
 RF_FN uint sobol_seed(uint seed, uint dim, uint index_hi) { return hash_combine(hash_combine(seed, dim), index_hi); }
+#if !RF_DEVICE
+/* Host: the scramble seeds of every table dimension for one render seed and the first block
+   of 2^32 indices, computed once per render (rf_sobol_prepare_seeds, called by the native
+   device before its passes, never while they run) instead of twice per sample value. A
+   query for another seed or index block computes its seed as the devices do. */
+typedef struct {
+  uint seed;
+  int valid;
+  uint dims[RF_SOBOL_DIMS];
+} RfSobolSeeds;
+extern RfSobolSeeds rf_sobol_seeds;
+void rf_sobol_prepare_seeds(uint seed);
+#endif
 
 /* The sample of index `index` in dimension `dim`, in [0,1). */
-RF_FN float sobol_sample(rf_u64 index, uint dim, uint seed) {
+RF_FN_HOT float sobol_sample(rf_u64 index, uint dim, uint seed) {
   uint lo = (uint)(index & 0xFFFFFFFFu);
   uint hi = (uint)(index >> 32);
   if (dim < RF_SOBOL_DIMS) {
-    return u32_to_unit_float(owen_scramble_reversed(sobol_bits_reversed(lo, dim), sobol_seed(seed, dim, hi)));
+#if RF_DEVICE
+    const uint scramble = sobol_seed(seed, dim, hi);
+#else
+    const uint scramble = rf_sobol_seeds.valid && seed == rf_sobol_seeds.seed && hi == 0u ? rf_sobol_seeds.dims[dim]
+                                                                                         : sobol_seed(seed, dim, hi);
+#endif
+    return u32_to_unit_float(owen_scramble_reversed(sobol_bits_reversed(lo, dim), scramble));
   }
   return u32_to_unit_float(hash_combine(hash_combine(hash_combine(seed, dim), lo), hi));
 }
@@ -88,8 +107,8 @@ RF_FN RfSampler sampler_make(rf_u64 index, uint seed, uint first_dim) {
   s.seed = seed;
   return s;
 }
-RF_FN float sampler_get(RfSampler* s, uint dim) { return sobol_sample(s->index, dim, s->seed); }
-RF_FN float sampler_next(RfSampler* s) {
+RF_FN_HOT float sampler_get(RfSampler* s, uint dim) { return sobol_sample(s->index, dim, s->seed); }
+RF_FN_HOT float sampler_next(RfSampler* s) {
   float v = sobol_sample(s->index, s->dim, s->seed);
   s->dim += 1u;
   return v;
