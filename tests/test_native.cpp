@@ -105,6 +105,47 @@ TEST(Native, EmbreeHitsMatchTheBvh) {
   }
 }
 
+// compile_scene(own_bvh = false), what the CLI compiles for the native device: one leaf over
+// the triangles in input order. Its traversal still answers as Embree does, and a native
+// render of it is the render of the fully built scene (same samples; only the triangle
+// order, so float ties, differ).
+TEST(Native, SceneWithoutOwnBvhRendersTheSame) {
+  const Scene scene = builtin_scene("cornell-teapot");
+  const CompiledScene flat = compile_scene(scene, false), full = compile_scene(scene);
+  ASSERT_EQ(flat.nodes.size(), 1u);
+  ASSERT_EQ(flat.tris.size(), full.tris.size());
+  EmbreeScene embree(flat);
+  RfSceneView own = host_view(flat), fast = own;
+  fast.engine = embree.engine();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int r = 0; r < 2000; ++r) {
+    const float3 o = {0.8f * u(rng), 1.0f + 0.8f * u(rng), 0.8f * u(rng)};
+    const float3 d = f3_normalize(float3{u(rng), u(rng), u(rng)});
+    const RfHit a = bvh_traverse(&own, o, d, 0.0f, RF_INF, 0, 0), b = bvh_traverse(&fast, o, d, 0.0f, RF_INF, 0, 0);
+    ASSERT_EQ(a.tri >= 0, b.tri >= 0) << "ray " << r;
+    if (a.tri >= 0) {
+      ASSERT_NEAR(a.t, b.t, 1e-4f * std::max(1.0f, a.t)) << "ray " << r;
+    }
+  }
+  const int w = 48, h = 48;
+  RenderSettings rs;
+  rs.samples = static_cast<uint64_t>(w) * h * 16;
+  rs.quiet = true;
+  const RfCamera cam = make_camera(scene.camera, w, h, scene.filter);
+  Film a(w, h), b(w, h);
+  render(test::backend(test::On::Native), flat, cam, rs, a);
+  render(test::backend(test::On::Native), full, cam, rs, b);
+  int same = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float3 p = a.value(x, y), q = b.value(x, y);
+      same += std::fabs((p.x + p.y + p.z) - (q.x + q.y + q.z)) <= 1e-3f * std::max(std::fabs(p.x + p.y + p.z), 1e-3f);
+    }
+  EXPECT_GE(same, w * h * 9 / 10) << same << " of " << w * h << " pixels equal";
+  EXPECT_GT(test::mean_value(a), 0.01);
+}
+
 // Per-block means of an image, channel-averaged: the unit the agreement tests compare.
 std::vector<double> blocks_of(const Film& f, int block) {
   const int bx = f.width() / block, by = f.height() / block;

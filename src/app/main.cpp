@@ -12,6 +12,7 @@
 
 #include "app/summary.h"
 #include "device/backend.h"
+#include "device/native_backend.h"
 #include "film/output.h"
 #include "render/integrator.h"
 #include "render/render.h"
@@ -198,13 +199,16 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
 
   if (sub.count("--threads") && (a.threads < 1 || a.threads > 4096))
     throw std::invalid_argument("--threads must be between 1 and 4096");
-  auto devices = rf::list_all_devices();
+  // --device cpu needs no OpenCL: enumerating the platforms loads their compilers (about 1 s
+  // for PoCL here), which a native render does not pay.
+  auto devices = a.device == "cpu" || a.device == "native" ? std::vector<rf::DeviceDesc>{rf::describe_native_device()}
+                                                           : rf::list_all_devices();
   rf::DeviceDesc desc = rf::select_device_desc(devices, a.device);
   if (sub.count("--threads") && desc.kind != "native")
     throw std::invalid_argument("--threads applies to the native CPU device (--device cpu), not to " + desc.name);
   if (desc.kind == "native" && sub.count("--transfer"))
     throw std::invalid_argument("--transfer applies to OpenCL devices: the native device writes records in host memory");
-  rf::CompiledScene cs = rf::compile_scene(scene);
+  rf::CompiledScene cs = rf::compile_scene(scene, !desc.own_ray_engine);
   RfCamera cam = rf::make_camera(scene.camera, r.w, r.h, scene.filter);
   rf::Film film(r.w, r.h, !a.no_huge_pages);
   std::unique_ptr<rf::Backend> dev = rf::open_backend(desc, a.threads);

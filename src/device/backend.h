@@ -38,6 +38,7 @@ struct DeviceDesc {
   bool is_gpu = false;
   std::string details;        // one line: version, driver, instruction set, ...
   int opencl_index = -1;      // for kind "opencl": the index among OpenCL devices
+  bool own_ray_engine = false; // traces without rayfilm's BVH (compile_scene's own_bvh false)
 };
 
 // What one render asks of a device, fixed before its first pass.

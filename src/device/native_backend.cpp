@@ -312,6 +312,7 @@ DeviceDesc describe_native_device(int threads) {
   const int n = threads > 0 ? threads : hardware_threads();
   d.name = "cpu: " + cpu_model();
   d.platform = "rayfilm native";
+  d.own_ray_engine = true;
   d.type = "CPU";
   d.compute_units = static_cast<unsigned>(n);
   long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);

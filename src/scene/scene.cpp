@@ -175,7 +175,7 @@ size_t CompiledScene::device_bytes() const {
          textures.size() * sizeof(RfTexture) + data.size() * sizeof(float);
 }
 
-CompiledScene compile_scene(const Scene& scene) {
+CompiledScene compile_scene(const Scene& scene, bool own_bvh) {
   if (scene.materials.empty()) throw std::invalid_argument("scene '" + scene.name + "' has no materials");
   std::vector<float> verts;     // 9 floats per triangle
   std::vector<float> vnormals;  // 9 floats per triangle (zero: flat)
@@ -218,7 +218,23 @@ CompiledScene compile_scene(const Scene& scene) {
   }
   if (tri_mesh.empty()) throw std::invalid_argument("scene '" + scene.name + "' has no triangles with area");
 
-  BvhBuildResult bvh = build_bvh(verts);
+  BvhBuildResult bvh;
+  if (own_bvh) {
+    bvh = build_bvh(verts);
+  } else {
+    RfBvhNode leaf{};
+    for (int k = 0; k < 3; ++k) leaf.bmin[k] = INFINITY, leaf.bmax[k] = -INFINITY;
+    for (size_t i = 0; i < verts.size(); ++i) {
+      leaf.bmin[i % 3] = std::min(leaf.bmin[i % 3], verts[i]);
+      leaf.bmax[i % 3] = std::max(leaf.bmax[i % 3], verts[i]);
+    }
+    bvh.order.resize(verts.size() / 9);
+    for (size_t i = 0; i < bvh.order.size(); ++i) bvh.order[i] = static_cast<int>(i);
+    leaf.offset = 0;
+    leaf.count = static_cast<int>(bvh.order.size());
+    bvh.nodes = {leaf};
+    bvh.depth = 1;
+  }
   CompiledScene cs;
   cs.nodes = std::move(bvh.nodes);
   cs.bvh_depth = bvh.depth;

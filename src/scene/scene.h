@@ -142,7 +142,10 @@ struct CompiledScene {
 
 // Flattens meshes, validates, builds the BVH (binned SAH) and the emitter table.
 // Throws std::invalid_argument for an unusable scene (no triangles, bad indices).
-CompiledScene compile_scene(const Scene& scene);
+// own_bvh false: for a device with its own ray engine (the native device's Embree), the BVH
+// is one leaf over every triangle in input order (correct, slow to traverse; nothing else
+// changes), which spares the SAH build of large meshes.
+CompiledScene compile_scene(const Scene& scene, bool own_bvh = true);
 
 // The device camera for an image of width x height with the film's reconstruction filter.
 RfCamera make_camera(const CameraDesc& desc, int width, int height, const FilterDesc& filter = FilterDesc{});
