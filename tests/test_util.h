@@ -22,7 +22,8 @@ namespace rf::test {
 inline DeviceContext& device() {
   static std::unique_ptr<DeviceContext> ctx = [] {
     auto devs = list_devices();
-    return std::make_unique<DeviceContext>(select_device(devs, ""));
+    auto gpu = std::find_if(devs.begin(), devs.end(), [](const DeviceInfo& d) { return d.is_gpu; });
+    return std::make_unique<DeviceContext>(gpu != devs.end() ? *gpu : devs.front());
   }();
   return *ctx;
 }

@@ -104,6 +104,14 @@ class Backend {
 // The most staging memory the ring may use (the paper's 8-16 MB).
 constexpr size_t kMaxStagingBytes = size_t{16} << 20;
 
+// The largest power of two not above v (at least 1, at most 2^31): batch sizes keep Sobol's
+// strata whole.
+inline uint32_t pow2_floor(uint64_t v) {
+  uint32_t p = 1;
+  while (static_cast<uint64_t>(p) * 2 <= v && p < (1u << 31)) p *= 2;
+  return p;
+}
+
 // Every device of this machine: the native CPU device first, then the OpenCL devices (none
 // where no OpenCL platform is installed).
 std::vector<DeviceDesc> list_all_devices();

@@ -73,30 +73,6 @@ std::vector<DeviceInfo> list_devices() {
   return out;
 }
 
-static std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
-
-DeviceInfo select_device(const std::vector<DeviceInfo>& devices, const std::string& spec) {
-  if (spec.empty()) {
-    for (const auto& d : devices)
-      if (d.is_gpu) return d;
-    return devices.front();
-  }
-  if (std::all_of(spec.begin(), spec.end(), [](unsigned char c) { return std::isdigit(c); })) {
-    size_t i = std::stoul(spec);
-    if (i < devices.size()) return devices[i];
-    throw std::invalid_argument("--device " + spec + ": no device with that index (" + std::to_string(devices.size()) +
-                                " found; see `rayfilm devices`)");
-  }
-  for (const auto& d : devices)
-    if (lower(d.name).find(lower(spec)) != std::string::npos ||
-        lower(d.platform_name).find(lower(spec)) != std::string::npos)
-      return d;
-  throw std::invalid_argument("--device " + spec + ": no device name matches (see `rayfilm devices`)");
-}
-
 double event_seconds(cl_event e) {
   cl_ulong t0 = 0, t1 = 0;
   if (clGetEventProfilingInfo(e, CL_PROFILING_COMMAND_START, sizeof(t0), &t0, nullptr) != CL_SUCCESS) return 0.0;

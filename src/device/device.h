@@ -32,9 +32,6 @@ class NoOpenCLError : public std::runtime_error {
 };
 
 std::vector<DeviceInfo> list_devices();
-// `spec` empty: the first GPU, else the first device. Otherwise an index into the list or a
-// case-insensitive substring of the device name. Throws std::invalid_argument naming --device.
-DeviceInfo select_device(const std::vector<DeviceInfo>& devices, const std::string& spec);
 
 // RAII holders for OpenCL objects.
 template <typename T, cl_int (*Release)(T)>

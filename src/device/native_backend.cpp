@@ -91,10 +91,7 @@ class NativeBackend final : public Backend {
     // 32768 samples per thread, as for a CPU OpenCL device, within the staging limit
     const uint64_t max_by_staging = kMaxStagingBytes / (sizeof(float4) * static_cast<uint64_t>(std::max(1, slots)));
     uint64_t want = static_cast<uint64_t>(m_queue.threads()) * 32768;
-    want = std::clamp<uint64_t>(want, 16384, max_by_staging);
-    uint32_t p = 1;
-    while (static_cast<uint64_t>(p) * 2 <= want) p *= 2;
-    return p;
+    return pow2_floor(std::clamp<uint64_t>(want, 16384, max_by_staging));
   }
 
   void begin(const CompiledScene& scene, const RfCamera& camera, const PassSetup& setup) override {

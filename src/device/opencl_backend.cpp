@@ -12,12 +12,6 @@
 namespace rf {
 namespace {
 
-uint32_t pow2_floor(uint64_t v) {
-  uint32_t p = 1;
-  while (static_cast<uint64_t>(p) * 2 <= v && p < (1u << 31)) p *= 2;
-  return p;
-}
-
 void wait_event(Event& e) {
   if (!e) return;
   cl_event h = e.get();

@@ -2,16 +2,11 @@
 
 #include <algorithm>
 
+#include "device/backend.h"
 #include "device/program.h"
 
 namespace rf {
 namespace {
-
-uint32_t pow2_floor(uint64_t v) {
-  uint32_t p = 1;
-  while (static_cast<uint64_t>(p) * 2 <= v && p < (1u << 31)) p *= 2;
-  return p;
-}
 
 int ceil_log2(int v) {
   int m = 0;
