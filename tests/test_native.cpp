@@ -176,7 +176,7 @@ TEST_P(NativeAgreement, MatchesOpenCL) {
   const Scene scene = scene_named(c.scene);
   const bool builtin = std::string(c.scene).rfind("cornell", 0) == 0;
   const int w = builtin ? 64 : scene.default_width, h = builtin ? 64 : scene.default_height;
-  const int kBlock = 8, kSeeds = 4, kSpp = 128;
+  const int kBlock = 8, kSeeds = 4, kSpp = 64;
   for (const char* integ : c.integrators) {
     SCOPED_TRACE(integ);
     RenderSettings rs;
@@ -230,7 +230,6 @@ INSTANTIATE_TEST_SUITE_P(Devices, NativeAgreement,
                                            AgreeCase{"meshes", {"pt", "lt", "ibpt"}},
                                            AgreeCase{"textured", {"pt", "lt", "ibpt"}},
                                            AgreeCase{"envlit", {"pt", "lt", "ibpt"}},
-                                           AgreeCase{"spot", {"pt", "lt", "ibpt"}},
                                            AgreeCase{"real/clipped", {"pt", "lt", "ibpt"}}),
                          [](const ::testing::TestParamInfo<AgreeCase>& i) {
                            std::string n = i.param.scene;

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -109,7 +110,8 @@ namespace rf {
 EmbreeScene::EmbreeScene(const CompiledScene& cs) {
   auto t0 = std::chrono::steady_clock::now();
   auto engine = std::make_unique<RfRayEngine>();
-  engine->device = rtcNewDevice(nullptr);
+  // RAYFILM_EMBREE_CONFIG: Embree's own configuration string (e.g. "verbose=1", "isa=avx2")
+  engine->device = rtcNewDevice(std::getenv("RAYFILM_EMBREE_CONFIG"));
   if (!engine->device) throw DeviceError("Embree: could not create a device: " + embree_error_text(rtcGetDeviceError(nullptr)));
   RTCDevice dev = engine->device;
   engine->scene = rtcNewScene(dev);
@@ -153,5 +155,7 @@ EmbreeScene::EmbreeScene(const CompiledScene& cs) {
 }
 
 EmbreeScene::~EmbreeScene() { delete m_engine; }
+
+RTCScene EmbreeScene::rtc_scene() const { return m_engine->scene; }
 
 }  // namespace rf

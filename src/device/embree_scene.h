@@ -7,6 +7,8 @@
 
 #include "scene/scene.h"
 
+struct RTCSceneTy;  // Embree's scene handle (RTCScene)
+
 namespace rf {
 
 class EmbreeScene {
@@ -19,6 +21,9 @@ class EmbreeScene {
 
   // What RfSceneView.engine points to.
   const struct RfRayEngine* engine() const { return m_engine; }
+  // The Embree scene itself (benchmarks of Embree's packet queries); geometry 1 holds the
+  // emitters.
+  ::RTCSceneTy* rtc_scene() const;
   double build_seconds() const { return m_build_seconds; }
   // Host memory of the vertex and index buffers and of the triangle maps (Embree's own BVH
   // memory is not reported by its API).

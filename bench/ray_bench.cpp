@@ -1,0 +1,139 @@
+// ray_bench: what Embree's packet queries would buy the native device (docs/devices.md,
+// "Where the time goes"). The same rays traced one at a time through rf_engine_query (what the
+// native device does) and as 8-wide packets (rtcIntersect8 / rtcOccluded8), for three kinds of
+// rays of a path tracer in Morton order: camera rays, shadow rays from the first hits to the
+// light, and diffuse bounce rays from the first hits.
+#include <benchmark/benchmark.h>
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "device/embree_scene.h"
+#include "scene/builtin.h"
+#include "scene/scene.h"
+#include "shared/rf_bvh.h"
+#include "shared/rf_camera.h"
+#include "shared/rf_morton.h"
+
+namespace {
+
+struct Rays {
+  std::vector<float3> o, d;
+  std::vector<float> tmax;
+};
+
+struct Setup {
+  rf::CompiledScene cs;
+  std::unique_ptr<rf::EmbreeScene> embree;
+  RfSceneView view{};
+  Rays camera, shadow, bounce;
+};
+
+Setup& setup() {
+  static Setup s = [] {
+    Setup st;
+    rf::Scene scene = rf::builtin_scene("cornell-teapot");
+    st.cs = rf::compile_scene(scene, false);
+    st.embree = std::make_unique<rf::EmbreeScene>(st.cs);
+    st.view = rf::host_view(st.cs);
+    st.view.engine = st.embree->engine();
+    const int w = 256, h = 256;
+    RfCamera cam = rf::make_camera(scene.camera, w, h);
+    std::vector<std::pair<uint32_t, uint32_t>> px;  // Morton order of the pixels
+    for (uint32_t y = 0; y < h; ++y)
+      for (uint32_t x = 0; x < w; ++x) px.push_back({morton_encode(x, y), y * w + x});
+    std::sort(px.begin(), px.end());
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    float3 light = {0, 0, 0};  // the centroid of the emitting triangles' vertices
+    int nl = 0;
+    for (size_t t = 0; t < st.cs.tris.size(); ++t)
+      if (tri_light(st.cs.tris[t]) >= 0)
+        for (int k = 0; k < 3; ++k, ++nl)
+          light = light + float3{st.cs.positions[9 * t + 3 * k], st.cs.positions[9 * t + 3 * k + 1],
+                                 st.cs.positions[9 * t + 3 * k + 2]};
+    light = light * (1.0f / std::max(nl, 1));
+    for (auto [key, i] : px) {
+      const float fx = (i % w + u(rng)) / w, fy = (i / w + u(rng)) / h;
+      float3 lens = camera_lens_point(cam, 0.5f, 0.5f);
+      float3 d = camera_ray_direction(cam, fx * w, fy * h, lens);
+      st.camera.o.push_back(lens), st.camera.d.push_back(d), st.camera.tmax.push_back(RF_INF);
+      RfHit hit = bvh_traverse(&st.view, lens, d, 0.0f, RF_INF, 0, 0);
+      if (hit.tri < 0) continue;
+      float3 p = lens + d * (0.999f * hit.t);
+      float3 to = light - p;
+      float len = std::sqrt(dot(to, to));
+      st.shadow.o.push_back(p), st.shadow.d.push_back(to * (1.0f / len)), st.shadow.tmax.push_back(0.999f * len);
+      float z = 1 - 2 * u(rng), phi = 6.2831853f * u(rng), r = std::sqrt(std::max(0.0f, 1 - z * z));
+      st.bounce.o.push_back(p), st.bounce.d.push_back({r * std::cos(phi), r * std::sin(phi), z});
+      st.bounce.tmax.push_back(RF_INF);
+    }
+    return st;
+  }();
+  return s;
+}
+
+const Rays& rays_of(int kind) {
+  Setup& s = setup();
+  return kind == 0 ? s.camera : kind == 1 ? s.shadow : s.bounce;
+}
+const char* kind_name(int kind) { return kind == 0 ? "camera" : kind == 1 ? "shadow" : "bounce"; }
+
+void BM_Single(benchmark::State& state) {
+  const int kind = static_cast<int>(state.range(0));
+  const Rays& r = rays_of(kind);
+  const RfSceneView& v = setup().view;
+  const int any = kind == 1;
+  for (auto _ : state) {
+    int hits = 0;
+    for (size_t i = 0; i < r.o.size(); ++i) hits += bvh_traverse(&v, r.o[i], r.d[i], 0.0f, r.tmax[i], any, 0).tri >= 0;
+    benchmark::DoNotOptimize(hits);
+  }
+  state.SetLabel(kind_name(kind));
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * r.o.size()));
+}
+
+void BM_Packet8(benchmark::State& state) {
+  const int kind = static_cast<int>(state.range(0));
+  const Rays& r = rays_of(kind);
+  RTCScene scene = setup().embree->rtc_scene();
+  for (auto _ : state) {
+    int hits = 0;
+    for (size_t i = 0; i < r.o.size(); i += 8) {
+      alignas(32) int valid[8];
+      alignas(32) RTCRayHit8 rh;
+      for (int k = 0; k < 8; ++k) {
+        const size_t j = std::min(i + k, r.o.size() - 1);
+        valid[k] = i + k < r.o.size() ? -1 : 0;
+        rh.ray.org_x[k] = r.o[j].x, rh.ray.org_y[k] = r.o[j].y, rh.ray.org_z[k] = r.o[j].z;
+        rh.ray.dir_x[k] = r.d[j].x, rh.ray.dir_y[k] = r.d[j].y, rh.ray.dir_z[k] = r.d[j].z;
+        rh.ray.tnear[k] = 0.0f, rh.ray.tfar[k] = r.tmax[j], rh.ray.time[k] = 0.0f;
+        rh.ray.mask[k] = 0xFFFFFFFFu, rh.ray.id[k] = 0, rh.ray.flags[k] = 0;
+        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      }
+      RTCIntersectContext ctx;
+      rtcInitIntersectContext(&ctx);
+      if (kind == 1) {
+        rtcOccluded8(valid, scene, &ctx, &rh.ray);
+        for (int k = 0; k < 8; ++k) hits += valid[k] && rh.ray.tfar[k] < 0.0f;
+      } else {
+        rtcIntersect8(valid, scene, &ctx, &rh);
+        for (int k = 0; k < 8; ++k) hits += valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+      }
+    }
+    benchmark::DoNotOptimize(hits);
+  }
+  state.SetLabel(kind_name(kind));
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * r.o.size()));
+}
+
+}  // namespace
+
+BENCHMARK(BM_Single)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Packet8)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
