@@ -115,7 +115,9 @@ EmbreeScene::EmbreeScene(const CompiledScene& cs) {
   if (!engine->device) throw DeviceError("Embree: could not create a device: " + embree_error_text(rtcGetDeviceError(nullptr)));
   RTCDevice dev = engine->device;
   engine->scene = rtcNewScene(dev);
-  rtcSetSceneBuildQuality(engine->scene, RTC_BUILD_QUALITY_HIGH);
+  // Medium quality: 2.7x faster to build than high on a 1M-triangle mesh, rays as fast within
+  // the noise (docs/devices.md).
+  rtcSetSceneBuildQuality(engine->scene, RTC_BUILD_QUALITY_MEDIUM);
   rtcSetSceneFlags(engine->scene, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   check(dev, "rtcNewScene");
   const size_t n = cs.tris.size();
