@@ -268,12 +268,11 @@ class NativeBackend final : public Backend {
       const float4 r = s.records[j];
       const uint bits = record_bits(r);
       if (bits == RF_RECORD_EMPTY_BITS) continue;
-      const uint x = record_pixel_x(bits), y = record_pixel_y(bits);
-      if (x >= static_cast<uint>(w) || y >= static_cast<uint>(h) || !std::isfinite(r.x) || !std::isfinite(r.y) ||
-          !std::isfinite(r.z)) {
+      if (!record_addable(r, w, h)) {
         m_rejected.fetch_add(1, std::memory_order_relaxed);
         continue;
       }
+      const uint x = record_pixel_x(bits), y = record_pixel_y(bits);
       float* px = &m_image[4 * (static_cast<size_t>(y) * w + x)];
       std::atomic_ref<float>(px[0]).fetch_add(r.x, std::memory_order_relaxed);
       std::atomic_ref<float>(px[1]).fetch_add(r.y, std::memory_order_relaxed);

@@ -18,13 +18,13 @@ __kernel void film_device_add(__global const float4* records, uint count, int wi
   uint j = get_global_id(0);
   if (j >= count) return;
   float4 r = records[j];
-  uint bits = as_uint(r.w);
+  uint bits = record_bits(r);
   if (bits == RF_RECORD_EMPTY_BITS) return;
-  uint x = record_pixel_x(bits), y = record_pixel_y(bits);
-  if (x >= (uint)width || y >= (uint)height || !isfinite(r.x) || !isfinite(r.y) || !isfinite(r.z)) {
+  if (!record_addable(r, width, height)) {
     atomic_inc(rejected);
     return;
   }
+  uint x = record_pixel_x(bits), y = record_pixel_y(bits);
   __global float* px = image + 4 * ((ulong)y * (ulong)width + x);
   atomic_add_float(px + 0, r.x);
   atomic_add_float(px + 1, r.y);

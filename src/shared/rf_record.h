@@ -21,5 +21,12 @@ RF_FN float4 record_make(float3 rgb, uint x, uint y) {
 }
 RF_FN float4 record_empty(void) { return make_float4(0.0f, 0.0f, 0.0f, as_float(RF_RECORD_EMPTY_BITS)); }
 RF_FN uint record_bits(float4 r) { return as_uint(r.w); }
+/* A non-empty record that a device film may add: its pixel inside a width x height image and
+   its color finite (the host film counts the two failures apart, film/film.cpp). */
+RF_FN int record_addable(float4 r, int width, int height) {
+  uint bits = record_bits(r);
+  return record_pixel_x(bits) < (uint)width && record_pixel_y(bits) < (uint)height && isfinite_f(r.x) &&
+         isfinite_f(r.y) && isfinite_f(r.z);
+}
 
 #endif
