@@ -51,7 +51,7 @@ add_library(rayfilm_core STATIC
   src/device/opencl_sort.cpp
   src/device/native_backend.cpp
   src/device/embree_scene.cpp
-  src/device/work_queue.cpp
+  src/util/work_queue.cpp
   src/shared/rf_sobol_host.cpp
   src/scene/scene.cpp
   src/scene/bvh.cpp
@@ -70,6 +70,10 @@ add_library(rayfilm_core STATIC
   src/scene/mitsuba/shapes.cpp
   src/scene/mitsuba/sensors.cpp
   src/film/film.cpp
+  src/film/scatter.cpp
+  src/film/disk_film.cpp
+  src/film/placement.cpp
+  src/app/bench_film.cpp
   src/film/output.cpp
   src/render/integrator.cpp
   src/render/record_pipeline.cpp

@@ -31,7 +31,7 @@ void BM_Contribute(benchmark::State& st) {
   const int side = static_cast<int>(st.range(0));
   const bool huge = st.range(1) != 0, morton = st.range(2) != 0;
   const size_t n = size_t{1} << 20;
-  rf::Film film(side, side, huge);
+  rf::MemoryFilm film(side, side, huge);
   auto recs = make_records(side, side, n, morton);
   film.contribute(recs.data(), recs.size());  // touch the pages once, outside the timing
   for (auto _ : st) benchmark::DoNotOptimize(film.contribute(recs.data(), recs.size()));

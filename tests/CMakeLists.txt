@@ -6,6 +6,7 @@ add_executable(rayfilm_tests
   test_geometry.cpp
   test_bsdf.cpp
   test_film.cpp
+  test_film_store.cpp
   test_device.cpp
   test_render.cpp
   test_native.cpp
@@ -32,6 +33,8 @@ target_include_directories(sobol_dump PRIVATE ${CMAKE_SOURCE_DIR}/src)
 add_test(NAME Sobol.EqualsScipyJoeKuo COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_sobol_scipy.py $<TARGET_FILE:sobol_dump>)
 add_test(NAME Cli.BadInputAndOutputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rayfilm>)
 set_tests_properties(Cli.BadInputAndOutputs PROPERTIES TIMEOUT 600 LABELS slow)
+add_test(NAME Cli.FullDiskDuringAnOutOfCoreRender COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh $<TARGET_FILE:rayfilm>)
+set_tests_properties(Cli.FullDiskDuringAnOutOfCoreRender PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS quick)
 set_tests_properties(Sobol.EqualsScipyJoeKuo PROPERTIES LABELS quick)
 
 # Writes the teapot mesh of the teapot parity scene (scripts/render_mitsuba_refs.py).

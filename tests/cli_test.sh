@@ -123,5 +123,42 @@ s1=$("$RF" render --scene cornell-box --res 512x512 --samples 1000000 --max-dept
 s2=$("$RF" render --scene cornell-box --res 16384x16384 --samples 1000000 --max-depth 1 --no-output -q | grep "device memory")
 if [ -n "$s1" ] && [ "$s1" = "$s2" ]; then ok; else bad "staging memory differs: '$s1' vs '$s2'"; fi
 
+
+# Out of core: a film larger than --film-memory renders from bands on disk, to the same image
+# as in memory (bitwise: the same additions in the same order), in less memory than the film,
+# and leaves nothing in --film-dir.
+OOC="render --scene cornell-box --integrator lt --res 8192x4096 --samples 300000 -q"
+mkdir -p "$T/films" "$T/ooc"
+"$RF" $OOC -o "$T/ooc/mem.pfm" >"$T/stdout_mem" 2>"$T/stderr"
+"$RF" $OOC --film-memory 4M --film-dir "$T/films" -o "$T/ooc/disk.pfm" >"$T/stdout_ooc" 2>>"$T/stderr"
+if [ -s "$T/ooc/mem.pfm" ] && cmp -s "$T/ooc/mem.pfm" "$T/ooc/disk.pfm"; then ok; else bad "out-of-core image differs: $(cat "$T/stderr")"; fi
+rm -f "$T/ooc/mem.pfm" "$T/ooc/disk.pfm"
+peak() { sed -n 's/.*peak resident \([0-9]*\) MiB.*/\1/p' "$1"; }
+if grep -q "film  *out of core" "$T/stdout_ooc" && grep -q "film  *in memory" "$T/stdout_mem" \
+   && grep -q "MiB on disk at most" "$T/stdout_ooc" \
+   && [ "$(peak "$T/stdout_ooc")" -lt 512 ] && [ "$(peak "$T/stdout_mem")" -gt 512 ]; then ok
+else bad "out-of-core memory: in memory $(peak "$T/stdout_mem") MiB, out of core $(peak "$T/stdout_ooc") MiB for a 512 MiB film"; fi
+if [ -z "$(ls -A "$T/films")" ]; then ok; else bad "band files left: $(ls -A "$T/films")"; fi
+# A film that fits nowhere is refused before rendering, with what it needs and what there is.
+if [ -d /dev/shm ] && [ "$(stat -f -c %T /dev/shm)" = tmpfs ]; then
+  expect_error "out-of-core film on a tmpfs" render --scene cornell-box --res 8192x8192 --spp 1 --film-memory 16M --film-dir /dev/shm -o "$T/out/a.exr"
+  if grep -q "needs 1.00 GiB in memory, more than the 16.0 MiB it may use (--film-memory).*tmpfs" "$T/stderr"; then ok; else bad "placement message: $(cat "$T/stderr")"; fi
+fi
+expect_error "--film-memory garbage" $R --film-memory lots -o "$T/out/a.exr"
+expect_error "--film-dir missing" render --scene cornell-box --res 4096x4096 --spp 1 --film-memory 16M --film-dir "$T/nowhere" -o "$T/out/a.exr"
+expect_error "--film-memory too small for a row" render --scene cornell-box --res 65535x64 --spp 1 --film-memory 64K --film-dir "$T/films" -o "$T/out/a.exr"
+expect_error "--exr-compression unknown" $R --exr-compression lzma -o "$T/out/a.exr"
+expect_error "--exr-half with a png" $R --exr-half -o "$T/out/a.png"
+# A write that fails mid-render (a file-size limit stands in for a full disk; full_disk_test.sh
+# fills a real one) stops with one line and leaves neither band files nor an image.
+rm -rf "$T/out" && mkdir -p "$T/out"
+( ulimit -f 4; exec "$RF" $OOC --film-memory 4M --film-dir "$T/films" -o "$T/out/a.exr" ) >"$T/stdout" 2>"$T/stderr"
+rc=$?
+if [ "$rc" -ne 0 ] && [ "$rc" -le 125 ] && [ "$(wc -l <"$T/stderr")" -eq 1 ] && grep -q "^rayfilm: error: out-of-core film in $T/films: writing records failed" "$T/stderr" \
+   && [ -z "$(ls -A "$T/out" "$T/films" | grep -v ':$')" ]; then ok
+else bad "failed band write: rc $rc, $(cat "$T/stderr"), left: $(ls -A "$T/out" "$T/films")"; fi
+# EXR options: half and another compression are what the file says.
+if "$RF" $R --exr-half --exr-compression piz -o "$T/good/h.exr" >/dev/null 2>&1 && [ -s "$T/good/h.exr" ]; then ok; else bad "--exr-half --exr-compression piz"; fi
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -17,7 +17,7 @@
 #include "shared/rf_record.h"
 
 TEST(Film, ScatterGivesExactSums) {
-  rf::Film f(7, 5);
+  rf::MemoryFilm f(7, 5);
   std::vector<float4> recs = {
       record_make(make_float3(1, 2, 3), 0, 0),
       record_make(make_float3(0.5f, 0.25f, 0.125f), 6, 4),
@@ -38,7 +38,7 @@ TEST(Film, ScatterGivesExactSums) {
 }
 
 TEST(Film, RejectsAndCountsBadRecords) {
-  rf::Film f(16, 8);
+  rf::MemoryFilm f(16, 8);
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
   std::vector<float4> recs = {
       record_make(make_float3(1, 1, 1), 16, 0),     // x == W
@@ -64,7 +64,7 @@ TEST(Film, RejectsAndCountsBadRecords) {
 }
 
 TEST(Film, MergeIsAddition) {
-  rf::Film a(4, 4), b(4, 4);
+  rf::MemoryFilm a(4, 4), b(4, 4);
   float4 r1 = record_make(make_float3(1, 2, 3), 1, 2), r2 = record_make(make_float3(10, 20, 30), 1, 2);
   a.contribute(&r1, 1);
   b.contribute(&r2, 1);
@@ -77,7 +77,7 @@ TEST(Film, MergeIsAddition) {
 
 TEST(Film, LargestFilmAllocatesLazily) {
   // 65535^2 x 16 bytes = 64 GiB of address space, never touched: only what records reach.
-  rf::Film f(65535, 65535);
+  rf::MemoryFilm f(65535, 65535);
   float4 r = record_make(make_float3(1, 1, 1), 65534, 65534);
   EXPECT_EQ(f.contribute(&r, 1).added, 1u);
   EXPECT_EQ(f.sum(65534, 65534).x, 1.0f);
@@ -92,7 +92,7 @@ TEST(Output, SrgbEncodingEndpoints) {
 }
 
 TEST(Output, ExrAndPfmHoldTheNormalizedValuesAndMetadata) {
-  rf::Film f(3, 2);
+  rf::MemoryFilm f(3, 2);
   float4 r = record_make(make_float3(3, 6, 9), 2, 1);
   f.contribute(&r, 1);
   f.add_paths(rf::Estimator::Camera, 12);  // scale 6 / 12 = 0.5

@@ -18,7 +18,7 @@ namespace {
 constexpr int kRes = 32, kBlock = 8, kBlocks = (kRes / kBlock) * (kRes / kBlock);
 
 // Block means (channel-averaged) of a film.
-std::vector<double> blocks(const Film& f) {
+std::vector<double> blocks(const MemoryFilm& f) {
   std::vector<double> b(kBlocks, 0.0);
   for (int y = 0; y < f.height(); ++y)
     for (int x = 0; x < f.width(); ++x) {
@@ -149,7 +149,7 @@ TEST(Integrators, IbptBeatsPtOnTheCaustic) {
   auto reference = render_scene(scene, w, h, ref);
   // The caustic: the floor pixels below the sphere (found from the reference: brightest
   // floor region, rows 50-57, columns 24-40 at 64x64).
-  auto region_mse = [&](const Film& f) {
+  auto region_mse = [&](const MemoryFilm& f) {
     double acc = 0;
     int n = 0;
     for (int y = 50; y < 58; ++y)
@@ -218,7 +218,7 @@ TEST(Integrators, LightTracerDeviceMatchesHost) {
   CompiledScene cs = compile_scene(scene);
   RfCamera cam = make_camera(scene.camera, w, h, scene.filter);
   RfSceneView sc = host_view(cs);
-  Film host(w, h);
+  MemoryFilm host(w, h);
   for (uint64_t i = 0; i < s.samples; ++i) {
     RfLightPath st;
     float4 rec = lt_start(&sc, cam, i, s.seed, 0, s.max_depth, 0, &st);

@@ -133,7 +133,7 @@ TEST(Native, SceneWithoutOwnBvhRendersTheSame) {
   rs.samples = static_cast<uint64_t>(w) * h * 16;
   rs.quiet = true;
   const RfCamera cam = make_camera(scene.camera, w, h, scene.filter);
-  Film a(w, h), b(w, h);
+  MemoryFilm a(w, h), b(w, h);
   render(test::backend(test::On::Native), flat, cam, rs, a);
   render(test::backend(test::On::Native), full, cam, rs, b);
   int same = 0;
@@ -147,7 +147,7 @@ TEST(Native, SceneWithoutOwnBvhRendersTheSame) {
 }
 
 // Per-block means of an image, channel-averaged: the unit the agreement tests compare.
-std::vector<double> blocks_of(const Film& f, int block) {
+std::vector<double> blocks_of(const MemoryFilm& f, int block) {
   const int bx = f.width() / block, by = f.height() / block;
   std::vector<double> b(static_cast<size_t>(bx) * by, 0.0);
   for (int y = 0; y < by * block; ++y)
@@ -188,7 +188,7 @@ TEST_P(NativeAgreement, MatchesOpenCL) {
       rs.hide_emitters = scene.hints.hide_emitters;
     }
     std::vector<std::vector<double>> runs[2];
-    std::unique_ptr<Film> first[2];
+    std::unique_ptr<MemoryFilm> first[2];
     for (int dev = 0; dev < 2; ++dev)
       for (int s = 0; s < kSeeds; ++s) {
         rs.seed = 100 + 10 * dev + s;

@@ -17,7 +17,7 @@ using rf::test::render_scene;
 
 namespace {
 
-double mse(const Film& a, const Film& b) {
+double mse(const MemoryFilm& a, const MemoryFilm& b) {
   double acc = 0;
   for (int y = 0; y < a.height(); ++y)
     for (int x = 0; x < a.width(); ++x) {
@@ -27,7 +27,7 @@ double mse(const Film& a, const Film& b) {
   return acc / (3.0 * a.width() * a.height());
 }
 
-double max_rel_diff(const Film& a, const Film& b) {
+double max_rel_diff(const MemoryFilm& a, const MemoryFilm& b) {
   double m = 0;
   for (int y = 0; y < a.height(); ++y)
     for (int x = 0; x < a.width(); ++x) {
@@ -176,7 +176,7 @@ TEST(Physics, DeviceMatchesTheHostReferenceIntegrator) {
     CompiledScene cs = compile_scene(scene);
     RfCamera cam = make_camera(scene.camera, w, h, scene.filter);
     RfSceneView sc = host_view(cs);
-    Film host(w, h);
+    MemoryFilm host(w, h);
     for (uint64_t i = 0; i < s.samples; ++i) {
       float4 rec = pt_sample(&sc, cam, i, s.seed, 0, s.max_depth, s.rr_depth, 0, 0);
       host.contribute(&rec, 1);

@@ -64,7 +64,7 @@ inline void run_kernel(cl_kernel k, size_t n) {
 }
 
 struct Rendered {
-  std::unique_ptr<Film> film;
+  std::unique_ptr<MemoryFilm> film;
   RenderStats stats;
 };
 
@@ -86,14 +86,14 @@ inline Rendered render_scene(const Scene& scene, int w, int h, RenderSettings s,
   CompiledScene cs = compile_scene(scene);
   RfCamera cam = make_camera(scene.camera, w, h, scene.filter);
   Rendered r;
-  r.film = std::make_unique<Film>(w, h);
+  r.film = std::make_unique<MemoryFilm>(w, h);
   s.quiet = true;
   r.stats = render(backend(on), cs, cam, s, *r.film);
   return r;
 }
 
 // Mean of a channel-averaged image over a pixel rectangle.
-inline double mean_value(const Film& f, int x0 = 0, int y0 = 0, int x1 = -1, int y1 = -1) {
+inline double mean_value(const MemoryFilm& f, int x0 = 0, int y0 = 0, int x1 = -1, int y1 = -1) {
   if (x1 < 0) x1 = f.width();
   if (y1 < 0) y1 = f.height();
   double acc = 0;
@@ -110,7 +110,7 @@ inline double mean_value(const Film& f, int x0 = 0, int y0 = 0, int x1 = -1, int
 struct MeanAndError {
   double mean, stderr_;
 };
-inline MeanAndError image_mean(const Film& f) {
+inline MeanAndError image_mean(const MemoryFilm& f) {
   double s = 0, s2 = 0;
   const double n = static_cast<double>(f.width()) * f.height();
   for (int y = 0; y < f.height(); ++y)

@@ -2,18 +2,23 @@
 #include <sys/stat.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "app/bench_film.h"
 #include "app/summary.h"
 #include "device/backend.h"
 #include "device/native_backend.h"
 #include "film/output.h"
+#include "film/placement.h"
 #include "render/integrator.h"
 #include "render/render.h"
 #include "scene/builtin.h"
@@ -28,6 +33,8 @@ constexpr int kExitDevice = 4;
   std::fprintf(stderr, "rayfilm: error: %s\n", msg.c_str());
   std::exit(code);
 }
+
+int hardware_threads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
 struct Resolution {
   int w = 0, h = 0;
@@ -81,6 +88,11 @@ struct RenderArgs {
   std::string image_sampler = "sobol";
   bool no_morton = false;
   bool no_huge_pages = false;
+  int film_threads = 0;
+  std::string film_memory;
+  std::string film_dir;
+  std::string exr_compression = "zip";
+  bool exr_half = false;
   int staging = 3;
   uint32_t batch = 0;
   float exposure = 0.0f;
@@ -191,12 +203,26 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   bool write = !a.no_output && s.film != rf::FilmMode::Discard;
   if (write && output.empty()) output = scene.name + ".exr";
   if (write) rf::check_output_path(output, "-o");
+  rf::exr_compression_from_name(a.exr_compression);  // throws on an unknown name
+  if ((sub.count("--exr-compression") || a.exr_half) && (!write || rf::image_format_for(output, "-o") != rf::ImageFormat::Exr))
+    throw std::invalid_argument(std::string(a.exr_half ? "--exr-half" : "--exr-compression") +
+                                " applies to an EXR output (-o NAME.exr)");
+  if (sub.count("--film-threads") && (a.film_threads < 1 || a.film_threads > 4096))
+    throw std::invalid_argument("--film-threads must be between 1 and 4096");
   if (write && !a.png.empty()) {
     if (rf::image_format_for(a.png, "--png") != rf::ImageFormat::Png)
       throw std::invalid_argument("--png " + a.png + ": the file name must end in .png");
     rf::check_output_path(a.png, "--png");
   }
 
+  std::string film_dir = a.film_dir;
+  if (film_dir.empty()) {
+    const size_t slash = output.find_last_of('/');
+    const char* tmp = std::getenv("TMPDIR");
+    film_dir = write ? (slash == std::string::npos ? "." : (slash == 0 ? "/" : output.substr(0, slash)))
+                     : (tmp && *tmp ? tmp : "/var/tmp");
+  }
+  if (!a.film_memory.empty()) rf::parse_size(a.film_memory, "--film-memory");  // throws on a bad size
   if (sub.count("--threads") && (a.threads < 1 || a.threads > 4096))
     throw std::invalid_argument("--threads must be between 1 and 4096");
   // --device cpu needs no OpenCL: enumerating the platforms loads their compilers (about 1 s
@@ -210,7 +236,23 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     throw std::invalid_argument("--transfer applies to OpenCL devices: the native device writes records in host memory");
   rf::CompiledScene cs = rf::compile_scene(scene, !desc.own_ray_engine);
   RfCamera cam = rf::make_camera(scene.camera, r.w, r.h, scene.filter);
-  rf::Film film(r.w, r.h, !a.no_huge_pages);
+  // The film is placed before anything renders: one that fits nowhere stops the render here.
+  rf::FilmRequest fr;
+  fr.width = r.w;
+  fr.height = r.h;
+  fr.memory_limit = a.film_memory.empty() ? 0 : rf::parse_size(a.film_memory, "--film-memory");
+  fr.disk_dir = film_dir;
+  fr.huge_pages = !a.no_huge_pages;
+  // The film takes the host cores the device does not need: a CPU device needs them all.
+  fr.threads = a.film_threads > 0 ? a.film_threads : (desc.type == "CPU" ? 1 : std::max(1, hardware_threads() - 1));
+  fr.need_dense = s.film == rf::FilmMode::Device;
+  const rf::Integrator* integ = rf::find_integrator(s.integrator);
+  if (s.max_depth < rf::kUnlimitedDepth)  // a bound on the records: one per camera path, one per light vertex
+    fr.max_records = samples * ((integ->camera_paths() ? 1u : 0u) + (integ->light_paths() ? s.max_depth : 0u));
+  std::string placement;
+  std::unique_ptr<rf::Film> film_ptr =
+      s.film == rf::FilmMode::Discard ? std::make_unique<rf::MemoryFilm>(r.w, r.h) : rf::place_film(fr, &placement);
+  rf::Film& film = *film_ptr;
   std::unique_ptr<rf::Backend> dev = rf::open_backend(desc, a.threads);
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "rayfilm: warning: %s\n", w.c_str());
   if (!a.quiet)
@@ -222,6 +264,8 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   if (write) {
     rf::OutputOptions opt;
     opt.exposure = a.exposure;
+    opt.exr_compression = a.exr_compression;
+    opt.exr_half = a.exr_half;
     opt.metadata["rayfilm:integrator"] = s.integrator;
     opt.metadata["rayfilm:samples"] = std::to_string(samples);
     opt.metadata["rayfilm:spp"] = std::to_string(static_cast<double>(samples) / (static_cast<double>(r.w) * r.h));
@@ -232,6 +276,7 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     rf::write_image(film, output, opt);
     if (!a.png.empty()) rf::write_image(film, a.png, opt);
   }
+  st.film_storage = s.film == rf::FilmMode::Host ? placement + "; " + film.storage() : "";
   rf::print_summary(stdout, dev->desc(), s, st, r.w, r.h);
   if (write) std::printf("  output          %s%s%s\n", output.c_str(), a.png.empty() ? "" : ", ", a.png.c_str());
   return 0;
@@ -240,6 +285,8 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A write past a file-size limit (ulimit -f) fails with an error to report, not a kill.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "rayfilm: physically based rendering on any OpenCL device, with the image in host memory.\n"
       "Integrators write (color, pixel) records that stream to a film in host RAM, so any sample may\n"
@@ -292,10 +339,36 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   render->add_flag("--no-morton", a.no_morton, "Do not sort camera samples by Morton order (baseline)");
   render->add_flag("--no-huge-pages", a.no_huge_pages, "Back the host film with 4 KB pages (baseline)");
+  render->add_option("--film-memory", a.film_memory,
+                     "Memory the host film may take, e.g. 8G (default: what the system has available, less a "
+                     "margin); a larger film is kept out of core, in bands on disk");
+  render->add_option("--film-dir", a.film_dir,
+                     "Directory for an out-of-core film's bands (default: the output's directory, else $TMPDIR or "
+                     "/var/tmp)");
+  render->add_option("--film-threads", a.film_threads,
+                     "Threads that add records into the host film (default: 1 on a CPU device, else every core but one)");
+  render->add_option("--exr-compression", a.exr_compression,
+                     "EXR compression: none, rle, zips, zip, piz (lossless), pxr24, b44, b44a, dwaa, dwab (lossy)")
+      ->capture_default_str();
+  render->add_flag("--exr-half", a.exr_half, "Write the EXR with 16-bit half channels (default float32)");
   render->add_option("--staging-buffers", a.staging, "Staging buffers in the record ring (1..8)")
       ->capture_default_str();
   render->add_option("--batch", a.batch, "Samples per batch (default: chosen for the device)");
   render->add_flag("-q,--quiet", a.quiet, "No progress output");
+
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks of rayfilm's parts on this machine");
+  bench->require_subcommand(1);
+  rf::FilmBenchOptions fb;
+  CLI::App* bench_film = bench->add_subcommand(
+      "film", "Host film throughput (records/s) by size, record order and method, against this machine's random "
+              "read-modify-write rate");
+  bench_film->add_option("--sizes", fb.sizes, "Film sizes, N or WxH (default 1024 4096 16384 32768x16384)")
+      ->delimiter(',');
+  bench_film->add_option("--records", fb.records, "Records per timed pass")->capture_default_str();
+  bench_film->add_option("--repeat", fb.repeats, "Passes per measurement (the median is reported)")
+      ->capture_default_str();
+  bench_film->add_option("--threads", fb.threads, "Threads of rayfilm's contribution (default: every core)");
+  bench_film->add_flag("--json", fb.json, "JSON instead of a table");
 
   try {
     app.parse(argc, argv);
@@ -311,6 +384,7 @@ int main(int argc, char** argv) {
 
   try {
     if (devices->parsed()) return cmd_devices();
+    if (bench_film->parsed()) return rf::bench_film(fb);
     if (render->parsed()) return cmd_render(a, *render);
   } catch (const std::invalid_argument& e) {
     fail(kExitUsage, e.what());

@@ -1,5 +1,7 @@
 #include "app/summary.h"
 
+#include <sys/resource.h>
+
 namespace rf {
 
 static double mib(size_t b) { return static_cast<double>(b) / (1024.0 * 1024.0); }
@@ -54,7 +56,20 @@ void print_summary(FILE* out, const DeviceDesc& device, const RenderSettings& s,
   std::fprintf(out, "  device memory   staging %.2f MiB, sampling %.2f MiB, scene %.2f MiB", mib(d.staging_bytes),
                mib(d.sampling_bytes), mib(d.scene_bytes));
   if (d.device_film_bytes) std::fprintf(out, ", device film %.2f MiB", mib(d.device_film_bytes));
-  std::fprintf(out, "\n  host memory     film %.2f MiB\n", mib(st.host_film_bytes));
+  struct rusage ru;
+  const double peak = getrusage(RUSAGE_SELF, &ru) == 0 ? static_cast<double>(ru.ru_maxrss) / 1024.0 : 0.0;  // KiB
+  std::fprintf(out, "\n  host memory     film %.2f MiB, peak resident %.0f MiB\n", mib(st.host_film_bytes), peak);
+  if (!st.film_storage.empty()) std::fprintf(out, "  film            %s\n", st.film_storage.c_str());
+  if (s.film == FilmMode::Host) {
+    // The host keeps up when it adds a chunk's records faster than the device makes the next:
+    // then it waits for the device. A film that never waits and takes most of the render is
+    // what the render waited for (docs/film.md, "Keeping up").
+    const double share = p.contribute_seconds / sec;
+    std::fprintf(out, "  host film       contribution %.3f s against device %.3f s (%.0f%% of the render)\n",
+                 p.contribute_seconds, d.device_seconds, 100.0 * share);
+    if (share > 0.5 && p.wait_seconds < 0.05 * sec)
+      std::fprintf(out, "  host film       the host could not keep up: the device waited for the film\n");
+  }
   std::fflush(out);
 }
 

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "device/embree_scene.h"
-#include "device/work_queue.h"
+#include "util/work_queue.h"
 #include "film/film.h"
 #include "shared/rf_lt.h"
 #include "shared/rf_morton.h"

@@ -5,6 +5,8 @@
 #include <ImfHeader.h>
 #include <ImfOutputFile.h>
 #include <ImfStringAttribute.h>
+#include <ImfThreading.h>
+#include <half.h>
 #include <png.h>
 #include <unistd.h>
 
@@ -13,6 +15,7 @@
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 namespace rf {
@@ -44,6 +47,18 @@ void check_output_path(const std::string& path, const std::string& flag) {
     throw std::invalid_argument(flag + " " + path + ": directory '" + dir + "' is not writable");
 }
 
+Imf::Compression exr_compression_from_name(const std::string& name) {
+  static const std::pair<const char*, Imf::Compression> names[] = {
+      {"none", Imf::NO_COMPRESSION},     {"rle", Imf::RLE_COMPRESSION},   {"zips", Imf::ZIPS_COMPRESSION},
+      {"zip", Imf::ZIP_COMPRESSION},     {"piz", Imf::PIZ_COMPRESSION},   {"pxr24", Imf::PXR24_COMPRESSION},
+      {"b44", Imf::B44_COMPRESSION},     {"b44a", Imf::B44A_COMPRESSION}, {"dwaa", Imf::DWAA_COMPRESSION},
+      {"dwab", Imf::DWAB_COMPRESSION}};
+  for (const auto& [n, c] : names)
+    if (name == n) return c;
+  throw std::invalid_argument("--exr-compression " + name +
+                              ": expected none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa or dwab");
+}
+
 unsigned char srgb_encode(float v) {
   if (!(v > 0.0f)) return 0;
   float s = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
@@ -52,42 +67,70 @@ unsigned char srgb_encode(float v) {
 
 namespace {
 
-constexpr int kRowsPerChunk = 64;
-
-// Normalized RGB rows [y0, y1) of the film.
-void fill_rows(const Film& f, int y0, int y1, std::vector<float>& buf) {
-  const int w = f.width();
-  buf.resize(static_cast<size_t>(y1 - y0) * w * 3);
-  const float k = static_cast<float>(f.scale());
-  size_t i = 0;
-  for (int y = y0; y < y1; ++y)
-    for (int x = 0; x < w; ++x) {
-      const float4& s = f.sum(x, y);
-      buf[i++] = s.x * k;
-      buf[i++] = s.y * k;
-      buf[i++] = s.z * k;
-    }
+// Rows handed to a writer at once: at least 64, and about 1M pixels for narrow images, so
+// that OpenEXR's threads have several blocks to compress at a time.
+int rows_per_chunk(int width, int height) {
+  return std::clamp<int>(static_cast<int>((size_t{1} << 20) / static_cast<size_t>(width)), 64, std::max(64, height));
 }
+
+// Normalized RGB rows [y0, y1) of the film, read in increasing order of rows (a film on disk
+// serves them band by band).
+class RowReader {
+ public:
+  explicit RowReader(const Film& f) : m_film(f), m_scale(static_cast<float>(f.scale())) {}
+  void read(int y0, int y1, std::vector<float>& rgb) {
+    const size_t n = static_cast<size_t>(y1 - y0) * m_film.width();
+    m_sums.resize(n);
+    m_film.read_rows(y0, y1, m_sums.data());
+    rgb.resize(3 * n);
+    for (size_t i = 0; i < n; ++i) {
+      rgb[3 * i + 0] = m_sums[i].x * m_scale;
+      rgb[3 * i + 1] = m_sums[i].y * m_scale;
+      rgb[3 * i + 2] = m_sums[i].z * m_scale;
+    }
+  }
+
+ private:
+  const Film& m_film;
+  float m_scale;
+  std::vector<float4> m_sums;
+};
 
 void write_exr(const Film& f, const std::string& path, const OutputOptions& opt) {
   const int w = f.width(), h = f.height();
+  static const bool threads_set = [] {
+    Imf::setGlobalThreadCount(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    return true;
+  }();
+  (void)threads_set;
   Imf::Header header(w, h);
-  header.compression() = static_cast<size_t>(w) * h > (size_t{1} << 26) ? Imf::NO_COMPRESSION : Imf::ZIP_COMPRESSION;
-  for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+  header.compression() = exr_compression_from_name(opt.exr_compression);
+  const Imf::PixelType type = opt.exr_half ? Imf::HALF : Imf::FLOAT;
+  for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(type));
   for (const auto& [k, v] : opt.metadata) header.insert(k, Imf::StringAttribute(v));
   Imf::OutputFile file(path.c_str(), header);
+  RowReader rows(f);
   std::vector<float> buf;
-  const size_t xs = 3 * sizeof(float), ys = xs * w;
-  for (int y0 = 0; y0 < h; y0 += kRowsPerChunk) {
-    int y1 = std::min(h, y0 + kRowsPerChunk);
-    fill_rows(f, y0, y1, buf);
+  std::vector<half> hbuf;
+  const int chunk = rows_per_chunk(w, h);
+  const size_t size = opt.exr_half ? sizeof(half) : sizeof(float);
+  const size_t xs = 3 * size, ys = xs * w;
+  for (int y0 = 0; y0 < h; y0 += chunk) {
+    int y1 = std::min(h, y0 + chunk);
+    rows.read(y0, y1, buf);
+    char* data = reinterpret_cast<char*>(buf.data());
+    if (opt.exr_half) {
+      hbuf.resize(buf.size());
+      for (size_t i = 0; i < buf.size(); ++i) hbuf[i] = half(buf[i]);
+      data = reinterpret_cast<char*>(hbuf.data());
+    }
     // OpenEXR addresses pixel (x, y) at base + x * xs + y * ys; shift the base so that row y0
     // is the chunk's first row.
-    char* base = reinterpret_cast<char*>(buf.data()) - static_cast<ptrdiff_t>(y0) * static_cast<ptrdiff_t>(ys);
+    char* base = data - static_cast<ptrdiff_t>(y0) * static_cast<ptrdiff_t>(ys);
     Imf::FrameBuffer fb;
-    fb.insert("R", Imf::Slice(Imf::FLOAT, base + 0 * sizeof(float), xs, ys));
-    fb.insert("G", Imf::Slice(Imf::FLOAT, base + 1 * sizeof(float), xs, ys));
-    fb.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), xs, ys));
+    fb.insert("R", Imf::Slice(type, base + 0 * size, xs, ys));
+    fb.insert("G", Imf::Slice(type, base + 1 * size, xs, ys));
+    fb.insert("B", Imf::Slice(type, base + 2 * size, xs, ys));
     file.setFrameBuffer(fb);
     file.writePixels(y1 - y0);
   }
@@ -104,11 +147,22 @@ void write_pfm(const Film& f, const std::string& path) {
   if (!fp) throw std::runtime_error("cannot open " + path + " for writing");
   const int w = f.width(), h = f.height();
   std::fprintf(fp.get(), "PF\n%d %d\n-1.0\n", w, h);  // negative scale: little-endian
+  // PFM stores rows bottom to top: the film's rows are read top down, a chunk at a time, and
+  // each chunk is written at its place from the end of the file.
+  const long header = std::ftell(fp.get());
+  const size_t row_bytes = static_cast<size_t>(w) * 3 * sizeof(float);
+  RowReader rows(f);
   std::vector<float> buf;
-  for (int y = h - 1; y >= 0; --y) {  // PFM stores rows bottom to top
-    fill_rows(f, y, y + 1, buf);
-    if (std::fwrite(buf.data(), sizeof(float), buf.size(), fp.get()) != buf.size())
-      throw std::runtime_error("write to " + path + " failed");
+  const int chunk = rows_per_chunk(w, h);
+  for (int y0 = 0; y0 < h; y0 += chunk) {
+    const int y1 = std::min(h, y0 + chunk);
+    rows.read(y0, y1, buf);
+    for (int y = y0; y < y1; ++y) {
+      const off_t at = static_cast<off_t>(header) + static_cast<off_t>(h - 1 - y) * static_cast<off_t>(row_bytes);
+      if (fseeko(fp.get(), at, SEEK_SET) != 0 ||
+          std::fwrite(&buf[static_cast<size_t>(y - y0) * w * 3], 1, row_bytes, fp.get()) != row_bytes)
+        throw std::runtime_error("write to " + path + " failed");
+    }
   }
   if (std::fflush(fp.get()) != 0) throw std::runtime_error("write to " + path + " failed");
 }
@@ -130,12 +184,18 @@ void write_png(const Film& f, const std::string& path, float exposure) {
   png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
   png_write_info(png, info);
   const float mul = std::exp2(exposure);
+  RowReader rows(f);
   std::vector<float> buf;
   std::vector<unsigned char> row(static_cast<size_t>(w) * 3);
-  for (int y = 0; y < h; ++y) {
-    fill_rows(f, y, y + 1, buf);
-    for (size_t i = 0; i < row.size(); ++i) row[i] = srgb_encode(buf[i] * mul);
-    png_write_row(png, row.data());
+  const int chunk = rows_per_chunk(w, h);
+  for (int y0 = 0; y0 < h; y0 += chunk) {
+    const int y1 = std::min(h, y0 + chunk);
+    rows.read(y0, y1, buf);
+    for (int y = y0; y < y1; ++y) {
+      const float* src = &buf[static_cast<size_t>(y - y0) * w * 3];
+      for (size_t i = 0; i < row.size(); ++i) row[i] = srgb_encode(src[i] * mul);
+      png_write_row(png, row.data());
+    }
   }
   png_write_end(png, info);
   png_destroy_write_struct(&png, &info);

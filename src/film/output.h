@@ -1,7 +1,9 @@
-// output.h: writing a film as OpenEXR (linear float32 RGB with metadata), PFM or PNG
+// output.h: writing a film as OpenEXR (linear float32 or half RGB with metadata), PFM or PNG
 // (sRGB, tone mapped by exposure). Every writer goes through a temporary file renamed into
 // place, so an error never leaves a half-written image behind.
 #pragma once
+#include <ImfCompression.h>
+
 #include <map>
 #include <string>
 
@@ -20,7 +22,14 @@ void check_output_path(const std::string& path, const std::string& flag);
 struct OutputOptions {
   float exposure = 0.0f;                        // PNG: multiply by 2^exposure before tone mapping
   std::map<std::string, std::string> metadata;  // EXR string attributes
+  std::string exr_compression = "zip";          // an OpenEXR compression name (below)
+  bool exr_half = false;                        // EXR: 16-bit half channels instead of float32
 };
+
+// OpenEXR's compression of that name: none, rle, zips, zip, piz (lossless), pxr24 (lossless
+// for half, 24-bit floats otherwise), b44, b44a, dwaa, dwab (lossy). Throws
+// std::invalid_argument naming --exr-compression for any other name.
+Imf::Compression exr_compression_from_name(const std::string& name);
 
 void write_image(const Film& film, const std::string& path, const OutputOptions& opt);
 

@@ -130,7 +130,7 @@ RenderStats render(Backend& dev, const CompiledScene& scene, const RfCamera& cam
   st.device = dev.stats();
   if (s.film == FilmMode::Device) st.pipeline.film.rejected_coords = st.device.device_film_rejected;
   st.samples = s.samples;
-  st.host_film_bytes = film.bytes();
+  st.host_film_bytes = film.memory_bytes();
   st.seconds = seconds_since(t_loop);
   st.setup_seconds = seconds_since(t0) - st.seconds;
   return st;

@@ -38,6 +38,7 @@ struct RenderStats {
   PipelineStats pipeline;      // the host's side: contribution, waits, records
   DeviceStats device;          // the device's side: compute, copies, memory
   size_t host_film_bytes = 0;
+  std::string film_storage;  // how the host film was placed and stored (for the summary)
 };
 
 // Renders settings.samples paths into `film` (adds to what it holds).

@@ -1,4 +1,4 @@
-#include "device/work_queue.h"
+#include "util/work_queue.h"
 
 #include <algorithm>
 

@@ -1,6 +1,7 @@
-// work_queue.h: the native device's threads. Jobs run in the order they are submitted, one
-// at a time (a job may read what the one before it wrote: a light path's next bounce), each
-// split into chunks that the threads take as they become free.
+// work_queue.h: a pool of threads (the native device's workers, the host film's). Jobs run
+// in the order they are submitted, one at a time (a job may read what the one before it
+// wrote: a light path's next bounce), each split into chunks that the threads take as they
+// become free.
 #pragma once
 #include <condition_variable>
 #include <cstdint>
