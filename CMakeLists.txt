@@ -78,7 +78,7 @@ add_library(rayfilm_core STATIC
   src/render/integrator.cpp
   src/render/record_pipeline.cpp
   src/render/render.cpp
-  src/render/progress.cpp
+  src/util/progress.cpp
   src/app/summary.cpp
   ${RF_EMBEDDED})
 target_include_directories(rayfilm_core PUBLIC ${CMAKE_SOURCE_DIR}/src)

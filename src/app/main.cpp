@@ -266,6 +266,7 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     opt.exposure = a.exposure;
     opt.exr_compression = a.exr_compression;
     opt.exr_half = a.exr_half;
+    opt.progress = !a.quiet;
     opt.metadata["rayfilm:integrator"] = s.integrator;
     opt.metadata["rayfilm:samples"] = std::to_string(samples);
     opt.metadata["rayfilm:spp"] = std::to_string(static_cast<double>(samples) / (static_cast<double>(r.w) * r.h));

@@ -18,6 +18,8 @@
 #include <thread>
 #include <vector>
 
+#include "util/progress.h"
+
 namespace rf {
 
 static std::string lower_ext(const std::string& path) {
@@ -115,6 +117,7 @@ void write_exr(const Film& f, const std::string& path, const OutputOptions& opt)
   const int chunk = rows_per_chunk(w, h);
   const size_t size = opt.exr_half ? sizeof(half) : sizeof(float);
   const size_t xs = 3 * size, ys = xs * w;
+  Progress progress(static_cast<uint64_t>(w) * h, "pixels written", !opt.progress);
   for (int y0 = 0; y0 < h; y0 += chunk) {
     int y1 = std::min(h, y0 + chunk);
     rows.read(y0, y1, buf);
@@ -133,7 +136,9 @@ void write_exr(const Film& f, const std::string& path, const OutputOptions& opt)
     fb.insert("B", Imf::Slice(type, base + 2 * size, xs, ys));
     file.setFrameBuffer(fb);
     file.writePixels(y1 - y0);
+    progress.update(static_cast<uint64_t>(y1) * w);
   }
+  progress.finish();
 }
 
 struct FileCloser {
@@ -142,7 +147,7 @@ struct FileCloser {
   }
 };
 
-void write_pfm(const Film& f, const std::string& path) {
+void write_pfm(const Film& f, const std::string& path, bool show_progress) {
   std::unique_ptr<FILE, FileCloser> fp(std::fopen(path.c_str(), "wb"));
   if (!fp) throw std::runtime_error("cannot open " + path + " for writing");
   const int w = f.width(), h = f.height();
@@ -154,9 +159,11 @@ void write_pfm(const Film& f, const std::string& path) {
   RowReader rows(f);
   std::vector<float> buf;
   const int chunk = rows_per_chunk(w, h);
+  Progress progress(static_cast<uint64_t>(w) * h, "pixels written", !show_progress);
   for (int y0 = 0; y0 < h; y0 += chunk) {
     const int y1 = std::min(h, y0 + chunk);
     rows.read(y0, y1, buf);
+    progress.update(static_cast<uint64_t>(y1) * w);
     for (int y = y0; y < y1; ++y) {
       const off_t at = static_cast<off_t>(header) + static_cast<off_t>(h - 1 - y) * static_cast<off_t>(row_bytes);
       if (fseeko(fp.get(), at, SEEK_SET) != 0 ||
@@ -165,9 +172,10 @@ void write_pfm(const Film& f, const std::string& path) {
     }
   }
   if (std::fflush(fp.get()) != 0) throw std::runtime_error("write to " + path + " failed");
+  progress.finish();
 }
 
-void write_png(const Film& f, const std::string& path, float exposure) {
+void write_png(const Film& f, const std::string& path, float exposure, bool show_progress) {
   std::unique_ptr<FILE, FileCloser> fp(std::fopen(path.c_str(), "wb"));
   if (!fp) throw std::runtime_error("cannot open " + path + " for writing");
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
@@ -188,9 +196,11 @@ void write_png(const Film& f, const std::string& path, float exposure) {
   std::vector<float> buf;
   std::vector<unsigned char> row(static_cast<size_t>(w) * 3);
   const int chunk = rows_per_chunk(w, h);
+  Progress progress(static_cast<uint64_t>(w) * h, "pixels written", !show_progress);
   for (int y0 = 0; y0 < h; y0 += chunk) {
     const int y1 = std::min(h, y0 + chunk);
     rows.read(y0, y1, buf);
+    progress.update(static_cast<uint64_t>(y1) * w);
     for (int y = y0; y < y1; ++y) {
       const float* src = &buf[static_cast<size_t>(y - y0) * w * 3];
       for (size_t i = 0; i < row.size(); ++i) row[i] = srgb_encode(src[i] * mul);
@@ -200,6 +210,7 @@ void write_png(const Film& f, const std::string& path, float exposure) {
   png_write_end(png, info);
   png_destroy_write_struct(&png, &info);
   if (std::fflush(fp.get()) != 0) throw std::runtime_error("write to " + path + " failed");
+  progress.finish();
 }
 
 }  // namespace
@@ -213,10 +224,10 @@ void write_image(const Film& film, const std::string& path, const OutputOptions&
         write_exr(film, tmp, opt);
         break;
       case ImageFormat::Pfm:
-        write_pfm(film, tmp);
+        write_pfm(film, tmp, opt.progress);
         break;
       case ImageFormat::Png:
-        write_png(film, tmp, opt.exposure);
+        write_png(film, tmp, opt.exposure, opt.progress);
         break;
     }
   } catch (const std::exception& e) {

@@ -24,6 +24,7 @@ struct OutputOptions {
   std::map<std::string, std::string> metadata;  // EXR string attributes
   std::string exr_compression = "zip";          // an OpenEXR compression name (below)
   bool exr_half = false;                        // EXR: 16-bit half channels instead of float32
+  bool progress = false;                        // progress lines on stderr while writing
 };
 
 // OpenEXR's compression of that name: none, rle, zips, zip, piz (lossless), pxr24 (lossless

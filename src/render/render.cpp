@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "render/integrator.h"
-#include "render/progress.h"
+#include "util/progress.h"
 #include "shared/rf_types.h"
 
 namespace rf {
