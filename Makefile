@@ -30,7 +30,7 @@ test-quick: build
 	cd $(BUILD) && ctest --output-on-failure -j 2 -L quick
 
 bench: build
-	bash bench/run.sh baselines 3 && bash bench/run.sh integrators 3 && $(BUILD)/bench/film_bench
+	bash bench/run.sh baselines 3 && bash bench/run.sh integrators 3 && $(BUILD)/rayfilm bench film
 
 clean:
 	rm -rf $(BUILD)

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -247,8 +248,9 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   fr.threads = a.film_threads > 0 ? a.film_threads : (desc.type == "CPU" ? 1 : std::max(1, hardware_threads() - 1));
   fr.need_dense = s.film == rf::FilmMode::Device;
   const rf::Integrator* integ = rf::find_integrator(s.integrator);
-  if (s.max_depth < rf::kUnlimitedDepth)  // a bound on the records: one per camera path, one per light vertex
-    fr.max_records = samples * ((integ->camera_paths() ? 1u : 0u) + (integ->light_paths() ? s.max_depth : 0u));
+  // A bound on the records (one per camera path, one per light vertex), where there is one.
+  const uint64_t per_sample = (integ->camera_paths() ? 1u : 0u) + (integ->light_paths() ? s.max_depth : 0u);
+  if (s.max_depth < rf::kUnlimitedDepth && samples <= UINT64_MAX / per_sample) fr.max_records = samples * per_sample;
   std::string placement;
   std::unique_ptr<rf::Film> film_ptr =
       s.film == rf::FilmMode::Discard ? std::make_unique<rf::MemoryFilm>(r.w, r.h) : rf::place_film(fr, &placement);

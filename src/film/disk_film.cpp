@@ -138,26 +138,13 @@ ContributeStats DiskFilm::contribute(const float4* records, size_t count) {
   const uint32_t w = static_cast<uint32_t>(m_width), h = static_cast<uint32_t>(m_height);
   const uint32_t rows = static_cast<uint32_t>(m_layout.band_rows);
   for (size_t i = 0; i < count; ++i) {
-    // the rules of scatter_plain, in its order (film/scatter.h)
     const float4 r = records[i];
-    const uint32_t bits = record_bits(r);
-    if (bits == RF_RECORD_EMPTY_BITS) {
-      ++st.empty;
+    const RecordClass c = classify_record(r, w, h);  // the rules of every film (film/scatter.h)
+    if (c != RecordClass::Add) {
+      count_skipped(st, c);
       continue;
     }
-    const uint32_t x = record_pixel_x(bits), y = record_pixel_y(bits);
-    if (x >= w || y >= h) {
-      ++st.rejected_coords;
-      continue;
-    }
-    if (!std::isfinite(r.x) || !std::isfinite(r.y) || !std::isfinite(r.z)) {
-      ++st.rejected_nonfinite;
-      continue;
-    }
-    if (r.x == 0.0f && r.y == 0.0f && r.z == 0.0f) {
-      ++st.zero;
-      continue;
-    }
+    const uint32_t y = record_pixel_y(record_bits(r));
     const int b = static_cast<int>(y / rows);
     Band& band = m_bands[static_cast<size_t>(b)];
     band.buffer[band.used++] = r;

@@ -98,6 +98,23 @@ class RowReader {
   std::vector<float4> m_sums;
 };
 
+// Calls fn(y, rgb) for every row, top to bottom, with its normalized RGB, reporting progress.
+template <typename Fn>
+void for_each_row(const Film& f, bool show_progress, Fn fn) {
+  const int w = f.width(), h = f.height();
+  RowReader rows(f);
+  std::vector<float> buf;
+  const int chunk = rows_per_chunk(w, h);
+  Progress progress(static_cast<uint64_t>(w) * h, "pixels written", !show_progress);
+  for (int y0 = 0; y0 < h; y0 += chunk) {
+    const int y1 = std::min(h, y0 + chunk);
+    rows.read(y0, y1, buf);
+    progress.update(static_cast<uint64_t>(y1) * w);
+    for (int y = y0; y < y1; ++y) fn(y, &buf[static_cast<size_t>(y - y0) * w * 3]);
+  }
+  progress.finish();
+}
+
 void write_exr(const Film& f, const std::string& path, const OutputOptions& opt) {
   const int w = f.width(), h = f.height();
   static const bool threads_set = [] {
@@ -156,23 +173,12 @@ void write_pfm(const Film& f, const std::string& path, bool show_progress) {
   // each chunk is written at its place from the end of the file.
   const long header = std::ftell(fp.get());
   const size_t row_bytes = static_cast<size_t>(w) * 3 * sizeof(float);
-  RowReader rows(f);
-  std::vector<float> buf;
-  const int chunk = rows_per_chunk(w, h);
-  Progress progress(static_cast<uint64_t>(w) * h, "pixels written", !show_progress);
-  for (int y0 = 0; y0 < h; y0 += chunk) {
-    const int y1 = std::min(h, y0 + chunk);
-    rows.read(y0, y1, buf);
-    progress.update(static_cast<uint64_t>(y1) * w);
-    for (int y = y0; y < y1; ++y) {
-      const off_t at = static_cast<off_t>(header) + static_cast<off_t>(h - 1 - y) * static_cast<off_t>(row_bytes);
-      if (fseeko(fp.get(), at, SEEK_SET) != 0 ||
-          std::fwrite(&buf[static_cast<size_t>(y - y0) * w * 3], 1, row_bytes, fp.get()) != row_bytes)
-        throw std::runtime_error("write to " + path + " failed");
-    }
-  }
+  for_each_row(f, show_progress, [&](int y, const float* rgb) {
+    const off_t at = static_cast<off_t>(header) + static_cast<off_t>(h - 1 - y) * static_cast<off_t>(row_bytes);
+    if (fseeko(fp.get(), at, SEEK_SET) != 0 || std::fwrite(rgb, 1, row_bytes, fp.get()) != row_bytes)
+      throw std::runtime_error("write to " + path + " failed");
+  });
   if (std::fflush(fp.get()) != 0) throw std::runtime_error("write to " + path + " failed");
-  progress.finish();
 }
 
 void write_png(const Film& f, const std::string& path, float exposure, bool show_progress) {
@@ -192,25 +198,14 @@ void write_png(const Film& f, const std::string& path, float exposure, bool show
   png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
   png_write_info(png, info);
   const float mul = std::exp2(exposure);
-  RowReader rows(f);
-  std::vector<float> buf;
   std::vector<unsigned char> row(static_cast<size_t>(w) * 3);
-  const int chunk = rows_per_chunk(w, h);
-  Progress progress(static_cast<uint64_t>(w) * h, "pixels written", !show_progress);
-  for (int y0 = 0; y0 < h; y0 += chunk) {
-    const int y1 = std::min(h, y0 + chunk);
-    rows.read(y0, y1, buf);
-    progress.update(static_cast<uint64_t>(y1) * w);
-    for (int y = y0; y < y1; ++y) {
-      const float* src = &buf[static_cast<size_t>(y - y0) * w * 3];
-      for (size_t i = 0; i < row.size(); ++i) row[i] = srgb_encode(src[i] * mul);
-      png_write_row(png, row.data());
-    }
-  }
+  for_each_row(f, show_progress, [&](int, const float* rgb) {
+    for (size_t i = 0; i < row.size(); ++i) row[i] = srgb_encode(rgb[i] * mul);
+    png_write_row(png, row.data());
+  });
   png_write_end(png, info);
   png_destroy_write_struct(&png, &info);
   if (std::fflush(fp.get()) != 0) throw std::runtime_error("write to " + path + " failed");
-  progress.finish();
 }
 
 }  // namespace

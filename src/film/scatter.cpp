@@ -1,6 +1,5 @@
 #include "film/scatter.h"
 
-#include <cmath>
 
 namespace rf {
 
@@ -8,25 +7,13 @@ ContributeStats scatter_plain(PixelSums img, const float4* records, size_t count
   ContributeStats st;
   for (size_t i = 0; i < count; ++i) {
     const float4 r = records[i];
-    const uint32_t bits = as_uint(r.w);
-    if (bits == RF_RECORD_EMPTY_BITS) {
-      ++st.empty;
+    const RecordClass c = classify_record(r, img.width, img.height);
+    if (c != RecordClass::Add) {
+      count_skipped(st, c);
       continue;
     }
-    const uint32_t x = record_pixel_x(bits), y = record_pixel_y(bits);
-    if (x >= img.width || y >= img.height) {
-      ++st.rejected_coords;
-      continue;
-    }
-    if (!std::isfinite(r.x) || !std::isfinite(r.y) || !std::isfinite(r.z)) {
-      ++st.rejected_nonfinite;
-      continue;
-    }
-    if (r.x == 0.0f && r.y == 0.0f && r.z == 0.0f) {
-      ++st.zero;
-      continue;
-    }
-    float4& px = img.pixels[static_cast<size_t>(y) * img.width + x];
+    const uint32_t bits = record_bits(r);
+    float4& px = img.pixels[static_cast<size_t>(record_pixel_y(bits)) * img.width + record_pixel_x(bits)];
     px.x += r.x;
     px.y += r.y;
     px.z += r.z;
@@ -73,24 +60,13 @@ ContributeStats scatter_part(PixelSums img, const float4* records, size_t count,
     g.n = 0;
     for (; i < count && g.n < kScatterGroup; ++i) {
       const float4 r = records[i];
-      const uint32_t bits = as_uint(r.w);
-      if (bits == RF_RECORD_EMPTY_BITS) {
-        st.empty += counts;
+      const RecordClass c = classify_record(r, img.width, img.height);
+      if (c != RecordClass::Add) {
+        count_skipped(st, c, counts);
         continue;
       }
+      const uint32_t bits = record_bits(r);
       const uint32_t x = record_pixel_x(bits), y = record_pixel_y(bits);
-      if (x >= img.width || y >= img.height) {
-        st.rejected_coords += counts;
-        continue;
-      }
-      if (!std::isfinite(r.x) || !std::isfinite(r.y) || !std::isfinite(r.z)) {
-        st.rejected_nonfinite += counts;
-        continue;
-      }
-      if (r.x == 0.0f && r.y == 0.0f && r.z == 0.0f) {
-        st.zero += counts;
-        continue;
-      }
       const uint32_t block = y / kScatterBlockRows;
       if ((pow2 ? block & mask : block % np) != me) continue;
       const size_t k = static_cast<size_t>(y) * img.width + x;

@@ -7,6 +7,7 @@
 // image; a non-finite color; a zero color (skipped); else its color is added to the pixel.
 // Both add the records of one pixel in list order, so their sums are bitwise equal.
 #pragma once
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -25,6 +26,24 @@ struct ContributeStats {
     rejected_coords += o.rejected_coords, rejected_nonfinite += o.rejected_nonfinite;
   }
 };
+
+// The rules above, once: what a record is for a width x height film.
+enum class RecordClass { Empty, Outside, NonFinite, Zero, Add };
+inline RecordClass classify_record(const float4& r, uint32_t width, uint32_t height) {
+  const uint32_t bits = record_bits(r);
+  if (bits == RF_RECORD_EMPTY_BITS) return RecordClass::Empty;
+  if (record_pixel_x(bits) >= width || record_pixel_y(bits) >= height) return RecordClass::Outside;
+  if (!std::isfinite(r.x) || !std::isfinite(r.y) || !std::isfinite(r.z)) return RecordClass::NonFinite;
+  if (r.x == 0.0f && r.y == 0.0f && r.z == 0.0f) return RecordClass::Zero;
+  return RecordClass::Add;
+}
+// Counts a record that is not added (by `weight`: 1, or 0 where another part counts it).
+inline void count_skipped(ContributeStats& st, RecordClass c, uint64_t weight = 1) {
+  if (c == RecordClass::Empty) st.empty += weight;
+  else if (c == RecordClass::Outside) st.rejected_coords += weight;
+  else if (c == RecordClass::NonFinite) st.rejected_nonfinite += weight;
+  else if (c == RecordClass::Zero) st.zero += weight;
+}
 
 // Pixel sums of a row-major image of float4 (xyz: the sum, w: unused).
 struct PixelSums {
