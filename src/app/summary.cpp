@@ -61,14 +61,14 @@ void print_summary(FILE* out, const DeviceDesc& device, const RenderSettings& s,
   std::fprintf(out, "\n  host memory     film %.2f MiB, peak resident %.0f MiB\n", mib(st.host_film_bytes), peak);
   if (!st.film_storage.empty()) std::fprintf(out, "  film            %s\n", st.film_storage.c_str());
   if (s.film == FilmMode::Host) {
-    // The host keeps up when it adds a chunk's records faster than the device makes the next:
-    // then it waits for the device. A film that never waits and takes most of the render is
-    // what the render waited for (docs/film.md, "Keeping up").
+    // The host keeps up when it adds a chunk's records faster than the device makes the next.
+    // A film that took longer than all the device's compute, and a sizable share of the render,
+    // is what the render waited for (docs/film.md, "Keeping up").
     const double share = p.contribute_seconds / sec;
     std::fprintf(out, "  host film       contribution %.3f s against device %.3f s (%.0f%% of the render)\n",
                  p.contribute_seconds, d.device_seconds, 100.0 * share);
-    if (share > 0.5 && p.wait_seconds < 0.05 * sec)
-      std::fprintf(out, "  host film       the host could not keep up: the device waited for the film\n");
+    if (p.contribute_seconds > d.device_seconds && share > 0.25)
+      std::fprintf(out, "  host film       the host could not keep up: adding the records took longer than computing them\n");
   }
   std::fflush(out);
 }
