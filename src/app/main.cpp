@@ -223,7 +223,7 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     film_dir = write ? (slash == std::string::npos ? "." : (slash == 0 ? "/" : output.substr(0, slash)))
                      : (tmp && *tmp ? tmp : "/var/tmp");
   }
-  if (!a.film_memory.empty()) rf::parse_size(a.film_memory, "--film-memory");  // throws on a bad size
+  const uint64_t film_memory = a.film_memory.empty() ? 0 : rf::parse_size(a.film_memory, "--film-memory");
   if (sub.count("--threads") && (a.threads < 1 || a.threads > 4096))
     throw std::invalid_argument("--threads must be between 1 and 4096");
   // --device cpu needs no OpenCL: enumerating the platforms loads their compilers (about 1 s
@@ -241,7 +241,7 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   rf::FilmRequest fr;
   fr.width = r.w;
   fr.height = r.h;
-  fr.memory_limit = a.film_memory.empty() ? 0 : rf::parse_size(a.film_memory, "--film-memory");
+  fr.memory_limit = film_memory;
   fr.disk_dir = film_dir;
   fr.huge_pages = !a.no_huge_pages;
   // The film takes the host cores the device does not need: a CPU device needs them all.

@@ -151,7 +151,7 @@ ContributeStats DiskFilm::contribute(const float4* records, size_t count) {
     if (band.used == band.buffer.size()) spill(b);
     ++st.added;
   }
-  if (m_cached_band >= 0) m_cached_band = -1;  // new records: a cached band is stale
+  m_cached_band = -1;  // new records: a cached band is stale
   return st;
 }
 
