@@ -76,6 +76,7 @@ add_library(rayfilm_core STATIC
   src/app/bench_film.cpp
   src/film/output.cpp
   src/render/integrator.cpp
+  src/render/markov.cpp
   src/render/record_pipeline.cpp
   src/render/render.cpp
   src/util/progress.cpp

@@ -147,6 +147,8 @@ fi
 expect_error "--film-memory garbage" $R --film-memory lots -o "$T/out/a.exr"
 expect_error "--film-dir missing" render --scene cornell-box --res 4096x4096 --spp 1 --film-memory 16M --film-dir "$T/nowhere" -o "$T/out/a.exr"
 expect_error "--film-memory too small for a row" render --scene cornell-box --res 65535x64 --spp 1 --film-memory 64K --film-dir "$T/films" -o "$T/out/a.exr"
+expect_error "--film-threads 0" $R --film-threads 0 -o "$T/out/a.exr"
+if grep -q -- "--film-threads must be between 1 and 4096" "$T/stderr"; then ok; else bad "--film-threads message: $(cat "$T/stderr")"; fi
 expect_error "--exr-compression unknown" $R --exr-compression lzma -o "$T/out/a.exr"
 expect_error "--exr-half with a png" $R --exr-half -o "$T/out/a.png"
 # A write that fails mid-render (a file-size limit stands in for a full disk; full_disk_test.sh

@@ -25,7 +25,7 @@ TEST(Device, StructLayoutMatchesHost) {
   cl_mem o = out.get();
   set_args(k.get(), o);
   test::run_kernel(k.get(), 1);
-  auto v = download<cl_uint>(o, 28);
+  auto v = download<cl_uint>(o, 31);
   const size_t expect[] = {sizeof(RfBvhNode),
                            offsetof(RfBvhNode, offset),
                            offsetof(RfBvhNode, count),
@@ -53,9 +53,12 @@ TEST(Device, StructLayoutMatchesHost) {
                            offsetof(RfBatchParams, env_light),
                            offsetof(RfMaterial, opacity_texture),
                            offsetof(RfCamera, sample_border),
-                           offsetof(RfBatchParams, bounce)};
-  static_assert(sizeof(expect) / sizeof(expect[0]) == 28);
-  for (size_t i = 0; i < 28; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
+                           offsetof(RfBatchParams, bounce),
+                           sizeof(RfChainParams),
+                           offsetof(RfChainParams, chains),
+                           offsetof(RfChainParams, b)};
+  static_assert(sizeof(expect) / sizeof(expect[0]) == 31);
+  for (size_t i = 0; i < 31; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
 }
 
 TEST(Device, SobolMatchesHostBitForBit) {

@@ -21,6 +21,7 @@
 #include "film/output.h"
 #include "film/placement.h"
 #include "render/integrator.h"
+#include "render/markov.h"
 #include "render/render.h"
 #include "scene/builtin.h"
 #include "scene/mitsuba_xml.h"
@@ -100,6 +101,9 @@ struct RenderArgs {
   bool quiet = false;
   bool hide_emitters = false;
   std::string filter;
+  float large_step = 0.3f;
+  uint64_t bootstrap = 0;
+  uint32_t chains = 0;
 };
 
 int cmd_render(const RenderArgs& a, const CLI::App& sub) {
@@ -139,15 +143,17 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   int rr_depth = sub.count("--rr-depth") || hint.rr_depth < 0 ? a.rr_depth : hint.rr_depth;
   uint32_t seed = sub.count("--seed") || !hint.has_seed ? a.seed : hint.seed;
   if (!rf::find_integrator(integrator))
-    throw std::invalid_argument("--integrator " + integrator + ": unknown integrator (available: " +
-                                rf::integrator_names() + ")");
+    throw std::invalid_argument("--integrator " + integrator +
+                                ": unknown integrator (available: " + rf::integrator_names() + ")");
   if (!rf::find_integrator(integrator)->camera_paths()) {
-    // Light paths never sample the image plane: the camera-sample options cannot apply.
-    if (a.no_morton)
-      throw std::invalid_argument("--no-morton does not apply to --integrator " + integrator + " (no camera samples)");
+    // Light paths never sample the image plane, Markov chains choose their own image positions:
+    // the camera-sample options cannot apply.
+    const char* why = rf::find_integrator(integrator)->chains() != rf::ChainKind::None
+                          ? " (Markov chains choose their image positions)"
+                          : " (no camera samples)";
+    if (a.no_morton) throw std::invalid_argument("--no-morton does not apply to --integrator " + integrator + why);
     if (sub.count("--image-sampler"))
-      throw std::invalid_argument("--image-sampler does not apply to --integrator " + integrator +
-                                  " (no camera samples)");
+      throw std::invalid_argument("--image-sampler does not apply to --integrator " + integrator + why);
   }
   Resolution r{scene.default_width, scene.default_height};
   if (!a.res.empty()) r = parse_resolution(a.res);
@@ -183,6 +189,18 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   s.batch = a.batch;
   s.quiet = a.quiet;
   s.hide_emitters = a.hide_emitters || hint.hide_emitters;
+  // Markov chains: the command line, else the scene file's <integrator type="pssmlt|mmlt">.
+  const rf::Integrator* chosen = rf::find_integrator(integrator);
+  for (const char* o : {"--large-step", "--bootstrap-samples", "--chains"})
+    if (sub.count(o) && chosen->chains() == rf::ChainKind::None)
+      throw std::invalid_argument(std::string(o) + " applies to --integrator pssmlt and mmlt (Markov chains)");
+  s.large_step = sub.count("--large-step") || hint.large_step < 0 ? a.large_step : hint.large_step;
+  s.bootstrap = sub.count("--bootstrap-samples") || hint.bootstrap == 0 ? a.bootstrap : hint.bootstrap;
+  s.chains = sub.count("--chains") || hint.chains == 0 ? a.chains : hint.chains;
+  if (sub.count("--bootstrap-samples") && a.bootstrap == 0)
+    throw std::invalid_argument("--bootstrap-samples must be at least 1");
+  if (sub.count("--chains") && a.chains == 0) throw std::invalid_argument("--chains must be at least 1");
+  if (chosen->chains() != rf::ChainKind::None) rf::plan_chains(s, *chosen);  // throws for sizes that cannot work
   if (!a.filter.empty()) {
     static const std::map<std::string, rf::FilterType> filters = {
         {"box", rf::FilterType::Box}, {"tent", rf::FilterType::Tent}, {"gaussian", rf::FilterType::Gaussian}};
@@ -205,7 +223,8 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   if (write && output.empty()) output = scene.name + ".exr";
   if (write) rf::check_output_path(output, "-o");
   rf::exr_compression_from_name(a.exr_compression);  // throws on an unknown name
-  if ((sub.count("--exr-compression") || a.exr_half) && (!write || rf::image_format_for(output, "-o") != rf::ImageFormat::Exr))
+  if ((sub.count("--exr-compression") || a.exr_half) &&
+      (!write || rf::image_format_for(output, "-o") != rf::ImageFormat::Exr))
     throw std::invalid_argument(std::string(a.exr_half ? "--exr-half" : "--exr-compression") +
                                 " applies to an EXR output (-o NAME.exr)");
   if (sub.count("--film-threads") && (a.film_threads < 1 || a.film_threads > 4096))
@@ -234,7 +253,8 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   if (sub.count("--threads") && desc.kind != "native")
     throw std::invalid_argument("--threads applies to the native CPU device (--device cpu), not to " + desc.name);
   if (desc.kind == "native" && sub.count("--transfer"))
-    throw std::invalid_argument("--transfer applies to OpenCL devices: the native device writes records in host memory");
+    throw std::invalid_argument(
+        "--transfer applies to OpenCL devices: the native device writes records in host memory");
   rf::CompiledScene cs = rf::compile_scene(scene, !desc.own_ray_engine);
   RfCamera cam = rf::make_camera(scene.camera, r.w, r.h, scene.filter);
   // The film is placed before anything renders: one that fits nowhere stops the render here.
@@ -249,7 +269,7 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   fr.need_dense = s.film == rf::FilmMode::Device;
   const rf::Integrator* integ = rf::find_integrator(s.integrator);
   // A bound on the records (one per camera path, one per light vertex), where there is one.
-  const uint64_t per_sample = (integ->camera_paths() ? 1u : 0u) + (integ->light_paths() ? s.max_depth : 0u);
+  const uint64_t per_sample = integ->records_per_sample(s.max_depth);
   if (s.max_depth < rf::kUnlimitedDepth && samples <= UINT64_MAX / per_sample) fr.max_records = samples * per_sample;
   std::string placement;
   std::unique_ptr<rf::Film> film_ptr =
@@ -310,11 +330,12 @@ int main(int argc, char** argv) {
   render->add_option("--scene", a.scene_name, scene_help);
   render
       ->add_option("--integrator", a.integrator,
-                   "Integrator: pt (path tracing), lt (light tracing), ibpt (instant bidirectional path tracing)")
+                   "Integrator: pt (path tracing), lt (light tracing), ibpt (instant bidirectional path tracing), "
+                   "pssmlt (primary sample space Metropolis), mmlt (multiplexed Metropolis)")
       ->capture_default_str();
   render->add_option("--spp", a.spp,
                      "Samples per pixel, on average over the image (default 16); lt: light paths per pixel; ibpt: "
-                     "one camera and one light path each");
+                     "one camera and one light path each; pssmlt, mmlt: mutations per pixel");
   render->add_option("--samples", a.samples, "Total samples (paths) over the whole image (instead of --spp)");
   render->add_option("--res", a.res, "Image size WxH, 1..65535 each (default: the scene file's film, else 512x512)");
   render->add_option("--max-depth", a.max_depth, "Maximum path segments (1 = emitters seen directly; -1: unlimited)")
@@ -348,12 +369,20 @@ int main(int argc, char** argv) {
   render->add_option("--film-dir", a.film_dir,
                      "Directory for an out-of-core film's bands (default: the output's directory, else $TMPDIR or "
                      "/var/tmp)");
-  render->add_option("--film-threads", a.film_threads,
-                     "Threads that add records into the host film (default: 1 on a CPU device, else every core but one)");
-  render->add_option("--exr-compression", a.exr_compression,
-                     "EXR compression: none, rle, zips, zip, piz (lossless), pxr24, b44, b44a, dwaa, dwab (lossy)")
+  render->add_option(
+      "--film-threads", a.film_threads,
+      "Threads that add records into the host film (default: 1 on a CPU device, else every core but one)");
+  render
+      ->add_option("--exr-compression", a.exr_compression,
+                   "EXR compression: none, rle, zips, zip, piz (lossless), pxr24, b44, b44a, dwaa, dwab (lossy)")
       ->capture_default_str();
   render->add_flag("--exr-half", a.exr_half, "Write the EXR with 16-bit half channels (default float32)");
+  render->add_option("--large-step", a.large_step, "pssmlt, mmlt: probability of a large step")->capture_default_str();
+  render->add_option("--bootstrap-samples", a.bootstrap,
+                     "pssmlt, mmlt: samples that estimate the normalization and start the chains (default: up to "
+                     "131072)");
+  render->add_option("--chains", a.chains,
+                     "pssmlt, mmlt: Markov chains run in parallel (default: up to 16384, as the staging ring holds)");
   render->add_option("--staging-buffers", a.staging, "Staging buffers in the record ring (1..8)")
       ->capture_default_str();
   render->add_option("--batch", a.batch, "Samples per batch (default: chosen for the device)");
@@ -363,8 +392,9 @@ int main(int argc, char** argv) {
   bench->require_subcommand(1);
   rf::FilmBenchOptions fb;
   CLI::App* bench_film = bench->add_subcommand(
-      "film", "Host film throughput (records/s) by size, record order and method, against this machine's random "
-              "read-modify-write rate");
+      "film",
+      "Host film throughput (records/s) by size, record order and method, against this machine's random "
+      "read-modify-write rate");
   bench_film->add_option("--sizes", fb.sizes, "Film sizes, N or WxH (default 1024 4096 16384 32768x16384)")
       ->delimiter(',');
   bench_film->add_option("--records", fb.records, "Records per timed pass")->capture_default_str();

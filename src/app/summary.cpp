@@ -19,23 +19,48 @@ void print_summary(FILE* out, const DeviceDesc& device, const RenderSettings& s,
   else
     std::fprintf(out, "  device          %s (%s)\n", device.name.c_str(), device.platform.c_str());
   const std::string depth = s.max_depth >= kUnlimitedDepth ? "unlimited" : std::to_string(s.max_depth);
-  std::fprintf(out, "  integrator      %s, max depth %s, %dx%d, film %s, transfer %s, morton %s, image sampler %s\n",
-               s.integrator.c_str(), depth.c_str(), width, height, film_mode_name(s.film),
-               is_native ? "none" : transfer_mode_name(d.transfer), s.morton ? "on" : "off", s.random_image ? "random" : "sobol");
-  std::fprintf(out, "  samples         %llu in %llu batches of %u", static_cast<unsigned long long>(st.samples),
-               static_cast<unsigned long long>(st.batches), st.batch);
-  if (st.light_bounces > 0)
-    std::fprintf(out, ", %llu light passes (%.1f per batch)", static_cast<unsigned long long>(st.light_bounces),
-                 static_cast<double>(st.light_bounces) / static_cast<double>(st.batches > 0 ? st.batches : 1));
-  std::fprintf(out, "\n");
+  const ChainStats& c = st.chains;
+  std::fprintf(out, "  integrator      %s, max depth %s, %dx%d, film %s, transfer %s", s.integrator.c_str(),
+               depth.c_str(), width, height, film_mode_name(s.film), is_native ? "none" : transfer_mode_name(d.transfer));
+  if (c.chains > 0)  // the chains choose their image positions: no Morton order, no image sampler
+    std::fprintf(out, ", large steps %.2f\n", s.large_step);
+  else
+    std::fprintf(out, ", morton %s, image sampler %s\n", s.morton ? "on" : "off", s.random_image ? "random" : "sobol");
+  if (c.chains > 0) {
+    // Markov chains: what the bootstrap estimated, and how the chains moved.
+    std::fprintf(out, "  chains          %u chains x %llu steps = %llu mutations, %u records per step\n", c.chains,
+                 static_cast<unsigned long long>(c.steps), static_cast<unsigned long long>(c.mutations), st.batch);
+    std::fprintf(out,
+                 "  normalization   b = %.6g (mean contribution of %llu bootstrap samples%s, standard error %.2f%%), "
+                 "%.3f s\n",
+                 c.b, static_cast<unsigned long long>(c.bootstrap),
+                 s.integrator == "mmlt" ? " at every path length" : "", c.b > 0 ? 100.0 * c.b_stderr / c.b : 0.0,
+                 c.bootstrap_seconds);
+    if (c.b <= 0)
+      std::fprintf(out,
+                   "  chains          none started: no bootstrap sample reached the camera (the image is black)\n");
+    const ChainCounters& k = c.counters;
+    auto pct = [](uint64_t a, uint64_t n) { return n ? 100.0 * static_cast<double>(a) / static_cast<double>(n) : 0.0; };
+    if (c.steps > 0)
+      std::fprintf(out, "  acceptance      large steps %.1f%% of %llu, small steps %.1f%% of %llu\n",
+                   pct(k.large_accepted, k.large_proposed), static_cast<unsigned long long>(k.large_proposed),
+                   pct(k.small_accepted, k.small_proposed), static_cast<unsigned long long>(k.small_proposed));
+  } else {
+    std::fprintf(out, "  samples         %llu in %llu batches of %u", static_cast<unsigned long long>(st.samples),
+                 static_cast<unsigned long long>(st.batches), st.batch);
+    if (st.light_bounces > 0)
+      std::fprintf(out, ", %llu light passes (%.1f per batch)", static_cast<unsigned long long>(st.light_bounces),
+                   static_cast<double>(st.light_bounces) / static_cast<double>(st.batches > 0 ? st.batches : 1));
+    std::fprintf(out, "\n");
+  }
   if (is_native)
     std::fprintf(out, "  time            %.3f s render, %.3f s setup (ray queries built in %.3f s)\n", st.seconds,
                  st.setup_seconds, d.build_seconds);
   else
     std::fprintf(out, "  time            %.3f s render, %.3f s setup (kernels %s in %.3f s)\n", st.seconds,
                  st.setup_seconds, d.from_cache ? "from cache" : "built", d.build_seconds);
-  std::fprintf(out, "  throughput      %.3f M samples/s, %.3f M records/s\n", st.samples / sec * 1e-6,
-               p.records / sec * 1e-6);
+  std::fprintf(out, "  throughput      %.3f M %s/s, %.3f M records/s\n", st.samples / sec * 1e-6,
+               c.chains > 0 ? "mutations" : "samples", p.records / sec * 1e-6);
   std::fprintf(out,
                "  time split      device compute %.3f s, record copy %.3f s, host contribution %.3f s, waits %.3f s\n",
                d.device_seconds, d.copy_seconds, p.contribute_seconds, p.wait_seconds);
@@ -53,8 +78,8 @@ void print_summary(FILE* out, const DeviceDesc& device, const RenderSettings& s,
                static_cast<unsigned long long>(p.film.rejected_coords + p.film.rejected_nonfinite),
                static_cast<unsigned long long>(p.film.rejected_coords),
                static_cast<unsigned long long>(p.film.rejected_nonfinite));
-  std::fprintf(out, "  device memory   staging %.2f MiB, sampling %.2f MiB, scene %.2f MiB", mib(d.staging_bytes),
-               mib(d.sampling_bytes), mib(d.scene_bytes));
+  std::fprintf(out, "  device memory   staging %.2f MiB, %s %.2f MiB, scene %.2f MiB", mib(d.staging_bytes),
+               c.chains > 0 ? "chain state" : "sampling", mib(d.sampling_bytes), mib(d.scene_bytes));
   if (d.device_film_bytes) std::fprintf(out, ", device film %.2f MiB", mib(d.device_film_bytes));
   struct rusage ru;
   const double peak = getrusage(RUSAGE_SELF, &ru) == 0 ? static_cast<double>(ru.ru_maxrss) / 1024.0 : 0.0;  // KiB
@@ -68,7 +93,8 @@ void print_summary(FILE* out, const DeviceDesc& device, const RenderSettings& s,
     std::fprintf(out, "  host film       contribution %.3f s against device %.3f s (%.0f%% of the render)\n",
                  p.contribute_seconds, d.device_seconds, 100.0 * share);
     if (p.contribute_seconds > d.device_seconds && share > 0.25)
-      std::fprintf(out, "  host film       the host could not keep up: adding the records took longer than computing them\n");
+      std::fprintf(
+          out, "  host film       the host could not keep up: adding the records took longer than computing them\n");
   }
   std::fflush(out);
 }

@@ -27,18 +27,18 @@ const char* transfer_mode_name(TransferMode m);
 
 // A device as `rayfilm devices` lists it and --device selects it.
 struct DeviceDesc {
-  int index = 0;              // position in list_all_devices()
-  std::string kind;           // "native" or "opencl"
-  std::string name;           // the device
-  std::string platform;       // the OpenCL platform, or "rayfilm native"
-  std::string type;           // "GPU", "CPU", "accelerator", "other"
-  unsigned compute_units = 0; // cores, or OpenCL compute units
+  int index = 0;               // position in list_all_devices()
+  std::string kind;            // "native" or "opencl"
+  std::string name;            // the device
+  std::string platform;        // the OpenCL platform, or "rayfilm native"
+  std::string type;            // "GPU", "CPU", "accelerator", "other"
+  unsigned compute_units = 0;  // cores, or OpenCL compute units
   uint64_t global_mem = 0;
   uint64_t max_alloc = 0;
   bool is_gpu = false;
-  std::string details;        // one line: version, driver, instruction set, ...
-  int opencl_index = -1;      // for kind "opencl": the index among OpenCL devices
-  bool own_ray_engine = false; // traces without rayfilm's BVH (compile_scene's own_bvh false)
+  std::string details;          // one line: version, driver, instruction set, ...
+  int opencl_index = -1;        // for kind "opencl": the index among OpenCL devices
+  bool own_ray_engine = false;  // traces without rayfilm's BVH (compile_scene's own_bvh false)
 };
 
 // What one render asks of a device, fixed before its first pass.
@@ -52,6 +52,16 @@ struct PassSetup {
   bool morton = true;
   bool random_image = false;
   uint32_t seed = 0;
+  // Markov chains (PSSMLT, MMLT: render/markov.cpp), when chains > 0: each chain's state is
+  // chain_dims primary samples and chain_records records, twice (current, proposed).
+  uint32_t chains = 0;
+  uint32_t chain_dims = 0;
+  uint32_t chain_records = 0;
+};
+
+// The chains' acceptance counts, summed over the chains.
+struct ChainCounters {
+  uint64_t large_proposed = 0, large_accepted = 0, small_proposed = 0, small_accepted = 0;
 };
 
 // What a device measured of itself, for the summary.
@@ -91,6 +101,17 @@ class Backend {
   // Whether any light path of the current batch went on after bounce `bounce` (blocks until
   // known; render() asks a few bounces behind the one it starts).
   virtual bool light_paths_alive(int bounce) = 0;
+  // Markov chains (setup.chains > 0; rf_mlt.h has the kernels' bodies):
+  // Evaluates bootstrap items [bp.index_base, + cp.count) (cp.count <= chains) and writes their
+  // contributions to `values` (blocks until done).
+  virtual void chain_bootstrap(const RfBatchParams& bp, const RfChainParams& cp, float* values) = 0;
+  // Starts chain c at bootstrap sample start[c] with path length depth[c] (MMLT; 0 for PSSMLT).
+  virtual void chain_start(const RfBatchParams& bp, const RfChainParams& cp, const uint64_t* start,
+                           const int32_t* depth) = 0;
+  // Starts step cp.step of every chain: 2 x chain_records records per chain into `slot`.
+  virtual void chain_step(int slot, const RfBatchParams& bp, const RfChainParams& cp) = 0;
+  // The acceptance counts of the steps run so far (blocks until they are done).
+  virtual ChainCounters chain_counters() = 0;
   // Blocks until the records of `slot` are readable on the host and returns them, or nullptr
   // where the film mode consumed them on the device (device, discard).
   virtual const float4* wait_records(int slot, uint32_t count) = 0;

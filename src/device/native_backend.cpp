@@ -15,11 +15,12 @@
 #include <vector>
 
 #include "device/embree_scene.h"
-#include "util/work_queue.h"
 #include "film/film.h"
 #include "shared/rf_lt.h"
+#include "shared/rf_mlt.h"
 #include "shared/rf_morton.h"
 #include "shared/rf_pt.h"
+#include "util/work_queue.h"
 
 namespace rf {
 namespace {
@@ -137,6 +138,18 @@ class NativeBackend final : public Backend {
       m_paths.resize(setup.batch);
       m_stats.sampling_bytes += static_cast<size_t>(setup.batch) * sizeof(RfLightPath);
     }
+    m_chain = ChainState{};
+    if (setup.chains > 0) {
+      const size_t c = setup.chains, dims = setup.chain_dims, n = setup.chain_records;
+      m_chain.pss_cur.resize(c * dims);
+      m_chain.pss_prop.resize(c * dims);
+      m_chain.recs_cur.resize(c * n);
+      m_chain.recs_prop.resize(c * n);
+      m_chain.value.resize(c);
+      m_chain.depth.resize(c);
+      m_chain.counters.resize(4 * c);
+      m_stats.sampling_bytes += m_chain.bytes();
+    }
     if (setup.film == FilmMode::Device) {
       m_image.assign(static_cast<size_t>(camera.width) * camera.height * 4, 0.0f);
       m_stats.device_film_bytes = m_image.size() * sizeof(float);
@@ -150,7 +163,8 @@ class NativeBackend final : public Backend {
       // the sample order of the batch: Morton codes of the samples' pixels, sorted (DESIGN M7)
       submit(bp.count, "morton sort", [this, bp](uint32_t b, uint32_t e, int) {
         for (uint32_t j = b; j < e; ++j) {
-          float2 pos = image_position(bp.index_base + j, m_setup.seed, bp.random_image, m_camera.width, m_camera.height);
+          float2 pos =
+              image_position(bp.index_base + j, m_setup.seed, bp.random_image, m_camera.width, m_camera.height);
           m_keys[j] = morton_encode(image_pixel(pos.x, m_camera.width), image_pixel(pos.y, m_camera.height));
           m_order[j] = j;
         }
@@ -194,6 +208,53 @@ class NativeBackend final : public Backend {
                       });
   }
 
+  void chain_bootstrap(const RfBatchParams& bp, const RfChainParams& cp, float* values) override {
+    const RfChainRender r = mlt_chain_render(bp);
+    m_queue.wait(submit(cp.count, "mlt bootstrap", [this, bp, cp, r, values](uint32_t b, uint32_t e, int) {
+      for (uint32_t j = b; j < e; ++j)
+        values[j] = mlt_bootstrap_item(&m_view, m_camera, r, bp.seed, &cp, bp.index_base + j,
+                                       m_chain.recs_prop.data() + static_cast<size_t>(j) * cp.records);
+    }));
+  }
+
+  void chain_start(const RfBatchParams& bp, const RfChainParams& cp, const uint64_t* start,
+                   const int32_t* depth) override {
+    const RfChainRender r = mlt_chain_render(bp);
+    std::copy(depth, depth + cp.chains, m_chain.depth.begin());
+    m_queue.wait(submit(cp.chains, "mlt chain start", [this, bp, cp, r, start](uint32_t b, uint32_t e, int) {
+      for (uint32_t c = b; c < e; ++c)
+        mlt_start_chain(&m_view, m_camera, r, bp.seed, &cp, c, start[c], m_chain.depth[c], m_chain.pss_cur.data(),
+                        m_chain.recs_cur.data(), m_chain.value.data(), m_chain.counters.data());
+    }));
+  }
+
+  void chain_step(int slot, const RfBatchParams& bp, const RfChainParams& cp) override {
+    Slot& s = m_slots[static_cast<size_t>(slot)];
+    const RfChainRender r = mlt_chain_render(bp);
+    const uint32_t per_chain = 2 * cp.records;
+    s.ticket = submit(cp.chains, cp.mmlt ? "mmlt steps" : "pssmlt steps",
+                      [this, bp, cp, r, per_chain, &s](uint32_t b, uint32_t e, int) {
+                        for (uint32_t c = b; c < e; ++c)
+                          mlt_step_chain(&m_view, m_camera, r, bp.seed, &cp, c, m_chain.pss_cur.data(),
+                                         m_chain.pss_prop.data(), m_chain.recs_cur.data(), m_chain.recs_prop.data(),
+                                         m_chain.value.data(), m_chain.depth.data(), m_chain.counters.data(),
+                                         s.records.data());
+                        consume(s, b * per_chain, e * per_chain);
+                      });
+  }
+
+  ChainCounters chain_counters() override {
+    m_queue.wait_all();
+    ChainCounters k;
+    for (size_t c = 0; c + 3 < m_chain.counters.size(); c += 4) {
+      k.large_proposed += m_chain.counters[c];
+      k.large_accepted += m_chain.counters[c + 1];
+      k.small_proposed += m_chain.counters[c + 2];
+      k.small_accepted += m_chain.counters[c + 3];
+    }
+    return k;
+  }
+
   bool light_paths_alive(int bounce) override {
     const int flag = bounce % RF_ALIVE_SLOTS;
     m_queue.wait(m_job_of_flag[flag]);
@@ -233,6 +294,19 @@ class NativeBackend final : public Backend {
   struct Slot {
     std::vector<float4> records;
     uint64_t ticket = 0;
+  };
+  // The chains' state (rf_mlt.h): primary samples and records of the current and the proposed
+  // state, the current contribution, the path length (MMLT), four acceptance counters.
+  struct ChainState {
+    std::vector<float> pss_cur, pss_prop, value;
+    std::vector<float4> recs_cur, recs_prop;
+    std::vector<int32_t> depth;
+    std::vector<uint32_t> counters;
+    size_t bytes() const {
+      return (pss_cur.size() + pss_prop.size() + value.size()) * sizeof(float) +
+             (recs_cur.size() + recs_prop.size()) * sizeof(float4) + depth.size() * sizeof(int32_t) +
+             counters.size() * sizeof(uint32_t);
+    }
   };
 
   // Queues a job and times its chunks by stage; returns its ticket.
@@ -290,6 +364,7 @@ class NativeBackend final : public Backend {
   std::vector<uint32_t> m_keys, m_order, m_tmp_keys, m_tmp_vals;
   int m_key_bits = 2;
   std::vector<RfLightPath> m_paths;
+  ChainState m_chain;
   std::atomic<uint64_t> m_alive[RF_ALIVE_SLOTS] = {};
   uint64_t m_job_of_flag[RF_ALIVE_SLOTS] = {};
   uint64_t m_last_ticket = 0;

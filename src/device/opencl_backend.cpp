@@ -28,8 +28,7 @@ class OpenCLBackend final : public Backend {
 
   uint32_t default_batch(int slots) const override {
     const DeviceInfo& dev = m_ctx.info();
-    const uint64_t max_by_staging =
-        kMaxStagingBytes / (sizeof(float4) * static_cast<uint64_t>(std::max(1, slots)));
+    const uint64_t max_by_staging = kMaxStagingBytes / (sizeof(float4) * static_cast<uint64_t>(std::max(1, slots)));
     const uint64_t want = static_cast<uint64_t>(std::max<cl_uint>(1, dev.compute_units)) * (dev.is_gpu ? 4096 : 32768);
     return pow2_floor(std::clamp<uint64_t>(want, 16384, max_by_staging));
   }
@@ -54,8 +53,8 @@ class OpenCLBackend final : public Backend {
     if (setup.film == FilmMode::Device) {
       m_image = m_ctx.create_buffer(image_bytes, CL_MEM_READ_WRITE, nullptr, "device film");
       const cl_float zero = 0.0f;
-      RF_CL_CHECK(
-          clEnqueueFillBuffer(m_ctx.compute(), m_image.get(), &zero, sizeof(zero), 0, image_bytes, 0, nullptr, nullptr));
+      RF_CL_CHECK(clEnqueueFillBuffer(m_ctx.compute(), m_image.get(), &zero, sizeof(zero), 0, image_bytes, 0, nullptr,
+                                      nullptr));
       m_stats.device_film_bytes = image_bytes;
       m_add = create_kernel(m_prog.get(), "film_device_add");
       const cl_uint zero_u = 0;
@@ -77,9 +76,9 @@ class OpenCLBackend final : public Backend {
           s.pinned =
               m_ctx.create_buffer(bytes, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, nullptr, "staging (pinned host)");
           cl_int err = CL_SUCCESS;
-          s.host = static_cast<float4*>(clEnqueueMapBuffer(m_ctx.transfer(), s.pinned.get(), CL_TRUE,
-                                                           CL_MAP_WRITE | CL_MAP_READ, 0, bytes, 0, nullptr, nullptr,
-                                                           &err));
+          s.host =
+              static_cast<float4*>(clEnqueueMapBuffer(m_ctx.transfer(), s.pinned.get(), CL_TRUE,
+                                                      CL_MAP_WRITE | CL_MAP_READ, 0, bytes, 0, nullptr, nullptr, &err));
           RF_CL_CHECK_ERR(err, "clEnqueueMapBuffer(pinned staging)");
         }
       }
@@ -96,10 +95,88 @@ class OpenCLBackend final : public Backend {
     if (setup.light_paths) {
       m_paths = m_ctx.create_buffer(static_cast<size_t>(setup.batch) * sizeof(RfLightPath), CL_MEM_READ_WRITE, nullptr,
                                     "light path state");
-      m_alive = m_ctx.create_buffer(RF_ALIVE_SLOTS * sizeof(cl_uint), CL_MEM_READ_WRITE, nullptr,
-                                    "light path alive flags");
-      m_stats.sampling_bytes += static_cast<size_t>(setup.batch) * sizeof(RfLightPath) + RF_ALIVE_SLOTS * sizeof(cl_uint);
+      m_alive =
+          m_ctx.create_buffer(RF_ALIVE_SLOTS * sizeof(cl_uint), CL_MEM_READ_WRITE, nullptr, "light path alive flags");
+      m_stats.sampling_bytes +=
+          static_cast<size_t>(setup.batch) * sizeof(RfLightPath) + RF_ALIVE_SLOTS * sizeof(cl_uint);
     }
+    if (setup.chains > 0) {
+      // The chains' state (rf_mlt.h): primary samples and records of the current and the
+      // proposed state, the current contribution, the path length, four counters.
+      const size_t c = setup.chains, dims = setup.chain_dims, n = setup.chain_records;
+      auto make = [&](size_t bytes, const char* what) {
+        m_stats.sampling_bytes += bytes;
+        return m_ctx.create_buffer(bytes, CL_MEM_READ_WRITE, nullptr, what);
+      };
+      m_pss_cur = make(c * dims * sizeof(cl_float), "chain primary samples");
+      m_pss_prop = make(c * dims * sizeof(cl_float), "proposed primary samples");
+      m_recs_cur = make(c * n * sizeof(float4), "chain records");
+      m_recs_prop = make(c * n * sizeof(float4), "proposed records");
+      m_chain_value = make(c * sizeof(cl_float), "chain contributions");
+      m_chain_depth = make(c * sizeof(cl_int), "chain path lengths");
+      m_counters = make(4 * c * sizeof(cl_uint), "chain acceptance counters");
+      m_chain_start = make(c * sizeof(cl_ulong), "chain start samples");
+      m_mlt_bootstrap = create_kernel(m_prog.get(), "mlt_bootstrap_kernel");
+      m_mlt_start = create_kernel(m_prog.get(), "mlt_start_kernel");
+      m_mlt_step = create_kernel(m_prog.get(), "mlt_step_kernel");
+    }
+  }
+
+  void chain_bootstrap(const RfBatchParams& bp, const RfChainParams& cp, float* values) override {
+    // the chain contributions' buffer holds the pass's values: the chains start after the bootstrap
+    cl_mem scratch = m_recs_prop.get(), out = m_chain_value.get();
+    cl_kernel k = m_mlt_bootstrap.get();
+    set_scene_args(k, bp);
+    set_args_from(k, 10, cp, scratch, out);
+    StageEvents ev;
+    enqueue(k, cp.count, ev, "mlt bootstrap");
+    RF_CL_CHECK(clEnqueueReadBuffer(m_ctx.compute(), out, CL_TRUE, 0, cp.count * sizeof(cl_float), values, 0, nullptr,
+                                    nullptr));
+    account(ev);
+  }
+
+  void chain_start(const RfBatchParams& bp, const RfChainParams& cp, const uint64_t* start,
+                   const int32_t* depth) override {
+    static_assert(sizeof(cl_ulong) == sizeof(uint64_t) && sizeof(cl_int) == sizeof(int32_t));
+    RF_CL_CHECK(clEnqueueWriteBuffer(m_ctx.compute(), m_chain_start.get(), CL_TRUE, 0, cp.chains * sizeof(cl_ulong),
+                                     start, 0, nullptr, nullptr));
+    RF_CL_CHECK(clEnqueueWriteBuffer(m_ctx.compute(), m_chain_depth.get(), CL_TRUE, 0, cp.chains * sizeof(cl_int),
+                                     depth, 0, nullptr, nullptr));
+    cl_mem st = m_chain_start.get(), dp = m_chain_depth.get(), pss = m_pss_cur.get(), recs = m_recs_cur.get(),
+           val = m_chain_value.get(), cnt = m_counters.get();
+    cl_kernel k = m_mlt_start.get();
+    set_scene_args(k, bp);
+    set_args_from(k, 10, cp, st, dp, pss, recs, val, cnt);
+    StageEvents ev;
+    enqueue(k, cp.chains, ev, "mlt chain start");
+    wait_event(ev.back().event);
+    account(ev);
+  }
+
+  void chain_step(int slot, const RfBatchParams& bp, const RfChainParams& cp) override {
+    Slot& s = m_slots[static_cast<size_t>(slot)];
+    cl_mem pc = m_pss_cur.get(), pp = m_pss_prop.get(), rc = m_recs_cur.get(), rp = m_recs_prop.get(),
+           val = m_chain_value.get(), dp = m_chain_depth.get(), cnt = m_counters.get(), rec = s.dev.get();
+    cl_kernel k = m_mlt_step.get();
+    set_scene_args(k, bp);
+    set_args_from(k, 10, cp, pc, pp, rc, rp, val, dp, cnt, rec);
+    enqueue(k, cp.chains, s.kernels, cp.mmlt ? "mmlt steps" : "pssmlt steps");
+    move_records(s, cp.chains * 2 * cp.records);
+  }
+
+  ChainCounters chain_counters() override {
+    ChainCounters k;
+    if (!m_counters) return k;
+    std::vector<cl_uint> v(4 * static_cast<size_t>(m_setup.chains));
+    RF_CL_CHECK(clEnqueueReadBuffer(m_ctx.compute(), m_counters.get(), CL_TRUE, 0, v.size() * sizeof(cl_uint), v.data(),
+                                    0, nullptr, nullptr));
+    for (size_t c = 0; c + 3 < v.size(); c += 4) {
+      k.large_proposed += v[c];
+      k.large_accepted += v[c + 1];
+      k.small_proposed += v[c + 2];
+      k.small_accepted += v[c + 3];
+    }
+    return k;
   }
 
   void camera_pass(int slot, const RfBatchParams& bp) override {
@@ -212,6 +289,9 @@ class OpenCLBackend final : public Backend {
     m_alive.reset();
     m_image.reset();
     m_rejected.reset();
+    for (Mem* m : {&m_pss_cur, &m_pss_prop, &m_recs_cur, &m_recs_prop, &m_chain_value, &m_chain_depth, &m_counters,
+                   &m_chain_start})
+      m->reset();
   }
 
   template <typename T>
@@ -224,6 +304,21 @@ class OpenCLBackend final : public Backend {
     cl_mem nodes = d.nodes.get(), tris = d.tris.get(), normals = d.normals.get(), mats = d.materials.get(),
            lights = d.lights.get(), uvs = d.uvs.get(), texs = d.textures.get(), data = d.data.get();
     set_args(k, nodes, tris, normals, mats, lights, uvs, texs, data, m_camera, bp);
+  }
+  // Arguments from index `first` on.
+  template <typename... T>
+  static void set_args_from(cl_kernel k, cl_uint first, const T&... v) {
+    cl_uint i = first;
+    (set_arg(k, i++, v), ...);
+  }
+  // Adds finished kernels' times to the stats (those outside a staging slot).
+  void account(StageEvents& events) {
+    for (const StageEvent& e : events) {
+      const double t = event_seconds(e.event.get());
+      m_stats.device_seconds += t;
+      m_stats.add_stage(e.stage, t);
+    }
+    events.clear();
   }
   void enqueue(cl_kernel k, uint32_t n, StageEvents& events, const char* stage) {
     size_t global = n;
@@ -264,8 +359,9 @@ class OpenCLBackend final : public Backend {
   std::unique_ptr<DeviceScene> m_scene;
   std::unique_ptr<MortonSorter> m_sorter;
   std::vector<Slot> m_slots;
-  Kernel m_trace, m_lt_start, m_lt_bounce, m_add;
+  Kernel m_trace, m_lt_start, m_lt_bounce, m_add, m_mlt_bootstrap, m_mlt_start, m_mlt_step;
   Mem m_no_order, m_paths, m_alive, m_image, m_rejected;
+  Mem m_pss_cur, m_pss_prop, m_recs_cur, m_recs_prop, m_chain_value, m_chain_depth, m_counters, m_chain_start;
   // The light pass's alive flags (rf_types.h, RF_ALIVE_SLOTS), read back asynchronously.
   cl_uint m_alive_host[RF_ALIVE_SLOTS] = {};
   Event m_alive_read[RF_ALIVE_SLOTS];

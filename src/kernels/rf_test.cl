@@ -43,6 +43,9 @@ __kernel void layout_probe(__global uint* out) {
   out[i++] = offsetof(RfMaterial, opacity_texture);
   out[i++] = offsetof(RfCamera, sample_border);
   out[i++] = offsetof(RfBatchParams, bounce);
+  out[i++] = sizeof(RfChainParams);
+  out[i++] = offsetof(RfChainParams, chains);
+  out[i++] = offsetof(RfChainParams, b);
 }
 
 __kernel void sobol_probe(__global const ulong* index, __global const uint* dim, uint seed, __global float* out,

@@ -2,6 +2,7 @@
 // strategies are weighted, what a sample counts as (docs/estimators.md gives the estimators).
 // A new integrator is one entry here; a new device implements the passes (device/backend.h).
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,9 @@ class BatchPasses {
   virtual void light_paths() = 0;
 };
 
+// Integrators whose samples are the states of Markov chains (render/markov.cpp).
+enum class ChainKind { None, Pssmlt, Mmlt };
+
 class Integrator {
  public:
   virtual ~Integrator() = default;
@@ -30,8 +34,15 @@ class Integrator {
   virtual bool light_paths() const = 0;
   // 1: each strategy weighted against all others by MIS (IBPT); 0: each estimator alone.
   virtual bool mis() const { return false; }
-  // What progress counts: "samples" or "light paths".
+  // What progress counts: "samples", "light paths" or "mutations".
   virtual const char* unit() const { return "samples"; }
+  // None: independent samples over index ranges (run_batch); else Markov chains, rendered by
+  // render_chains (render/markov.h) instead of run_batch.
+  virtual ChainKind chains() const { return ChainKind::None; }
+  // The most records one sample writes (the out-of-core film's disk budget).
+  virtual uint64_t records_per_sample(int max_depth) const {
+    return (camera_paths() ? 1u : 0u) + (light_paths() ? static_cast<uint64_t>(max_depth) : 0u);
+  }
   // The passes of one batch, in order.
   virtual void run_batch(BatchPasses& passes) const {
     if (camera_paths()) passes.camera_paths();

@@ -5,8 +5,9 @@
 #include <stdexcept>
 
 #include "render/integrator.h"
-#include "util/progress.h"
+#include "render/markov.h"
 #include "shared/rf_types.h"
+#include "util/progress.h"
 
 namespace rf {
 namespace {
@@ -57,17 +58,33 @@ class Passes final : public BatchPasses {
 
 }  // namespace
 
+RfBatchParams batch_params(const CompiledScene& scene, const RenderSettings& s, const Integrator& integ) {
+  RfBatchParams bp{};
+  bp.seed = s.seed;
+  bp.max_depth = s.max_depth;
+  bp.rr_depth = s.rr_depth;
+  bp.random_image = s.random_image ? 1 : 0;
+  bp.sorted = s.morton ? 1 : 0;
+  bp.num_lights = static_cast<int>(scene.lights.size());
+  bp.scene_epsilon = scene.epsilon;
+  bp.env_light = scene.env_light;
+  bp.mis = integ.mis() ? 1 : 0;
+  bp.hide_emitters = s.hide_emitters ? 1 : 0;
+  return bp;
+}
+
 RenderStats render(Backend& dev, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
                    Film& film) {
   const Integrator* integ = find_integrator(s.integrator);
   if (!integ)
-    throw std::invalid_argument("--integrator " + s.integrator + ": unknown integrator (available: " +
-                                integrator_names() + ")");
+    throw std::invalid_argument("--integrator " + s.integrator +
+                                ": unknown integrator (available: " + integrator_names() + ")");
   if (s.staging_buffers < 1 || s.staging_buffers > 8)
     throw std::invalid_argument("--staging-buffers must be between 1 and 8");
   if (s.max_depth < 1) throw std::invalid_argument("--max-depth must be at least 1");
   if (film.width() != camera.width || film.height() != camera.height)
     throw std::invalid_argument("film and camera sizes differ");
+  if (integ->chains() != ChainKind::None) return render_chains(dev, scene, camera, s, film, *integ);
   RenderStats st;
   auto t0 = std::chrono::steady_clock::now();
   uint32_t batch = s.batch ? s.batch : dev.default_batch(s.staging_buffers);
@@ -90,17 +107,7 @@ RenderStats render(Backend& dev, const CompiledScene& scene, const RfCamera& cam
   dev.begin(scene, camera, setup);
   RecordPipeline pipe(dev, s.staging_buffers, s.film, &film);
 
-  RfBatchParams bp{};
-  bp.seed = s.seed;
-  bp.max_depth = s.max_depth;
-  bp.rr_depth = s.rr_depth;
-  bp.random_image = s.random_image ? 1 : 0;
-  bp.sorted = s.morton ? 1 : 0;
-  bp.num_lights = static_cast<int>(scene.lights.size());
-  bp.scene_epsilon = scene.epsilon;
-  bp.env_light = scene.env_light;
-  bp.mis = integ->mis() ? 1 : 0;
-  bp.hide_emitters = s.hide_emitters ? 1 : 0;
+  RfBatchParams bp = batch_params(scene, s, *integ);
 
   // progress counts samples: an IBPT sample is a camera and a light path
   const uint64_t paths_per_sample = (integ->camera_paths() ? 1 : 0) + (integ->light_paths() ? 1 : 0);

@@ -26,6 +26,23 @@ struct RenderSettings {
   uint32_t batch = 0;          // 0: chosen for the device
   bool quiet = false;          // no progress output
   bool hide_emitters = false;  // the camera sees through area emitters and not the environment
+  // Markov chains (pssmlt, mmlt; render/markov.h): samples counts mutations.
+  float large_step = 0.3f;  // probability of a large step
+  uint64_t bootstrap = 0;   // bootstrap samples; 0: chosen from the mutations and chains
+  uint32_t chains = 0;      // 0: as many as the staging ring holds, at most kDefaultChains
+};
+
+// What the Markov chains did (the summary's lines for pssmlt and mmlt).
+struct ChainStats {
+  uint32_t chains = 0;
+  uint64_t steps = 0;      // per chain
+  uint64_t mutations = 0;  // chains x steps
+  uint64_t bootstrap = 0;  // bootstrap samples (MMLT: each at every path length)
+  double b = 0;            // the normalization: bootstrap mean of the contribution I
+  double b_stderr = 0;     // its standard error over the bootstrap samples
+  double bootstrap_seconds = 0;
+  size_t state_bytes = 0;  // device memory of the chains' state
+  ChainCounters counters;
 };
 
 struct RenderStats {
@@ -39,7 +56,12 @@ struct RenderStats {
   DeviceStats device;          // the device's side: compute, copies, memory
   size_t host_film_bytes = 0;
   std::string film_storage;  // how the host film was placed and stored (for the summary)
+  ChainStats chains;         // pssmlt, mmlt
 };
+
+class Integrator;
+// The kernels' per-batch parameters for these settings (index_base, count, bounce left 0).
+RfBatchParams batch_params(const CompiledScene& scene, const RenderSettings& s, const Integrator& integ);
 
 // Renders settings.samples paths into `film` (adds to what it holds).
 // Throws std::invalid_argument for settings that cannot work on this device.

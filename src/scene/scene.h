@@ -104,6 +104,9 @@ struct RenderHints {
   uint32_t seed = 0;
   bool has_seed = false;
   bool hide_emitters = false;  // camera rays pass through area emitters, and see no environment
+  float large_step = -1.0f;    // pssmlt, mmlt (rayfilm's extension): -1: not given
+  uint64_t bootstrap = 0;      // 0: not given
+  uint32_t chains = 0;         // 0: not given
 };
 
 struct Scene {

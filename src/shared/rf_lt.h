@@ -37,11 +37,14 @@ RF_FN float shading_correction(float3 wl, float3 wout, float3 ng, float3 ns) {
   return den > 0.0f ? fabs(dot(wl, ns)) * fabs(dot(wout, ng)) / den : 0.0f;
 }
 
-/* Starts light path `index`; returns the record of the emitter point seen by the camera. */
-RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint seed, int mis, int max_depth,
-                      int hide_emitters, RfLightPath* st) {
-  RfSampler smp = sampler_make(index, seed ^ RF_LT_SEED_SALT, 0u);
-  st->index = index;
+/* The sampler of light path `index`. */
+RF_FN RfSampler lt_sampler(rf_u64 index, uint seed) { return sampler_make(index, seed ^ RF_LT_SEED_SALT, 0u); }
+
+/* Starts a light path from the samples of `smp`; returns the record of the emitter point seen
+   by the camera. `only` keeps one strategy of one length (rf_pt.h, RF_ONLY). */
+RF_FN float4 lt_start_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, int mis, int max_depth,
+                           int hide_emitters, int only, RfLightPath* st) {
+  st->index = smp.index;
   st->depth = 0;
   st->alive = 0;
   st->o = make_float4(0.0f, 0.0f, 0.0f, 0.0f);
@@ -57,7 +60,8 @@ RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint se
      see it, and Mitsuba shows none: point lights are invisible to the camera, as there. */
   float3 lens0 = camera_lens_point(cam, sampler_get(&smp, RF_LT_LENS_DIM), sampler_get(&smp, RF_LT_LENS_DIM + 1u));
   float u_filter = filter_needs_choice(cam) ? sampler_get(&smp, RF_LT_FILTER_DIM) : 0.5f;
-  if (ls.env && !hide_emitters) {
+  const int keep = strategy_kept(only, 1, RF_STRATEGY_LIGHT);
+  if (ls.env && !hide_emitters && keep) {
     /* The environment seen directly: its sampled direction, from the lens, as Mitsuba's
        particle tracer does; the camera ray along it must see nothing within its clip range. */
     float3 w = -ls.n;
@@ -71,7 +75,7 @@ RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint se
   }
   RfCameraConnection cc = camera_connect(cam, ls.p, lens0, u_filter);
   float cos_l = light_cos(ls, cc.dir);
-  if (cc.valid && cos_l > 0.0f && !ls.delta && !ls.env && !hide_emitters) {
+  if (cc.valid && cos_l > 0.0f && !ls.delta && !ls.env && !hide_emitters && keep) {
     float3 org = ls.delta ? ls.p : offset_origin(ls.p, ls.n, cc.dir, sc->epsilon);
     float3 seg = lens0 - org;
     float len = f3_length(seg);
@@ -120,9 +124,10 @@ RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint se
 }
 
 /* Traces the path's next segment to vertex y_(n+1), connects it to the camera, and samples
-   the direction onward. Returns that vertex's record (or the empty one). */
-RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, int max_depth, int rr_depth,
-                       int hide_emitters, RfLightPath* st) {
+   the direction onward, from the samples of `smp`. Returns that vertex's record (or the empty
+   one). */
+RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, int mis, int max_depth, int rr_depth,
+                            int hide_emitters, int only, RfLightPath* st) {
   float4 rec = record_empty();
   if (!st->alive) return rec;
   float3 o = f4_xyz(st->o), d = f4_xyz(st->d);
@@ -158,10 +163,10 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
   float3 wl = frame_to_local(fr, wl_w);
 
   /* Connect to the camera: a path of n + 1 segments. */
-  RfSampler smp = sampler_make(st->index, seed ^ RF_LT_SEED_SALT, 0u);
   uint dim = RF_LT_FIRST_BOUNCE_DIM + RF_LT_DIMS_PER_BOUNCE * (uint)(n - 1);
   /* (a hidden emitter's surface is not seen by the camera) */
-  if (!delta && n + 1 <= max_depth && !(hide_emitters && surf.light >= 0)) {
+  if (!delta && n + 1 <= max_depth && !(hide_emitters && surf.light >= 0) &&
+      strategy_kept(only, n + 1, RF_STRATEGY_LIGHT)) {
     float3 lens = camera_lens_point(cam, sampler_get(&smp, dim + 4u), sampler_get(&smp, dim + 5u));
     float u_filter = filter_needs_choice(cam) ? sampler_get(&smp, dim + 6u) : 0.5f;
     RfCameraConnection cc = camera_connect(cam, surf.p, lens, u_filter);
@@ -238,6 +243,16 @@ RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, 
   st->mis = make_float4(r1, p_l0, spec1 ? 1.0f : 0.0f, st->mis.w);
   st->depth = n;
   return rec;
+}
+
+/* Light path `index` of the Sobol sequence (light tracing, IBPT's light pass). */
+RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint seed, int mis, int max_depth,
+                      int hide_emitters, RfLightPath* st) {
+  return lt_start_with(sc, cam, lt_sampler(index, seed), mis, max_depth, hide_emitters, 0, st);
+}
+RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, int max_depth, int rr_depth,
+                       int hide_emitters, RfLightPath* st) {
+  return lt_bounce_with(sc, cam, lt_sampler(st->index, seed), mis, max_depth, rr_depth, hide_emitters, 0, st);
 }
 
 #endif

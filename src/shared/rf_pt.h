@@ -21,6 +21,17 @@
 #define RF_PT_DIMS_PER_BOUNCE 7u
 #define RF_PT_FIRST_DIM 4u /* after the image position (0-1) and the lens point (2-3) */
 
+/* One strategy of one path length, for multiplexed MLT (rf_mlt.h): `only` = 0 keeps every
+   contribution; RF_ONLY(k, s) keeps only that of strategy s for paths of k segments (their
+   MIS weights unchanged). The strategies of IBPT (docs/estimators.md): */
+#define RF_STRATEGY_EMISSION 1 /* (a) the camera path hits an emitter */
+#define RF_STRATEGY_NEE 2      /* (b) next-event estimation from the camera path */
+#define RF_STRATEGY_LIGHT 3    /* (c) the light path connected to the camera */
+#define RF_ONLY(k, s) (((k) << 2) | (s))
+RF_FN int strategy_kept(int only, int segments, int strategy) {
+  return only == 0 || only == RF_ONLY(segments, strategy);
+}
+
 typedef struct {
   float3 p;        /* hit point */
   float3 ng;       /* geometric normal, facing the incoming ray */
@@ -134,7 +145,7 @@ RF_FN float3 offset_origin(float3 p, float3 ng, float3 d, float eps) {
  * strategy, traced by rf_lt.h). The running ratios S and T are those of docs/estimators.md,
  * section "IBPT"; `cam` is only read for them. */
 RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d, RfSampler* smp, int max_depth,
-                         int rr_depth, int with_lt, int hide_emitters) {
+                         int rr_depth, int with_lt, int hide_emitters, int only) {
   float3 L = f3_splat(0.0f);
   float3 beta = f3_splat(1.0f);
   int prev_delta = 1;        /* the camera vertex counts as specular: no NEE from the pinhole */
@@ -158,7 +169,7 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
          in IBPT, against the light path from the environment's disk (docs/estimators.md). */
       float pl;
       float3 Le = env_emission(sc, d, &pl);
-      if (!f3_is_zero(Le)) {
+      if (!f3_is_zero(Le) && strategy_kept(only, depth + 1, RF_STRATEGY_EMISSION)) {
         float w = 1.0f;
         if (depth == 0) {
           if (with_lt) w = mis_power(camera_pdf_dir(cam, dot(dir_cam, f4_xyz(cam.w))), pl);
@@ -184,7 +195,7 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
     float r_area = depth == 0 ? camera_pdf_dir(cam, dot(dir_cam, f4_xyz(cam.w))) * cos_in / t2 : prev_pdf * cos_in / t2;
 
     /* Emission found by BSDF sampling (or seen directly), weighted against NEE (and LT). */
-    if (surf.light >= 0 && surf.front) {
+    if (surf.light >= 0 && surf.front && strategy_kept(only, depth + 1, RF_STRATEGY_EMISSION)) {
       float3 Le = light_emitted(sc, surf.light, surf.tri, surf.b1, surf.b2);
       float pl = light_pdf_area(sc, surf.light);
       float w = 1.0f;
@@ -210,7 +221,7 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
     uint dim = RF_PT_FIRST_DIM + RF_PT_DIMS_PER_BOUNCE * (uint)depth;
 
     /* Next-event estimation: one point on one emitter. */
-    if (!delta && sc->num_lights > 0) {
+    if (!delta && sc->num_lights > 0 && strategy_kept(only, depth + 2, RF_STRATEGY_NEE)) {
       RfLightSample ls =
           light_sample(sc, sampler_get(smp, dim + 0u), sampler_get(smp, dim + 1u), sampler_get(smp, dim + 2u));
       float3 to = ls.p - surf.p;
@@ -289,19 +300,25 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
   return L;
 }
 
+/* The camera path through film position `pos` (pixels) to its record: the position's pixel,
+   the pixel's filter kernel the film position (rf_filter.h), dimensions 2-3 the lens point. */
+RF_FN float4 pt_path_at(const RfSceneView* sc, RfCamera cam, float2 pos, RfSampler* smp, int max_depth, int rr_depth,
+                        int with_lt, int hide_emitters, int only) {
+  uint px = image_pixel(pos.x, cam.width), py = image_pixel(pos.y, cam.height);
+  float fx = filter_camera_position(cam, pos.x, px, cam.width), fy = filter_camera_position(cam, pos.y, py, cam.height);
+  float3 lens = camera_lens_point(cam, sampler_get(smp, 2u), sampler_get(smp, 3u));
+  float3 d = camera_ray_direction(cam, fx, fy, lens);
+  float3 L = pt_radiance(sc, cam, lens, d, smp, max_depth, rr_depth, with_lt, hide_emitters, only);
+  return f3_is_zero(L) ? record_empty() : record_make(L, px, py);
+}
+
 /* One camera sample from its index to its record (the body of kernels/rf_pt.cl, which tests
-   call on the host): the image position (Sobol dimensions 0-1) chooses the pixel, the
-   pixel's filter kernel the film position (rf_filter.h), dimensions 2-3 the lens point. */
+   call on the host): the image position is Sobol dimensions 0-1. */
 RF_FN float4 pt_sample(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint seed, int random_image, int max_depth,
                        int rr_depth, int with_lt, int hide_emitters) {
   float2 pos = image_position(index, seed, random_image, cam.width, cam.height);
-  uint px = image_pixel(pos.x, cam.width), py = image_pixel(pos.y, cam.height);
-  float fx = filter_camera_position(cam, pos.x, px, cam.width), fy = filter_camera_position(cam, pos.y, py, cam.height);
   RfSampler smp = sampler_make(index, seed, RF_PT_FIRST_DIM);
-  float3 lens = camera_lens_point(cam, sampler_get(&smp, 2u), sampler_get(&smp, 3u));
-  float3 d = camera_ray_direction(cam, fx, fy, lens);
-  float3 L = pt_radiance(sc, cam, lens, d, &smp, max_depth, rr_depth, with_lt, hide_emitters);
-  return f3_is_zero(L) ? record_empty() : record_make(L, px, py);
+  return pt_path_at(sc, cam, pos, &smp, max_depth, rr_depth, with_lt, hide_emitters, 0);
 }
 
 #endif

@@ -86,18 +86,20 @@ RF_FN_HOT float sobol_sample(rf_u64 index, uint dim, uint seed) {
     const uint scramble = sobol_seed(seed, dim, hi);
 #else
     const uint scramble = rf_sobol_seeds.valid && seed == rf_sobol_seeds.seed && hi == 0u ? rf_sobol_seeds.dims[dim]
-                                                                                         : sobol_seed(seed, dim, hi);
+                                                                                          : sobol_seed(seed, dim, hi);
 #endif
     return u32_to_unit_float(owen_scramble_reversed(sobol_bits_reversed(lo, dim), scramble));
   }
   return u32_to_unit_float(hash_combine(hash_combine(hash_combine(seed, dim), lo), hi));
 }
 
-/* A sampler is a sample index plus the next dimension to consume. */
+/* A sampler is a sample index plus the next dimension to consume, or (pss != 0) a vector of
+   primary samples that a Markov chain owns (rf_mlt.h): the same path code reads either. */
 typedef struct {
   rf_u64 index;
   uint dim;
   uint seed;
+  RF_GLOBAL const float* pss;
 } RfSampler;
 
 RF_FN RfSampler sampler_make(rf_u64 index, uint seed, uint first_dim) {
@@ -105,11 +107,21 @@ RF_FN RfSampler sampler_make(rf_u64 index, uint seed, uint first_dim) {
   s.index = index;
   s.dim = first_dim;
   s.seed = seed;
+  s.pss = 0;
   return s;
 }
-RF_FN_HOT float sampler_get(RfSampler* s, uint dim) { return sobol_sample(s->index, dim, s->seed); }
+/* A sampler over a primary-sample vector: dimension d reads pss[d]. */
+RF_FN RfSampler sampler_make_pss(RF_GLOBAL const float* pss, uint first_dim) {
+  RfSampler s = sampler_make(0u, 0u, first_dim);
+  s.pss = pss;
+  return s;
+}
+RF_FN_HOT float sampler_get(RfSampler* s, uint dim) {
+  if (s->pss) return s->pss[dim];
+  return sobol_sample(s->index, dim, s->seed);
+}
 RF_FN_HOT float sampler_next(RfSampler* s) {
-  float v = sobol_sample(s->index, s->dim, s->seed);
+  float v = sampler_get(s, s->dim);
   s->dim += 1u;
   return v;
 }

@@ -180,6 +180,20 @@ typedef struct {
   int pad0, pad1;
 } RfBatchParams;
 
+/* Per-pass parameters of the Markov chain kernels (rf_mlt.h, docs/estimators.md "MLT"). */
+typedef struct {
+  rf_u64 step;       /* the step every chain takes in this pass, from 0 */
+  rf_u64 index_base; /* bootstrap pass: the global index of its first item */
+  uint chains;
+  uint count;       /* work-items of this pass */
+  uint dims;        /* primary samples per chain state (mlt_dims) */
+  uint records;     /* records per state: 1 + max_depth (pssmlt) or 1 (mmlt) */
+  int mmlt;         /* 1: each state has its own path length and strategy */
+  float large_step; /* probability of a large step */
+  float b;          /* the bootstrap estimate of the mean contribution of a state */
+  uint pad0;
+} RfChainParams;
+
 /* The state of a light path between bounce kernels (light tracing and IBPT's light pass).
    The ray to trace next leaves vertex y_n (n = depth). */
 typedef struct {

@@ -147,11 +147,14 @@ void Builder::integrator(Object& i) {
   // twin; direct is path with two segments (its emitter_samples and bsdf_samples only change
   // the noise); moment renders its nested integrator (the moments are not written).
   static const std::map<std::string, std::string> types = {
-      {"path", "pt"},   {"volpath", "pt"}, {"volpathmis", "pt"}, {"prb", "pt"},    {"prb_basic", "pt"},
-      {"direct", "pt"}, {"ptracer", "lt"}, {"ibpt", "ibpt"},     {"bdpt", "ibpt"}, {"moment", ""}};
+      {"path", "pt"},      {"volpath", "pt"}, {"volpathmis", "pt"}, {"prb", "pt"},
+      {"prb_basic", "pt"}, {"direct", "pt"},  {"ptracer", "lt"},    {"ibpt", "ibpt"},
+      {"bdpt", "ibpt"},    {"moment", ""},    {"pssmlt", "pssmlt"}, {"mmlt", "mmlt"}};
   auto it = types.find(i.type);
   if (it == types.end())
-    i.fail("unsupported integrator (supported: path, volpath, volpathmis, prb, direct, ptracer, moment, ibpt, bdpt)");
+    i.fail(
+        "unsupported integrator (supported: path, volpath, volpathmis, prb, direct, ptracer, moment, ibpt, bdpt, "
+        "pssmlt, mmlt)");
   RenderHints& h = m_scene.hints;
   if (i.type == "moment") {
     i.check_children({"integrator"});
@@ -176,6 +179,17 @@ void Builder::integrator(Object& i) {
     int rr = i.get_int("rr_depth", 5);
     if (rr < 1) i.fail("rr_depth must be at least 1");
     h.rr_depth = rr;
+  }
+  if (i.type == "pssmlt" || i.type == "mmlt") {
+    // rayfilm's extension (Mitsuba 3 has no MLT): the chains' parameters, as the CLI's options.
+    float p = i.get_float("large_step_probability", 0.3f);
+    if (!(p >= 0.0f && p <= 1.0f)) i.fail("large_step_probability must be between 0 and 1");
+    h.large_step = p;
+    int boot = i.get_int("bootstrap_samples", 0), chains = i.get_int("chains", 0);
+    if (boot < 0) i.fail("bootstrap_samples must be at least 1 (0: rayfilm chooses)");
+    if (chains < 0) i.fail("chains must be at least 1 (0: rayfilm chooses)");
+    h.bootstrap = static_cast<uint64_t>(boot);
+    h.chains = static_cast<uint32_t>(chains);
   }
   h.hide_emitters = i.get_bool("hide_emitters", false);
   // How Mitsuba splits its work into passes, and when it stops: not the image's expectation.

@@ -1,0 +1,153 @@
+#include "render/markov.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "shared/rf_mlt.h"
+#include "util/progress.h"
+
+namespace rf {
+
+ChainPlan plan_chains(const RenderSettings& s, const Integrator& integ) {
+  const bool mmlt = integ.chains() == ChainKind::Mmlt;
+  const std::string opt = std::string("--integrator ") + integ.name();
+  if (s.max_depth > RF_MLT_MAX_DEPTH)
+    throw std::invalid_argument(opt + ": --max-depth must be at most " + std::to_string(RF_MLT_MAX_DEPTH) +
+                                " (a chain's state is sized by its path length; -1, unlimited, is not possible)");
+  if (s.batch != 0)
+    throw std::invalid_argument("--batch does not apply to " + opt + " (a pass is one step of every chain: --chains)");
+  if (!(s.large_step >= 0.0f && s.large_step <= 1.0f))
+    throw std::invalid_argument("--large-step must be between 0 and 1");
+  ChainPlan p;
+  p.records = mlt_state_records(mmlt ? 1 : 0, s.max_depth);
+  p.dims = mlt_dims(s.max_depth);
+  // each step writes the current and the proposed state's records, into one staging slot
+  const uint64_t slot_bytes_per_chain = 2ull * p.records * sizeof(float4);
+  const uint64_t max_chains = kMaxStagingBytes / (slot_bytes_per_chain * static_cast<uint64_t>(s.staging_buffers));
+  if (s.chains > 0) {
+    if (s.chains > max_chains)
+      throw std::invalid_argument("--chains " + std::to_string(s.chains) + ": with " +
+                                  std::to_string(s.staging_buffers) + " staging buffers at most " +
+                                  std::to_string(max_chains) + " chains fit the 16 MiB staging limit (a step writes " +
+                                  std::to_string(2 * p.records) + " records per chain)");
+    p.chains = s.chains;
+  } else {
+    p.chains = std::min<uint32_t>(kDefaultChains, pow2_floor(max_chains));
+  }
+  if (s.samples < p.chains) p.chains = static_cast<uint32_t>(std::max<uint64_t>(1, s.samples));
+  p.steps = (s.samples + p.chains - 1) / p.chains;
+  p.bootstrap =
+      s.bootstrap > 0 ? s.bootstrap : std::max<uint64_t>(p.chains, std::min(kDefaultBootstrap, s.samples / 4));
+  return p;
+}
+
+RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
+                          Film& film, const Integrator& integ) {
+  const bool mmlt = integ.chains() == ChainKind::Mmlt;
+  const ChainPlan plan = plan_chains(s, integ);
+  RenderStats st;
+  auto t0 = std::chrono::steady_clock::now();
+  const uint32_t per_step = plan.chains * 2 * plan.records;  // records of one step of every chain
+  st.batch = per_step;
+
+  PassSetup setup;
+  setup.batch = per_step;
+  setup.slots = s.staging_buffers;
+  setup.film = s.film;
+  setup.transfer = s.transfer;
+  setup.seed = s.seed;
+  setup.chains = plan.chains;
+  setup.chain_dims = plan.dims;
+  setup.chain_records = plan.records;
+  dev.begin(scene, camera, setup);
+  RecordPipeline pipe(dev, s.staging_buffers, s.film, &film);
+  RfBatchParams bp = batch_params(scene, s, integ);
+  RfChainParams cp{};
+  cp.chains = plan.chains;
+  cp.dims = plan.dims;
+  cp.records = plan.records;
+  cp.mmlt = mmlt ? 1 : 0;
+  cp.large_step = s.large_step;
+  cp.index_base = RF_MLT_BOOTSTRAP_INDEX_BASE;
+  auto t_loop = std::chrono::steady_clock::now();
+  st.setup_seconds = seconds_since(t0);
+
+  // The bootstrap (equation MLT.4): I of independent IBPT samples (MMLT: of each sample at
+  // every path length), in passes of at most one item per chain.
+  const uint64_t lengths = mmlt ? static_cast<uint64_t>(s.max_depth) : 1;
+  const uint64_t items = plan.bootstrap * lengths;
+  std::vector<float> values(items);
+  for (uint64_t first = 0; first < items; first += plan.chains) {
+    bp.index_base = first;
+    cp.count = static_cast<uint32_t>(std::min<uint64_t>(plan.chains, items - first));
+    dev.chain_bootstrap(bp, cp, values.data() + first);
+  }
+  double sum = 0, sum2 = 0;
+  for (uint64_t i = 0; i < plan.bootstrap; ++i) {
+    double v = 0;
+    for (uint64_t k = 0; k < lengths; ++k) v += values[i * lengths + k];
+    sum += v, sum2 += v * v;
+  }
+  const double n = static_cast<double>(plan.bootstrap);
+  const double b = sum / n;
+  ChainStats& cs = st.chains;
+  cs.chains = plan.chains;
+  cs.bootstrap = plan.bootstrap;
+  cs.b = b;
+  cs.b_stderr = n > 1 ? std::sqrt(std::max(0.0, (sum2 / n - b * b) / (n - 1))) : 0.0;
+  cs.bootstrap_seconds = seconds_since(t_loop);
+
+  if (b > 0) {
+    // The chains start where the bootstrap found light, each at an item drawn in proportion
+    // to its I (systematic resampling): their states are distributed as I already, so no
+    // burn-in is needed or thrown away.
+    std::vector<uint64_t> start(plan.chains);
+    std::vector<int32_t> depth(plan.chains);
+    const double step = sum / plan.chains;
+    double u = step * u32_to_unit_float(hash_combine(s.seed, 0x5253u)), cdf = 0;
+    uint64_t item = 0;
+    for (uint32_t c = 0; c < plan.chains; ++c, u += step) {
+      while (item + 1 < items && cdf + values[item] <= u) cdf += values[item++];
+      start[c] = cp.index_base + item / lengths;
+      depth[c] = mmlt ? static_cast<int32_t>(item % lengths) + 1 : 0;
+    }
+    cp.b = static_cast<float>(b);
+    cp.count = plan.chains;
+    dev.chain_start(bp, cp, start.data(), depth.data());
+
+    // One pass per step of every chain.
+    Progress progress(plan.steps * plan.chains, integ.unit(), s.quiet);
+    for (uint64_t t = 0; t < plan.steps; ++t) {
+      cp.step = t;
+      const int slot = pipe.acquire();
+      dev.chain_step(slot, bp, cp);
+      pipe.submit(slot, per_step, Estimator::Camera, plan.chains);
+      st.batches += 1;
+      progress.update(pipe.paths_completed());
+    }
+    pipe.drain();
+    progress.update(pipe.paths_completed());
+    progress.finish();
+    cs.steps = plan.steps;
+    cs.counters = dev.chain_counters();
+  }
+  cs.mutations = plan.steps * plan.chains;
+  dev.end(film);
+  // The film's count is the mutations, steps that ran or not: with b = 0 the image is black.
+  const uint64_t counted = s.film == FilmMode::Host && b > 0 ? 0 : cs.mutations;
+  film.add_paths(Estimator::Camera, counted);
+  st.pipeline = pipe.stats();
+  st.device = dev.stats();
+  if (s.film == FilmMode::Device) st.pipeline.film.rejected_coords = st.device.device_film_rejected;
+  cs.state_bytes = st.device.sampling_bytes;
+  st.samples = cs.mutations;
+  st.host_film_bytes = film.memory_bytes();
+  st.seconds = seconds_since(t_loop);
+  return st;
+}
+
+}  // namespace rf
