@@ -23,12 +23,17 @@ import mitsuba as mi
 SCENES = ["cbox", "mirror", "meshes", "rough", "point", "spot", "sun", "dof", "teapot", "glass", "plastic",
           "textured", "envlit",
           # the real-files corpus (tests/scenes/real; its assets from scripts/make_real_corpus.py)
-          "real/studio", "real/filter_tent", "real/filter_gaussian", "real/masked", "real/clipped", "real/sky"]
+          "real/studio", "real/filter_tent", "real/filter_gaussian", "real/masked", "real/clipped", "real/sky",
+          # difficult visibility, for the Metropolis integrators (tests/test_integrators.cpp)
+          "door"]
 REFERENCE_SPP = 4096
+# Scenes whose path-traced reference needs far more samples: rendered with the vectorized
+# variant in passes of PASS_SPP (one pass of all of them would not fit in memory), averaged.
+OVERRIDES = {"door": {"variant": "llvm_ad_rgb", "spp": 262144}}
+PASS_SPP = 8192
 
 
 def main():
-    mi.set_variant("scalar_rgb")
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     out_dir = os.path.join(root, "tests", "data", "mitsuba")
     os.makedirs(out_dir, exist_ok=True)
@@ -43,12 +48,25 @@ def main():
             meta["scenes"] = json.load(f).get("scenes", {})
     for name in names:
         path = os.path.join(root, "tests", "scenes", name + ".xml")
-        scene = mi.load_file(path, spp=REFERENCE_SPP)
+        o = OVERRIDES.get(name, {})
+        spp = o.get("spp", REFERENCE_SPP)
+        mi.set_variant(o.get("variant", "scalar_rgb"))
         t0 = time.time()
-        img = mi.render(scene, seed=12345)
+        if spp <= REFERENCE_SPP:
+            img = mi.render(mi.load_file(path, spp=spp), seed=12345)
+        else:
+            scene = mi.load_file(path, spp=PASS_SPP)
+            passes = spp // PASS_SPP
+            img = None
+            for k in range(passes):
+                part = mi.TensorXf(mi.render(scene, seed=12345 + k)) / passes
+                img = part if img is None else img + part
+                print(f"{name}: pass {k + 1}/{passes}, {time.time() - t0:.0f} s", file=sys.stderr)
         mi.Bitmap(img).convert(mi.Bitmap.PixelFormat.RGB, mi.Struct.Type.Float32).write(
             os.path.join(out_dir, name.replace("/", "_") + ".exr"))
-        meta["scenes"][name] = {"spp": REFERENCE_SPP, "seconds": round(time.time() - t0, 1)}
+        meta["scenes"][name] = {"spp": spp, "seconds": round(time.time() - t0, 1)}
+        if "variant" in o:
+            meta["scenes"][name]["variant"] = o["variant"]
         print(f"{name}: {time.time() - t0:.1f} s", file=sys.stderr)
     with open(meta_path, "w") as f:
         json.dump(meta, f, indent=2)

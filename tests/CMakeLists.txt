@@ -14,7 +14,8 @@ add_executable(rayfilm_tests
   test_scene_files.cpp
   test_filters.cpp
   test_lights.cpp
-  test_assets.cpp)
+  test_assets.cpp
+  test_mlt.cpp)
 target_link_libraries(rayfilm_tests PRIVATE rayfilm_core GTest::gtest_main OpenEXR::OpenEXR)
 target_include_directories(rayfilm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rayfilm_tests PRIVATE RF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -22,7 +23,7 @@ target_compile_definitions(rayfilm_tests PRIVATE RF_SOURCE_DIR="${CMAKE_SOURCE_D
 # that converge images (parity with Mitsuba, integrator agreement, filter profiles); `make test`
 # runs both.
 set(RF_SLOW_TESTS
-    "SceneFiles/Parity.*:Devices/NativeAgreement.*:Integrators.*:Filters.SharpEdgeProfileIsTheKernelsMass:Pipeline.EverySampleIsCountedOnce:Pipeline.CopyAndMapTransfersGiveTheSameImage:Sampling.SobolImagePositionsBeatRandomOnesAtEqualSamples")
+    "SceneFiles/Parity.*:SceneFiles/ParityMlt.*:Devices/NativeAgreement.*:Integrators.*:Filters.SharpEdgeProfileIsTheKernelsMass:Pipeline.EverySampleIsCountedOnce:Pipeline.CopyAndMapTransfersGiveTheSameImage:Sampling.SobolImagePositionsBeatRandomOnesAtEqualSamples:Mlt.BootstrapAndImageAreUnbiasedInTheFurnace:Mlt.SameSeedSameImage:Mlt.ChainMemoryDoesNotGrowWithResolution")
 gtest_discover_tests(rayfilm_tests TEST_FILTER "-${RF_SLOW_TESTS}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS quick)
 gtest_discover_tests(rayfilm_tests TEST_FILTER "${RF_SLOW_TESTS}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS slow)
 

@@ -162,5 +162,34 @@ else bad "failed band write: rc $rc, $(cat "$T/stderr"), left: $(ls -A "$T/out" 
 # EXR options: half and another compression are what the file says.
 if "$RF" $R --exr-half --exr-compression piz -o "$T/good/h.exr" >/dev/null 2>&1 && [ -s "$T/good/h.exr" ]; then ok; else bad "--exr-half --exr-compression piz"; fi
 
+# Markov chains: their options are checked before anything renders, the scene file's
+# <integrator type="pssmlt|mmlt"> parameters are read, and the summary reports the chains.
+expect_error "--chains with pt" $R --chains 64 -o "$T/out/a.exr"
+expect_error "--large-step with ibpt" $R --integrator ibpt --large-step 0.5 -o "$T/out/a.exr"
+expect_error "pssmlt with unlimited depth" $R --integrator pssmlt --max-depth -1 -o "$T/out/a.exr"
+if grep -q -- "--max-depth must be at most 32" "$T/stderr"; then ok; else bad "pssmlt depth message: $(cat "$T/stderr")"; fi
+expect_error "pssmlt with too many chains" $R --integrator pssmlt --chains 1000000 -o "$T/out/a.exr"
+if grep -q "chains fit the 16 MiB staging limit" "$T/stderr"; then ok; else bad "--chains message: $(cat "$T/stderr")"; fi
+expect_error "mmlt --large-step 2" $R --integrator mmlt --large-step 2 -o "$T/out/a.exr"
+expect_error "mmlt --chains 0" $R --integrator mmlt --chains 0 -o "$T/out/a.exr"
+expect_error "pssmlt --batch" $R --integrator pssmlt --batch 1024 -o "$T/out/a.exr"
+expect_error "pssmlt --no-morton" $R --integrator pssmlt --no-morton -o "$T/out/a.exr"
+printf '<scene version="3.0.0">\n<integrator type="mmlt">\n<float name="large_step_probability" value="1.5"/>\n</integrator>\n<shape type="cube"/>\n</scene>\n' > "$T/badmlt.xml"
+expect_error "bad large_step_probability in a scene file" render "$T/badmlt.xml" -o "$T/out/a.exr"
+if grep -q "badmlt.xml:2: .*large_step_probability must be between 0 and 1" "$T/stderr"; then ok; else bad "mlt scene error: $(cat "$T/stderr")"; fi
+printf '<scene version="3.0.0">\n<integrator type="pssmlt">\n<integer name="max_depth" value="4"/>\n<float name="large_step_probability" value="0.5"/>\n<integer name="chains" value="64"/>\n<integer name="bootstrap_samples" value="1000"/>\n</integrator>\n<sensor type="perspective"><transform name="to_world"><lookat origin="0, 0, -4" target="0, 0, 0" up="0, 1, 0"/></transform></sensor>\n<shape type="sphere"><emitter type="area"><rgb name="radiance" value="1"/></emitter></shape>\n</scene>\n' > "$T/mlt.xml"
+for dev in cpu 1; do
+  if "$RF" render "$T/mlt.xml" --res 16x16 --spp 4 --device $dev -o "$T/good/mlt$dev.exr" >"$T/stdout" 2>"$T/stderr" && [ -s "$T/good/mlt$dev.exr" ] \
+     && grep -q "integrator      pssmlt, max depth 4, .*large steps 0.50" "$T/stdout" && grep -q "chains          64 chains x 16 steps = 1024 mutations" "$T/stdout" \
+     && grep -q "b = .*1000 bootstrap samples" "$T/stdout" && grep -q "acceptance      large steps" "$T/stdout" && grep -q "M mutations/s" "$T/stdout"; then ok
+  else bad "pssmlt from a scene file on $dev: $(cat "$T/stdout" "$T/stderr")"; fi
+done
+
+# Nothing reaches the camera (inside the sphere, whose emitting side faces out): no chain can
+# start, the render says so and writes its black image.
+sed 's|<lookat origin="0, 0, -4"|<lookat origin="0, 0, -0.5"|' "$T/mlt.xml" > "$T/mltdark.xml"
+if "$RF" render "$T/mltdark.xml" --res 16x16 --spp 4 --device cpu -o "$T/good/dark.exr" >"$T/stdout" 2>"$T/stderr" && [ -s "$T/good/dark.exr" ] \
+   && grep -q "none started: no bootstrap sample reached the camera" "$T/stdout"; then ok; else bad "pssmlt in the dark: $(cat "$T/stdout" "$T/stderr")"; fi
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

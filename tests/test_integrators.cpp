@@ -30,9 +30,11 @@ std::vector<double> blocks(const MemoryFilm& f) {
 
 struct Estimate {
   std::vector<double> mean, var_of_mean;  // per block, over independent seeds
+  double image_mean = 0, image_var_of_mean = 0;  // of the whole image, over the seeds
 };
 
-Estimate estimate(const Scene& scene, const std::string& integrator, uint64_t samples, int seeds, int depth) {
+Estimate estimate(const Scene& scene, const std::string& integrator, uint64_t samples, int seeds, int depth,
+                  test::On on = test::On::OpenCL, uint32_t chains = 0) {
   Estimate e{std::vector<double>(kBlocks, 0.0), std::vector<double>(kBlocks, 0.0)};
   std::vector<std::vector<double>> runs;
   for (int s = 0; s < seeds; ++s) {
@@ -41,7 +43,8 @@ Estimate estimate(const Scene& scene, const std::string& integrator, uint64_t sa
     rs.samples = samples;
     rs.seed = 100 + s;
     rs.max_depth = depth;
-    runs.push_back(blocks(*render_scene(scene, kRes, kRes, rs).film));
+    rs.chains = chains;
+    runs.push_back(blocks(*render_scene(scene, kRes, kRes, rs, on).film));
   }
   for (int b = 0; b < kBlocks; ++b) {
     for (auto& r : runs) e.mean[b] += r[b] / seeds;
@@ -49,6 +52,11 @@ Estimate estimate(const Scene& scene, const std::string& integrator, uint64_t sa
     for (auto& r : runs) v += (r[b] - e.mean[b]) * (r[b] - e.mean[b]);
     e.var_of_mean[b] = v / (seeds - 1) / seeds;
   }
+  std::vector<double> image(runs.size(), 0.0);
+  for (size_t r = 0; r < runs.size(); ++r)
+    for (double x : runs[r]) image[r] += x / kBlocks;
+  for (double x : image) e.image_mean += x / seeds;
+  for (double x : image) e.image_var_of_mean += (x - e.image_mean) * (x - e.image_mean) / (seeds - 1) / seeds;
   return e;
 }
 
@@ -81,6 +89,44 @@ TEST(Integrators, PtLtAndIbptConvergeToTheSameImage) {
     EXPECT_LT(stat, threshold) << a << " vs " << b;
     // 8x the samples: noise falls by sqrt(8) = 2.8; a bias would not fall at all.
     EXPECT_LT(rms_hi, 0.6 * rms_lo) << a << " vs " << b << ": rms " << rms_lo << " -> " << rms_hi;
+  }
+}
+
+// PSSMLT and MMLT converge to IBPT's image, on the Cornell box and the glass box, on both
+// devices. The variance of each block comes from the spread of 8 independent renders (a
+// Markov chain correlates the pixels of one render, not those of renders with different
+// seeds); the statistic is the test's above, sum over blocks of diff^2 / (var_a + var_b),
+// below twice the chi-square 0.999 quantile, at both counts. Unlike for independent samples
+// the noise of short chains does not fall as 1/sqrt(N) (1024 chains of 32 and of 256 steps:
+// measured 2.2x for pssmlt, 1.2-1.7x for mmlt for 8x the mutations), so no rate is asserted;
+// the image means agree within 4 standard errors of their difference.
+TEST(Integrators, PssmltAndMmltConvergeToIbpt) {
+  const int seeds = 8, depth = 4;
+  const uint64_t low = kRes * kRes * 32, high = low * 8;
+  struct Case {
+    const char* scene;
+    test::On on;
+  };
+  for (Case c : {Case{"cornell-box", test::On::OpenCL}, Case{"cornell-glass", test::On::OpenCL},
+                 Case{"cornell-box", test::On::Native}}) {
+    Scene scene = builtin_scene(c.scene);
+    const Estimate ref = estimate(scene, "ibpt", high, seeds, depth, c.on);
+    const double threshold = 2.0 * rf::test::chi2_quantile(0.001, kBlocks);
+    for (const char* in : {"pssmlt", "mmlt"})
+      for (uint64_t n : {low, high}) {
+        SCOPED_TRACE(std::string(in) + " on " + c.scene + ", " + test::on_name(c.on) + ", " + std::to_string(n));
+        const Estimate e = estimate(scene, in, n, seeds, depth, c.on, 1024);
+        double stat = 0;
+        for (int k = 0; k < kBlocks; ++k) {
+          const double d = e.mean[k] - ref.mean[k];
+          stat += d * d / (e.var_of_mean[k] + ref.var_of_mean[k]);
+        }
+        RecordProperty(std::string("mlt_chi2_") + c.scene + "_" + in + "_" + test::on_name(c.on) + "_" +
+                           std::to_string(n),
+                       std::to_string(stat));
+        EXPECT_LT(stat, threshold);
+        EXPECT_NEAR(e.image_mean, ref.image_mean, 4.0 * std::sqrt(e.image_var_of_mean + ref.image_var_of_mean));
+      }
   }
 }
 

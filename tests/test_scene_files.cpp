@@ -402,11 +402,14 @@ struct ParityCase {
   const char* scene;
   std::vector<const char*> integrators;
   int block = 8;  // pixels per block side (dof: 4, so that blur shows)
+  int spp = 256;  // per seed
 };
 void PrintTo(const ParityCase& c, std::ostream* os) { *os << c.scene; }
 class Parity : public ::testing::TestWithParam<ParityCase> {};
 
-// The parity scene rendered with 4 seeds at 256 spp on device `on` against Mitsuba's reference.
+// The parity scene rendered with 4 seeds at c.spp (256) on device `on` against Mitsuba's
+// reference. The block variance is the spread of the 4 independent renders, so it holds for
+// Markov chains too (their pixels are correlated within a render, not between seeds).
 void check_parity(const ParityCase& c, test::On on) {
   const std::string dir = std::string(RF_SOURCE_DIR) + "/tests/";
   const int kParityBlock = c.block;
@@ -431,7 +434,7 @@ void check_parity(const ParityCase& c, test::On on) {
       return (p[0] + p[1] + p[2]) / 3.0;
     });
     for (const char* integ : c.integrators) {
-      const int seeds = 4, spp = 256;
+      const int seeds = 4, spp = c.spp;
       std::vector<std::vector<double>> runs;
       for (int s = 0; s < seeds; ++s) {
         RenderSettings rs;
@@ -487,6 +490,18 @@ INSTANTIATE_TEST_SUITE_P(
         if (ch == '/') ch = '_';
       return n;
     });
+
+// PSSMLT and MMLT against the references of four parity scenes (diffuse, several meshes,
+// rough conductors, textures), at 64 mutations per pixel per seed; on the OpenCL device (the
+// native device's chains are checked against IBPT in test_integrators.cpp).
+class ParityMlt : public ::testing::TestWithParam<ParityCase> {};
+TEST_P(ParityMlt, MatchesMitsuba) { check_parity(GetParam(), test::On::OpenCL); }
+INSTANTIATE_TEST_SUITE_P(SceneFiles, ParityMlt,
+                         ::testing::Values(ParityCase{"cbox", {"pssmlt", "mmlt"}, 8, 64},
+                                           ParityCase{"meshes", {"pssmlt", "mmlt"}, 8, 64},
+                                           ParityCase{"rough", {"pssmlt", "mmlt"}, 8, 64},
+                                           ParityCase{"textured", {"pssmlt", "mmlt"}, 8, 64}),
+                         [](const ::testing::TestParamInfo<ParityCase>& i) { return std::string(i.param.scene); });
 
 namespace {
 

@@ -132,9 +132,9 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
     pipe.drain();
     progress.update(pipe.paths_completed());
     progress.finish();
-    cs.steps = plan.steps;
     cs.counters = dev.chain_counters();
   }
+  cs.steps = plan.steps;
   cs.mutations = plan.steps * plan.chains;
   dev.end(film);
   // The film's count is the mutations, steps that ran or not: with b = 0 the image is black.

@@ -32,6 +32,7 @@
 /* Kelemen's small step: offsets between s1 and s2, exponentially distributed in between. */
 #define RF_MLT_SMALL_STEP_MIN (1.0f / 1024.0f)
 #define RF_MLT_SMALL_STEP_MAX (1.0f / 64.0f)
+#define RF_MLT_SMALL_STEP_LOG_RATIO 2.7725887f /* ln(s2 / s1) = ln 16, folded: OpenCL C keeps a log call */
 /* Salts that keep the generator's streams apart. */
 #define RF_MLT_SEED_SALT 0x4d4c54u        /* mutations */
 #define RF_MLT_TECHNIQUE_SALT 0x54454348u /* the bootstrap's strategy sample */
@@ -50,7 +51,10 @@ RF_FN int mlt_strategies(int k) { return k == 1 ? 2 : 3; }
 /* The random number of use `use` in step `step` of chain `chain`, in [0,1). Uses 0..dims-1
    are the samples' mutations; then the large-step choice and the acceptance. */
 RF_FN float mlt_random(uint seed, uint chain, rf_u64 step, uint use) {
-  uint h = hash_combine(hash_combine(seed ^ RF_MLT_SEED_SALT, chain), (uint)(step & 0xFFFFFFFFu));
+  /* the seed is hashed before a counter is combined with it: hash_combine(s, i) over a run of
+     i for seeds that differ in a few low bits covers nearly the same set of values, which made
+     renders with seeds 1, 2, 3 permutations of each other's chains */
+  uint h = hash_combine(hash_combine(hash_u32(seed ^ RF_MLT_SEED_SALT), chain), (uint)(step & 0xFFFFFFFFu));
   return u32_to_unit_float(hash_combine(hash_combine(h, (uint)(step >> 32)), use));
 }
 #define RF_MLT_USE_LARGE(dims) (dims)
@@ -62,7 +66,7 @@ RF_FN float mlt_random(uint seed, uint chain, rf_u64 step, uint use) {
 RF_FN float mlt_perturb(float u, float r) {
   int up = r < 0.5f;
   float r2 = up ? 2.0f * r : 2.0f * r - 1.0f;
-  float dv = RF_MLT_SMALL_STEP_MAX * exp(-log(RF_MLT_SMALL_STEP_MAX / RF_MLT_SMALL_STEP_MIN) * r2);
+  float dv = RF_MLT_SMALL_STEP_MAX * exp(-RF_MLT_SMALL_STEP_LOG_RATIO * r2);
   float v = up ? u + dv : u - dv;
   if (v < 0.0f) v += 1.0f;
   if (v >= 1.0f) v -= 1.0f;
@@ -152,7 +156,7 @@ RF_FN int mlt_bootstrap_depth(const RfChainParams* cp, int max_depth, rf_u64 ite
 }
 RF_FN float mlt_bootstrap_strategy(uint seed, rf_u64 index) {
   return u32_to_unit_float(
-      hash_combine(hash_combine(seed ^ RF_MLT_TECHNIQUE_SALT, (uint)(index & 0xFFFFFFFFu)), (uint)(index >> 32)));
+      hash_combine(hash_combine(hash_u32(seed ^ RF_MLT_TECHNIQUE_SALT), (uint)(index & 0xFFFFFFFFu)), (uint)(index >> 32)));
 }
 RF_FN float mlt_bootstrap_item(const RfSceneView* sc, RfCamera cam, RfChainRender r, uint seed, const RfChainParams* cp,
                                rf_u64 item, RF_GLOBAL float4* scratch) {
