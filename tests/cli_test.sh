@@ -172,6 +172,7 @@ expect_error "pssmlt with too many chains" $R --integrator pssmlt --chains 10000
 if grep -q "chains fit the 16 MiB staging limit" "$T/stderr"; then ok; else bad "--chains message: $(cat "$T/stderr")"; fi
 expect_error "mmlt --large-step 2" $R --integrator mmlt --large-step 2 -o "$T/out/a.exr"
 expect_error "mmlt --chains 0" $R --integrator mmlt --chains 0 -o "$T/out/a.exr"
+expect_error "mmlt --bootstrap-samples too many" $R --integrator mmlt --bootstrap-samples 100000000000 -o "$T/out/a.exr"
 expect_error "pssmlt --batch" $R --integrator pssmlt --batch 1024 -o "$T/out/a.exr"
 expect_error "pssmlt --no-morton" $R --integrator pssmlt --no-morton -o "$T/out/a.exr"
 printf '<scene version="3.0.0">\n<integrator type="mmlt">\n<float name="large_step_probability" value="1.5"/>\n</integrator>\n<shape type="cube"/>\n</scene>\n' > "$T/badmlt.xml"

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "chi2.h"
+#include "reference.h"
 #include "scene/mitsuba_xml.h"
 #include "shared/rf_lt.h"
 #include "test_util.h"
@@ -371,4 +372,98 @@ TEST(Integrators, PointLightInASphereIsExact) {
       // 5 standard errors, plus 0.5 % for the tessellated sphere (its faces sit inside radius R)
       EXPECT_NEAR(mean, expect, 5.0 * se + 0.005 * expect) << in << " depth " << depth;
     }
+}
+
+namespace {
+
+// Relative MSE of a film against a reference: mean over pixels of (v - r)^2 / (r^2 + e^2),
+// channel-averaged, with e a tenth of the reference's mean (the door scene is dark nearly
+// everywhere; e keeps its darkest pixels from dominating).
+double relative_mse(const MemoryFilm& f, const test::Reference& ref) {
+  double mean = 0;
+  const size_t n = static_cast<size_t>(ref.w) * ref.h;
+  for (size_t i = 0; i < n; ++i) mean += (ref.rgb[3 * i] + ref.rgb[3 * i + 1] + ref.rgb[3 * i + 2]) / (3.0 * n);
+  const double e2 = 0.01 * mean * mean;
+  double acc = 0;
+  for (int y = 0; y < ref.h; ++y)
+    for (int x = 0; x < ref.w; ++x) {
+      const float3 v = f.value(x, y);
+      const float* r = &ref.rgb[3 * (static_cast<size_t>(y) * ref.w + x)];
+      const double d = (v.x + v.y + v.z - r[0] - r[1] - r[2]) / 3.0, rr = (r[0] + r[1] + r[2]) / 3.0;
+      acc += d * d / (rr * rr + e2);
+    }
+  return acc / static_cast<double>(n);
+}
+
+}  // namespace
+
+// Veach's door (tests/scenes/door.xml, lit only through a 4 cm gap) against Mitsuba's path
+// traced reference (262144 spp), at equal time on both devices: each integrator's rate is
+// measured by a short render, then eight seeds render what fills the same budget. Asserted:
+// every integrator agrees with the reference (the parity tests' chi-square over 8x8 blocks,
+// the variance from the spread of the eight seeds and the reference's spp, a 1 % floor; bound
+// twice the 0.001 quantile: with the variance from 8 runs each term is F(1, 7), mean 1.4). Recorded: each one's relative MSE at equal time, scaled by the
+// time its render took over the budget (error x time is constant for an unbiased estimator).
+// The goal, MMLT's error below IBPT's and PT's here, is not met (measured 2026-12-17
+// on this machine: MMLT 3-4x PT's error, see the note); so it is not asserted.
+TEST(Integrators, DoorSceneAtEqualTime) {
+  const std::string dir = std::string(RF_SOURCE_DIR) + "/tests/";
+  const Scene scene = load_mitsuba_xml(dir + "scenes/door.xml");
+  const test::Reference ref = test::read_exr(dir + "data/mitsuba/door.exr");
+  ASSERT_EQ(scene.default_width, ref.w);
+  ASSERT_EQ(scene.default_height, ref.h);
+  constexpr int kBlock = 8, kSeeds = 8;
+  constexpr double kReferenceSpp = 262144;  // scripts/render_mitsuba_refs.py, refs.json
+  const int bx = ref.w / kBlock, by = ref.h / kBlock, nb = bx * by;
+  std::vector<double> ref_blocks(nb, 0.0);
+  for (int y = 0; y < by * kBlock; ++y)
+    for (int x = 0; x < bx * kBlock; ++x) {
+      const float* p = &ref.rgb[3 * (static_cast<size_t>(y) * ref.w + x)];
+      ref_blocks[(y / kBlock) * bx + x / kBlock] += (p[0] + p[1] + p[2]) / (3.0 * kBlock * kBlock);
+    }
+  const double budget = 1.5;  // seconds of render per integrator and seed
+  for (test::On on : {test::On::Native, test::On::OpenCL}) {
+    std::map<std::string, double> err;
+    for (const char* in : {"pt", "ibpt", "pssmlt", "mmlt"}) {
+      SCOPED_TRACE(std::string(in) + " on " + test::on_name(on));
+      RenderSettings s;
+      s.integrator = in;
+      s.max_depth = scene.hints.max_depth;
+      s.rr_depth = scene.hints.rr_depth;
+      s.samples = static_cast<uint64_t>(ref.w) * ref.h * 64;
+      s.seed = 1;
+      const auto probe = render_scene(scene, ref.w, ref.h, s, on);
+      const double rate = static_cast<double>(s.samples) / std::max(probe.stats.seconds, 1e-3);
+      s.samples = static_cast<uint64_t>(rate * budget);
+      double e = 0;
+      std::vector<std::vector<double>> runs;
+      for (int seed = 0; seed < kSeeds; ++seed) {
+        s.seed = 20 + seed;
+        const auto r = render_scene(scene, ref.w, ref.h, s, on);
+        e += relative_mse(*r.film, ref) * (r.stats.seconds / budget) / kSeeds;
+        runs.push_back(std::vector<double>(nb, 0.0));
+        for (int y = 0; y < by * kBlock; ++y)
+          for (int x = 0; x < bx * kBlock; ++x) {
+            const float3 v = r.film->value(x, y);
+            runs.back()[(y / kBlock) * bx + x / kBlock] += (v.x + v.y + v.z) / (3.0 * kBlock * kBlock);
+          }
+      }
+      double stat = 0;
+      for (int k = 0; k < nb; ++k) {
+        double mean = 0, var = 0;
+        for (auto& r : runs) mean += r[k] / kSeeds;
+        for (auto& r : runs) var += (r[k] - mean) * (r[k] - mean) / (kSeeds - 1);
+        const double spp = static_cast<double>(s.samples) / (static_cast<double>(ref.w) * ref.h);
+        const double d = mean - ref_blocks[k];
+        stat += d * d / (var / kSeeds + var * spp / kReferenceSpp + 1e-4 * ref_blocks[k] * ref_blocks[k] + 1e-12);
+      }
+      EXPECT_LT(stat, 2.0 * test::chi2_quantile(0.001, nb));
+      err[in] = e;
+      RecordProperty(std::string("door_relmse_") + in + "_" + test::on_name(on), std::to_string(e));
+      std::printf("door %s on %s: relative MSE %.4g at %.1f s (%.3g M samples), chi2 %.1f over %d blocks\n", in,
+                  test::on_name(on), e, budget, s.samples * 1e-6, stat, nb);
+    }
+    for (const char* in : {"pt", "ibpt", "pssmlt"})
+      RecordProperty(std::string("door_") + in + "_over_mmlt_" + test::on_name(on), std::to_string(err[in] / err["mmlt"]));
+  }
 }

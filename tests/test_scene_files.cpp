@@ -1,10 +1,6 @@
 // Scene files: the catalog of malformed scenes (each a clear error with file and line) and
 // image parity with Mitsuba 3 on the parity scenes (tests/scenes, references rendered by
 // scripts/render_mitsuba_refs.py).
-#include <ImfChannelList.h>
-#include <ImfFrameBuffer.h>
-#include <ImfHeader.h>
-#include <ImfInputFile.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +10,7 @@
 #include <sstream>
 
 #include "chi2.h"
+#include "reference.h"
 #include "scene/image_io.h"
 #include "scene/mitsuba/spectrum.h"
 #include "scene/mitsuba_xml.h"
@@ -366,27 +363,6 @@ TEST(SceneFiles, BlackEnvironmentMapEmitsNothing) {
 
 namespace {
 
-// The reference image of a parity scene, and its samples per pixel.
-struct Reference {
-  int w = 0, h = 0;
-  std::vector<float> rgb;
-};
-Reference read_exr(const std::string& path) {
-  Imf::InputFile in(path.c_str());
-  auto dw = in.header().dataWindow();
-  Reference r;
-  r.w = dw.max.x - dw.min.x + 1;
-  r.h = dw.max.y - dw.min.y + 1;
-  r.rgb.resize(static_cast<size_t>(r.w) * r.h * 3);
-  Imf::FrameBuffer fb;
-  for (int c = 0; c < 3; ++c)
-    fb.insert(std::string(1, "RGB"[c]), Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(r.rgb.data() + c),
-                                                   3 * sizeof(float), 3 * sizeof(float) * r.w));
-  in.setFrameBuffer(fb);
-  in.readPixels(dw.min.y, dw.max.y);
-  return r;
-}
-
 constexpr int kReferenceSpp = 4096;  // scripts/render_mitsuba_refs.py, kept in refs.json
 
 }  // namespace
@@ -417,7 +393,7 @@ void check_parity(const ParityCase& c, test::On on) {
     std::string ref_name = c.scene;
     for (char& ch : ref_name)
       if (ch == '/') ch = '_';
-    Reference ref = read_exr(dir + "data/mitsuba/" + ref_name + ".exr");
+    test::Reference ref = test::read_exr(dir + "data/mitsuba/" + ref_name + ".exr");
     Scene scene = load_mitsuba_xml(dir + "scenes/" + c.scene + ".xml");
     ASSERT_EQ(scene.default_width, ref.w);
     ASSERT_EQ(scene.default_height, ref.h);

@@ -40,8 +40,17 @@ ChainPlan plan_chains(const RenderSettings& s, const Integrator& integ) {
   }
   if (s.samples < p.chains) p.chains = static_cast<uint32_t>(std::max<uint64_t>(1, s.samples));
   p.steps = (s.samples + p.chains - 1) / p.chains;
+  if (p.steps > UINT32_MAX)  // the chains' acceptance counters are 32-bit
+    throw std::invalid_argument("--samples " + std::to_string(s.samples) + ": more than 2^32 steps per chain for " +
+                                std::to_string(p.chains) + " chains (use more --chains)");
   p.bootstrap =
       s.bootstrap > 0 ? s.bootstrap : std::max<uint64_t>(p.chains, std::min(kDefaultBootstrap, s.samples / 4));
+  // the bootstrap's contributions are kept on the host to start the chains from (4 bytes each)
+  const uint64_t lengths = mmlt ? static_cast<uint64_t>(s.max_depth) : 1;
+  if (p.bootstrap > kMaxBootstrapItems / lengths)
+    throw std::invalid_argument("--bootstrap-samples " + std::to_string(p.bootstrap) + ": at most " +
+                                std::to_string(kMaxBootstrapItems / lengths) + " for " + opt + " at depth " +
+                                std::to_string(s.max_depth));
   return p;
 }
 

@@ -11,6 +11,8 @@ constexpr uint32_t kDefaultChains = 16384;
 // Bootstrap samples when none are asked for: at most this many (pbrt uses 100000), at least
 // one per chain, and no more than a quarter of the mutations.
 constexpr uint64_t kDefaultBootstrap = uint64_t{1} << 17;
+// The most bootstrap items (MMLT: samples x path lengths) a render keeps: 1 GiB of floats.
+constexpr uint64_t kMaxBootstrapItems = uint64_t{1} << 28;
 
 // The chains' sizes for these settings, checked before anything runs (std::invalid_argument
 // naming the option that cannot work).

@@ -48,14 +48,19 @@ RF_FN uint mlt_state_records(int mmlt, int max_depth) { return mmlt ? 1u : 1u + 
 /* The strategies of IBPT for paths of k segments: (a) and (c); from 2 segments on also (b). */
 RF_FN int mlt_strategies(int k) { return k == 1 ? 2 : 3; }
 
-/* The random number of use `use` in step `step` of chain `chain`, in [0,1). Uses 0..dims-1
+/* The random number of use `use` in step `step` of chain `chain`, in [0,1): the step's key
+   (three hashes, once per step) combined with the use (one hash per number). Uses 0..dims-1
    are the samples' mutations; then the large-step choice and the acceptance. */
-RF_FN float mlt_random(uint seed, uint chain, rf_u64 step, uint use) {
+RF_FN uint mlt_step_key(uint seed, uint chain, rf_u64 step) {
   /* the seed is hashed before a counter is combined with it: hash_combine(s, i) over a run of
      i for seeds that differ in a few low bits covers nearly the same set of values, which made
      renders with seeds 1, 2, 3 permutations of each other's chains */
   uint h = hash_combine(hash_combine(hash_u32(seed ^ RF_MLT_SEED_SALT), chain), (uint)(step & 0xFFFFFFFFu));
-  return u32_to_unit_float(hash_combine(hash_combine(h, (uint)(step >> 32)), use));
+  return hash_combine(h, (uint)(step >> 32));
+}
+RF_FN float mlt_random_at(uint key, uint use) { return u32_to_unit_float(hash_combine(key, use)); }
+RF_FN float mlt_random(uint seed, uint chain, rf_u64 step, uint use) {
+  return mlt_random_at(mlt_step_key(seed, chain, step), use);
 }
 #define RF_MLT_USE_LARGE(dims) (dims)
 #define RF_MLT_USE_ACCEPT(dims) ((dims) + 1u)
@@ -196,9 +201,10 @@ RF_FN void mlt_step_chain(const RfSceneView* sc, RfCamera cam, RfChainRender r, 
   RF_GLOBAL float* prop = pss_prop + (rf_u64)c * dims;
   RF_GLOBAL float4* rc = recs_cur + (rf_u64)c * n;
   RF_GLOBAL float4* rp = recs_prop + (rf_u64)c * n;
-  int large = mlt_random(seed, c, cp->step, RF_MLT_USE_LARGE(dims)) < cp->large_step;
+  uint key = mlt_step_key(seed, c, cp->step);
+  int large = mlt_random_at(key, RF_MLT_USE_LARGE(dims)) < cp->large_step;
   for (uint d = 0u; d < dims; ++d) {
-    float x = mlt_random(seed, c, cp->step, d);
+    float x = mlt_random_at(key, d);
     prop[d] = large ? x : mlt_perturb(cur[d], x);
   }
   uint nc = mlt_camera_dims(r.max_depth), nl = mlt_light_dims(r.max_depth);
@@ -215,7 +221,7 @@ RF_FN void mlt_step_chain(const RfSceneView* sc, RfCamera cam, RfChainRender r, 
   }
   uint kind = large ? 0u : 2u;
   counters[4u * c + kind] += 1u;
-  if (mlt_random(seed, c, cp->step, RF_MLT_USE_ACCEPT(dims)) < a) {
+  if (mlt_random_at(key, RF_MLT_USE_ACCEPT(dims)) < a) {
     for (uint d = 0u; d < dims; ++d) cur[d] = prop[d];
     for (uint k = 0u; k < n; ++k) rc[k] = rp[k];
     value[c] = Ip;

@@ -131,7 +131,7 @@ RF_FN_HOT float sampler_next(RfSampler* s) {
 RF_FN float2 image_position(rf_u64 index, uint seed, int random, int width, int height) {
   float u, v;
   if (random) {
-    uint h = hash_combine(hash_combine(seed ^ 0x5bd1e995u, (uint)(index & 0xFFFFFFFFu)), (uint)(index >> 32));
+    uint h = hash_combine(hash_combine(hash_u32(seed ^ 0x5bd1e995u), (uint)(index & 0xFFFFFFFFu)), (uint)(index >> 32));
     u = u32_to_unit_float(h);
     v = u32_to_unit_float(hash_u32(h ^ 0x68e31da4u));
   } else {

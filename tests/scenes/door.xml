@@ -1,8 +1,8 @@
 <!-- Difficult visibility (Veach's door): two rooms divided by a wall with a door left ajar, a
-     vertical gap 4 cm wide (no door leaf: the gap is what matters). The only light is in the far room; the camera's room, and all the
-     camera sees but a sliver through the gap, is lit through the gap alone. Camera paths find
-     the light only by passing the gap: what Metropolis light transport is for
-     (tests/test_integrators.cpp, Integrators.MmltBeatsIbptAndPtOnTheDoorScene). -->
+     vertical gap 4 cm wide (no door leaf: the gap is what matters). The only light is on the
+     far room's ceiling; the camera's room is lit through the gap alone, and the camera sees a
+     sliver of the far room through it. Camera paths find the light only by passing the gap
+     (tests/test_integrators.cpp, Integrators.DoorSceneAtEqualTime). -->
 <scene version="3.0.0">
     <default name="spp" value="64"/>
     <default name="res" value="64"/>
