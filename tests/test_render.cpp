@@ -45,8 +45,9 @@ double max_rel_diff(const MemoryFilm& a, const MemoryFilm& b) {
 TEST(Pipeline, EverySampleIsCountedOnce) {
   Scene scene = builtin_scene("cornell-box");
   const uint64_t samples = 100003;
-  const std::pair<test::On, TransferMode> devices[] = {
-      {test::On::OpenCL, TransferMode::Map}, {test::On::OpenCL, TransferMode::Copy}, {test::On::Native, TransferMode::Auto}};
+  const std::pair<test::On, TransferMode> devices[] = {{test::On::OpenCL, TransferMode::Map},
+                                                       {test::On::OpenCL, TransferMode::Copy},
+                                                       {test::On::Native, TransferMode::Auto}};
   for (auto [on, tm] : devices)
     for (int slots : {1, 2, 3})
       for (uint32_t batch : {999u, 4096u, 65536u}) {
@@ -58,8 +59,8 @@ TEST(Pipeline, EverySampleIsCountedOnce) {
         s.max_depth = 2;
         auto r = render_scene(scene, 40, 30, s, on);
         const PipelineStats& p = r.stats.pipeline;
-        SCOPED_TRACE(std::string(test::on_name(on)) + " " + transfer_mode_name(tm) + " slots " + std::to_string(slots) + " batch " +
-                     std::to_string(batch));
+        SCOPED_TRACE(std::string(test::on_name(on)) + " " + transfer_mode_name(tm) + " slots " + std::to_string(slots) +
+                     " batch " + std::to_string(batch));
         EXPECT_EQ(r.film->paths(Estimator::Camera), samples);
         EXPECT_EQ(p.records, samples);
         EXPECT_EQ(p.film.added + p.film.empty + p.film.zero + p.film.rejected_coords + p.film.rejected_nonfinite,
@@ -84,26 +85,29 @@ TEST(Pipeline, CopyAndMapTransfersGiveTheSameImage) {
 }
 
 TEST(Pipeline, HostDeviceAndDiscardFilmsAgree) {
-  for (test::On on : {test::On::OpenCL, test::On::Native}) {
-    SCOPED_TRACE(test::on_name(on));
-    Scene scene = builtin_scene("cornell-box");
-    RenderSettings s;
-    s.samples = 64 * 64 * 8;
-    s.batch = 8192;
-    s.film = FilmMode::Host;
-    auto host = render_scene(scene, 64, 64, s, on);
-    s.film = FilmMode::Device;
-    auto dev = render_scene(scene, 64, 64, s, on);
-    s.film = FilmMode::Discard;
-    auto dis = render_scene(scene, 64, 64, s, on);
-    // The device adds with atomics in any order: equal up to float rounding of the sums.
-    EXPECT_LT(max_rel_diff(*host.film, *dev.film), 1e-4);
-    EXPECT_GT(mean_value(*host.film), 0.01);
-    EXPECT_EQ(dev.film->paths(Estimator::Camera), s.samples);
-    EXPECT_EQ(dis.film->paths(Estimator::Camera), s.samples);
-    EXPECT_EQ(mean_value(*dis.film), 0.0);
-    EXPECT_GT(dev.stats.device.device_film_bytes, 0u);
-  }
+  for (test::On on : {test::On::OpenCL, test::On::Native})
+    for (const char* in : {"pt", "pssmlt"}) {  // the chains' steps go through the same record stream
+      SCOPED_TRACE(std::string(in) + " on " + test::on_name(on));
+      Scene scene = builtin_scene("cornell-box");
+      RenderSettings s;
+      s.integrator = in;
+      s.samples = 64 * 64 * 8;
+      s.batch = std::string(in) == "pt" ? 8192 : 0;  // chains set their own passes
+      s.chains = std::string(in) == "pt" ? 0 : 1024;
+      s.film = FilmMode::Host;
+      auto host = render_scene(scene, 64, 64, s, on);
+      s.film = FilmMode::Device;
+      auto dev = render_scene(scene, 64, 64, s, on);
+      s.film = FilmMode::Discard;
+      auto dis = render_scene(scene, 64, 64, s, on);
+      // The device adds with atomics in any order: equal up to float rounding of the sums.
+      EXPECT_LT(max_rel_diff(*host.film, *dev.film), 1e-4);
+      EXPECT_GT(mean_value(*host.film), 0.01);
+      EXPECT_EQ(dev.film->paths(Estimator::Camera), s.samples);
+      EXPECT_EQ(dis.film->paths(Estimator::Camera), s.samples);
+      EXPECT_EQ(mean_value(*dis.film), 0.0);
+      EXPECT_GT(dev.stats.device.device_film_bytes, 0u);
+    }
 }
 
 TEST(Pipeline, MortonOrderChangesOnlyTheOrderOfAdditions) {

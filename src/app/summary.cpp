@@ -21,7 +21,8 @@ void print_summary(FILE* out, const DeviceDesc& device, const RenderSettings& s,
   const std::string depth = s.max_depth >= kUnlimitedDepth ? "unlimited" : std::to_string(s.max_depth);
   const ChainStats& c = st.chains;
   std::fprintf(out, "  integrator      %s, max depth %s, %dx%d, film %s, transfer %s", s.integrator.c_str(),
-               depth.c_str(), width, height, film_mode_name(s.film), is_native ? "none" : transfer_mode_name(d.transfer));
+               depth.c_str(), width, height, film_mode_name(s.film),
+               is_native ? "none" : transfer_mode_name(d.transfer));
   if (c.chains > 0)  // the chains choose their image positions: no Morton order, no image sampler
     std::fprintf(out, ", large steps %.2f\n", s.large_step);
   else
@@ -33,9 +34,8 @@ void print_summary(FILE* out, const DeviceDesc& device, const RenderSettings& s,
     std::fprintf(out,
                  "  normalization   b = %.6g (mean contribution of %llu bootstrap samples%s, standard error %.2f%%), "
                  "%.3f s\n",
-                 c.b, static_cast<unsigned long long>(c.bootstrap),
-                 s.integrator == "mmlt" ? " at every path length" : "", c.b > 0 ? 100.0 * c.b_stderr / c.b : 0.0,
-                 c.bootstrap_seconds);
+                 c.b, static_cast<unsigned long long>(c.bootstrap), c.every_length ? " at every path length" : "",
+                 c.b > 0 ? 100.0 * c.b_stderr / c.b : 0.0, c.bootstrap_seconds);
     if (c.b <= 0)
       std::fprintf(out,
                    "  chains          none started: no bootstrap sample reached the camera (the image is black)\n");

@@ -106,6 +106,7 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
   ChainStats& cs = st.chains;
   cs.chains = plan.chains;
   cs.bootstrap = plan.bootstrap;
+  cs.every_length = mmlt;
   cs.b = b;
   cs.b_stderr = n > 1 ? std::sqrt(std::max(0.0, (sum2 / n - b * b) / (n - 1))) : 0.0;
   cs.bootstrap_seconds = seconds_since(t_loop);

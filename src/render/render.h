@@ -35,11 +35,12 @@ struct RenderSettings {
 // What the Markov chains did (the summary's lines for pssmlt and mmlt).
 struct ChainStats {
   uint32_t chains = 0;
-  uint64_t steps = 0;      // per chain
-  uint64_t mutations = 0;  // chains x steps
-  uint64_t bootstrap = 0;  // bootstrap samples (MMLT: each at every path length)
-  double b = 0;            // the normalization: bootstrap mean of the contribution I
-  double b_stderr = 0;     // its standard error over the bootstrap samples
+  uint64_t steps = 0;         // per chain
+  uint64_t mutations = 0;     // chains x steps
+  uint64_t bootstrap = 0;     // bootstrap samples (MMLT: each at every path length)
+  bool every_length = false;  // MMLT: the bootstrap evaluated each sample at every path length
+  double b = 0;               // the normalization: bootstrap mean of the contribution I
+  double b_stderr = 0;        // its standard error over the bootstrap samples
   double bootstrap_seconds = 0;
   size_t state_bytes = 0;  // device memory of the chains' state
   ChainCounters counters;
