@@ -25,7 +25,7 @@ TEST(Device, StructLayoutMatchesHost) {
   cl_mem o = out.get();
   set_args(k.get(), o);
   test::run_kernel(k.get(), 1);
-  auto v = download<cl_uint>(o, 31);
+  auto v = download<cl_uint>(o, 32);
   const size_t expect[] = {sizeof(RfBvhNode),
                            offsetof(RfBvhNode, offset),
                            offsetof(RfBvhNode, count),
@@ -56,9 +56,10 @@ TEST(Device, StructLayoutMatchesHost) {
                            offsetof(RfBatchParams, bounce),
                            sizeof(RfChainParams),
                            offsetof(RfChainParams, chains),
-                           offsetof(RfChainParams, b)};
-  static_assert(sizeof(expect) / sizeof(expect[0]) == 31);
-  for (size_t i = 0; i < 31; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
+                           offsetof(RfChainParams, b),
+                           offsetof(RfChainParams, large_density)};
+  static_assert(sizeof(expect) / sizeof(expect[0]) == 32);
+  for (size_t i = 0; i < 32; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
 }
 
 TEST(Device, SobolMatchesHostBitForBit) {

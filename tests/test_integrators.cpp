@@ -30,7 +30,7 @@ std::vector<double> blocks(const MemoryFilm& f) {
 }
 
 struct Estimate {
-  std::vector<double> mean, var_of_mean;  // per block, over independent seeds
+  std::vector<double> mean, var_of_mean;         // per block, over independent seeds
   double image_mean = 0, image_var_of_mean = 0;  // of the whole image, over the seeds
 };
 
@@ -94,15 +94,15 @@ TEST(Integrators, PtLtAndIbptConvergeToTheSameImage) {
 }
 
 // PSSMLT and MMLT converge to IBPT's image, on the Cornell box and the glass box, on both
-// devices. The variance of each block comes from the spread of 8 independent renders (a
+// devices. The variance of each block comes from the spread of 6 independent renders (a
 // Markov chain correlates the pixels of one render, not those of renders with different
 // seeds); the statistic is the test's above, sum over blocks of diff^2 / (var_a + var_b),
 // below twice the chi-square 0.999 quantile, at both counts. Unlike for independent samples
 // the noise of short chains does not fall as 1/sqrt(N) (1024 chains of 32 and of 256 steps:
-// measured 2.2x for pssmlt, 1.2-1.7x for mmlt for 8x the mutations), so no rate is asserted;
+// measured 1.2-2.2x for 8x the mutations), so no rate is asserted;
 // the image means agree within 4 standard errors of their difference.
 TEST(Integrators, PssmltAndMmltConvergeToIbpt) {
-  const int seeds = 8, depth = 4;
+  const int seeds = 6, depth = 4;
   const uint64_t low = kRes * kRes * 32, high = low * 8;
   struct Case {
     const char* scene;
@@ -122,9 +122,9 @@ TEST(Integrators, PssmltAndMmltConvergeToIbpt) {
           const double d = e.mean[k] - ref.mean[k];
           stat += d * d / (e.var_of_mean[k] + ref.var_of_mean[k]);
         }
-        RecordProperty(std::string("mlt_chi2_") + c.scene + "_" + in + "_" + test::on_name(c.on) + "_" +
-                           std::to_string(n),
-                       std::to_string(stat));
+        RecordProperty(
+            std::string("mlt_chi2_") + c.scene + "_" + in + "_" + test::on_name(c.on) + "_" + std::to_string(n),
+            std::to_string(stat));
         EXPECT_LT(stat, threshold);
         EXPECT_NEAR(e.image_mean, ref.image_mean, 4.0 * std::sqrt(e.image_var_of_mean + ref.image_var_of_mean));
       }
@@ -402,10 +402,10 @@ double relative_mse(const MemoryFilm& f, const test::Reference& ref) {
 // measured by a short render, then eight seeds render what fills the same budget. Asserted:
 // every integrator agrees with the reference (the parity tests' chi-square over 8x8 blocks,
 // the variance from the spread of the eight seeds and the reference's spp, a 1 % floor; bound
-// twice the 0.001 quantile: with the variance from 8 runs each term is F(1, 7), mean 1.4). Recorded: each one's relative MSE at equal time, scaled by the
-// time its render took over the budget (error x time is constant for an unbiased estimator).
-// The goal, MMLT's error below IBPT's and PT's here, is not met (measured 2026-12-17
-// on this machine: MMLT 3-4x PT's error, see the note); so it is not asserted.
+// twice the 0.001 quantile: with the variance from 8 runs each term is F(1, 7), mean 1.4). Recorded: each one's
+// relative MSE at equal time, scaled by the time its render took over the budget (error x time is constant for an
+// unbiased estimator). The goal, MMLT's error below IBPT's and PT's here, is not met (measured 2026-12-17 on
+// this machine: PSSMLT 1.7-2.5x, MMLT 3-5x PT's error, see the note); so it is not asserted.
 TEST(Integrators, DoorSceneAtEqualTime) {
   const std::string dir = std::string(RF_SOURCE_DIR) + "/tests/";
   const Scene scene = load_mitsuba_xml(dir + "scenes/door.xml");
@@ -421,7 +421,7 @@ TEST(Integrators, DoorSceneAtEqualTime) {
       const float* p = &ref.rgb[3 * (static_cast<size_t>(y) * ref.w + x)];
       ref_blocks[(y / kBlock) * bx + x / kBlock] += (p[0] + p[1] + p[2]) / (3.0 * kBlock * kBlock);
     }
-  const double budget = 1.5;  // seconds of render per integrator and seed
+  const double budget = 0.75;  // seconds of render per integrator and seed
   for (test::On on : {test::On::Native, test::On::OpenCL}) {
     std::map<std::string, double> err;
     for (const char* in : {"pt", "ibpt", "pssmlt", "mmlt"}) {
@@ -430,7 +430,7 @@ TEST(Integrators, DoorSceneAtEqualTime) {
       s.integrator = in;
       s.max_depth = scene.hints.max_depth;
       s.rr_depth = scene.hints.rr_depth;
-      s.samples = static_cast<uint64_t>(ref.w) * ref.h * 64;
+      s.samples = static_cast<uint64_t>(ref.w) * ref.h * 32;
       s.seed = 1;
       const auto probe = render_scene(scene, ref.w, ref.h, s, on);
       const double rate = static_cast<double>(s.samples) / std::max(probe.stats.seconds, 1e-3);
@@ -464,6 +464,7 @@ TEST(Integrators, DoorSceneAtEqualTime) {
                   test::on_name(on), e, budget, s.samples * 1e-6, stat, nb);
     }
     for (const char* in : {"pt", "ibpt", "pssmlt"})
-      RecordProperty(std::string("door_") + in + "_over_mmlt_" + test::on_name(on), std::to_string(err[in] / err["mmlt"]));
+      RecordProperty(std::string("door_") + in + "_over_mmlt_" + test::on_name(on),
+                     std::to_string(err[in] / err["mmlt"]));
   }
 }

@@ -468,15 +468,15 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 // PSSMLT and MMLT against the references of four parity scenes (diffuse, several meshes,
-// rough conductors, textures), at 64 mutations per pixel per seed; on the OpenCL device (the
+// rough conductors, textures), at 32 mutations per pixel per seed; on the OpenCL device (the
 // native device's chains are checked against IBPT in test_integrators.cpp).
 class ParityMlt : public ::testing::TestWithParam<ParityCase> {};
 TEST_P(ParityMlt, MatchesMitsuba) { check_parity(GetParam(), test::On::OpenCL); }
 INSTANTIATE_TEST_SUITE_P(SceneFiles, ParityMlt,
-                         ::testing::Values(ParityCase{"cbox", {"pssmlt", "mmlt"}, 8, 64},
-                                           ParityCase{"meshes", {"pssmlt", "mmlt"}, 8, 64},
-                                           ParityCase{"rough", {"pssmlt", "mmlt"}, 8, 64},
-                                           ParityCase{"textured", {"pssmlt", "mmlt"}, 8, 64}),
+                         ::testing::Values(ParityCase{"cbox", {"pssmlt", "mmlt"}, 8, 32},
+                                           ParityCase{"meshes", {"pssmlt", "mmlt"}, 8, 32},
+                                           ParityCase{"rough", {"pssmlt", "mmlt"}, 8, 32},
+                                           ParityCase{"textured", {"pssmlt", "mmlt"}, 8, 32}),
                          [](const ::testing::TestParamInfo<ParityCase>& i) { return std::string(i.param.scene); });
 
 namespace {

@@ -20,5 +20,5 @@ static_assert(sizeof(RfCamera) == 128 && offsetof(RfCamera, tan_x) == 64 && offs
               offsetof(RfCamera, filter) == 96 && offsetof(RfCamera, sample_border) == 112);
 static_assert(sizeof(RfBatchParams) == 64 && offsetof(RfBatchParams, bounce) == 52 && offsetof(RfBatchParams, count) == 8 &&
               offsetof(RfBatchParams, scene_epsilon) == 36);
-static_assert(sizeof(RfChainParams) == 48 && offsetof(RfChainParams, chains) == 16 &&
-              offsetof(RfChainParams, b) == 40);
+static_assert(sizeof(RfChainParams) == 312 && offsetof(RfChainParams, chains) == 16 &&
+              offsetof(RfChainParams, b) == 40 && offsetof(RfChainParams, large_density) == 180);

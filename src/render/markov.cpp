@@ -126,6 +126,17 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
       depth[c] = mmlt ? static_cast<int32_t>(item % lengths) + 1 : 0;
     }
     cp.b = static_cast<float>(b);
+    // The record weights of equation MLT.3, per path length: the chains at length k sample
+    // n_k / C I / b_k, their large steps n_k / C large_step (uniform u).
+    std::vector<double> bk(static_cast<size_t>(lengths), 0.0);
+    std::vector<uint32_t> nk(static_cast<size_t>(lengths), 0);
+    for (uint64_t i = 0; i < items; ++i) bk[i % lengths] += values[i] / n;
+    for (uint32_t c = 0; c < plan.chains; ++c) nk[mmlt ? depth[c] - 1 : 0] += 1;
+    for (uint64_t k = 0; k < lengths; ++k) {
+      const size_t at = mmlt ? k + 1 : 0;
+      cp.scale[at] = nk[k] ? static_cast<float>(plan.chains * bk[k] / nk[k]) : 0.0f;
+      cp.large_density[at] = static_cast<float>(s.large_step * bk[k]);
+    }
     cp.count = plan.chains;
     dev.chain_start(bp, cp, start.data(), depth.data());
 

@@ -15,8 +15,9 @@
  *
  * Each step proposes a state (a large step: fresh uniform samples with probability
  * large_step; else Kelemen's small step on every sample), accepts it with probability
- * a = min(1, I'/I), and writes the records of both states with their expected-value weights
- * b (1 - a) / I and b a / I' (equation MLT.3), so a rejected proposal still contributes.
+ * a = min(1, I'/I), and writes the records of both states with their expected-value weights,
+ * combined with the large steps as uniform samples (equation MLT.3: (1 - a) / (I/b + p) and
+ * (a + [large]) / (I'/b + p)), so a rejected proposal still contributes.
  * Random numbers come from a hash of (seed, chain, step, use): a counter-based generator,
  * the same image for the same seed on the same device.
  */
@@ -212,8 +213,12 @@ RF_FN void mlt_step_chain(const RfSceneView* sc, RfCamera cam, RfChainRender r, 
                           prop[nc + nl], cp->mmlt, depth[c], rp);
   float Ic = value[c];
   float a = mlt_acceptance(Ic, Ip);
-  float wc = Ic > 0.0f ? (1.0f - a) * cp->b / Ic : 0.0f;
-  float wp = Ip > 0.0f ? a * cp->b / Ip : 0.0f;
+  /* equation MLT.3: the chain's expected values, combined with the large steps as
+     independent uniform samples (Kelemen et al. 2002, section 4) */
+  int k = depth[c];
+  float S = cp->scale[k], P = cp->large_density[k];
+  float wc = Ic + P > 0.0f ? (1.0f - a) * S / (Ic + P) : 0.0f;
+  float wp = Ip + P > 0.0f ? (a + (large ? 1.0f : 0.0f)) * S / (Ip + P) : 0.0f;
   RF_GLOBAL float4* o = out + (rf_u64)c * 2u * n;
   for (uint k = 0u; k < n; ++k) {
     o[k] = record_scaled(rc[k], wc);

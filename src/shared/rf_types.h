@@ -192,6 +192,10 @@ typedef struct {
   float large_step; /* probability of a large step */
   float b;          /* the bootstrap estimate of the mean contribution of a state */
   uint pad0;
+  /* Per path length k (MMLT; index 0 for PSSMLT), the step's record weights (equation MLT.3):
+     weight = (1 - a, or a + large) scale[k] / (I + large_density[k]). */
+  float scale[33];         /* C b_k / n_k: chains C, n_k of them at length k (PSSMLT: b) */
+  float large_density[33]; /* large_step b_k (PSSMLT: large_step b) */
 } RfChainParams;
 
 /* The state of a light path between bounce kernels (light tracing and IBPT's light pass).
