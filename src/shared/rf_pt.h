@@ -301,9 +301,12 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
 }
 
 /* The camera path through film position `pos` (pixels) to its record: the position's pixel,
-   the pixel's filter kernel the film position (rf_filter.h), dimensions 2-3 the lens point. */
-RF_FN float4 pt_path_at(const RfSceneView* sc, RfCamera cam, float2 pos, RfSampler* smp, int max_depth, int rr_depth,
-                        int with_lt, int hide_emitters, int only) {
+   the pixel's filter kernel the film position (rf_filter.h), dimensions 2-3 the lens point.
+   Inlined into its callers so that the host compiler still specializes pt_radiance for the
+   path tracer's constant `only` = 0 (as one shared call, pt was 9-13 % slower on the native
+   device; with pt_radiance inlined too, its helpers were no longer inlined: 9 %). */
+RF_FN_HOT float4 pt_path_at(const RfSceneView* sc, RfCamera cam, float2 pos, RfSampler* smp, int max_depth,
+                            int rr_depth, int with_lt, int hide_emitters, int only) {
   uint px = image_pixel(pos.x, cam.width), py = image_pixel(pos.y, cam.height);
   float fx = filter_camera_position(cam, pos.x, px, cam.width), fy = filter_camera_position(cam, pos.y, py, cam.height);
   float3 lens = camera_lens_point(cam, sampler_get(smp, 2u), sampler_get(smp, 3u));
