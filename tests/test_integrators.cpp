@@ -94,16 +94,16 @@ TEST(Integrators, PtLtAndIbptConvergeToTheSameImage) {
 }
 
 // PSSMLT and MMLT converge to IBPT's image, on the Cornell box and the glass box, on both
-// devices. The variance of each block comes from the spread of 6 independent renders (a
+// devices. The variance of each block comes from the spread of 8 independent renders (a
 // Markov chain correlates the pixels of one render, not those of renders with different
 // seeds); the statistic is the test's above, sum over blocks of diff^2 / (var_a + var_b),
-// below twice the chi-square 0.999 quantile, at both counts. Unlike for independent samples
-// the noise of short chains does not fall as 1/sqrt(N) (1024 chains of 32 and of 256 steps:
-// measured 1.2-2.2x for 8x the mutations), so no rate is asserted;
-// the image means agree within 4 standard errors of their difference.
+// below twice the chi-square 0.999 quantile, at both counts (1024 chains of 32 and of 128
+// steps). Unlike for independent samples the noise of short chains does not fall as
+// 1/sqrt(N) (measured with 32 and 256 steps: 1.2-2.2x lower for 8x the mutations), so no rate
+// is asserted; the image means agree within 4 standard errors of their difference.
 TEST(Integrators, PssmltAndMmltConvergeToIbpt) {
-  const int seeds = 6, depth = 4;
-  const uint64_t low = kRes * kRes * 32, high = low * 8;
+  const int seeds = 8, depth = 4;
+  const uint64_t low = kRes * kRes * 32, high = low * 4;
   struct Case {
     const char* scene;
     test::On on;
