@@ -63,6 +63,17 @@ struct PassSetup {
 struct ChainCounters {
   uint64_t large_proposed = 0, large_accepted = 0, small_proposed = 0, small_accepted = 0;
 };
+// Sums the chains' counters as the kernels keep them: four per chain, in that order.
+inline ChainCounters sum_chain_counters(const uint32_t* counters, size_t chains) {
+  ChainCounters k;
+  for (size_t c = 0; c < chains; ++c) {
+    k.large_proposed += counters[4 * c];
+    k.large_accepted += counters[4 * c + 1];
+    k.small_proposed += counters[4 * c + 2];
+    k.small_accepted += counters[4 * c + 3];
+  }
+  return k;
+}
 
 // What a device measured of itself, for the summary.
 struct DeviceStats {

@@ -245,14 +245,7 @@ class NativeBackend final : public Backend {
 
   ChainCounters chain_counters() override {
     m_queue.wait_all();
-    ChainCounters k;
-    for (size_t c = 0; c + 3 < m_chain.counters.size(); c += 4) {
-      k.large_proposed += m_chain.counters[c];
-      k.large_accepted += m_chain.counters[c + 1];
-      k.small_proposed += m_chain.counters[c + 2];
-      k.small_accepted += m_chain.counters[c + 3];
-    }
-    return k;
+    return sum_chain_counters(m_chain.counters.data(), m_chain.counters.size() / 4);
   }
 
   bool light_paths_alive(int bounce) override {

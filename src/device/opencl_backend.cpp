@@ -165,18 +165,11 @@ class OpenCLBackend final : public Backend {
   }
 
   ChainCounters chain_counters() override {
-    ChainCounters k;
-    if (!m_counters) return k;
+    if (!m_counters) return ChainCounters{};
     std::vector<cl_uint> v(4 * static_cast<size_t>(m_setup.chains));
     RF_CL_CHECK(clEnqueueReadBuffer(m_ctx.compute(), m_counters.get(), CL_TRUE, 0, v.size() * sizeof(cl_uint), v.data(),
                                     0, nullptr, nullptr));
-    for (size_t c = 0; c + 3 < v.size(); c += 4) {
-      k.large_proposed += v[c];
-      k.large_accepted += v[c + 1];
-      k.small_proposed += v[c + 2];
-      k.small_accepted += v[c + 3];
-    }
-    return k;
+    return sum_chain_counters(v.data(), m_setup.chains);
   }
 
   void camera_pass(int slot, const RfBatchParams& bp) override {

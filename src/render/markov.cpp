@@ -63,12 +63,7 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
   const uint32_t per_step = plan.chains * 2 * plan.records;  // records of one step of every chain
   st.batch = per_step;
 
-  PassSetup setup;
-  setup.batch = per_step;
-  setup.slots = s.staging_buffers;
-  setup.film = s.film;
-  setup.transfer = s.transfer;
-  setup.seed = s.seed;
+  PassSetup setup = pass_setup(s, per_step);
   setup.chains = plan.chains;
   setup.chain_dims = plan.dims;
   setup.chain_records = plan.records;

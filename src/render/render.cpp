@@ -73,6 +73,16 @@ RfBatchParams batch_params(const CompiledScene& scene, const RenderSettings& s, 
   return bp;
 }
 
+PassSetup pass_setup(const RenderSettings& s, uint32_t batch) {
+  PassSetup setup;
+  setup.batch = batch;
+  setup.slots = s.staging_buffers;
+  setup.film = s.film;
+  setup.transfer = s.transfer;
+  setup.seed = s.seed;
+  return setup;
+}
+
 RenderStats render(Backend& dev, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
                    Film& film) {
   const Integrator* integ = find_integrator(s.integrator);
@@ -94,16 +104,11 @@ RenderStats render(Backend& dev, const CompiledScene& scene, const RfCamera& cam
   if (s.samples > 0 && batch > s.samples) batch = static_cast<uint32_t>(s.samples);
   st.batch = batch;
 
-  PassSetup setup;
-  setup.batch = batch;
-  setup.slots = s.staging_buffers;
-  setup.film = s.film;
-  setup.transfer = s.transfer;
+  PassSetup setup = pass_setup(s, batch);
   setup.camera_paths = integ->camera_paths();
   setup.light_paths = integ->light_paths();
   setup.morton = s.morton;
   setup.random_image = s.random_image;
-  setup.seed = s.seed;
   dev.begin(scene, camera, setup);
   RecordPipeline pipe(dev, s.staging_buffers, s.film, &film);
 

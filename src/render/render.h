@@ -64,6 +64,10 @@ class Integrator;
 // The kernels' per-batch parameters for these settings (index_base, count, bounce left 0).
 RfBatchParams batch_params(const CompiledScene& scene, const RenderSettings& s, const Integrator& integ);
 
+// What every render asks of a device: the batch (records per staging slot), the ring, the film
+// and transfer modes, the seed; the caller adds what its integrator traces.
+PassSetup pass_setup(const RenderSettings& s, uint32_t batch);
+
 // Renders settings.samples paths into `film` (adds to what it holds).
 // Throws std::invalid_argument for settings that cannot work on this device.
 RenderStats render(Backend& device, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
