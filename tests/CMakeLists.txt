@@ -23,7 +23,7 @@ target_compile_definitions(rayfilm_tests PRIVATE RF_SOURCE_DIR="${CMAKE_SOURCE_D
 # that converge images (parity with Mitsuba, integrator agreement, filter profiles); `make test`
 # runs both.
 set(RF_SLOW_TESTS
-    "SceneFiles/Parity.*:SceneFiles/ParityMlt.*:Devices/NativeAgreement.*:Integrators.*:Filters.SharpEdgeProfileIsTheKernelsMass:Pipeline.EverySampleIsCountedOnce:Pipeline.CopyAndMapTransfersGiveTheSameImage:Sampling.SobolImagePositionsBeatRandomOnesAtEqualSamples:Mlt.BootstrapAndImageAreUnbiasedInTheFurnace:Mlt.SameSeedSameImage:Mlt.ChainMemoryDoesNotGrowWithResolution")
+    "SceneFiles/Parity.*:SceneFiles/ParityMlt.*:Devices/NativeAgreement.*:Integrators.*:Filters.SharpEdgeProfileIsTheKernelsMass:Pipeline.EverySampleIsCountedOnce:Pipeline.CopyAndMapTransfersGiveTheSameImage:Sampling.SobolImagePositionsBeatRandomOnesAtEqualSamples:Mlt.BootstrapAndImageAreUnbiasedInTheFurnace:Mlt.SameSeedSameImage:Mlt.ChainMemoryDoesNotGrowWithResolution:Mlt.ImageDoesNotDependOnThePassSplit")
 gtest_discover_tests(rayfilm_tests TEST_FILTER "-${RF_SLOW_TESTS}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS quick)
 gtest_discover_tests(rayfilm_tests TEST_FILTER "${RF_SLOW_TESTS}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS slow)
 

@@ -190,11 +190,14 @@ TEST(Mlt, ChainMemoryDoesNotGrowWithResolution) {
       s.chains = 4096;
       return plan_chains(s, *find_integrator(in));
     }();
-    // current and proposed primary samples and records, contribution, path length, 4 counters
+    // current and proposed primary samples and records, contribution, path length, 4 counters;
+    // the bootstrap's batch of records (and of contributions: OpenCL), the start samples (OpenCL)
     const size_t per_chain = 2 * p.dims * sizeof(float) + 2 * p.records * sizeof(float4) + sizeof(float) +
                              sizeof(int32_t) + 4 * sizeof(uint32_t);
-    EXPECT_GE(sampling[0], 4096 * per_chain) << in;
-    EXPECT_LE(sampling[0], 4096 * (per_chain + sizeof(uint64_t))) << in;
+    const size_t batch = kBootstrapBatch;
+    EXPECT_GE(sampling[0], 4096 * per_chain + batch * p.records * sizeof(float4)) << in;
+    EXPECT_LE(sampling[0], 4096 * (per_chain + sizeof(uint64_t)) + batch * (p.records * sizeof(float4) + sizeof(float)))
+        << in;
   }
 }
 
@@ -216,5 +219,71 @@ TEST(Mlt, ImpossibleSettingsAreRefused) {
   const ChainPlan p = plan_chains(s, in);
   EXPECT_EQ(p.chains, kDefaultChains);
   EXPECT_EQ(p.steps, (s.samples + p.chains - 1) / p.chains);
-  EXPECT_LE(static_cast<uint64_t>(p.chains) * 2 * p.records * sizeof(float4) * 3, kMaxStagingBytes);
+  EXPECT_LE(static_cast<uint64_t>(p.chains) * p.steps_per_pass * 2 * p.records * sizeof(float4) * 3, kMaxStagingBytes);
+}
+
+// A CPU device runs few chains, each for longer, several steps of each in one pass; a GPU
+// many, one step each; a pass never outgrows its staging slot.
+TEST(Mlt, ChainsAndPassesFitTheDevice) {
+  RenderSettings s;
+  s.samples = 1 << 22;
+  DeviceDesc cpu, gpu;
+  cpu.compute_units = 2;
+  gpu.is_gpu = true;
+  gpu.compute_units = 132;
+  for (const char* name : {"pssmlt", "mmlt"}) {
+    SCOPED_TRACE(name);
+    s.integrator = name;
+    const Integrator& in = *find_integrator(name);
+    const ChainPlan c = plan_chains(s, in, &cpu), g = plan_chains(s, in, &gpu);
+    EXPECT_EQ(c.chains, 2 * kChainsPerCore);
+    EXPECT_EQ(c.steps_per_pass, kPassMutations / c.chains);
+    EXPECT_EQ(g.chains, kDefaultChains);
+    EXPECT_EQ(g.steps_per_pass, 1u);
+    s.max_depth = RF_MLT_MAX_DEPTH;  // pssmlt: 66 records per step of a chain
+    for (const ChainPlan& p : {plan_chains(s, in, &cpu), plan_chains(s, in, &gpu)})
+      EXPECT_LE(static_cast<uint64_t>(p.chains) * p.steps_per_pass * 2 * p.records * sizeof(float4) * 3,
+                kMaxStagingBytes);
+    s.max_depth = 6;
+    // the default bootstrap: an eighth of the mutations, in items (MMLT: samples x lengths)
+    s.samples = 1 << 16;
+    const ChainPlan few = plan_chains(s, in, &cpu);
+    const uint64_t items = s.samples / 8;  // 8192: above the chains, below kDefaultBootstrap
+    EXPECT_EQ(few.bootstrap, in.chains() == ChainKind::Mmlt ? (items + 5) / 6 : items);
+    s.samples = 1 << 22;
+  }
+}
+
+// A chain's step is keyed by (seed, chain, step), not by the pass it runs in: renders whose
+// passes hold 41 and 15 steps of every chain (3 and 8 staging slots at path length 32) give the
+// same image up to the order of the film's float additions.
+TEST(Mlt, ImageDoesNotDependOnThePassSplit) {
+  Scene scene = builtin_scene("cornell-box");
+  for (On on : {On::OpenCL, On::Native}) {
+    SCOPED_TRACE(test::on_name(on));
+    RenderSettings s;
+    s.integrator = "pssmlt";
+    s.samples = 32 * 32 * 16;
+    s.chains = 128;
+    s.max_depth = RF_MLT_MAX_DEPTH;
+    s.seed = 3;
+    s.staging_buffers = 3;
+    auto a = render_scene(scene, 32, 32, s, on);
+    s.staging_buffers = 8;
+    auto b = render_scene(scene, 32, 32, s, on);
+    EXPECT_EQ(a.stats.chains.steps_per_pass, 41u);
+    EXPECT_EQ(b.stats.chains.steps_per_pass, 15u);
+    double max_rel = 0, total = 0;
+    for (int y = 0; y < 32; ++y)
+      for (int x = 0; x < 32; ++x) {
+        const float4 pa = a.film->sum(x, y), pb = b.film->sum(x, y);
+        total += pa.x + pa.y + pa.z;
+        const float ca[3] = {pa.x, pa.y, pa.z}, cb[3] = {pb.x, pb.y, pb.z};
+        for (int k = 0; k < 3; ++k)
+          if (ca[k] != cb[k])
+            max_rel = std::max(max_rel, std::fabs(static_cast<double>(ca[k]) - cb[k]) / std::fabs(ca[k]));
+      }
+    EXPECT_GT(total, 0.0);
+    EXPECT_LT(max_rel, 1e-4);
+  }
 }

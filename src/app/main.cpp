@@ -379,10 +379,11 @@ int main(int argc, char** argv) {
   render->add_flag("--exr-half", a.exr_half, "Write the EXR with 16-bit half channels (default float32)");
   render->add_option("--large-step", a.large_step, "pssmlt, mmlt: probability of a large step")->capture_default_str();
   render->add_option("--bootstrap-samples", a.bootstrap,
-                     "pssmlt, mmlt: samples that estimate the normalization and start the chains (default: up to "
-                     "131072)");
+                     "pssmlt, mmlt: samples that estimate the normalization and start the chains (default: an "
+                     "eighth of the mutations, up to 131072)");
   render->add_option("--chains", a.chains,
-                     "pssmlt, mmlt: Markov chains run in parallel (default: up to 16384, as the staging ring holds)");
+                     "pssmlt, mmlt: Markov chains run in parallel (default: 64 per core on a CPU device, 16384 on "
+                     "a GPU, as the staging ring holds)");
   render->add_option("--staging-buffers", a.staging, "Staging buffers in the record ring (1..8)")
       ->capture_default_str();
   render->add_option("--batch", a.batch, "Samples per batch (default: chosen for the device)");

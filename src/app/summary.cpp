@@ -29,8 +29,9 @@ void print_summary(FILE* out, const DeviceDesc& device, const RenderSettings& s,
     std::fprintf(out, ", morton %s, image sampler %s\n", s.morton ? "on" : "off", s.random_image ? "random" : "sobol");
   if (c.chains > 0) {
     // Markov chains: what the bootstrap estimated, and how the chains moved.
-    std::fprintf(out, "  chains          %u chains x %llu steps = %llu mutations, %u records per step\n", c.chains,
-                 static_cast<unsigned long long>(c.steps), static_cast<unsigned long long>(c.mutations), st.batch);
+    std::fprintf(out, "  chains          %u chains x %llu steps = %llu mutations, %u steps and %u records per pass\n",
+                 c.chains, static_cast<unsigned long long>(c.steps), static_cast<unsigned long long>(c.mutations),
+                 c.steps_per_pass, st.batch);
     std::fprintf(out,
                  "  normalization   b = %.6g (mean contribution of %llu bootstrap samples%s, standard error %.2f%%), "
                  "%.3f s\n",

@@ -57,6 +57,7 @@ struct PassSetup {
   uint32_t chains = 0;
   uint32_t chain_dims = 0;
   uint32_t chain_records = 0;
+  uint32_t bootstrap_batch = 0;  // bootstrap items per chain_bootstrap call, at most
 };
 
 // The chains' acceptance counts, summed over the chains.
@@ -113,13 +114,14 @@ class Backend {
   // known; render() asks a few bounces behind the one it starts).
   virtual bool light_paths_alive(int bounce) = 0;
   // Markov chains (setup.chains > 0; rf_mlt.h has the kernels' bodies):
-  // Evaluates bootstrap items [bp.index_base, + cp.count) (cp.count <= chains) and writes their
-  // contributions to `values` (blocks until done).
+  // Evaluates bootstrap items [bp.index_base, + cp.count) (cp.count <= setup.bootstrap_batch)
+  // and writes their contributions to `values` (blocks until done).
   virtual void chain_bootstrap(const RfBatchParams& bp, const RfChainParams& cp, float* values) = 0;
   // Starts chain c at bootstrap sample start[c] with path length depth[c] (MMLT; 0 for PSSMLT).
   virtual void chain_start(const RfBatchParams& bp, const RfChainParams& cp, const uint64_t* start,
                            const int32_t* depth) = 0;
-  // Starts step cp.step of every chain: 2 x chain_records records per chain into `slot`.
+  // Starts steps cp.step .. cp.step + cp.steps - 1 of every chain: 2 x chain_records records per
+  // chain and step into `slot` (mlt_run_chain's layout).
   virtual void chain_step(int slot, const RfBatchParams& bp, const RfChainParams& cp) = 0;
   // The acceptance counts of the steps run so far (blocks until they are done).
   virtual ChainCounters chain_counters() = 0;

@@ -148,6 +148,7 @@ class NativeBackend final : public Backend {
       m_chain.value.resize(c);
       m_chain.depth.resize(c);
       m_chain.counters.resize(4 * c);
+      m_chain.scratch.resize(static_cast<size_t>(setup.bootstrap_batch) * n);
       m_stats.sampling_bytes += m_chain.bytes();
     }
     if (setup.film == FilmMode::Device) {
@@ -213,7 +214,7 @@ class NativeBackend final : public Backend {
     m_queue.wait(submit(cp.count, "mlt bootstrap", [this, bp, cp, r, values](uint32_t b, uint32_t e, int) {
       for (uint32_t j = b; j < e; ++j)
         values[j] = mlt_bootstrap_item(&m_view, m_camera, r, bp.seed, &cp, bp.index_base + j,
-                                       m_chain.recs_prop.data() + static_cast<size_t>(j) * cp.records);
+                                       m_chain.scratch.data() + static_cast<size_t>(j) * cp.records);
     }));
   }
 
@@ -231,16 +232,17 @@ class NativeBackend final : public Backend {
   void chain_step(int slot, const RfBatchParams& bp, const RfChainParams& cp) override {
     Slot& s = m_slots[static_cast<size_t>(slot)];
     const RfChainRender r = mlt_chain_render(bp);
-    const uint32_t per_chain = 2 * cp.records;
-    s.ticket = submit(cp.chains, cp.mmlt ? "mmlt steps" : "pssmlt steps",
-                      [this, bp, cp, r, per_chain, &s](uint32_t b, uint32_t e, int) {
-                        for (uint32_t c = b; c < e; ++c)
-                          mlt_step_chain(&m_view, m_camera, r, bp.seed, &cp, c, m_chain.pss_cur.data(),
-                                         m_chain.pss_prop.data(), m_chain.recs_cur.data(), m_chain.recs_prop.data(),
-                                         m_chain.value.data(), m_chain.depth.data(), m_chain.counters.data(),
-                                         s.records.data());
-                        consume(s, b * per_chain, e * per_chain);
-                      });
+    const uint32_t per_chain = 2 * cp.records * cp.steps;
+    s.ticket = submit(
+        cp.chains, cp.mmlt ? "mmlt steps" : "pssmlt steps",
+        [this, bp, cp, r, per_chain, &s](uint32_t b, uint32_t e, int) {
+          for (uint32_t c = b; c < e; ++c)
+            mlt_run_chain(&m_view, m_camera, r, bp.seed, &cp, c, m_chain.pss_cur.data(), m_chain.pss_prop.data(),
+                          m_chain.recs_cur.data(), m_chain.recs_prop.data(), m_chain.value.data(), m_chain.depth.data(),
+                          m_chain.counters.data(), s.records.data());
+          consume(s, b * per_chain, e * per_chain);
+        },
+        std::max<uint32_t>(1, kGrain / cp.steps));  // a chain's item is cp.steps paths
   }
 
   ChainCounters chain_counters() override {
@@ -292,19 +294,19 @@ class NativeBackend final : public Backend {
   // state, the current contribution, the path length (MMLT), four acceptance counters.
   struct ChainState {
     std::vector<float> pss_cur, pss_prop, value;
-    std::vector<float4> recs_cur, recs_prop;
+    std::vector<float4> recs_cur, recs_prop, scratch;  // scratch: the bootstrap items' records
     std::vector<int32_t> depth;
     std::vector<uint32_t> counters;
     size_t bytes() const {
       return (pss_cur.size() + pss_prop.size() + value.size()) * sizeof(float) +
-             (recs_cur.size() + recs_prop.size()) * sizeof(float4) + depth.size() * sizeof(int32_t) +
+             (recs_cur.size() + recs_prop.size() + scratch.size()) * sizeof(float4) + depth.size() * sizeof(int32_t) +
              counters.size() * sizeof(uint32_t);
     }
   };
 
   // Queues a job and times its chunks by stage; returns its ticket.
   template <typename F>
-  uint64_t submit(uint32_t n, const char* stage, F body) {
+  uint64_t submit(uint32_t n, const char* stage, F body, uint32_t grain = kGrain) {
     auto timed = [this, stage, body](uint32_t b, uint32_t e, int thread) {
       auto t0 = std::chrono::steady_clock::now();
       body(b, e, thread);
@@ -312,7 +314,7 @@ class NativeBackend final : public Backend {
       std::lock_guard<std::mutex> lock(m_stats_mutex);
       add_thread_seconds(stage, t);
     };
-    m_last_ticket = m_queue.submit(n, kGrain, timed);
+    m_last_ticket = m_queue.submit(n, grain, timed);
     return m_last_ticket;
   }
 

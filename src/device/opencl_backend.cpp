@@ -116,6 +116,8 @@ class OpenCLBackend final : public Backend {
       m_chain_depth = make(c * sizeof(cl_int), "chain path lengths");
       m_counters = make(4 * c * sizeof(cl_uint), "chain acceptance counters");
       m_chain_start = make(c * sizeof(cl_ulong), "chain start samples");
+      m_boot_scratch = make(setup.bootstrap_batch * n * sizeof(float4), "bootstrap records");
+      m_boot_value = make(setup.bootstrap_batch * sizeof(cl_float), "bootstrap contributions");
       m_mlt_bootstrap = create_kernel(m_prog.get(), "mlt_bootstrap_kernel");
       m_mlt_start = create_kernel(m_prog.get(), "mlt_start_kernel");
       m_mlt_step = create_kernel(m_prog.get(), "mlt_step_kernel");
@@ -123,8 +125,7 @@ class OpenCLBackend final : public Backend {
   }
 
   void chain_bootstrap(const RfBatchParams& bp, const RfChainParams& cp, float* values) override {
-    // the chain contributions' buffer holds the pass's values: the chains start after the bootstrap
-    cl_mem scratch = m_recs_prop.get(), out = m_chain_value.get();
+    cl_mem scratch = m_boot_scratch.get(), out = m_boot_value.get();
     cl_kernel k = m_mlt_bootstrap.get();
     set_scene_args(k, bp);
     set_args_from(k, 10, cp, scratch, out);
@@ -160,8 +161,17 @@ class OpenCLBackend final : public Backend {
     cl_kernel k = m_mlt_step.get();
     set_scene_args(k, bp);
     set_args_from(k, 10, cp, pc, pp, rc, rp, val, dp, cnt, rec);
-    enqueue(k, cp.chains, s.kernels, cp.mmlt ? "mmlt steps" : "pssmlt steps");
-    move_records(s, cp.chains * 2 * cp.records);
+    // A CPU device runs few chains, many steps each (render/markov.h): left to itself, PoCL puts
+    // 128 work-items in one group, on one core. Groups of a power of two that divides the chains,
+    // 4 per compute unit or more.
+    uint32_t local = 0;
+    if (!m_desc.is_gpu) {
+      const uint32_t per_group = cp.chains / (4 * std::max(1u, m_desc.compute_units));
+      local = 1;
+      while (local * 2 <= per_group && cp.chains % (local * 2) == 0) local *= 2;
+    }
+    enqueue(k, cp.chains, s.kernels, cp.mmlt ? "mmlt steps" : "pssmlt steps", local);
+    move_records(s, cp.chains * 2 * cp.records * cp.steps);
   }
 
   ChainCounters chain_counters() override {
@@ -283,7 +293,7 @@ class OpenCLBackend final : public Backend {
     m_image.reset();
     m_rejected.reset();
     for (Mem* m : {&m_pss_cur, &m_pss_prop, &m_recs_cur, &m_recs_prop, &m_chain_value, &m_chain_depth, &m_counters,
-                   &m_chain_start})
+                   &m_chain_start, &m_boot_scratch, &m_boot_value})
       m->reset();
   }
 
@@ -313,10 +323,12 @@ class OpenCLBackend final : public Backend {
     }
     events.clear();
   }
-  void enqueue(cl_kernel k, uint32_t n, StageEvents& events, const char* stage) {
-    size_t global = n;
+  // `local` 0: the implementation's choice of work-group size.
+  void enqueue(cl_kernel k, uint32_t n, StageEvents& events, const char* stage, uint32_t local = 0) {
+    size_t global = n, group = local;
     Event e;
-    RF_CL_CHECK(clEnqueueNDRangeKernel(m_ctx.compute(), k, 1, nullptr, &global, nullptr, 0, nullptr, e.out()));
+    RF_CL_CHECK(
+        clEnqueueNDRangeKernel(m_ctx.compute(), k, 1, nullptr, &global, local ? &group : nullptr, 0, nullptr, e.out()));
     events.push_back({std::move(e), stage});
   }
   // After a slot's last kernel: start moving its records to the host (copy or map), or add
@@ -355,6 +367,7 @@ class OpenCLBackend final : public Backend {
   Kernel m_trace, m_lt_start, m_lt_bounce, m_add, m_mlt_bootstrap, m_mlt_start, m_mlt_step;
   Mem m_no_order, m_paths, m_alive, m_image, m_rejected;
   Mem m_pss_cur, m_pss_prop, m_recs_cur, m_recs_prop, m_chain_value, m_chain_depth, m_counters, m_chain_start;
+  Mem m_boot_scratch, m_boot_value;
   // The light pass's alive flags (rf_types.h, RF_ALIVE_SLOTS), read back asynchronously.
   cl_uint m_alive_host[RF_ALIVE_SLOTS] = {};
   Event m_alive_read[RF_ALIVE_SLOTS];

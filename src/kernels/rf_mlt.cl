@@ -1,6 +1,6 @@
 /* rf_mlt.cl: the Markov chain kernels of PSSMLT and MMLT (rf_mlt.h): one work-item per
-   bootstrap sample or per chain. A step writes 2 x records weighted records per chain into its
-   staging slot; no kernel needs an atomic (each chain owns its state and its counters). */
+   bootstrap sample or per chain. A pass of cp.steps steps writes 2 x records weighted records
+   per chain and step into its staging slot; no kernel needs an atomic (each chain owns its state and its counters). */
 #include "rf_mlt.h"
 #include "rf_scene_args.cl"
 
@@ -29,6 +29,6 @@ __kernel void mlt_step_kernel(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, RfC
   uint c = get_global_id(0);
   if (c >= cp.chains) return;
   RF_SCENE_VIEW(sc, bp);
-  mlt_step_chain(&sc, cam, mlt_chain_render(bp), bp.seed, &cp, c, pss_cur, pss_prop, recs_cur, recs_prop, value, depth,
-                 counters, out);
+  mlt_run_chain(&sc, cam, mlt_chain_render(bp), bp.seed, &cp, c, pss_cur, pss_prop, recs_cur, recs_prop, value, depth,
+                counters, out);
 }

@@ -12,7 +12,7 @@
 
 namespace rf {
 
-ChainPlan plan_chains(const RenderSettings& s, const Integrator& integ) {
+ChainPlan plan_chains(const RenderSettings& s, const Integrator& integ, const DeviceDesc* device) {
   const bool mmlt = integ.chains() == ChainKind::Mmlt;
   const std::string opt = std::string("--integrator ") + integ.name();
   if (s.max_depth > RF_MLT_MAX_DEPTH)
@@ -27,7 +27,8 @@ ChainPlan plan_chains(const RenderSettings& s, const Integrator& integ) {
   p.dims = mlt_dims(s.max_depth);
   // each step writes the current and the proposed state's records, into one staging slot
   const uint64_t slot_bytes_per_chain = 2ull * p.records * sizeof(float4);
-  const uint64_t max_chains = kMaxStagingBytes / (slot_bytes_per_chain * static_cast<uint64_t>(s.staging_buffers));
+  const uint64_t slot_bytes = kMaxStagingBytes / static_cast<uint64_t>(s.staging_buffers);
+  const uint64_t max_chains = slot_bytes / slot_bytes_per_chain;
   if (s.chains > 0) {
     if (s.chains > max_chains)
       throw std::invalid_argument("--chains " + std::to_string(s.chains) + ": with " +
@@ -36,17 +37,26 @@ ChainPlan plan_chains(const RenderSettings& s, const Integrator& integ) {
                                   std::to_string(2 * p.records) + " records per chain)");
     p.chains = s.chains;
   } else {
-    p.chains = std::min<uint32_t>(kDefaultChains, pow2_floor(max_chains));
+    const bool cpu = device && !device->is_gpu;
+    const uint32_t wanted = cpu ? kChainsPerCore * std::max(1u, device->compute_units) : kDefaultChains;
+    p.chains = static_cast<uint32_t>(std::min<uint64_t>(wanted, pow2_floor(max_chains)));
   }
   if (s.samples < p.chains) p.chains = static_cast<uint32_t>(std::max<uint64_t>(1, s.samples));
   p.steps = (s.samples + p.chains - 1) / p.chains;
+  const uint64_t by_slot = slot_bytes / (slot_bytes_per_chain * p.chains);
+  p.steps_per_pass = static_cast<uint32_t>(
+      std::clamp<uint64_t>(std::min<uint64_t>({kPassMutations / p.chains, by_slot, p.steps}), 1, UINT32_MAX));
   if (p.steps > UINT32_MAX)  // the chains' acceptance counters are 32-bit
     throw std::invalid_argument("--samples " + std::to_string(s.samples) + ": more than 2^32 steps per chain for " +
                                 std::to_string(p.chains) + " chains (use more --chains)");
-  p.bootstrap =
-      s.bootstrap > 0 ? s.bootstrap : std::max<uint64_t>(p.chains, std::min(kDefaultBootstrap, s.samples / 4));
-  // the bootstrap's contributions are kept on the host to start the chains from (4 bytes each)
   const uint64_t lengths = mmlt ? static_cast<uint64_t>(s.max_depth) : 1;
+  if (s.bootstrap > 0) {
+    p.bootstrap = s.bootstrap;
+  } else {
+    const uint64_t items = std::max<uint64_t>(p.chains, std::min(kDefaultBootstrap, s.samples / 8));
+    p.bootstrap = (items + lengths - 1) / lengths;
+  }
+  // the bootstrap's contributions are kept on the host to start the chains from (4 bytes each)
   if (p.bootstrap > kMaxBootstrapItems / lengths)
     throw std::invalid_argument("--bootstrap-samples " + std::to_string(p.bootstrap) + ": at most " +
                                 std::to_string(kMaxBootstrapItems / lengths) + " for " + opt + " at depth " +
@@ -57,16 +67,17 @@ ChainPlan plan_chains(const RenderSettings& s, const Integrator& integ) {
 RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
                           Film& film, const Integrator& integ) {
   const bool mmlt = integ.chains() == ChainKind::Mmlt;
-  const ChainPlan plan = plan_chains(s, integ);
+  const ChainPlan plan = plan_chains(s, integ, &dev.desc());
   RenderStats st;
   auto t0 = std::chrono::steady_clock::now();
-  const uint32_t per_step = plan.chains * 2 * plan.records;  // records of one step of every chain
-  st.batch = per_step;
+  const uint32_t per_pass = plan.chains * plan.steps_per_pass * 2 * plan.records;  // records of one pass
+  st.batch = per_pass;
 
-  PassSetup setup = pass_setup(s, per_step);
+  PassSetup setup = pass_setup(s, per_pass);
   setup.chains = plan.chains;
   setup.chain_dims = plan.dims;
   setup.chain_records = plan.records;
+  setup.bootstrap_batch = std::max(plan.chains, kBootstrapBatch);
   dev.begin(scene, camera, setup);
   RecordPipeline pipe(dev, s.staging_buffers, s.film, &film);
   RfBatchParams bp = batch_params(scene, s, integ);
@@ -81,13 +92,13 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
   st.setup_seconds = seconds_since(t0);
 
   // The bootstrap (equation MLT.4): I of independent IBPT samples (MMLT: of each sample at
-  // every path length), in passes of at most one item per chain.
+  // every path length), in passes of at most setup.bootstrap_batch items.
   const uint64_t lengths = mmlt ? static_cast<uint64_t>(s.max_depth) : 1;
   const uint64_t items = plan.bootstrap * lengths;
   std::vector<float> values(items);
-  for (uint64_t first = 0; first < items; first += plan.chains) {
+  for (uint64_t first = 0; first < items; first += setup.bootstrap_batch) {
     bp.index_base = first;
-    cp.count = static_cast<uint32_t>(std::min<uint64_t>(plan.chains, items - first));
+    cp.count = static_cast<uint32_t>(std::min<uint64_t>(setup.bootstrap_batch, items - first));
     dev.chain_bootstrap(bp, cp, values.data() + first);
   }
   double sum = 0, sum2 = 0;
@@ -135,13 +146,15 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
     cp.count = plan.chains;
     dev.chain_start(bp, cp, start.data(), depth.data());
 
-    // One pass per step of every chain.
+    // Passes of steps_per_pass steps of every chain (the last one the rest).
     Progress progress(plan.steps * plan.chains, integ.unit(), s.quiet);
-    for (uint64_t t = 0; t < plan.steps; ++t) {
+    for (uint64_t t = 0; t < plan.steps; t += plan.steps_per_pass) {
       cp.step = t;
+      cp.steps = static_cast<uint32_t>(std::min<uint64_t>(plan.steps_per_pass, plan.steps - t));
       const int slot = pipe.acquire();
       dev.chain_step(slot, bp, cp);
-      pipe.submit(slot, per_step, Estimator::Camera, plan.chains);
+      pipe.submit(slot, plan.chains * cp.steps * 2 * plan.records, Estimator::Camera,
+                  static_cast<uint64_t>(plan.chains) * cp.steps);
       st.batches += 1;
       progress.update(pipe.paths_completed());
     }
@@ -151,6 +164,7 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
     cs.counters = dev.chain_counters();
   }
   cs.steps = plan.steps;
+  cs.steps_per_pass = plan.steps_per_pass;
   cs.mutations = plan.steps * plan.chains;
   dev.end(film);
   // The film's count is the mutations, steps that ran or not: with b = 0 the image is black.

@@ -6,10 +6,18 @@
 
 namespace rf {
 
-// Chains when none are asked for: at most this many, fewer where the staging ring holds fewer.
+// Chains when none are asked for. A GPU needs many in flight: at most kDefaultChains, fewer
+// where the staging ring holds fewer. A CPU device runs kChainsPerCore per core, each for
+// longer (docs/estimators.md, "MLT": a chain's first steps are its most correlated ones).
 constexpr uint32_t kDefaultChains = 16384;
-// Bootstrap samples when none are asked for: at most this many (pbrt uses 100000), at least
-// one per chain, and no more than a quarter of the mutations.
+constexpr uint32_t kChainsPerCore = 64;
+// A pass runs several steps of every chain when the chains are few, up to this many mutations
+// (so that a pass is long against its start-up), as far as one staging slot holds.
+constexpr uint64_t kPassMutations = 16384;
+// Bootstrap items evaluated in one pass, at most (at least one per chain).
+constexpr uint32_t kBootstrapBatch = 8192;
+// Bootstrap items when none are asked for (PSSMLT: samples; MMLT: samples x path lengths): at
+// most this many (pbrt uses 100000), at least one per chain, at most an eighth of the mutations.
 constexpr uint64_t kDefaultBootstrap = uint64_t{1} << 17;
 // The most bootstrap items (MMLT: samples x path lengths) a render keeps: 1 GiB of floats.
 constexpr uint64_t kMaxBootstrapItems = uint64_t{1} << 28;
@@ -18,13 +26,15 @@ constexpr uint64_t kMaxBootstrapItems = uint64_t{1} << 28;
 // naming the option that cannot work).
 struct ChainPlan {
   uint32_t chains = 0, dims = 0, records = 0;
+  uint32_t steps_per_pass = 1;  // steps of every chain in one pass
   uint64_t steps = 0, bootstrap = 0;
 };
-ChainPlan plan_chains(const RenderSettings& s, const Integrator& integ);
+// `device`, where known, chooses the default number of chains (nullptr: as for a GPU).
+ChainPlan plan_chains(const RenderSettings& s, const Integrator& integ, const DeviceDesc* device = nullptr);
 
 // render() for an integrator with chains() != None: a bootstrap pass estimates the
-// normalization b and starts the chains by resampling it, then every pass is one step of
-// every chain, its records into the film. s.samples counts mutations (rounded up to whole
+// normalization b and starts the chains by resampling it, then every pass is steps_per_pass
+// steps of every chain, its records into the film. s.samples counts mutations (rounded up to whole
 // steps of every chain).
 RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
                           Film& film, const Integrator& integ);

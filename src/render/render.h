@@ -35,7 +35,8 @@ struct RenderSettings {
 // What the Markov chains did (the summary's lines for pssmlt and mmlt).
 struct ChainStats {
   uint32_t chains = 0;
-  uint64_t steps = 0;         // per chain
+  uint64_t steps = 0;  // per chain
+  uint32_t steps_per_pass = 0;
   uint64_t mutations = 0;     // chains x steps
   uint64_t bootstrap = 0;     // bootstrap samples (MMLT: each at every path length)
   bool every_length = false;  // MMLT: the bootstrap evaluated each sample at every path length

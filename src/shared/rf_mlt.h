@@ -161,8 +161,8 @@ RF_FN int mlt_bootstrap_depth(const RfChainParams* cp, int max_depth, rf_u64 ite
   return cp->mmlt ? (int)(item % (rf_u64)max_depth) + 1 : 0;
 }
 RF_FN float mlt_bootstrap_strategy(uint seed, rf_u64 index) {
-  return u32_to_unit_float(
-      hash_combine(hash_combine(hash_u32(seed ^ RF_MLT_TECHNIQUE_SALT), (uint)(index & 0xFFFFFFFFu)), (uint)(index >> 32)));
+  return u32_to_unit_float(hash_combine(
+      hash_combine(hash_u32(seed ^ RF_MLT_TECHNIQUE_SALT), (uint)(index & 0xFFFFFFFFu)), (uint)(index >> 32)));
 }
 RF_FN float mlt_bootstrap_item(const RfSceneView* sc, RfCamera cam, RfChainRender r, uint seed, const RfChainParams* cp,
                                rf_u64 item, RF_GLOBAL float4* scratch) {
@@ -189,20 +189,19 @@ RF_FN void mlt_start_chain(const RfSceneView* sc, RfCamera cam, RfChainRender r,
   for (int k = 0; k < 4; ++k) counters[4u * c + (uint)k] = 0u;
 }
 
-/* Step cp->step of chain c (equations MLT.1-MLT.3): proposes, evaluates, writes the
-   2 x records weighted records of the current and the proposed state to out[2 records c ...],
-   accepts or not. counters[4c ...]: large steps proposed, accepted, small steps proposed,
-   accepted. */
+/* Step `step` of chain c (equations MLT.1-MLT.3): proposes, evaluates, writes the 2 x records
+   weighted records of the current and the proposed state to o[0 .. 2 records), accepts or not.
+   counters[4c ...]: large steps proposed, accepted, small steps proposed, accepted. */
 RF_FN void mlt_step_chain(const RfSceneView* sc, RfCamera cam, RfChainRender r, uint seed, const RfChainParams* cp,
-                          uint c, RF_GLOBAL float* pss_cur, RF_GLOBAL float* pss_prop, RF_GLOBAL float4* recs_cur,
-                          RF_GLOBAL float4* recs_prop, RF_GLOBAL float* value, RF_GLOBAL const int* depth,
-                          RF_GLOBAL uint* counters, RF_GLOBAL float4* out) {
+                          uint c, rf_u64 step, RF_GLOBAL float* pss_cur, RF_GLOBAL float* pss_prop,
+                          RF_GLOBAL float4* recs_cur, RF_GLOBAL float4* recs_prop, RF_GLOBAL float* value,
+                          RF_GLOBAL const int* depth, RF_GLOBAL uint* counters, RF_GLOBAL float4* o) {
   uint dims = cp->dims, n = cp->records;
   RF_GLOBAL float* cur = pss_cur + (rf_u64)c * dims;
   RF_GLOBAL float* prop = pss_prop + (rf_u64)c * dims;
   RF_GLOBAL float4* rc = recs_cur + (rf_u64)c * n;
   RF_GLOBAL float4* rp = recs_prop + (rf_u64)c * n;
-  uint key = mlt_step_key(seed, c, cp->step);
+  uint key = mlt_step_key(seed, c, step);
   int large = mlt_random_at(key, RF_MLT_USE_LARGE(dims)) < cp->large_step;
   for (uint d = 0u; d < dims; ++d) {
     float x = mlt_random_at(key, d);
@@ -219,7 +218,6 @@ RF_FN void mlt_step_chain(const RfSceneView* sc, RfCamera cam, RfChainRender r, 
   float S = cp->scale[k], P = cp->large_density[k];
   float wc = Ic + P > 0.0f ? (1.0f - a) * S / (Ic + P) : 0.0f;
   float wp = Ip + P > 0.0f ? (a + (large ? 1.0f : 0.0f)) * S / (Ip + P) : 0.0f;
-  RF_GLOBAL float4* o = out + (rf_u64)c * 2u * n;
   for (uint k = 0u; k < n; ++k) {
     o[k] = record_scaled(rc[k], wc);
     o[n + k] = record_scaled(rp[k], wp);
@@ -232,6 +230,19 @@ RF_FN void mlt_step_chain(const RfSceneView* sc, RfCamera cam, RfChainRender r, 
     value[c] = Ip;
     counters[4u * c + kind + 1u] += 1u;
   }
+}
+
+/* The pass of chain c: steps cp->step .. cp->step + cp->steps - 1, the records of its j-th at
+   out[2 records (c steps + j) ...] (a chain's steps side by side: they land near each other in
+   the image). The image does not depend on how the steps are split into passes. */
+RF_FN void mlt_run_chain(const RfSceneView* sc, RfCamera cam, RfChainRender r, uint seed, const RfChainParams* cp,
+                         uint c, RF_GLOBAL float* pss_cur, RF_GLOBAL float* pss_prop, RF_GLOBAL float4* recs_cur,
+                         RF_GLOBAL float4* recs_prop, RF_GLOBAL float* value, RF_GLOBAL const int* depth,
+                         RF_GLOBAL uint* counters, RF_GLOBAL float4* out) {
+  rf_u64 per_step = 2u * (rf_u64)cp->records;
+  for (uint j = 0u; j < cp->steps; ++j)
+    mlt_step_chain(sc, cam, r, seed, cp, c, cp->step + j, pss_cur, pss_prop, recs_cur, recs_prop, value, depth,
+                   counters, out + ((rf_u64)c * cp->steps + j) * per_step);
 }
 
 #endif

@@ -182,7 +182,7 @@ typedef struct {
 
 /* Per-pass parameters of the Markov chain kernels (rf_mlt.h, docs/estimators.md "MLT"). */
 typedef struct {
-  rf_u64 step;       /* the step every chain takes in this pass, from 0 */
+  rf_u64 step;       /* the first step every chain takes in this pass, from 0 */
   rf_u64 index_base; /* bootstrap pass: the global index of its first item */
   uint chains;
   uint count;       /* work-items of this pass */
@@ -191,7 +191,7 @@ typedef struct {
   int mmlt;         /* 1: each state has its own path length and strategy */
   float large_step; /* probability of a large step */
   float b;          /* the bootstrap estimate of the mean contribution of a state */
-  uint pad0;
+  uint steps;       /* steps every chain takes in this pass */
   /* Per path length k (MMLT; index 0 for PSSMLT), the step's record weights (equation MLT.3):
      weight = (1 - a, or a + large) scale[k] / (I + large_density[k]). */
   float scale[33];         /* C b_k / n_k: chains C, n_k of them at length k (PSSMLT: b) */
