@@ -54,6 +54,43 @@ expect_error "max depth 0" $R --max-depth 0 -o "$T/out/a.exr"
 expect_error "staging 0" $R --staging-buffers 0 -o "$T/out/a.exr"
 expect_error "batch too large" $R --batch 100000000 -o "$T/out/a.exr"
 expect_error "unknown flag" $R --frobnicate -o "$T/out/a.exr"
+# numbers and values as a shell script can get them wrong (issue 12's catalog)
+expect_error "--spp -1 (no wrap to 2^64-1)" $R --spp -1 -o "$T/out/a.exr"
+expect_error "--samples -5" render --scene cornell-box --samples -5 -o "$T/out/a.exr"
+expect_error "--spp 2^64" $R --spp 18446744073709551616 -o "$T/out/a.exr"
+expect_error "--spp x W x H past 2^64" render --scene cornell-box --res 32x32 --spp 18014398509481984 -q -o "$T/out/a.exr"
+expect_error "--spp in hex" $R --spp 0x4 -o "$T/out/a.exr"
+expect_error "--seed 2^32" $R --seed 4294967296 -o "$T/out/a.exr"
+expect_error "--max-depth -2" $R --max-depth -2 -o "$T/out/a.exr"
+expect_error "--exposure nan" $R --exposure nan -o "$T/out/a.exr"
+expect_error "--exposure inf" $R --exposure inf -o "$T/out/a.exr"
+expect_error "--res empty" render --scene cornell-box --spp 1 -q --res "" -o "$T/out/a.exr"
+expect_error "--device empty" $R --device "" -o "$T/out/a.exr"
+expect_error "--device past 2^64" $R --device 99999999999999999999999 -o "$T/out/a.exr"
+# output paths that cannot be written are refused before the render
+mkdir -p "$T/out/dir.exr"
+expect_error_keep() {  # as expect_error, for cases that put their own files in $T/out first
+  local name=$1
+  shift
+  "$RF" "$@" >"$T/stdout" 2>"$T/stderr"
+  local rc=$?
+  if [ "$rc" -eq 0 ] || [ "$rc" -gt 125 ]; then bad "$name: exit code $rc"; return; fi
+  if [ "$(wc -l <"$T/stderr")" -ne 1 ] || ! grep -q '^rayfilm: error: ' "$T/stderr"; then
+    bad "$name: stderr: $(cat "$T/stderr")"
+    return
+  fi
+  ok
+}
+expect_error_keep "-o names a directory" $R -o "$T/out/dir.exr"
+if [ "$(ls -A "$T/out")" = "dir.exr" ] && [ -z "$(ls -A "$T/out/dir.exr")" ]; then ok; else bad "-o directory: left $(ls -A "$T/out")"; fi
+expect_error "-o in /proc" $R -o /proc/rayfilm-test.exr
+expect_error "-o name past NAME_MAX" $R -o "$T/out/$(printf 'a%.0s' $(seq 1 252)).exr"
+expect_error "--png in /proc after a good -o" $R -o "$T/out/a.exr" --png /proc/rayfilm-test.png
+long="$T/out/$(printf 'b%.0s' $(seq 1 245)).exr"  # 249 bytes: fits, with no room for a suffix
+if "$RF" $R -o "$long" >/dev/null 2>&1 && [ -f "$long" ] && [ "$(ls -A "$T/out" | wc -l)" -eq 1 ]; then ok; else
+  bad "a name near NAME_MAX: $(ls -A "$T/out")"
+fi
+rm -rf "$T/out"
 expect_error "no subcommand"
 printf '<scene version="3.0.0">\n<shape type="hair"/>\n</scene>\n' > "$T/bad.xml"
 expect_error "unsupported element in a scene file" render "$T/bad.xml" -o "$T/out/a.exr"

@@ -3,6 +3,8 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
@@ -34,6 +36,43 @@ constexpr int kExitDevice = 4;
 [[noreturn]] void fail(int code, const std::string& msg) {
   std::fprintf(stderr, "rayfilm: error: %s\n", msg.c_str());
   std::exit(code);
+}
+
+// Numbers as people write them, checked before CLI11 converts them: CLI11 alone reads 0x4 as 4,
+// 0b11 as 3, and wraps -1 into an unsigned option's largest value (a render of 1.8e19 samples).
+CLI::Validator whole_number(long long min, unsigned long long max) {
+  const std::string range = "a whole number from " + std::to_string(min) + " to " + std::to_string(max);
+  return CLI::Validator(
+      [min, max, range](std::string& v) -> std::string {
+        const bool minus = !v.empty() && v[0] == '-';
+        if (v.size() == (minus ? 1u : 0u) || v.find_first_not_of("0123456789", minus ? 1 : 0) != std::string::npos)
+          return "expected " + range + ", not '" + v + "'";
+        errno = 0;
+        if (minus) {
+          const long long x = std::strtoll(v.c_str(), nullptr, 10);
+          if (errno == ERANGE || x < min) return "expected " + range + ", not " + v;
+        } else {
+          const unsigned long long x = std::strtoull(v.c_str(), nullptr, 10);
+          if (errno == ERANGE || x > max) return "expected " + range + ", not " + v;
+        }
+        return "";
+      },
+      "", "whole number");
+}
+
+// A finite decimal number (--exposure nan would write a black image).
+CLI::Validator finite_number() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const double x = std::strtod(v.c_str(), &end);
+        if (v.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(x) ||
+            v.find_first_of("xXpP") != std::string::npos)
+          return "expected a finite decimal number, not '" + v + "'";
+        return "";
+      },
+      "", "finite number");
 }
 
 int hardware_threads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
@@ -108,6 +147,11 @@ struct RenderArgs {
 
 int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   // ---- validate everything that can be validated before any work
+  // An empty value is never meant as the default (--res "" from an unset shell variable).
+  for (const CLI::Option* o : sub.get_options())
+    if (o->count() > 0 && o->get_type_size() != 0)
+      for (const std::string& v : o->results())
+        if (v.empty()) throw std::invalid_argument(o->get_name() + ": empty value");
   if (!a.scene_file.empty() && !a.scene_name.empty())
     throw std::invalid_argument("give either a SCENE_FILE or --scene, not both");
   std::map<std::string, std::string> defines;
@@ -161,7 +205,10 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   if (sub.count("--spp") && a.spp == 0) throw std::invalid_argument("--spp must be at least 1");
   if (sub.count("--samples") && a.samples == 0) throw std::invalid_argument("--samples must be at least 1");
   uint64_t spp = sub.count("--spp") ? a.spp : (hint.spp ? hint.spp : 16);
-  uint64_t samples = sub.count("--samples") ? a.samples : spp * static_cast<uint64_t>(r.w) * r.h;
+  uint64_t samples = a.samples;
+  if (!sub.count("--samples") && __builtin_mul_overflow(spp, static_cast<uint64_t>(r.w) * r.h, &samples))
+    throw std::invalid_argument("--spp " + std::to_string(spp) + " at " + std::to_string(r.w) + "x" +
+                                std::to_string(r.h) + ": more samples than a 64-bit count holds");
   if (max_depth == -1) max_depth = rf::kUnlimitedDepth;
   if (max_depth < 1) throw std::invalid_argument("--max-depth must be at least 1, or -1 (unlimited)");
   rf::RenderSettings s;
@@ -333,28 +380,35 @@ int main(int argc, char** argv) {
                    "Integrator: pt (path tracing), lt (light tracing), ibpt (instant bidirectional path tracing), "
                    "pssmlt (primary sample space Metropolis), mmlt (multiplexed Metropolis)")
       ->capture_default_str();
-  render->add_option("--spp", a.spp,
-                     "Samples per pixel, on average over the image (default 16); lt: light paths per pixel; ibpt: "
-                     "one camera and one light path each; pssmlt, mmlt: mutations per pixel");
-  render->add_option("--samples", a.samples, "Total samples (paths) over the whole image (instead of --spp)");
+  const CLI::Validator u64 = whole_number(0, UINT64_MAX), u32 = whole_number(0, UINT32_MAX);
+  render
+      ->add_option("--spp", a.spp,
+                   "Samples per pixel, on average over the image (default 16); lt: light paths per pixel; ibpt: "
+                   "one camera and one light path each; pssmlt, mmlt: mutations per pixel")
+      ->check(u64);
+  render->add_option("--samples", a.samples, "Total samples (paths) over the whole image (instead of --spp)")
+      ->check(u64);
   render->add_option("--res", a.res, "Image size WxH, 1..65535 each (default: the scene file's film, else 512x512)");
   render->add_option("--max-depth", a.max_depth, "Maximum path segments (1 = emitters seen directly; -1: unlimited)")
+      ->check(whole_number(-1, INT32_MAX))
       ->capture_default_str();
   render->add_flag("--hide-emitters", a.hide_emitters,
                    "The camera sees through area emitters and not the environment (Mitsuba's hide_emitters)");
   render->add_option("--filter", a.filter,
                      "Reconstruction filter: box, tent, gaussian (default: the scene file's, whose default is "
                      "Mitsuba's gaussian; box for built-in scenes and meshes)");
-  render->add_option("--rr-depth", a.rr_depth, "Russian roulette from this depth on (default: off)");
+  render->add_option("--rr-depth", a.rr_depth, "Russian roulette from this depth on (default: off)")
+      ->check(whole_number(0, INT32_MAX));
   render->add_option("--device", a.device,
                      "cpu (the native device), a device index or a name substring (default: the first GPU, else cpu)");
-  render->add_option("--threads", a.threads, "Threads of the native CPU device (default: every core)");
+  render->add_option("--threads", a.threads, "Threads of the native CPU device (default: every core)")
+      ->check(whole_number(0, INT32_MAX));
   render->add_option("-o,--output", a.output,
                      "Output image: .exr (float32, with metadata), .pfm or .png (default SCENE.exr)");
   render->add_option("--png", a.png, "Also write a tone-mapped sRGB PNG here");
   render->add_flag("--no-output", a.no_output, "Write no image (benchmarks)");
-  render->add_option("--exposure", a.exposure, "PNG exposure in stops")->capture_default_str();
-  render->add_option("--seed", a.seed, "Scrambling seed of the sample sequence")->capture_default_str();
+  render->add_option("--exposure", a.exposure, "PNG exposure in stops")->check(finite_number())->capture_default_str();
+  render->add_option("--seed", a.seed, "Scrambling seed of the sample sequence")->check(u32)->capture_default_str();
   render->add_option("--film", a.film, "Where records are added: host (the design), device (atomic baseline), discard")
       ->capture_default_str();
   render->add_option("--transfer", a.transfer, "Record transfer: auto, copy (second queue), map (shared memory)")
@@ -369,24 +423,32 @@ int main(int argc, char** argv) {
   render->add_option("--film-dir", a.film_dir,
                      "Directory for an out-of-core film's bands (default: the output's directory, else $TMPDIR or "
                      "/var/tmp)");
-  render->add_option(
-      "--film-threads", a.film_threads,
-      "Threads that add records into the host film (default: 1 on a CPU device, else every core but one)");
+  render
+      ->add_option("--film-threads", a.film_threads,
+                   "Threads that add records into the host film (default: 1 on a CPU device, else every core but one)")
+      ->check(whole_number(0, INT32_MAX));
   render
       ->add_option("--exr-compression", a.exr_compression,
                    "EXR compression: none, rle, zips, zip, piz (lossless), pxr24, b44, b44a, dwaa, dwab (lossy)")
       ->capture_default_str();
   render->add_flag("--exr-half", a.exr_half, "Write the EXR with 16-bit half channels (default float32)");
-  render->add_option("--large-step", a.large_step, "pssmlt, mmlt: probability of a large step")->capture_default_str();
-  render->add_option("--bootstrap-samples", a.bootstrap,
-                     "pssmlt, mmlt: samples that estimate the normalization and start the chains (default: an "
-                     "eighth of the mutations, up to 131072)");
-  render->add_option("--chains", a.chains,
-                     "pssmlt, mmlt: Markov chains run in parallel (default: 64 per core on a CPU device, 16384 on "
-                     "a GPU, as the staging ring holds)");
-  render->add_option("--staging-buffers", a.staging, "Staging buffers in the record ring (1..8)")
+  render->add_option("--large-step", a.large_step, "pssmlt, mmlt: probability of a large step")
+      ->check(finite_number())
       ->capture_default_str();
-  render->add_option("--batch", a.batch, "Samples per batch (default: chosen for the device)");
+  render
+      ->add_option("--bootstrap-samples", a.bootstrap,
+                   "pssmlt, mmlt: samples that estimate the normalization and start the chains (default: an "
+                   "eighth of the mutations, up to 131072)")
+      ->check(u64);
+  render
+      ->add_option("--chains", a.chains,
+                   "pssmlt, mmlt: Markov chains run in parallel (default: 64 per core on a CPU device, 16384 on "
+                   "a GPU, as the staging ring holds)")
+      ->check(u32);
+  render->add_option("--staging-buffers", a.staging, "Staging buffers in the record ring (1..8)")
+      ->check(whole_number(0, INT32_MAX))
+      ->capture_default_str();
+  render->add_option("--batch", a.batch, "Samples per batch (default: chosen for the device)")->check(u32);
   render->add_flag("-q,--quiet", a.quiet, "No progress output");
 
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks of rayfilm's parts on this machine");
@@ -398,10 +460,12 @@ int main(int argc, char** argv) {
       "read-modify-write rate");
   bench_film->add_option("--sizes", fb.sizes, "Film sizes, N or WxH (default 1024 4096 16384 32768x16384)")
       ->delimiter(',');
-  bench_film->add_option("--records", fb.records, "Records per timed pass")->capture_default_str();
+  bench_film->add_option("--records", fb.records, "Records per timed pass")->check(u64)->capture_default_str();
   bench_film->add_option("--repeat", fb.repeats, "Passes per measurement (the median is reported)")
+      ->check(whole_number(0, INT32_MAX))
       ->capture_default_str();
-  bench_film->add_option("--threads", fb.threads, "Threads of rayfilm's contribution (default: every core)");
+  bench_film->add_option("--threads", fb.threads, "Threads of rayfilm's contribution (default: every core)")
+      ->check(whole_number(0, INT32_MAX));
   bench_film->add_flag("--json", fb.json, "JSON instead of a table");
 
   try {

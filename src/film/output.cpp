@@ -6,13 +6,17 @@
 #include <ImfOutputFile.h>
 #include <ImfStringAttribute.h>
 #include <ImfThreading.h>
+#include <fcntl.h>
 #include <half.h>
 #include <png.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <stdexcept>
 #include <thread>
@@ -39,21 +43,56 @@ ImageFormat image_format_for(const std::string& path, const std::string& flag) {
   throw std::invalid_argument(flag + " " + path + ": unknown image format (use .exr, .pfm or .png)");
 }
 
-void check_output_path(const std::string& path, const std::string& flag) {
-  image_format_for(path, flag);
+namespace {
+
+std::string directory_of(const std::string& path) {
   size_t slash = path.find_last_of('/');
-  std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
-  if (access(dir.c_str(), F_OK) != 0)
-    throw std::invalid_argument(flag + " " + path + ": directory '" + dir + "' does not exist");
-  if (access(dir.c_str(), W_OK) != 0)
-    throw std::invalid_argument(flag + " " + path + ": directory '" + dir + "' is not writable");
+  return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+}
+
+// The file an image is written to before it is renamed onto `path`: in the same directory (so
+// the rename is atomic), with a short name of its own (so a name near the 255-byte limit still
+// has room), ending in the format's extension (OpenEXR wants one).
+std::string partial_path(const std::string& path, ImageFormat fmt) {
+  const std::string dir = directory_of(path);
+  return (dir == "/" ? "" : dir) + "/.rayfilm-partial-" + std::to_string(getpid()) +
+         (fmt == ImageFormat::Exr ? ".exr" : (fmt == ImageFormat::Pfm ? ".pfm" : ".png"));
+}
+
+}  // namespace
+
+void check_output_path(const std::string& path, const std::string& flag) {
+  const ImageFormat fmt = image_format_for(path, flag);
+  const std::string dir = directory_of(path), at = flag + " " + path + ": ";
+  struct stat sb;
+  if (stat(dir.c_str(), &sb) != 0) throw std::invalid_argument(at + "directory '" + dir + "' does not exist");
+  if (!S_ISDIR(sb.st_mode)) throw std::invalid_argument(at + "'" + dir + "' is not a directory");
+  if (stat(path.c_str(), &sb) == 0 && S_ISDIR(sb.st_mode)) throw std::invalid_argument(at + "is a directory");
+  if (stat(path.c_str(), &sb) == 0 && !S_ISREG(sb.st_mode))
+    throw std::invalid_argument(at + "exists and is not a regular file");
+  const std::string base = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
+  const long name_max = pathconf(dir.c_str(), _PC_NAME_MAX);
+  if (name_max > 0 && base.size() > static_cast<size_t>(name_max))
+    throw std::invalid_argument(at + "the file name is longer than this file system allows (" +
+                                std::to_string(name_max) + " bytes)");
+  // The one test that tells: create the partial file the image will be written to, and remove it
+  // (a read-only file system, /proc, a directory without write permission all refuse here).
+  const std::string probe = partial_path(path, fmt);
+  const int fd = open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+  if (fd < 0) {
+    const int err = errno;
+    if (err == EEXIST) return;  // another render of this process writes there: it was writable
+    throw std::invalid_argument(at + "cannot create a file in '" + dir + "': " + std::strerror(err));
+  }
+  close(fd);
+  unlink(probe.c_str());
 }
 
 Imf::Compression exr_compression_from_name(const std::string& name) {
   static const std::pair<const char*, Imf::Compression> names[] = {
-      {"none", Imf::NO_COMPRESSION},     {"rle", Imf::RLE_COMPRESSION},   {"zips", Imf::ZIPS_COMPRESSION},
-      {"zip", Imf::ZIP_COMPRESSION},     {"piz", Imf::PIZ_COMPRESSION},   {"pxr24", Imf::PXR24_COMPRESSION},
-      {"b44", Imf::B44_COMPRESSION},     {"b44a", Imf::B44A_COMPRESSION}, {"dwaa", Imf::DWAA_COMPRESSION},
+      {"none", Imf::NO_COMPRESSION},  {"rle", Imf::RLE_COMPRESSION},   {"zips", Imf::ZIPS_COMPRESSION},
+      {"zip", Imf::ZIP_COMPRESSION},  {"piz", Imf::PIZ_COMPRESSION},   {"pxr24", Imf::PXR24_COMPRESSION},
+      {"b44", Imf::B44_COMPRESSION},  {"b44a", Imf::B44A_COMPRESSION}, {"dwaa", Imf::DWAA_COMPRESSION},
       {"dwab", Imf::DWAB_COMPRESSION}};
   for (const auto& [n, c] : names)
     if (name == n) return c;
@@ -212,7 +251,7 @@ void write_png(const Film& f, const std::string& path, float exposure, bool show
 
 void write_image(const Film& film, const std::string& path, const OutputOptions& opt) {
   ImageFormat fmt = image_format_for(path, "output");
-  const std::string tmp = path + ".partial-" + std::to_string(getpid()) + (fmt == ImageFormat::Exr ? ".exr" : "");
+  const std::string tmp = partial_path(path, fmt);
   try {
     switch (fmt) {
       case ImageFormat::Exr:
@@ -230,8 +269,9 @@ void write_image(const Film& film, const std::string& path, const OutputOptions&
     throw std::runtime_error(std::string("writing ") + path + " failed: " + e.what());
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
     std::remove(tmp.c_str());
-    throw std::runtime_error("could not move the finished image to " + path);
+    throw std::runtime_error("could not move the finished image to " + path + ": " + std::strerror(err));
   }
 }
 

@@ -15,8 +15,10 @@ enum class ImageFormat { Exr, Pfm, Png };
 
 // The format from the file name's extension; throws std::invalid_argument naming `flag`.
 ImageFormat image_format_for(const std::string& path, const std::string& flag);
-// Throws std::invalid_argument naming `flag` when the file's directory is missing or not
-// writable: checked before rendering, so no render is lost to it.
+// Throws std::invalid_argument naming `flag` when the image could not be written there: its
+// directory missing or not writable (tried by creating the partial file write_image uses), the
+// name a directory or another non-regular file, or longer than the file system allows. Checked
+// before rendering, so no render is lost to it.
 void check_output_path(const std::string& path, const std::string& flag);
 
 struct OutputOptions {
@@ -32,6 +34,8 @@ struct OutputOptions {
 // std::invalid_argument naming --exr-compression for any other name.
 Imf::Compression exr_compression_from_name(const std::string& name);
 
+// Writes the image to a partial file beside `path` (.rayfilm-partial-PID.EXT) and renames it onto
+// `path` when complete, so `path` never holds half an image; the partial file is removed on error.
 void write_image(const Film& film, const std::string& path, const OutputOptions& opt);
 
 // Linear to sRGB-encoded 8 bits (IEC 61966-2-1), clamped.
