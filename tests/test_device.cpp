@@ -1,8 +1,12 @@
 // Device parity: the shared functions give the same results on the OpenCL device as on the
 // host, and the boundary structs have the same layout on both sides.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstddef>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "scene/builtin.h"
@@ -240,4 +244,55 @@ TEST(Device, ClosestHitMatchesHost) {
     }
   }
   EXPECT_LE(mismatches, 5);
+}
+
+// A damaged kernel-cache entry (a copy cut short, a flipped byte, a directory in its place) is
+// rebuilt from source, never handed to the OpenCL implementation: PoCL aborted on such files.
+TEST(Device, DamagedKernelCacheEntriesAreRebuilt) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("rayfilm-cache-test-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const char* old = std::getenv("RAYFILM_CACHE_DIR");
+  const std::string saved = old ? old : "";
+  setenv("RAYFILM_CACHE_DIR", dir.c_str(), 1);
+  auto build = [&] {
+    ProgramStats st;
+    Program p = build_program(device(), "rf_sort.cl", "", &st);
+    create_kernel(p.get(), "camera_sample_keys");  // the program works
+    return st.from_cache;
+  };
+  auto entry = [&] {
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(dir)) files.push_back(e.path());
+    return files.size() == 1 ? files[0] : fs::path();
+  };
+  EXPECT_FALSE(build());
+  const fs::path f = entry();
+  ASSERT_FALSE(f.empty());
+  EXPECT_TRUE(build());
+  const auto size = fs::file_size(f);
+  fs::resize_file(f, size - 1);  // cut by one byte
+  EXPECT_FALSE(build());
+  EXPECT_EQ(fs::file_size(f), size);  // written again, whole
+  EXPECT_TRUE(build());
+  {
+    std::fstream io(f, std::ios::in | std::ios::out | std::ios::binary);
+    io.seekp(static_cast<std::streamoff>(size / 2));
+    char c = 0;
+    io.read(&c, 1);
+    io.seekp(static_cast<std::streamoff>(size / 2));
+    c = static_cast<char>(c ^ 0x20);
+    io.write(&c, 1);
+  }
+  EXPECT_FALSE(build());
+  EXPECT_TRUE(build());
+  fs::remove(f);
+  fs::create_directory(f);  // a directory where the entry should be
+  EXPECT_FALSE(build());
+  EXPECT_FALSE(build());  // it cannot be replaced: built from source each time, no error
+  if (old)
+    setenv("RAYFILM_CACHE_DIR", saved.c_str(), 1);
+  else
+    unsetenv("RAYFILM_CACHE_DIR");
+  fs::remove_all(dir);
 }

@@ -3,10 +3,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -68,6 +70,58 @@ static void make_dirs(const std::string& path) {
     if (i == path.size() || path[i] == '/') mkdir(path.substr(0, i).c_str(), 0755);
 }
 
+// A cached binary is stored behind a header that lets a damaged file be told from a good one: a
+// cut copy or a full disk left files that made PoCL abort on every later render.
+//   "RFKC1\n" | binary size (8 bytes, little endian) | FNV-1a of the binary (8 bytes) | binary
+static const char kCacheMagic[6] = {'R', 'F', 'K', 'C', '1', '\n'};
+constexpr size_t kCacheHeader = sizeof(kCacheMagic) + 16;
+
+static uint64_t fnv1a_bytes(const std::vector<unsigned char>& b, size_t from) {
+  uint64_t h = 1469598103934665603ull;
+  for (size_t i = from; i < b.size(); ++i) {
+    h ^= b[i];
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+static uint64_t get_u64(const std::vector<unsigned char>& b, size_t at) {
+  uint64_t v = 0;
+  for (int i = 7; i >= 0; --i) v = (v << 8) | b[at + static_cast<size_t>(i)];
+  return v;
+}
+
+// The binary of a cache file, or an empty vector when the file is missing, not a regular
+// file, or fails its size or checksum.
+static std::vector<unsigned char> read_cached_binary(const std::string& path) {
+  struct stat sb;
+  if (stat(path.c_str(), &sb) != 0 || !S_ISREG(sb.st_mode)) return {};
+  std::ifstream in(path, std::ios::binary);
+  std::vector<unsigned char> f((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.eof() && in.fail()) return {};
+  if (f.size() <= kCacheHeader || !std::equal(kCacheMagic, kCacheMagic + sizeof(kCacheMagic), f.begin()) ||
+      get_u64(f, sizeof(kCacheMagic)) != f.size() - kCacheHeader ||
+      get_u64(f, sizeof(kCacheMagic) + 8) != fnv1a_bytes(f, kCacheHeader))
+    return {};
+  return std::vector<unsigned char>(f.begin() + kCacheHeader, f.end());
+}
+
+// Writes the binary with its header to a temporary file, flushed to disk, renamed onto `path`;
+// any failure leaves the cache without the entry (the next render builds it again).
+static void write_cached_binary(const std::string& path, const std::vector<unsigned char>& bin) {
+  std::vector<unsigned char> f(kCacheMagic, kCacheMagic + sizeof(kCacheMagic));
+  const uint64_t fields[2] = {bin.size(), fnv1a_bytes(bin, 0)};
+  for (uint64_t v : fields)
+    for (int i = 0; i < 8; ++i) f.push_back(static_cast<unsigned char>(v >> (8 * i)));
+  f.insert(f.end(), bin.begin(), bin.end());
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
+  std::FILE* out = std::fopen(tmp.c_str(), "wb");
+  if (!out) return;
+  bool ok = std::fwrite(f.data(), 1, f.size(), out) == f.size() && std::fflush(out) == 0 && fsync(fileno(out)) == 0;
+  ok = std::fclose(out) == 0 && ok;
+  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) std::remove(tmp.c_str());
+}
+
 static std::string build_log(cl_program p, cl_device_id d) {
   size_t n = 0;
   clGetProgramBuildInfo(p, d, CL_PROGRAM_BUILD_LOG, 0, nullptr, &n);
@@ -93,9 +147,8 @@ Program build_program(const DeviceContext& ctx, const std::string& name, const s
   cl_int err = CL_SUCCESS;
 
   if (!path.empty()) {
-    std::ifstream in(path, std::ios::binary);
-    if (in) {
-      std::vector<unsigned char> bin((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::vector<unsigned char> bin = read_cached_binary(path);
+    if (!bin.empty()) {
       const unsigned char* ptr = bin.data();
       size_t len = bin.size();
       cl_int status = CL_SUCCESS;
@@ -108,7 +161,7 @@ Program build_program(const DeviceContext& ctx, const std::string& name, const s
         }
         return p;
       }
-      // A stale or foreign binary: fall through and rebuild from source.
+      // A binary the implementation refuses: fall through and rebuild from source.
     }
   }
 
@@ -128,14 +181,7 @@ Program build_program(const DeviceContext& ctx, const std::string& name, const s
       unsigned char* ptr = bin.data();
       if (clGetProgramInfo(p.get(), CL_PROGRAM_BINARIES, sizeof(ptr), &ptr, nullptr) == CL_SUCCESS) {
         make_dirs(dir);
-        const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-        std::ofstream out(tmp, std::ios::binary);
-        out.write(reinterpret_cast<const char*>(bin.data()), static_cast<std::streamsize>(bin.size()));
-        out.close();
-        if (out)
-          std::rename(tmp.c_str(), path.c_str());
-        else
-          std::remove(tmp.c_str());
+        write_cached_binary(path, bin);
       }
     }
   }
