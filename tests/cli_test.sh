@@ -67,6 +67,19 @@ expect_error "--exposure inf" $R --exposure inf -o "$T/out/a.exr"
 expect_error "--res empty" render --scene cornell-box --spp 1 -q --res "" -o "$T/out/a.exr"
 expect_error "--device empty" $R --device "" -o "$T/out/a.exr"
 expect_error "--device past 2^64" $R --device 99999999999999999999999 -o "$T/out/a.exr"
+# files that are not files: a FIFO would block the reader forever, a directory said "does not exist"
+mkfifo "$T/fifo.xml"
+printf '<scene version="3.0.0">\n<include filename="fifo.xml"/>\n</scene>\n' > "$T/inc_fifo.xml"
+mkdir -p "$T/dir_scene.xml"
+for case in "$T/fifo.xml:is not a regular file" "$T/inc_fifo.xml:inc_fifo.xml:2: <include>: file fifo.xml is not a regular file" "$T/dir_scene.xml:is a directory"; do
+  f=${case%%:*}
+  want=${case#*:}
+  timeout 20 "$RF" render "$f" -q --no-output >"$T/stdout" 2>"$T/stderr"
+  rc=$?
+  if [ "$rc" -ne 0 ] && [ "$rc" -ne 124 ] && [ "$(wc -l <"$T/stderr")" -eq 1 ] && grep -qF "$want" "$T/stderr"; then ok; else
+    bad "$(basename "$f"): exit $rc, stderr: $(cat "$T/stderr")"
+  fi
+done
 # output paths that cannot be written are refused before the render
 mkdir -p "$T/out/dir.exr"
 expect_error_keep() {  # as expect_error, for cases that put their own files in $T/out first

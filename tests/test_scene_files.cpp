@@ -238,6 +238,9 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "<!--X-->\n</shape>",
        "participating media"},
       {"instance_without_group", "<shape type=\"instance\"/> <!--X-->", "needs one <shapegroup>"},
+      {"stray_text", "stray words <!--X-->", "unexpected text 'stray words'"},
+      {"text_in_element", "<shape type=\"sphere\">\n2.0 <!--X-->\n</shape>", "unexpected text '2.0'"},
+      {"include_directory", "<include filename=\"$dir\"/> <!--X-->", "is a directory"},
   };
   ASSERT_GE(cases.size(), 60u);
   const std::string data = std::string(RF_SOURCE_DIR) + "/tests/scenes/";
@@ -247,8 +250,9 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
     bool own_sensor = c.body.find("<sensor") != std::string::npos;
     std::string text = scene_with(c.body, !own_sensor);
     std::string path = ::testing::TempDir() + "/rf_scene_" + n + ".xml";
-    expect_located_error(n, text, c.message,
-                         {{"self", path}, {"png", data + "checker.png"}, {"exr", data + "sky.exr"}});
+    expect_located_error(
+        n, text, c.message,
+        {{"self", path}, {"png", data + "checker.png"}, {"exr", data + "sky.exr"}, {"dir", ::testing::TempDir()}});
   }
   // Errors that belong to the whole file.
   for (auto [body, sensor, message] : {std::tuple{"", false, "no <sensor>"}}) {
@@ -262,6 +266,10 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
   }
   expect_located_error("version", "<scene version=\"three\"> <!--X-->\n</scene>\n", "is not a version number");
   expect_located_error("no_version", "<scene> <!--X-->\n</scene>\n", "missing attribute 'version'");
+  // tinyxml2 would read the first root and drop the rest; Mitsuba refuses a second root.
+  expect_located_error("second_root",
+                       scene_with("") + "<scene version=\"3.0.0\"><shape type=\"cube\"/></scene> <!--X-->\n",
+                       "a second root element");
   // A -D that no attribute uses is a typo (Mitsuba refuses it too).
   std::string path = write_temp("unused_define", scene_with(""));
   try {

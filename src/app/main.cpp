@@ -165,6 +165,9 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     struct stat sb;
     if (stat(a.scene_file.c_str(), &sb) != 0)
       throw std::invalid_argument("scene file " + a.scene_file + " does not exist");
+    if (S_ISDIR(sb.st_mode)) throw std::invalid_argument("scene file " + a.scene_file + " is a directory");
+    if (!S_ISREG(sb.st_mode))  // opening a FIFO would wait for a writer forever
+      throw std::invalid_argument("scene file " + a.scene_file + " is not a regular file (a FIFO, socket or device)");
     if (!std::ifstream(a.scene_file)) throw std::invalid_argument("scene file " + a.scene_file + " cannot be read");
     std::string ext = a.scene_file.substr(a.scene_file.find_last_of('.') + 1);
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

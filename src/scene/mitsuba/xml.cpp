@@ -26,6 +26,15 @@ bool file_exists(const std::string& p) {
   struct stat sb;
   return stat(p.c_str(), &sb) == 0 && S_ISREG(sb.st_mode);
 }
+// Why `p` cannot be read as a file: "does not exist", "is a directory", "is not a regular file"
+// (a FIFO would block the parser forever); empty when it is one.
+std::string file_problem(const std::string& p) {
+  struct stat sb;
+  if (stat(p.c_str(), &sb) != 0) return "does not exist";
+  if (S_ISDIR(sb.st_mode)) return "is a directory";
+  if (!S_ISREG(sb.st_mode)) return "is not a regular file (a FIFO, socket or device)";
+  return "";
+}
 bool dir_exists(const std::string& p) {
   struct stat sb;
   return stat(p.c_str(), &sb) == 0 && S_ISDIR(sb.st_mode);
@@ -112,7 +121,7 @@ class Parser {
 
   void parse_main(const std::string& path) {
     m_doc.main_file = path;
-    if (!file_exists(path)) throw SceneError(path + ": scene file does not exist");
+    if (const std::string why = file_problem(path); !why.empty()) throw SceneError(path + ": scene file " + why);
     m_doc.search.prepend(dir_of(path));
     parse_file(path, m_doc.search, nullptr, "", 0);
     resolve_references();
@@ -196,6 +205,11 @@ class Parser {
     }
     const tinyxml2::XMLElement* root = doc->RootElement();
     if (!root) fail_at(path, 1, "the file has no root element");
+    // tinyxml2 keeps what follows the root element; Mitsuba (pugixml) refuses it.
+    if (const tinyxml2::XMLElement* second = root->NextSiblingElement())
+      fail_at(path, second->GetLineNum(),
+              std::string("<") + second->Name() + ">: a second root element (a file holds one <scene>)");
+    no_text(path, doc.get());
     std::string tag = root->Name();
     const bool is_scene = tag == "scene";
     if (!is_scene && !object_tags().count(tag))
@@ -219,6 +233,24 @@ class Parser {
       attach(parent, o, path, root->GetLineNum());
     }
     m_docs.push_back(std::move(doc));
+  }
+
+  // Text where only elements belong (stray words, a pasted value outside its attribute) is an
+  // error, as in Mitsuba, not silently skipped; comments and whitespace are fine.
+  static void no_text(const std::string& file, const tinyxml2::XMLNode* n) {
+    for (const tinyxml2::XMLNode* c = n->FirstChild(); c; c = c->NextSibling()) {
+      if (const tinyxml2::XMLText* t = c->ToText()) {
+        std::string v = t->Value() ? t->Value() : "";
+        const size_t b = v.find_first_not_of(" \t\r\n");
+        if (b != std::string::npos) {
+          v = v.substr(b, v.find_last_not_of(" \t\r\n") - b + 1);
+          if (v.size() > 40) v = v.substr(0, 37) + "...";
+          fail_at(file, c->GetLineNum(), "unexpected text '" + v + "' (only elements belong here)");
+        }
+      } else if (c->ToElement()) {
+        no_text(file, c);
+      }
+    }
   }
 
   void attach(Object* parent, const ObjectPtr& o, const std::string& file, int line) {
@@ -249,8 +281,10 @@ class Parser {
       SearchPath inner = search;
       inner.prepend(dir_of(file));
       std::string inc = inner.resolve(fn);
-      if (!file_exists(inc))
-        fail_at(file, line, "<include>: file " + fn + " does not exist (searched " + inner.describe() + ")");
+      if (const std::string why = file_problem(inc); !why.empty())
+        fail_at(file, line,
+                "<include>: file " + fn + " " + why +
+                    (why == "does not exist" ? " (searched " + inner.describe() + ")" : inc == fn ? "" : " (" + inc + ")"));
       parse_file(inc, inner, parent, a.count("name") ? a["name"] : "", depth + 1);
       return;
     }
