@@ -242,5 +242,41 @@ sed 's|<lookat origin="0, 0, -4"|<lookat origin="0, 0, -0.5"|' "$T/mlt.xml" > "$
 if "$RF" render "$T/mltdark.xml" --res 16x16 --spp 4 --device cpu -o "$T/good/dark.exr" >"$T/stdout" 2>"$T/stderr" && [ -s "$T/good/dark.exr" ] \
    && grep -q "none started: no bootstrap sample reached the camera" "$T/stdout"; then ok; else bad "pssmlt in the dark: $(cat "$T/stdout" "$T/stderr")"; fi
 
+# Interrupts and time budgets lose nothing: SIGINT and SIGTERM write the image of the batches done
+# and exit 130 and 143; a second SIGINT aborts at once without leaving a partial file; --time and
+# a scene's timeout stop on time with exit 0. (The sleeps only need to outlast the scene's load.)
+mkdir -p "$T/sig"
+long="render --scene cornell-box --res 128x128 --spp 1000000 --device cpu"
+for sig in INT TERM; do
+  "$RF" $long -q -o "$T/sig/$sig.exr" >"$T/stdout" 2>"$T/stderr" &
+  pid=$!
+  sleep 2
+  kill -$sig $pid
+  wait $pid
+  rc=$?
+  want=$([ $sig = INT ] && echo 130 || echo 143)
+  if [ "$rc" -eq "$want" ] && [ -s "$T/sig/$sig.exr" ] && grep -q "samples  " "$T/stdout" && grep -q "interrupted" "$T/stderr"; then ok; else
+    bad "SIG$sig: exit $rc (want $want), files: $(ls -A "$T/sig"), stderr: $(cat "$T/stderr")"
+  fi
+done
+"$RF" $long -q --png "$T/sig/twice.png" -o "$T/sig/twice.exr" >/dev/null 2>&1 &
+pid=$!
+sleep 2
+kill -INT $pid
+kill -INT $pid
+wait $pid
+rc=$?
+if [ "$rc" -eq 130 ] && [ -z "$(ls -A "$T/sig" | grep -v -e '^INT.exr$' -e '^TERM.exr$' -e '^twice')" ] && [ -z "$(ls -A "$T/sig" | grep partial)" ]; then ok; else
+  bad "a second SIGINT: exit $rc, files: $(ls -A "$T/sig")"
+fi
+start=$(date +%s)
+if "$RF" $long --time 1.5 -o "$T/sig/time.exr" >"$T/stdout" 2>"$T/stderr" && [ -s "$T/sig/time.exr" ] && grep -q "stopped by the time budget" "$T/stderr" \
+   && [ $(($(date +%s) - start)) -lt 30 ]; then ok; else bad "--time 1.5: $(cat "$T/stderr")"; fi
+sed 's|<integer name="max_depth" value="4"/>|<integer name="max_depth" value="4"/><float name="timeout" value="1"/>|' "$T/mlt.xml" > "$T/timeout.xml"
+if "$RF" render "$T/timeout.xml" --res 64x64 --spp 1000000 --device cpu -o "$T/sig/timeout.exr" >"$T/stdout" 2>"$T/stderr" && [ -s "$T/sig/timeout.exr" ] \
+   && grep -q "stopped by the time budget" "$T/stderr"; then ok; else bad "a scene's timeout: $(cat "$T/stdout" "$T/stderr")"; fi
+expect_error "--time 0" $R --time 0 -o "$T/out/a.exr"
+expect_error "--time 5x" $R --time 5x -o "$T/out/a.exr"
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

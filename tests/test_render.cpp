@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "render/markov.h"
 #include "shared/rf_camera.h"
 #include "shared/rf_pt.h"
 #include "test_util.h"
@@ -70,6 +71,51 @@ TEST(Pipeline, EverySampleIsCountedOnce) {
                   (samples + std::min<uint64_t>(batch, samples) - 1) / std::min<uint64_t>(batch, samples));
         EXPECT_GT(p.film.added, samples / 2);
       }
+}
+
+// A render stopped at a batch boundary (an interrupt, a time budget) holds exactly the batches
+// it did: its film equals, bit for bit, that of a render asked for those samples alone, for
+// every integrator and device (the Markov chains with their bootstrap and chains fixed).
+TEST(Pipeline, StoppedRenderEqualsTheRenderOfItsSamples) {
+  Scene scene = builtin_scene("cornell-box");
+  for (test::On on : {test::On::OpenCL, test::On::Native})
+    for (const char* in : {"pt", "lt", "ibpt", "pssmlt", "mmlt"}) {
+      SCOPED_TRACE(std::string(in) + " on " + test::on_name(on));
+      const bool chains = std::string(in) == "pssmlt" || std::string(in) == "mmlt";
+      RenderSettings s;
+      s.integrator = in;
+      s.samples = 1 << 22;
+      s.batch = chains ? 0 : 4096;
+      s.chains = 256;
+      s.bootstrap = 4096;
+      s.max_depth = 4;
+      int calls = 0;
+      // the chains' bootstrap asks once per batch of kBootstrapBatch items: pssmlt 4096, mmlt 4096 x 4 lengths
+      const int boot =
+          chains
+              ? static_cast<int>((4096 * (std::string(in) == "mmlt" ? 4 : 1) + kBootstrapBatch - 1) / kBootstrapBatch)
+              : 0;
+      const int allowed = 3 + boot;
+      s.stop = [&calls, allowed] { return ++calls > allowed; };
+      auto stopped = render_scene(scene, 32, 32, s, on);
+      EXPECT_TRUE(stopped.stats.stopped);
+      const uint64_t done = stopped.stats.samples;
+      EXPECT_EQ(done, chains ? 3ull * 256 * (kPassMutations / 256) : 3ull * 4096);
+      s.stop = nullptr;
+      s.samples = done;
+      auto whole = render_scene(scene, 32, 32, s, on);
+      EXPECT_FALSE(whole.stats.stopped);
+      EXPECT_EQ(whole.stats.samples, done);
+      for (Estimator e : {Estimator::Camera, Estimator::Light}) EXPECT_EQ(stopped.film->paths(e), whole.film->paths(e));
+      int differ = 0;
+      for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) {
+          const float4 a = stopped.film->sum(x, y), b = whole.film->sum(x, y);
+          differ += a.x != b.x || a.y != b.y || a.z != b.z;
+        }
+      EXPECT_EQ(differ, 0);
+      EXPECT_GT(test::mean_value(*stopped.film), 0.0);
+    }
 }
 
 TEST(Pipeline, CopyAndMapTransfersGiveTheSameImage) {

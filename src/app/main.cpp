@@ -1,9 +1,12 @@
 // main.cpp: the rayfilm command: `render`, `devices`.
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdint>
@@ -75,6 +78,48 @@ CLI::Validator finite_number() {
       "", "finite number");
 }
 
+// --time: "90", "90s", "2.5m", "1h", "1d" (a number of seconds, minutes, hours, days).
+double parse_duration(const std::string& v, const std::string& flag) {
+  char* end = nullptr;
+  errno = 0;
+  const double x = std::strtod(v.c_str(), &end);
+  const std::string unit = end ? end : "";
+  static const std::map<std::string, double> units = {{"", 1}, {"s", 1}, {"m", 60}, {"h", 3600}, {"d", 86400}};
+  if (v.empty() || end == v.c_str() || errno == ERANGE || !std::isfinite(x) || !units.count(unit) ||
+      v.find_first_of("xXpP") != std::string::npos)
+    throw std::invalid_argument(flag + " " + v + ": expected a duration such as 90, 90s, 2.5m, 1h or 1d");
+  if (!(x > 0)) throw std::invalid_argument(flag + " " + v + ": the duration must be more than 0");
+  return x * units.at(unit);
+}
+
+// Interrupts. The first SIGINT or SIGTERM stops the render at the next batch boundary; the
+// batches in flight finish, the image of what was done is written (its metadata counts its
+// samples) and rayfilm exits with 128 + the signal. A second one exits at once, removing the
+// partial image file if one is being written.
+std::atomic<int> g_signal{0};
+
+extern "C" void on_interrupt(int sig) {
+  int none = 0;
+  if (!g_signal.compare_exchange_strong(none, sig)) {
+    if (const char* p = rf::partial_image_in_progress()) unlink(p);
+    _exit(128 + sig);
+  }
+  static const char msg[] =
+      "\nrayfilm: interrupted: finishing the batches in flight and writing the image of what was done "
+      "(interrupt again to abort)\n";
+  ssize_t ignored = write(STDERR_FILENO, msg, sizeof msg - 1);
+  (void)ignored;
+}
+
+void catch_interrupts() {
+  struct sigaction sa {};
+  sa.sa_handler = on_interrupt;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
 int hardware_threads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
 struct Resolution {
@@ -143,6 +188,7 @@ struct RenderArgs {
   float large_step = 0.3f;
   uint64_t bootstrap = 0;
   uint32_t chains = 0;
+  std::string time;
 };
 
 int cmd_render(const RenderArgs& a, const CLI::App& sub) {
@@ -295,6 +341,8 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   const uint64_t film_memory = a.film_memory.empty() ? 0 : rf::parse_size(a.film_memory, "--film-memory");
   if (sub.count("--threads") && (a.threads < 1 || a.threads > 4096))
     throw std::invalid_argument("--threads must be between 1 and 4096");
+  // --time, else the scene file's timeout (Mitsuba's), in seconds; 0: none
+  const double budget = !a.time.empty() ? parse_duration(a.time, "--time") : hint.time_limit;
   // --device cpu needs no OpenCL: enumerating the platforms loads their compilers (about 1 s
   // for PoCL here), which a native render does not pay.
   auto devices = a.device == "cpu" || a.device == "native" ? std::vector<rf::DeviceDesc>{rf::describe_native_device()}
@@ -331,7 +379,24 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     std::fprintf(stderr, "rayfilm: rendering %s (%zu triangles, %zu emitters) at %dx%d, %llu samples on %s\n",
                  scene.name.c_str(), cs.tris.size(), cs.lights.size(), r.w, r.h,
                  static_cast<unsigned long long>(samples), dev->desc().name.c_str());
+  // The time budget and interrupts end the render early.
+  const auto t_render = std::chrono::steady_clock::now();
+  s.stop = [budget, t_render] {
+    return g_signal.load() != 0 ||
+           (budget > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t_render).count() >= budget);
+  };
+  catch_interrupts();
   rf::RenderStats st = rf::render(*dev, cs, cam, s, film);
+  const int sig = g_signal.load();
+  const char* why = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "the time budget";
+  if (st.stopped && st.samples == 0) {
+    if (write) std::fprintf(stderr, "rayfilm: stopped by %s before any sample was done: no image written\n", why);
+    if (sig) return 128 + sig;
+  }
+  if (st.stopped && !a.quiet)
+    std::fprintf(stderr, "rayfilm: stopped by %s after %llu of %llu samples; the image holds those\n", why,
+                 static_cast<unsigned long long>(st.samples), static_cast<unsigned long long>(samples));
+  write = write && st.samples > 0;
 
   if (write) {
     rf::OutputOptions opt;
@@ -340,8 +405,11 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     opt.exr_half = a.exr_half;
     opt.progress = !a.quiet;
     opt.metadata["rayfilm:integrator"] = s.integrator;
-    opt.metadata["rayfilm:samples"] = std::to_string(samples);
-    opt.metadata["rayfilm:spp"] = std::to_string(static_cast<double>(samples) / (static_cast<double>(r.w) * r.h));
+    opt.metadata["rayfilm:samples"] = std::to_string(st.samples);
+    opt.metadata["rayfilm:spp"] = std::to_string(static_cast<double>(st.samples) / (static_cast<double>(r.w) * r.h));
+    if (st.stopped)
+      opt.metadata["rayfilm:stopped"] = std::string("by ") + why + " after " + std::to_string(st.samples) + " of " +
+                                        std::to_string(samples) + " samples";
     opt.metadata["rayfilm:max_depth"] = std::to_string(s.max_depth);
     opt.metadata["rayfilm:seconds"] = std::to_string(st.seconds);
     opt.metadata["rayfilm:device"] = dev->desc().name;
@@ -352,7 +420,7 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   st.film_storage = s.film == rf::FilmMode::Host ? placement + "; " + film.storage() : "";
   rf::print_summary(stdout, dev->desc(), s, st, r.w, r.h);
   if (write) std::printf("  output          %s%s%s\n", output.c_str(), a.png.empty() ? "" : ", ", a.png.c_str());
-  return 0;
+  return g_signal.load() ? 128 + g_signal.load() : 0;
 }
 
 }  // namespace
@@ -452,6 +520,10 @@ int main(int argc, char** argv) {
       ->check(whole_number(0, INT32_MAX))
       ->capture_default_str();
   render->add_option("--batch", a.batch, "Samples per batch (default: chosen for the device)")->check(u32);
+  render->add_option("--time", a.time,
+                     "Stop at a batch boundary once this much time is spent rendering (90, 90s, 2.5m, 1h, 1d) and "
+                     "write what was done; the samples asked for are the most it renders (default: the scene "
+                     "file's timeout, else none)");
   render->add_flag("-q,--quiet", a.quiet, "No progress output");
 
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks of rayfilm's parts on this machine");

@@ -38,8 +38,10 @@ void print_summary(FILE* out, const DeviceDesc& device, const RenderSettings& s,
                  c.b, static_cast<unsigned long long>(c.bootstrap), c.every_length ? " at every path length" : "",
                  c.b > 0 ? 100.0 * c.b_stderr / c.b : 0.0, c.bootstrap_seconds);
     if (c.b <= 0)
-      std::fprintf(out,
-                   "  chains          none started: no bootstrap sample reached the camera (the image is black)\n");
+      std::fprintf(out, st.stopped && c.mutations == 0
+                            ? "  chains          none started: stopped during the bootstrap\n"
+                            : "  chains          none started: no bootstrap sample reached the camera (the image is "
+                              "black)\n");
     const ChainCounters& k = c.counters;
     auto pct = [](uint64_t a, uint64_t n) { return n ? 100.0 * static_cast<double>(a) / static_cast<double>(n) : 0.0; };
     if (c.steps > 0)

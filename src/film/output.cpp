@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -249,9 +250,28 @@ void write_png(const Film& f, const std::string& path, float exposure, bool show
 
 }  // namespace
 
+namespace {
+// The partial file being written, for a signal handler: a fixed buffer (no allocation in the
+// handler), published by the flag once complete.
+char g_partial[4096];
+std::atomic<bool> g_partial_set{false};
+
+struct PartialRegistration {
+  explicit PartialRegistration(const std::string& p) {
+    if (p.size() >= sizeof g_partial) return;
+    std::memcpy(g_partial, p.c_str(), p.size() + 1);
+    g_partial_set.store(true);
+  }
+  ~PartialRegistration() { g_partial_set.store(false); }
+};
+}  // namespace
+
+const char* partial_image_in_progress() { return g_partial_set.load() ? g_partial : nullptr; }
+
 void write_image(const Film& film, const std::string& path, const OutputOptions& opt) {
   ImageFormat fmt = image_format_for(path, "output");
   const std::string tmp = partial_path(path, fmt);
+  PartialRegistration registered(tmp);
   try {
     switch (fmt) {
       case ImageFormat::Exr:

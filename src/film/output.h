@@ -37,6 +37,9 @@ Imf::Compression exr_compression_from_name(const std::string& name);
 // Writes the image to a partial file beside `path` (.rayfilm-partial-PID.EXT) and renames it onto
 // `path` when complete, so `path` never holds half an image; the partial file is removed on error.
 void write_image(const Film& film, const std::string& path, const OutputOptions& opt);
+// The partial file write_image is writing now, or nullptr: async-signal-safe to read, so that an
+// abort from a signal handler can remove it.
+const char* partial_image_in_progress();
 
 // Linear to sRGB-encoded 8 bits (IEC 61966-2-1), clamped.
 unsigned char srgb_encode(float linear);

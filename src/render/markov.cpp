@@ -97,6 +97,10 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
   const uint64_t items = plan.bootstrap * lengths;
   std::vector<float> values(items);
   for (uint64_t first = 0; first < items; first += setup.bootstrap_batch) {
+    if (s.stop && s.stop()) {
+      st.stopped = true;  // no chain starts: the film stays empty
+      break;
+    }
     bp.index_base = first;
     cp.count = static_cast<uint32_t>(std::min<uint64_t>(setup.bootstrap_batch, items - first));
     dev.chain_bootstrap(bp, cp, values.data() + first);
@@ -108,16 +112,17 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
     sum += v, sum2 += v * v;
   }
   const double n = static_cast<double>(plan.bootstrap);
-  const double b = sum / n;
+  const double b = st.stopped ? 0.0 : sum / n;  // stopped: the bootstrap is incomplete and unused
   ChainStats& cs = st.chains;
   cs.chains = plan.chains;
   cs.bootstrap = plan.bootstrap;
   cs.every_length = mmlt;
   cs.b = b;
-  cs.b_stderr = n > 1 ? std::sqrt(std::max(0.0, (sum2 / n - b * b) / (n - 1))) : 0.0;
+  cs.b_stderr = n > 1 && b > 0 ? std::sqrt(std::max(0.0, (sum2 / n - b * b) / (n - 1))) : 0.0;
   cs.bootstrap_seconds = seconds_since(t_loop);
 
-  if (b > 0) {
+  uint64_t steps_done = 0;
+  if (b > 0 && !st.stopped) {
     // The chains start where the bootstrap found light, each at an item drawn in proportion
     // to its I (systematic resampling): their states are distributed as I already, so no
     // burn-in is needed or thrown away.
@@ -149,6 +154,10 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
     // Passes of steps_per_pass steps of every chain (the last one the rest).
     Progress progress(plan.steps * plan.chains, integ.unit(), s.quiet);
     for (uint64_t t = 0; t < plan.steps; t += plan.steps_per_pass) {
+      if (s.stop && s.stop()) {
+        st.stopped = true;
+        break;
+      }
       cp.step = t;
       cp.steps = static_cast<uint32_t>(std::min<uint64_t>(plan.steps_per_pass, plan.steps - t));
       const int slot = pipe.acquire();
@@ -156,6 +165,7 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
       pipe.submit(slot, plan.chains * cp.steps * 2 * plan.records, Estimator::Camera,
                   static_cast<uint64_t>(plan.chains) * cp.steps);
       st.batches += 1;
+      steps_done += cp.steps;
       progress.update(pipe.paths_completed());
     }
     pipe.drain();
@@ -163,9 +173,10 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
     progress.finish();
     cs.counters = dev.chain_counters();
   }
-  cs.steps = plan.steps;
+  // with b = 0 the chains would have found nothing: the steps count as run, on a black image
+  cs.steps = b > 0 || st.stopped ? steps_done : plan.steps;
   cs.steps_per_pass = plan.steps_per_pass;
-  cs.mutations = plan.steps * plan.chains;
+  cs.mutations = cs.steps * plan.chains;
   dev.end(film);
   // The film's count is the mutations, steps that ran or not: with b = 0 the image is black.
   const uint64_t counted = s.film == FilmMode::Host && b > 0 ? 0 : cs.mutations;

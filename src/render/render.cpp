@@ -120,7 +120,12 @@ RenderStats render(Backend& dev, const CompiledScene& scene, const RfCamera& cam
   auto t_loop = std::chrono::steady_clock::now();
   double flag_wait = 0;  // the host waiting to learn whether light paths are alive
   Passes passes(dev, pipe, bp, s.max_depth, st, flag_wait);
-  for (uint64_t done = 0; done < s.samples;) {
+  uint64_t done = 0;
+  while (done < s.samples) {
+    if (s.stop && s.stop()) {
+      st.stopped = true;
+      break;
+    }
     const uint32_t n = static_cast<uint32_t>(std::min<uint64_t>(batch, s.samples - done));
     bp.index_base = s.first_index + done;
     bp.count = n;
@@ -141,7 +146,7 @@ RenderStats render(Backend& dev, const CompiledScene& scene, const RfCamera& cam
   st.pipeline.wait_seconds += flag_wait;
   st.device = dev.stats();
   if (s.film == FilmMode::Device) st.pipeline.film.rejected_coords = st.device.device_film_rejected;
-  st.samples = s.samples;
+  st.samples = done;
   st.host_film_bytes = film.memory_bytes();
   st.seconds = seconds_since(t_loop);
   st.setup_seconds = seconds_since(t0) - st.seconds;

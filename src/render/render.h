@@ -1,6 +1,7 @@
 // render.h: running an integrator over a sample-index range into a film, on any device.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "device/backend.h"
@@ -30,6 +31,10 @@ struct RenderSettings {
   float large_step = 0.3f;  // probability of a large step
   uint64_t bootstrap = 0;   // bootstrap samples; 0: chosen from the mutations and chains
   uint32_t chains = 0;      // 0: as many as the staging ring holds, at most kDefaultChains
+  // Asked before every batch (Markov chains: every pass); true stops the render there: the
+  // batches started finish, and the film holds exactly the samples of the batches done
+  // (RenderStats::samples, ::stopped). An interrupt or a time budget (app/main.cpp).
+  std::function<bool()> stop;
 };
 
 // What the Markov chains did (the summary's lines for pssmlt and mmlt).
@@ -50,7 +55,7 @@ struct ChainStats {
 struct RenderStats {
   double seconds = 0;        // the render loop, to the last record in the film
   double setup_seconds = 0;  // scene upload, kernels or ray-query structure, buffers
-  uint64_t samples = 0;
+  uint64_t samples = 0;      // the samples done (fewer than asked when stopped)
   uint32_t batch = 0;
   uint64_t batches = 0;
   uint64_t light_bounces = 0;  // light passes run (over all batches)
@@ -59,6 +64,7 @@ struct RenderStats {
   size_t host_film_bytes = 0;
   std::string film_storage;  // how the host film was placed and stored (for the summary)
   ChainStats chains;         // pssmlt, mmlt
+  bool stopped = false;      // settings.stop ended the render before all its samples
 };
 
 class Integrator;
@@ -69,7 +75,8 @@ RfBatchParams batch_params(const CompiledScene& scene, const RenderSettings& s, 
 // and transfer modes, the seed; the caller adds what its integrator traces.
 PassSetup pass_setup(const RenderSettings& s, uint32_t batch);
 
-// Renders settings.samples paths into `film` (adds to what it holds).
+// Renders settings.samples paths into `film` (adds to what it holds), or as many whole batches
+// of them as run before settings.stop says to stop.
 // Throws std::invalid_argument for settings that cannot work on this device.
 RenderStats render(Backend& device, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
                    Film& film);

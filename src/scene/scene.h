@@ -107,6 +107,7 @@ struct RenderHints {
   float large_step = -1.0f;    // pssmlt, mmlt (rayfilm's extension): -1: not given
   uint64_t bootstrap = 0;      // 0: not given
   uint32_t chains = 0;         // 0: not given
+  double time_limit = 0;       // seconds; 0: none (Mitsuba's integrator `timeout`)
 };
 
 struct Scene {

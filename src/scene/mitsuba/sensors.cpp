@@ -192,8 +192,12 @@ void Builder::integrator(Object& i) {
     h.chains = static_cast<uint32_t>(chains);
   }
   h.hide_emitters = i.get_bool("hide_emitters", false);
-  // How Mitsuba splits its work into passes, and when it stops: not the image's expectation.
-  i.accept({"samples_per_pass", "timeout"});
+  // Mitsuba's time budget in seconds (-1: none), as --time: the render stops at a batch boundary.
+  const float timeout = i.get_float("timeout", -1.0f);
+  if (!std::isfinite(timeout)) i.fail("timeout must be a finite number of seconds (-1: none)");
+  h.time_limit = timeout > 0 ? timeout : 0.0;
+  // How Mitsuba splits its work into passes: not the image's expectation.
+  i.accept({"samples_per_pass"});
   i.check_used();
 }
 
