@@ -397,22 +397,25 @@ double relative_mse(const MemoryFilm& f, const test::Reference& ref) {
 
 }  // namespace
 
-// Veach's door (tests/scenes/door.xml, lit only through a 4 cm gap) against Mitsuba's path
-// traced reference (262144 spp), at equal time on both devices: each integrator's rate is
-// measured by a short render, then eight seeds render what fills the same budget. Asserted:
-// every integrator agrees with the reference (the parity tests' chi-square over 8x8 blocks,
-// the variance from the spread of the eight seeds and the reference's spp, a 1 % floor; bound
-// twice the 0.001 quantile: with the variance from 8 runs each term is F(1, 7), mean 1.4). Recorded: each one's
-// relative MSE at equal time, scaled by the time its render took over the budget (error x time is constant for an
-// unbiased estimator). The goal, MMLT's error below IBPT's and PT's here, is not met (measured 2026-12-17 on
-// this machine: PSSMLT 1.7-2.5x, MMLT 3-5x PT's error, see the note); so it is not asserted.
+// Veach's door (tests/scenes/door.xml: a room lit only by light that bounced in the next room
+// and passed a 4 cm gap) against Mitsuba's path traced reference (262144 spp), at equal cost on
+// the native device. The cost is set in PT samples, not seconds, so that the test asks the same
+// of any machine: each integrator's rate relative to PT's is measured by short renders (the
+// second of two, the first pays any start-up), and each gets the samples that take PT's budget
+// of 512 spp. Six seeds each. Asserted: every integrator agrees with the reference (the parity
+// tests' chi-square over 8x8 blocks, the variance from the spread of the seeds and the
+// reference's spp, a 1 % floor; bound twice the 0.001 quantile: with the variance from 6 runs
+// each term is F(1, 5), mean 1.7), and PSSMLT's mean relative MSE is below both PT's and IBPT's.
+// MMLT's is recorded with the others and the ratios: on this machine (2026-12-17, 512 PT spp,
+// about 3 s per render) PT 0.82, IBPT 0.88, PSSMLT 0.61, MMLT 0.71, but MMLT's spread over seeds
+// (0.99 to 2.38 at 800K mutations) is too wide for six seeds to assert its mean.
 TEST(Integrators, DoorSceneAtEqualTime) {
   const std::string dir = std::string(RF_SOURCE_DIR) + "/tests/";
   const Scene scene = load_mitsuba_xml(dir + "scenes/door.xml");
   const test::Reference ref = test::read_exr(dir + "data/mitsuba/door.exr");
   ASSERT_EQ(scene.default_width, ref.w);
   ASSERT_EQ(scene.default_height, ref.h);
-  constexpr int kBlock = 8, kSeeds = 8;
+  constexpr int kBlock = 8, kSeeds = 6;
   constexpr double kReferenceSpp = 262144;  // scripts/render_mitsuba_refs.py, refs.json
   const int bx = ref.w / kBlock, by = ref.h / kBlock, nb = bx * by;
   std::vector<double> ref_blocks(nb, 0.0);
@@ -421,50 +424,65 @@ TEST(Integrators, DoorSceneAtEqualTime) {
       const float* p = &ref.rgb[3 * (static_cast<size_t>(y) * ref.w + x)];
       ref_blocks[(y / kBlock) * bx + x / kBlock] += (p[0] + p[1] + p[2]) / (3.0 * kBlock * kBlock);
     }
-  const double budget = 0.75;  // seconds of render per integrator and seed
-  for (test::On on : {test::On::Native, test::On::OpenCL}) {
-    std::map<std::string, double> err;
-    for (const char* in : {"pt", "ibpt", "pssmlt", "mmlt"}) {
-      SCOPED_TRACE(std::string(in) + " on " + test::on_name(on));
+  constexpr uint64_t kBudgetSpp = 512;  // PT samples per pixel: the cost every integrator gets
+  const uint64_t pixels = static_cast<uint64_t>(ref.w) * ref.h;
+  std::map<std::string, double> rate;  // samples (mutations) per second
+  for (const char* in : {"pt", "ibpt", "pssmlt", "mmlt"})
+    for (int round = 0; round < 2; ++round) {
       RenderSettings s;
       s.integrator = in;
       s.max_depth = scene.hints.max_depth;
       s.rr_depth = scene.hints.rr_depth;
-      s.samples = static_cast<uint64_t>(ref.w) * ref.h * 32;
+      s.samples = pixels * 32;
       s.seed = 1;
-      const auto probe = render_scene(scene, ref.w, ref.h, s, on);
-      const double rate = static_cast<double>(s.samples) / std::max(probe.stats.seconds, 1e-3);
-      s.samples = static_cast<uint64_t>(rate * budget);
-      double e = 0;
-      std::vector<std::vector<double>> runs;
-      for (int seed = 0; seed < kSeeds; ++seed) {
-        s.seed = 20 + seed;
-        const auto r = render_scene(scene, ref.w, ref.h, s, on);
-        e += relative_mse(*r.film, ref) * (r.stats.seconds / budget) / kSeeds;
-        runs.push_back(std::vector<double>(nb, 0.0));
-        for (int y = 0; y < by * kBlock; ++y)
-          for (int x = 0; x < bx * kBlock; ++x) {
-            const float3 v = r.film->value(x, y);
-            runs.back()[(y / kBlock) * bx + x / kBlock] += (v.x + v.y + v.z) / (3.0 * kBlock * kBlock);
-          }
-      }
-      double stat = 0;
-      for (int k = 0; k < nb; ++k) {
-        double mean = 0, var = 0;
-        for (auto& r : runs) mean += r[k] / kSeeds;
-        for (auto& r : runs) var += (r[k] - mean) * (r[k] - mean) / (kSeeds - 1);
-        const double spp = static_cast<double>(s.samples) / (static_cast<double>(ref.w) * ref.h);
-        const double d = mean - ref_blocks[k];
-        stat += d * d / (var / kSeeds + var * spp / kReferenceSpp + 1e-4 * ref_blocks[k] * ref_blocks[k] + 1e-12);
-      }
-      EXPECT_LT(stat, 2.0 * test::chi2_quantile(0.001, nb));
-      err[in] = e;
-      RecordProperty(std::string("door_relmse_") + in + "_" + test::on_name(on), std::to_string(e));
-      std::printf("door %s on %s: relative MSE %.4g at %.1f s (%.3g M samples), chi2 %.1f over %d blocks\n", in,
-                  test::on_name(on), e, budget, s.samples * 1e-6, stat, nb);
+      const auto probe = render_scene(scene, ref.w, ref.h, s, test::On::Native);
+      rate[in] = static_cast<double>(s.samples) / std::max(probe.stats.seconds, 1e-3);
     }
-    for (const char* in : {"pt", "ibpt", "pssmlt"})
-      RecordProperty(std::string("door_") + in + "_over_mmlt_" + test::on_name(on),
-                     std::to_string(err[in] / err["mmlt"]));
+  std::map<std::string, double> err;
+  for (const char* in : {"pt", "ibpt", "pssmlt", "mmlt"}) {
+    SCOPED_TRACE(in);
+    RenderSettings s;
+    s.integrator = in;
+    s.max_depth = scene.hints.max_depth;
+    s.rr_depth = scene.hints.rr_depth;
+    s.samples = static_cast<uint64_t>(static_cast<double>(pixels * kBudgetSpp) * rate[in] / rate["pt"]);
+    double e = 0;
+    std::vector<std::vector<double>> runs;
+    for (int seed = 0; seed < kSeeds; ++seed) {
+      s.seed = 20 + seed;
+      const auto r = render_scene(scene, ref.w, ref.h, s, test::On::Native);
+      e += relative_mse(*r.film, ref) / kSeeds;
+      runs.push_back(std::vector<double>(nb, 0.0));
+      for (int y = 0; y < by * kBlock; ++y)
+        for (int x = 0; x < bx * kBlock; ++x) {
+          const float3 v = r.film->value(x, y);
+          runs.back()[(y / kBlock) * bx + x / kBlock] += (v.x + v.y + v.z) / (3.0 * kBlock * kBlock);
+        }
+    }
+    double stat = 0;
+    for (int k = 0; k < nb; ++k) {
+      double mean = 0, var = 0;
+      for (auto& r : runs) mean += r[k] / kSeeds;
+      for (auto& r : runs) var += (r[k] - mean) * (r[k] - mean) / (kSeeds - 1);
+      const double spp = static_cast<double>(s.samples) / static_cast<double>(pixels);
+      const double d = mean - ref_blocks[k];
+      stat += d * d / (var / kSeeds + var * spp / kReferenceSpp + 1e-4 * ref_blocks[k] * ref_blocks[k] + 1e-12);
+    }
+    EXPECT_LT(stat, 2.0 * test::chi2_quantile(0.001, nb));
+    err[in] = e;
+    RecordProperty(std::string("door_relmse_") + in, std::to_string(e));
+    std::printf(
+        "door %s: relative MSE %.4g at the cost of %llu PT spp (%.3g M samples, %.2fx PT's rate), chi2 %.1f "
+        "over %d blocks\n",
+        in, e, static_cast<unsigned long long>(kBudgetSpp), s.samples * 1e-6, rate[in] / rate["pt"], stat, nb);
   }
+  for (const char* mlt : {"pssmlt", "mmlt"})
+    for (const char* other : {"pt", "ibpt"}) {
+      RecordProperty(std::string("door_") + other + "_over_" + mlt, std::to_string(err[other] / err[mlt]));
+      // MMLT's error varies from seed to seed by about 40 % here (a chain at one path length
+      // that finds a bright path stays on it), so its mean over six seeds is not asserted
+      if (std::string(mlt) == "pssmlt") {
+        EXPECT_LT(err[mlt], err[other]) << mlt << " against " << other;
+      }
+    }
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numeric>
 #include <vector>
 
 #include "chi2.h"
@@ -286,4 +287,26 @@ TEST(Mlt, ImageDoesNotDependOnThePassSplit) {
     EXPECT_GT(total, 0.0);
     EXPECT_LT(max_rel, 1e-4);
   }
+}
+
+// MMLT's chains per path length (equation MLT.5): all of them shared out, none to a length with
+// no light, at least one to every length with some (a length without a chain would be missing
+// from the image), in proportion to b_k above the floor of half an even share.
+TEST(Mlt, ChainsAreSharedOverThePathLengths) {
+  auto sum = [](const std::vector<uint32_t>& v) { return std::accumulate(v.begin(), v.end(), 0u); };
+  const std::vector<uint32_t> even = share_chains({1, 1, 1, 1}, 128);
+  EXPECT_EQ(even, (std::vector<uint32_t>{32, 32, 32, 32}));
+  // b_k 0, 0.6, 0.3, 0.1, 1e-6 of the whole: each of the 4 lit lengths weighs at least 1/8, the
+  // weights sum to at most 1.5, so each gets at least 128 / 12 chains; 0.6 and 0.3 keep their
+  // proportion to each other
+  const std::vector<uint32_t> n = share_chains({0, 0.6, 0.3, 0.1, 1e-6}, 128);
+  EXPECT_EQ(sum(n), 128u);
+  EXPECT_EQ(n[0], 0u);
+  for (size_t k = 1; k < n.size(); ++k) EXPECT_GE(n[k], 128u / 12) << k;
+  EXPECT_NEAR(static_cast<double>(n[1]) / n[2], 2.0, 0.1);
+  // fewer chains than lit lengths: every chain used, one per length at most
+  const std::vector<uint32_t> few = share_chains({0.5, 0.2, 0.2, 0.1}, 3);
+  EXPECT_EQ(sum(few), 3u);
+  for (uint32_t x : few) EXPECT_LE(x, 1u);
+  EXPECT_EQ(sum(share_chains({0, 0, 0}, 16)), 0u);  // nothing lit: no chain starts
 }

@@ -12,6 +12,33 @@
 
 namespace rf {
 
+std::vector<uint32_t> share_chains(const std::vector<double>& bk, uint32_t chains) {
+  // Equation MLT.5: n_k in proportion to max(b_k / b, 1 / (2 P)) over the P lengths with b_k > 0,
+  // rounded by largest remainder; every such length gets a chain while there are enough.
+  const size_t L = bk.size();
+  double b = 0;
+  size_t positive = 0;
+  for (double v : bk) b += v, positive += v > 0 ? 1 : 0;
+  std::vector<uint32_t> nk(L, 0);
+  if (positive == 0 || chains == 0) return nk;
+  std::vector<double> w(L, 0.0);
+  double wsum = 0;
+  for (size_t k = 0; k < L; ++k)
+    if (bk[k] > 0) wsum += w[k] = std::max(bk[k] / b, 0.5 / static_cast<double>(positive));
+  std::vector<std::pair<double, size_t>> rest;
+  uint32_t given = 0;
+  for (size_t k = 0; k < L; ++k) {
+    if (w[k] == 0) continue;
+    const double want = chains * w[k] / wsum;
+    nk[k] = static_cast<uint32_t>(want);
+    given += nk[k];
+    rest.push_back({want - nk[k] + (nk[k] == 0 ? 1.0 : 0.0), k});  // empty lengths first
+  }
+  std::sort(rest.begin(), rest.end(), [](const auto& a, const auto& c) { return a.first > c.first; });
+  for (size_t j = 0; given < chains; j = (j + 1) % rest.size(), ++given) nk[rest[j].second] += 1;
+  return nk;
+}
+
 ChainPlan plan_chains(const RenderSettings& s, const Integrator& integ, const DeviceDesc* device) {
   const bool mmlt = integ.chains() == ChainKind::Mmlt;
   const std::string opt = std::string("--integrator ") + integ.name();
@@ -42,6 +69,15 @@ ChainPlan plan_chains(const RenderSettings& s, const Integrator& integ, const De
     p.chains = static_cast<uint32_t>(std::min<uint64_t>(wanted, pow2_floor(max_chains)));
   }
   if (s.samples < p.chains) p.chains = static_cast<uint32_t>(std::max<uint64_t>(1, s.samples));
+  // MMLT runs chains at every path length (share_chains): a length without one would be missing
+  // from the image
+  if (mmlt && p.chains < static_cast<uint32_t>(s.max_depth)) {
+    if (s.chains > 0)
+      throw std::invalid_argument("--chains " + std::to_string(s.chains) + ": " + opt + " needs at least one chain " +
+                                  "per path length, " + std::to_string(s.max_depth) + " at --max-depth " +
+                                  std::to_string(s.max_depth));
+    p.chains = static_cast<uint32_t>(s.max_depth);
+  }
   p.steps = (s.samples + p.chains - 1) / p.chains;
   const uint64_t by_slot = slot_bytes / (slot_bytes_per_chain * p.chains);
   p.steps_per_pass = static_cast<uint32_t>(
@@ -125,24 +161,28 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
   if (b > 0 && !st.stopped) {
     // The chains start where the bootstrap found light, each at an item drawn in proportion
     // to its I (systematic resampling): their states are distributed as I already, so no
-    // burn-in is needed or thrown away.
-    std::vector<uint64_t> start(plan.chains);
-    std::vector<int32_t> depth(plan.chains);
-    const double step = sum / plan.chains;
-    double u = step * u32_to_unit_float(hash_combine(s.seed, 0x5253u)), cdf = 0;
-    uint64_t item = 0;
-    for (uint32_t c = 0; c < plan.chains; ++c, u += step) {
-      while (item + 1 < items && cdf + values[item] <= u) cdf += values[item++];
-      start[c] = cp.index_base + item / lengths;
-      depth[c] = mmlt ? static_cast<int32_t>(item % lengths) + 1 : 0;
+    // burn-in is needed or thrown away. MMLT first shares the chains out among the path lengths
+    // (equation MLT.5), then resamples each length's items for its chains.
+    std::vector<uint64_t> start;
+    std::vector<int32_t> depth;
+    std::vector<double> bk(static_cast<size_t>(lengths), 0.0);
+    for (uint64_t i = 0; i < items; ++i) bk[i % lengths] += values[i] / n;
+    const std::vector<uint32_t> nk = mmlt ? share_chains(bk, plan.chains) : std::vector<uint32_t>{plan.chains};
+    double u0 = u32_to_unit_float(hash_combine(s.seed, 0x5253u));
+    for (uint64_t k = 0; k < lengths; ++k) {
+      if (nk[k] == 0) continue;
+      const double step = bk[k] * n / nk[k];  // the sum of length k's items over its chains
+      double u = step * u0, cdf = 0;
+      uint64_t i = 0;  // item k + i * lengths
+      for (uint32_t c = 0; c < nk[k]; ++c, u += step) {
+        while (i + 1 < plan.bootstrap && cdf + values[i * lengths + k] <= u) cdf += values[(i++) * lengths + k];
+        start.push_back(cp.index_base + i);
+        depth.push_back(mmlt ? static_cast<int32_t>(k) + 1 : 0);
+      }
     }
     cp.b = static_cast<float>(b);
     // The record weights of equation MLT.3, per path length: the chains at length k sample
     // n_k / C I / b_k, their large steps n_k / C large_step (uniform u).
-    std::vector<double> bk(static_cast<size_t>(lengths), 0.0);
-    std::vector<uint32_t> nk(static_cast<size_t>(lengths), 0);
-    for (uint64_t i = 0; i < items; ++i) bk[i % lengths] += values[i] / n;
-    for (uint32_t c = 0; c < plan.chains; ++c) nk[mmlt ? depth[c] - 1 : 0] += 1;
     for (uint64_t k = 0; k < lengths; ++k) {
       const size_t at = mmlt ? k + 1 : 0;
       cp.scale[at] = nk[k] ? static_cast<float>(plan.chains * bk[k] / nk[k]) : 0.0f;

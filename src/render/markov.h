@@ -1,6 +1,8 @@
 // markov.h: rendering with Markov chains (PSSMLT, MMLT) through the record stream and film that
 // the other integrators use (docs/estimators.md, section "MLT"; the chains' code: rf_mlt.h).
 #pragma once
+#include <vector>
+
 #include "render/integrator.h"
 #include "render/render.h"
 
@@ -31,6 +33,12 @@ struct ChainPlan {
 };
 // `device`, where known, chooses the default number of chains (nullptr: as for a GPU).
 ChainPlan plan_chains(const RenderSettings& s, const Integrator& integ, const DeviceDesc* device = nullptr);
+
+// MMLT: the chains at each path length k (equation MLT.5), from the bootstrap's b_k: in
+// proportion to b_k, with at least half of an even share for every length with b_k > 0 (the
+// lengths that light little of the image are not left to one or two chains), summing to
+// `chains`. The record weights (MLT.3) take whatever n_k are chosen.
+std::vector<uint32_t> share_chains(const std::vector<double>& bk, uint32_t chains);
 
 // render() for an integrator with chains() != None: a bootstrap pass estimates the
 // normalization b and starts the chains by resampling it, then every pass is steps_per_pass

@@ -203,11 +203,16 @@ RF_FN void mlt_step_chain(const RfSceneView* sc, RfCamera cam, RfChainRender r, 
   RF_GLOBAL float4* rp = recs_prop + (rf_u64)c * n;
   uint key = mlt_step_key(seed, c, step);
   int large = mlt_random_at(key, RF_MLT_USE_LARGE(dims)) < cp->large_step;
+  uint nc = mlt_camera_dims(r.max_depth), nl = mlt_light_dims(r.max_depth);
+  /* An MMLT chain keeps its path length k for life, so its paths never read the camera and
+     light dimensions past k's: they are neither mutated nor copied (the same image, fewer random
+     numbers: 97 of them per step at depth 6, 41 for a chain of length 2). */
+  uint uc = cp->mmlt ? mlt_camera_dims(depth[c]) : nc, ul = cp->mmlt ? mlt_light_dims(depth[c]) : nl;
   for (uint d = 0u; d < dims; ++d) {
+    if ((d >= uc && d < nc) || (d >= nc + ul && d < nc + nl)) continue;
     float x = mlt_random_at(key, d);
     prop[d] = large ? x : mlt_perturb(cur[d], x);
   }
-  uint nc = mlt_camera_dims(r.max_depth), nl = mlt_light_dims(r.max_depth);
   float Ip = mlt_evaluate(sc, cam, r, sampler_make_pss(prop, RF_PT_FIRST_DIM), sampler_make_pss(prop + nc, 0u),
                           prop[nc + nl], cp->mmlt, depth[c], rp);
   float Ic = value[c];
@@ -225,7 +230,8 @@ RF_FN void mlt_step_chain(const RfSceneView* sc, RfCamera cam, RfChainRender r, 
   uint kind = large ? 0u : 2u;
   counters[4u * c + kind] += 1u;
   if (mlt_random_at(key, RF_MLT_USE_ACCEPT(dims)) < a) {
-    for (uint d = 0u; d < dims; ++d) cur[d] = prop[d];
+    for (uint d = 0u; d < dims; ++d)
+      if (!((d >= uc && d < nc) || (d >= nc + ul && d < nc + nl))) cur[d] = prop[d];
     for (uint k = 0u; k < n; ++k) rc[k] = rp[k];
     value[c] = Ip;
     counters[4u * c + kind + 1u] += 1u;

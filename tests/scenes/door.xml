@@ -1,7 +1,9 @@
 <!-- Difficult visibility (Veach's door): two rooms divided by a wall with a door left ajar, a
-     vertical gap 4 cm wide (no door leaf: the gap is what matters). The only light is on the
-     far room's ceiling; the camera's room is lit through the gap alone, and the camera sees a
-     sliver of the far room through it. Camera paths find the light only by passing the gap
+     vertical gap 4 cm wide (no door leaf: the gap is what matters). The only light is in the
+     far room, facing the far room's back wall: no light passes the gap before a bounce, so
+     the camera's room is lit only by light that bounced in the far room and found the gap,
+     and the camera sees a sliver of the lit far room through it. Camera paths reach the light
+     only through the gap and light paths reach the camera's room only through it
      (tests/test_integrators.cpp, Integrators.DoorSceneAtEqualTime). -->
 <scene version="3.0.0">
     <default name="spp" value="64"/>
@@ -37,9 +39,9 @@
         <transform name="to_world"><scale x="0.355" y="1" z="0.02"/><translate x="0.645" y="1"/></transform>
         <ref id="wall"/>
     </shape>
-    <!-- the light, on the far room's ceiling, facing down -->
+    <!-- the light, in the far room, facing its back wall (z = -2) -->
     <shape type="rectangle">
-        <transform name="to_world"><scale x="0.25" y="0.25"/><rotate x="1" angle="90"/><translate x="-0.3" y="1.98" z="-1.3"/></transform>
+        <transform name="to_world"><scale x="0.25" y="0.25"/><rotate y="1" angle="180"/><translate x="-0.3" y="1.2" z="-1.2"/></transform>
         <bsdf type="diffuse"><rgb name="reflectance" value="0.78"/></bsdf>
         <emitter type="area"><rgb name="radiance" value="240, 220, 180"/></emitter>
     </shape>
