@@ -401,14 +401,14 @@ double relative_mse(const MemoryFilm& f, const test::Reference& ref) {
 // and passed a 4 cm gap) against Mitsuba's path traced reference (262144 spp), at equal cost on
 // the native device. The cost is set in PT samples, not seconds, so that the test asks the same
 // of any machine: each integrator's rate relative to PT's is measured by short renders (the
-// second of two, the first pays any start-up), and each gets the samples that take PT's budget
-// of 512 spp. Six seeds each. Asserted: every integrator agrees with the reference (the parity
+// fastest of three interleaved rounds), and each gets the samples that take PT's budget
+// of 256 spp. Six seeds each. Asserted: every integrator agrees with the reference (the parity
 // tests' chi-square over 8x8 blocks, the variance from the spread of the seeds and the
 // reference's spp, a 1 % floor; bound twice the 0.001 quantile: with the variance from 6 runs
 // each term is F(1, 5), mean 1.7), and PSSMLT's mean relative MSE is below both PT's and IBPT's.
-// MMLT's is recorded with the others and the ratios: on this machine (2026-12-17, 512 PT spp,
-// about 3 s per render) PT 0.82, IBPT 0.88, PSSMLT 0.61, MMLT 0.71, but MMLT's spread over seeds
-// (0.99 to 2.38 at 800K mutations) is too wide for six seeds to assert its mean.
+// MMLT's is recorded with the others and the ratios: on this machine (2026-12-17) at 256 PT spp
+// PT 1.61, IBPT 1.53-1.54, PSSMLT 1.13-1.16, MMLT 1.48 and 1.19 in two runs, at 512 PT 0.82, IBPT 0.88, PSSMLT 0.61,
+// MMLT 0.71; MMLT's spread over seeds (0.99 to 2.38 at 800K mutations) is too wide for six seeds to assert its mean.
 TEST(Integrators, DoorSceneAtEqualTime) {
   const std::string dir = std::string(RF_SOURCE_DIR) + "/tests/";
   const Scene scene = load_mitsuba_xml(dir + "scenes/door.xml");
@@ -424,11 +424,13 @@ TEST(Integrators, DoorSceneAtEqualTime) {
       const float* p = &ref.rgb[3 * (static_cast<size_t>(y) * ref.w + x)];
       ref_blocks[(y / kBlock) * bx + x / kBlock] += (p[0] + p[1] + p[2]) / (3.0 * kBlock * kBlock);
     }
-  constexpr uint64_t kBudgetSpp = 512;  // PT samples per pixel: the cost every integrator gets
+  constexpr uint64_t kBudgetSpp = 256;  // PT samples per pixel: the cost every integrator gets
   const uint64_t pixels = static_cast<uint64_t>(ref.w) * ref.h;
-  std::map<std::string, double> rate;  // samples (mutations) per second
-  for (const char* in : {"pt", "ibpt", "pssmlt", "mmlt"})
-    for (int round = 0; round < 2; ++round) {
+  // samples (mutations) per second: the fastest of three interleaved rounds, the one least
+  // disturbed by whatever else the machine runs (the first round also pays any start-up)
+  std::map<std::string, double> rate;
+  for (int round = 0; round < 3; ++round)
+    for (const char* in : {"pt", "ibpt", "pssmlt", "mmlt"}) {
       RenderSettings s;
       s.integrator = in;
       s.max_depth = scene.hints.max_depth;
@@ -436,7 +438,7 @@ TEST(Integrators, DoorSceneAtEqualTime) {
       s.samples = pixels * 32;
       s.seed = 1;
       const auto probe = render_scene(scene, ref.w, ref.h, s, test::On::Native);
-      rate[in] = static_cast<double>(s.samples) / std::max(probe.stats.seconds, 1e-3);
+      rate[in] = std::max(rate[in], static_cast<double>(s.samples) / std::max(probe.stats.seconds, 1e-3));
     }
   std::map<std::string, double> err;
   for (const char* in : {"pt", "ibpt", "pssmlt", "mmlt"}) {

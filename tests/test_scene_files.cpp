@@ -239,6 +239,10 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "participating media"},
       {"instance_without_group", "<shape type=\"instance\"/> <!--X-->", "needs one <shapegroup>"},
       {"stray_text", "stray words <!--X-->", "unexpected text 'stray words'"},
+      {"radiance_past_float",
+       "<shape type=\"sphere\"><emitter type=\"area\">\n<rgb name=\"radiance\" value=\"3e38\"/> "
+       "<!--X-->\n</emitter></shape>",
+       "beyond 1e30"},
       {"text_in_element", "<shape type=\"sphere\">\n2.0 <!--X-->\n</shape>", "unexpected text '2.0'"},
       {"include_directory", "<include filename=\"$dir\"/> <!--X-->", "is a directory"},
   };

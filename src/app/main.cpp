@@ -397,6 +397,17 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     std::fprintf(stderr, "rayfilm: stopped by %s after %llu of %llu samples; the image holds those\n", why,
                  static_cast<unsigned long long>(st.samples), static_cast<unsigned long long>(samples));
   write = write && st.samples > 0;
+  // Records that could not be added (not finite, outside the image) never reach the film; a
+  // render that lost all of them has no image to give.
+  const rf::ContributeStats& fs = st.pipeline.film;
+  const uint64_t dropped = fs.rejected_coords + fs.rejected_nonfinite;
+  if (dropped > 0 && fs.added == 0 && s.film != rf::FilmMode::Discard)
+    throw std::runtime_error("every record was dropped (" + std::to_string(fs.rejected_nonfinite) + " not finite, " +
+                             std::to_string(fs.rejected_coords) + " outside the image): no image written");
+  if (dropped > 0)
+    std::fprintf(stderr, "rayfilm: warning: %llu records dropped (%llu not finite, %llu outside the image)\n",
+                 static_cast<unsigned long long>(dropped), static_cast<unsigned long long>(fs.rejected_nonfinite),
+                 static_cast<unsigned long long>(fs.rejected_coords));
 
   if (write) {
     rf::OutputOptions opt;

@@ -5,6 +5,9 @@
 
 namespace rf::mitsuba {
 
+// The largest emission a scene may give (float sums of a few records overflow near 3.4e38).
+constexpr float kMaxEmission = 1e30f;
+
 float3 Builder::color(Object& o, const std::string& name, float3 def, SpectrumUse use, int* tex) {
   Property* p = o.find(name, {"rgb", "spectrum", "float"});
   if (ObjectPtr t = texture_child(o, name)) {
@@ -28,6 +31,9 @@ float3 Builder::color(Object& o, const std::string& name, float3 def, SpectrumUs
     }
   }
   if (c.x < 0 || c.y < 0 || c.z < 0) o.fail_at(*p, "parameter '" + name + "' must not be negative");
+  // An emission near FLT_MAX overflows the film's float sums to infinity after a few records.
+  if (use == SpectrumUse::Emission && (c.x > kMaxEmission || c.y > kMaxEmission || c.z > kMaxEmission))
+    o.fail_at(*p, "parameter '" + name + "' is beyond 1e30: the image's float sums could not hold it");
   if (use == SpectrumUse::Reflectance && p->kind == "rgb" && (c.x > 1 || c.y > 1 || c.z > 1))
     o.fail_at(*p, "parameter '" + name + "' is a reflectance: its values must be between 0 and 1 (as in Mitsuba)");
   return c;
