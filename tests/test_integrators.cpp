@@ -407,8 +407,9 @@ double relative_mse(const MemoryFilm& f, const test::Reference& ref) {
 // reference's spp, a 1 % floor; bound twice the 0.001 quantile: with the variance from 6 runs
 // each term is F(1, 5), mean 1.7), and PSSMLT's mean relative MSE is below both PT's and IBPT's.
 // MMLT's is recorded with the others and the ratios: on this machine (2026-12-17) at 256 PT spp
-// PT 1.61, IBPT 1.53-1.54, PSSMLT 1.13-1.16, MMLT 1.48 and 1.19 in two runs, at 512 PT 0.82, IBPT 0.88, PSSMLT 0.61,
-// MMLT 0.71; MMLT's spread over seeds (0.99 to 2.38 at 800K mutations) is too wide for six seeds to assert its mean.
+// PT 1.61, IBPT 1.53-1.54, PSSMLT 1.13-1.16, MMLT 1.48 and 1.19 in two runs; at 512 PT 0.82,
+// IBPT 0.88, PSSMLT 0.61, MMLT 0.71. MMLT's spread over seeds (0.99 to 2.38 at 800K mutations)
+// is too wide for six seeds to assert its mean.
 TEST(Integrators, DoorSceneAtEqualTime) {
   const std::string dir = std::string(RF_SOURCE_DIR) + "/tests/";
   const Scene scene = load_mitsuba_xml(dir + "scenes/door.xml");
