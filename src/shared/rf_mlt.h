@@ -189,6 +189,12 @@ RF_FN void mlt_start_chain(const RfSceneView* sc, RfCamera cam, RfChainRender r,
   for (int k = 0; k < 4; ++k) counters[4u * c + (uint)k] = 0u;
 }
 
+/* Whether dimension d of a state laid out as [camera nc | light nl | strategy] is read by paths
+   that use the first uc camera and ul light dimensions. */
+RF_FN int mlt_dim_read(uint d, uint nc, uint nl, uint uc, uint ul) {
+  return d < uc || (d >= nc && d < nc + ul) || d >= nc + nl;
+}
+
 /* Step `step` of chain c (equations MLT.1-MLT.3): proposes, evaluates, writes the 2 x records
    weighted records of the current and the proposed state to o[0 .. 2 records), accepts or not.
    counters[4c ...]: large steps proposed, accepted, small steps proposed, accepted. */
@@ -209,7 +215,7 @@ RF_FN void mlt_step_chain(const RfSceneView* sc, RfCamera cam, RfChainRender r, 
      numbers: 97 of them per step at depth 6, 41 for a chain of length 2). */
   uint uc = cp->mmlt ? mlt_camera_dims(depth[c]) : nc, ul = cp->mmlt ? mlt_light_dims(depth[c]) : nl;
   for (uint d = 0u; d < dims; ++d) {
-    if ((d >= uc && d < nc) || (d >= nc + ul && d < nc + nl)) continue;
+    if (!mlt_dim_read(d, nc, nl, uc, ul)) continue;
     float x = mlt_random_at(key, d);
     prop[d] = large ? x : mlt_perturb(cur[d], x);
   }
@@ -231,7 +237,7 @@ RF_FN void mlt_step_chain(const RfSceneView* sc, RfCamera cam, RfChainRender r, 
   counters[4u * c + kind] += 1u;
   if (mlt_random_at(key, RF_MLT_USE_ACCEPT(dims)) < a) {
     for (uint d = 0u; d < dims; ++d)
-      if (!((d >= uc && d < nc) || (d >= nc + ul && d < nc + nl))) cur[d] = prop[d];
+      if (mlt_dim_read(d, nc, nl, uc, ul)) cur[d] = prop[d];
     for (uint k = 0u; k < n; ++k) rc[k] = rp[k];
     value[c] = Ip;
     counters[4u * c + kind + 1u] += 1u;
