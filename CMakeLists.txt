@@ -79,7 +79,9 @@ add_library(rayfilm_core STATIC
   src/render/markov.cpp
   src/render/record_pipeline.cpp
   src/render/render.cpp
+  src/render/checkpoint.cpp
   src/util/progress.cpp
+  src/util/paths.cpp
   src/app/summary.cpp
   ${RF_EMBEDDED})
 target_include_directories(rayfilm_core PUBLIC ${CMAKE_SOURCE_DIR}/src)

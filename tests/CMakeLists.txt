@@ -15,7 +15,8 @@ add_executable(rayfilm_tests
   test_filters.cpp
   test_lights.cpp
   test_assets.cpp
-  test_mlt.cpp)
+  test_mlt.cpp
+  test_checkpoint.cpp)
 target_link_libraries(rayfilm_tests PRIVATE rayfilm_core GTest::gtest_main OpenEXR::OpenEXR)
 target_include_directories(rayfilm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rayfilm_tests PRIVATE RF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -41,3 +42,7 @@ set_tests_properties(Sobol.EqualsScipyJoeKuo PROPERTIES LABELS quick)
 # Writes the teapot mesh of the teapot parity scene (scripts/render_mitsuba_refs.py).
 add_executable(teapot_ply teapot_ply.cpp)
 target_link_libraries(teapot_ply PRIVATE rayfilm_core)
+
+# Checkpoints and resume through the command: renders killed and resumed, interrupts, refusals.
+add_test(NAME Cli.KilledRendersResumeExactly COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:rayfilm>)
+set_tests_properties(Cli.KilledRendersResumeExactly PROPERTIES TIMEOUT 600 LABELS slow)

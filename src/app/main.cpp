@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -25,6 +26,7 @@
 #include "device/native_backend.h"
 #include "film/output.h"
 #include "film/placement.h"
+#include "render/checkpoint.h"
 #include "render/integrator.h"
 #include "render/markov.h"
 #include "render/render.h"
@@ -102,6 +104,7 @@ extern "C" void on_interrupt(int sig) {
   int none = 0;
   if (!g_signal.compare_exchange_strong(none, sig)) {
     if (const char* p = rf::partial_image_in_progress()) unlink(p);
+    if (const char* p = rf::partial_checkpoint_in_progress()) unlink(p);
     _exit(128 + sig);
   }
   static const char msg[] =
@@ -189,7 +192,40 @@ struct RenderArgs {
   uint64_t bootstrap = 0;
   uint32_t chains = 0;
   std::string time;
+  std::string checkpoint, checkpoint_every, resume;
 };
+
+// The render's arguments as its checkpoint keeps them (`render --resume FILE` alone goes on
+// from them): every option given, with paths made absolute, and the output named.
+std::vector<std::string> resume_args(const CLI::App& sub, const std::string& output) {
+  static const char* const paths[] = {"SCENE_FILE", "--png", "--film-dir", "--checkpoint"};
+  std::vector<std::string> args;
+  for (const CLI::Option* o : sub.get_options()) {
+    if (o->count() == 0) continue;
+    const bool positional = o->get_lnames().empty() && o->get_snames().empty();
+    const std::string name = positional                 ? o->get_name()
+                             : !o->get_lnames().empty() ? "--" + o->get_lnames()[0]
+                                                        : "-" + o->get_snames()[0];
+    if (name == "--resume" || name == "--output" || name == "--help") continue;
+    if (o->get_expected_max() == 0) {  // a flag
+      args.push_back(name);
+      continue;
+    }
+    const bool path = std::find(std::begin(paths), std::end(paths), name) != std::end(paths);
+    for (const std::string& v : o->results()) {
+      if (!positional) args.push_back(name);
+      args.push_back(path ? std::filesystem::absolute(v).string() : v);
+    }
+  }
+  if (!output.empty()) args.insert(args.end(), {"--output", std::filesystem::absolute(output).string()});
+  return args;
+}
+
+std::string exact(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%a", v);
+  return b;
+}
 
 int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   // ---- validate everything that can be validated before any work
@@ -355,6 +391,59 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
         "--transfer applies to OpenCL devices: the native device writes records in host memory");
   rf::CompiledScene cs = rf::compile_scene(scene, !desc.own_ray_engine);
   RfCamera cam = rf::make_camera(scene.camera, r.w, r.h, scene.filter);
+  // Checkpoints and resume (render/checkpoint.h): what the image depends on, compared on resume.
+  const bool checkpoints = !a.checkpoint.empty();
+  if (!a.checkpoint_every.empty() && !checkpoints)
+    throw std::invalid_argument("--checkpoint-every needs --checkpoint FILE");
+  const double every = a.checkpoint_every.empty() ? 600.0 : parse_duration(a.checkpoint_every, "--checkpoint-every");
+  const bool resuming = !a.resume.empty();
+  if ((checkpoints || resuming) && s.film != rf::FilmMode::Host)
+    throw std::invalid_argument(std::string(checkpoints ? "--checkpoint" : "--resume") +
+                                " keeps the host film, not --film " + a.film);
+  if (checkpoints) {
+    rf::check_checkpoint_path(a.checkpoint, "--checkpoint");
+    for (const std::string& o : {output, a.png})
+      if (!o.empty() && std::filesystem::absolute(o) == std::filesystem::absolute(a.checkpoint))
+        throw std::invalid_argument("--checkpoint " + a.checkpoint + ": the same file as the image " + o);
+  }
+  std::vector<std::pair<std::string, std::string>> identity;
+  rf::Checkpoint saved;
+  if (checkpoints || resuming) {
+    const bool chains = rf::find_integrator(s.integrator)->chains() != rf::ChainKind::None;
+    identity = {{"scene", rf::scene_hash(desc.own_ray_engine ? cs : rf::compile_scene(scene, false), cam)},
+                {"integrator", s.integrator},
+                {"width", std::to_string(r.w)},
+                {"height", std::to_string(r.h)},
+                {"max_depth", std::to_string(s.max_depth)},
+                {"rr_depth", std::to_string(s.rr_depth)},
+                {"seed", std::to_string(s.seed)},
+                {"image_sampler", s.random_image ? "random" : "sobol"},
+                {"morton", s.morton ? "on" : "off"},
+                {"hide_emitters", s.hide_emitters ? "on" : "off"}};
+    if (chains)
+      identity.insert(identity.end(),
+                      {{"large_step", exact(s.large_step)}, {"bootstrap", std::to_string(s.bootstrap)}});
+  }
+  if (resuming) {
+    saved = rf::read_checkpoint(a.resume);  // the header: what it is a checkpoint of
+    const std::string diff = rf::compare_identity(saved.identity, identity);
+    if (!diff.empty())
+      throw std::invalid_argument("--resume " + a.resume + ": not a checkpoint of this render: " + diff);
+    if (saved.state.chains > 0) {
+      if (samples != saved.samples)
+        throw std::invalid_argument("--resume " + a.resume +
+                                    ": Markov chains go on only to the mutations they were "
+                                    "started for, " +
+                                    std::to_string(saved.samples) + " (not " + std::to_string(samples) + ")");
+      if (!sub.count("--chains")) s.chains = saved.state.chains;
+    } else {
+      if (saved.state.done > samples)
+        throw std::invalid_argument("--resume " + a.resume + ": the checkpoint holds " +
+                                    std::to_string(saved.state.done) + " samples, more than the " +
+                                    std::to_string(samples) + " asked for");
+      if (!sub.count("--batch")) s.batch = saved.state.batch;  // the same batches: the same additions
+    }
+  }
   // The film is placed before anything renders: one that fits nowhere stops the render here.
   rf::FilmRequest fr;
   fr.width = r.w;
@@ -373,6 +462,43 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   std::unique_ptr<rf::Film> film_ptr =
       s.film == rf::FilmMode::Discard ? std::make_unique<rf::MemoryFilm>(r.w, r.h) : rf::place_film(fr, &placement);
   rf::Film& film = *film_ptr;
+  if (resuming) {
+    saved = rf::read_checkpoint(a.resume, &film);
+    s.resume = &saved.state;
+    if (!a.quiet)
+      std::fprintf(stderr, "rayfilm: resuming from %s: %llu of %llu samples done\n", a.resume.c_str(),
+                   static_cast<unsigned long long>(saved.state.done), static_cast<unsigned long long>(samples));
+  }
+  // A checkpoint that cannot be written (a full disk) is a warning: the render goes on, the
+  // last checkpoint stays, and the exit status says so at the end.
+  std::string checkpoint_error;
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  const std::vector<std::string> args =
+      checkpoints ? resume_args(sub, write ? output : "") : std::vector<std::string>{};
+  if (checkpoints) {
+    s.checkpoint_due = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >= every;
+    };
+    s.checkpoint = [&](const rf::ResumeState& state) {
+      rf::Checkpoint ck;
+      ck.identity = identity;
+      ck.args = args;
+      ck.width = r.w;
+      ck.height = r.h;
+      ck.samples = samples;
+      ck.paths[0] = film.paths(rf::Estimator::Camera);
+      ck.paths[1] = film.paths(rf::Estimator::Light);
+      ck.state = state;
+      try {
+        rf::write_checkpoint(a.checkpoint, ck, film);
+        checkpoint_error.clear();
+      } catch (const std::runtime_error& e) {
+        checkpoint_error = e.what();
+        std::fprintf(stderr, "\nrayfilm: warning: %s; the render goes on, the last checkpoint stays\n", e.what());
+      }
+      last_checkpoint = std::chrono::steady_clock::now();
+    };
+  }
   std::unique_ptr<rf::Backend> dev = rf::open_backend(desc, a.threads);
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "rayfilm: warning: %s\n", w.c_str());
   if (!a.quiet)
@@ -421,6 +547,8 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     if (st.stopped)
       opt.metadata["rayfilm:stopped"] = std::string("by ") + why + " after " + std::to_string(st.samples) + " of " +
                                         std::to_string(samples) + " samples";
+    if (resuming)
+      opt.metadata["rayfilm:resumed"] = "from " + a.resume + " holding " + std::to_string(st.resumed) + " samples";
     opt.metadata["rayfilm:max_depth"] = std::to_string(s.max_depth);
     opt.metadata["rayfilm:seconds"] = std::to_string(st.seconds);
     opt.metadata["rayfilm:device"] = dev->desc().name;
@@ -430,26 +558,45 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   }
   st.film_storage = s.film == rf::FilmMode::Host ? placement + "; " + film.storage() : "";
   rf::print_summary(stdout, dev->desc(), s, st, r.w, r.h);
+  if (resuming)
+    std::printf("  resumed         from %s: %llu samples done before, %llu now\n", a.resume.c_str(),
+                static_cast<unsigned long long>(st.resumed), static_cast<unsigned long long>(st.samples - st.resumed));
+  if (checkpoints)
+    std::printf("  checkpoints     %llu written to %s in %.3f s%s\n", static_cast<unsigned long long>(st.checkpoints),
+                a.checkpoint.c_str(), st.checkpoint_seconds, checkpoint_error.empty() ? "" : " (the last one failed)");
   if (write) std::printf("  output          %s%s%s\n", output.c_str(), a.png.empty() ? "" : ", ", a.png.c_str());
-  return g_signal.load() ? 128 + g_signal.load() : 0;
+  if (g_signal.load()) return 128 + g_signal.load();
+  if (!checkpoint_error.empty()) {
+    std::fprintf(stderr, "rayfilm: error: the last checkpoint could not be written: %s\n", checkpoint_error.c_str());
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  // A write past a file-size limit (ulimit -f) fails with an error to report, not a kill.
-  std::signal(SIGXFSZ, SIG_IGN);
+// The command line: its parser and what it fills in.
+struct Cli {
   CLI::App app{
       "rayfilm: physically based rendering on any OpenCL device, with the image in host memory.\n"
       "Integrators write (color, pixel) records that stream to a film in host RAM, so any sample may\n"
       "land on any pixel and the image may be far larger than device memory (up to 65535x65535)."};
+  RenderArgs a;
+  rf::FilmBenchOptions fb;
+  CLI::App *devices = nullptr, *render = nullptr, *bench_film = nullptr;
+  Cli();
+};
+
+Cli::Cli() {
   app.require_subcommand(1);
   app.set_version_flag("--version", "rayfilm 0.1");
 
-  CLI::App* devices = app.add_subcommand("devices", "List the devices: the native CPU device and every OpenCL device");
+  devices = app.add_subcommand("devices", "List the devices: the native CPU device and every OpenCL device");
 
-  RenderArgs a;
-  CLI::App* render = app.add_subcommand("render", "Render a scene");
+  render = app.add_subcommand("render", "Render a scene");
+  // An option given twice takes its last value, so that `render --resume FILE --spp 1024`
+  // can override the arguments the checkpoint keeps.
+  render->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   render->add_option("SCENE_FILE", a.scene_file,
                      "Scene file: Mitsuba 3 XML (the subset in the README), or an OBJ/PLY mesh to look at");
   render->add_option("-D", a.defines, "Define a scene variable, name=value (overrides the file's <default>)");
@@ -535,12 +682,20 @@ int main(int argc, char** argv) {
                      "Stop at a batch boundary once this much time is spent rendering (90, 90s, 2.5m, 1h, 1d) and "
                      "write what was done; the samples asked for are the most it renders (default: the scene "
                      "file's timeout, else none)");
+  render->add_option("--checkpoint", a.checkpoint,
+                     "Save the render to this file now and then (--checkpoint-every), when it is interrupted or "
+                     "stopped by --time, and at its end, so that --resume can continue it");
+  render->add_option("--checkpoint-every", a.checkpoint_every,
+                     "Time between checkpoints (90, 90s, 2.5m, 1h; default 10m)");
+  render->add_option("--resume", a.resume,
+                     "Continue the render saved in this checkpoint: alone, with the arguments it was started with; "
+                     "options given after it override those (--spp to render more, --time, -o); with a scene, the "
+                     "render described must be the checkpoint's");
   render->add_flag("-q,--quiet", a.quiet, "No progress output");
 
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks of rayfilm's parts on this machine");
   bench->require_subcommand(1);
-  rf::FilmBenchOptions fb;
-  CLI::App* bench_film = bench->add_subcommand(
+  bench_film = bench->add_subcommand(
       "film",
       "Host film throughput (records/s) by size, record order and method, against this machine's random "
       "read-modify-write rate");
@@ -553,23 +708,50 @@ int main(int argc, char** argv) {
   bench_film->add_option("--threads", fb.threads, "Threads of rayfilm's contribution (default: every core)")
       ->check(whole_number(0, INT32_MAX));
   bench_film->add_flag("--json", fb.json, "JSON instead of a table");
+}
 
+int main(int argc, char** argv) {
+  // A write past a file-size limit (ulimit -f) fails with an error to report, not a kill.
+  std::signal(SIGXFSZ, SIG_IGN);
+  auto cli = std::make_unique<Cli>();
   try {
-    app.parse(argc, argv);
+    cli->app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return cli->app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return cli->app.exit(e);
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return cli->app.exit(e);
   } catch (const CLI::ParseError& e) {
     fail(kExitUsage, std::string(e.what()) + " (see rayfilm --help)");
   }
-
+  // `render --resume FILE` without a scene: the checkpoint's arguments, then the ones given.
+  if (cli->render->parsed() && !cli->a.resume.empty() && cli->a.scene_file.empty() && cli->a.scene_name.empty()) {
+    std::vector<std::string> args;
+    const std::string resume = cli->a.resume;
+    try {
+      args = rf::read_checkpoint(resume).args;
+    } catch (const std::invalid_argument& e) {
+      fail(kExitUsage, e.what());
+    }
+    int at = 1;
+    while (at < argc && std::string(argv[at]) != "render") ++at;
+    std::vector<std::string> all = {argv[0], "render"};
+    all.insert(all.end(), args.begin(), args.end());
+    for (int i = at + 1; i < argc; ++i) all.push_back(argv[i]);
+    std::vector<char*> ptrs;
+    for (std::string& v : all) ptrs.push_back(v.data());
+    cli = std::make_unique<Cli>();
+    try {
+      cli->app.parse(static_cast<int>(ptrs.size()), ptrs.data());
+    } catch (const CLI::ParseError& e) {
+      fail(kExitUsage, "--resume " + resume + ": its arguments with the ones given: " + e.what());
+    }
+  }
   try {
-    if (devices->parsed()) return cmd_devices();
-    if (bench_film->parsed()) return rf::bench_film(fb);
-    if (render->parsed()) return cmd_render(a, *render);
+    if (cli->devices->parsed()) return cmd_devices();
+    if (cli->bench_film->parsed()) return rf::bench_film(cli->fb);
+    if (cli->render->parsed()) return cmd_render(cli->a, *cli->render);
   } catch (const std::invalid_argument& e) {
     fail(kExitUsage, e.what());
   } catch (const rf::DeviceError& e) {

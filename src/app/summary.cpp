@@ -62,8 +62,9 @@ void print_summary(FILE* out, const DeviceDesc& device, const RenderSettings& s,
   else
     std::fprintf(out, "  time            %.3f s render, %.3f s setup (kernels %s in %.3f s)\n", st.seconds,
                  st.setup_seconds, d.from_cache ? "from cache" : "built", d.build_seconds);
-  std::fprintf(out, "  throughput      %.3f M %s/s, %.3f M records/s\n", st.samples / sec * 1e-6,
-               c.chains > 0 ? "mutations" : "samples", p.records / sec * 1e-6);
+  std::fprintf(out, "  throughput      %.3f M %s/s, %.3f M records/s\n",
+               static_cast<double>(st.samples - st.resumed) / sec * 1e-6, c.chains > 0 ? "mutations" : "samples",
+               p.records / sec * 1e-6);
   std::fprintf(out,
                "  time split      device compute %.3f s, record copy %.3f s, host contribution %.3f s, waits %.3f s\n",
                d.device_seconds, d.copy_seconds, p.contribute_seconds, p.wait_seconds);

@@ -76,6 +76,19 @@ inline ChainCounters sum_chain_counters(const uint32_t* counters, size_t chains)
   return k;
 }
 
+// The chains' state between steps (rf_mlt.h), as a checkpoint keeps it: the current state of
+// every chain; the proposals are made afresh at each step.
+struct ChainSnapshot {
+  std::vector<float> samples;      // chains x chain_dims primary samples
+  std::vector<float4> records;     // chains x chain_records records
+  std::vector<float> values;       // the contribution I of each chain's state
+  std::vector<int32_t> depths;     // path lengths (MMLT; 0 for PSSMLT)
+  std::vector<uint32_t> counters;  // four per chain (ChainCounters' order)
+};
+
+// Throws std::invalid_argument unless `state` has the sizes of setup's chains.
+void check_snapshot_sizes(const ChainSnapshot& state, const PassSetup& setup);
+
 // What a device measured of itself, for the summary.
 struct DeviceStats {
   double device_seconds = 0;                                  // compute time of the passes
@@ -125,6 +138,10 @@ class Backend {
   virtual void chain_step(int slot, const RfBatchParams& bp, const RfChainParams& cp) = 0;
   // The acceptance counts of the steps run so far (blocks until they are done).
   virtual ChainCounters chain_counters() = 0;
+  // The chains' state after the steps started so far (blocks until they are done), and the
+  // chains set to a saved state instead of chain_start (a resumed render).
+  virtual ChainSnapshot chain_snapshot() = 0;
+  virtual void chain_restore(const ChainSnapshot& state) = 0;
   // Blocks until the records of `slot` are readable on the host and returns them, or nullptr
   // where the film mode consumed them on the device (device, discard).
   virtual const float4* wait_records(int slot, uint32_t count) = 0;

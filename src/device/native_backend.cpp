@@ -250,6 +250,21 @@ class NativeBackend final : public Backend {
     return sum_chain_counters(m_chain.counters.data(), m_chain.counters.size() / 4);
   }
 
+  ChainSnapshot chain_snapshot() override {
+    m_queue.wait_all();
+    return ChainSnapshot{m_chain.pss_cur, m_chain.recs_cur, m_chain.value, m_chain.depth, m_chain.counters};
+  }
+
+  void chain_restore(const ChainSnapshot& state) override {
+    m_queue.wait_all();
+    check_snapshot_sizes(state, m_setup);
+    m_chain.pss_cur = state.samples;
+    m_chain.recs_cur = state.records;
+    m_chain.value = state.values;
+    m_chain.depth = state.depths;
+    m_chain.counters = state.counters;
+  }
+
   bool light_paths_alive(int bounce) override {
     const int flag = bounce % RF_ALIVE_SLOTS;
     m_queue.wait(m_job_of_flag[flag]);

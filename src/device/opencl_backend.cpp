@@ -182,6 +182,33 @@ class OpenCLBackend final : public Backend {
     return sum_chain_counters(v.data(), m_setup.chains);
   }
 
+  ChainSnapshot chain_snapshot() override {
+    const size_t c = m_setup.chains, dims = m_setup.chain_dims, n = m_setup.chain_records;
+    ChainSnapshot st{std::vector<float>(c * dims), std::vector<float4>(c * n), std::vector<float>(c),
+                     std::vector<int32_t>(c), std::vector<uint32_t>(4 * c)};
+    auto read = [&](const Mem& m, void* to, size_t bytes) {
+      RF_CL_CHECK(clEnqueueReadBuffer(m_ctx.compute(), m.get(), CL_TRUE, 0, bytes, to, 0, nullptr, nullptr));
+    };
+    read(m_pss_cur, st.samples.data(), st.samples.size() * sizeof(float));
+    read(m_recs_cur, st.records.data(), st.records.size() * sizeof(float4));
+    read(m_chain_value, st.values.data(), st.values.size() * sizeof(float));
+    read(m_chain_depth, st.depths.data(), st.depths.size() * sizeof(int32_t));
+    read(m_counters, st.counters.data(), st.counters.size() * sizeof(uint32_t));
+    return st;
+  }
+
+  void chain_restore(const ChainSnapshot& st) override {
+    check_snapshot_sizes(st, m_setup);
+    auto write = [&](const Mem& m, const void* from, size_t bytes) {
+      RF_CL_CHECK(clEnqueueWriteBuffer(m_ctx.compute(), m.get(), CL_TRUE, 0, bytes, from, 0, nullptr, nullptr));
+    };
+    write(m_pss_cur, st.samples.data(), st.samples.size() * sizeof(float));
+    write(m_recs_cur, st.records.data(), st.records.size() * sizeof(float4));
+    write(m_chain_value, st.values.data(), st.values.size() * sizeof(float));
+    write(m_chain_depth, st.depths.data(), st.depths.size() * sizeof(int32_t));
+    write(m_counters, st.counters.data(), st.counters.size() * sizeof(uint32_t));
+  }
+
   void camera_pass(int slot, const RfBatchParams& bp) override {
     // Figure 3 of the paper: sort, trace whole paths, one record each.
     Slot& s = m_slots[static_cast<size_t>(slot)];

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "util/progress.h"
+#include "util/paths.h"
 
 namespace rf {
 
@@ -46,11 +47,6 @@ ImageFormat image_format_for(const std::string& path, const std::string& flag) {
 
 namespace {
 
-std::string directory_of(const std::string& path) {
-  size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
-}
-
 // The file an image is written to before it is renamed onto `path`: in the same directory (so
 // the rename is atomic), with a short name of its own (so a name near the 255-byte limit still
 // has room), ending in the format's extension (OpenEXR wants one).
@@ -63,30 +59,7 @@ std::string partial_path(const std::string& path, ImageFormat fmt) {
 }  // namespace
 
 void check_output_path(const std::string& path, const std::string& flag) {
-  const ImageFormat fmt = image_format_for(path, flag);
-  const std::string dir = directory_of(path), at = flag + " " + path + ": ";
-  struct stat sb;
-  if (stat(dir.c_str(), &sb) != 0) throw std::invalid_argument(at + "directory '" + dir + "' does not exist");
-  if (!S_ISDIR(sb.st_mode)) throw std::invalid_argument(at + "'" + dir + "' is not a directory");
-  if (stat(path.c_str(), &sb) == 0 && S_ISDIR(sb.st_mode)) throw std::invalid_argument(at + "is a directory");
-  if (stat(path.c_str(), &sb) == 0 && !S_ISREG(sb.st_mode))
-    throw std::invalid_argument(at + "exists and is not a regular file");
-  const std::string base = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
-  const long name_max = pathconf(dir.c_str(), _PC_NAME_MAX);
-  if (name_max > 0 && base.size() > static_cast<size_t>(name_max))
-    throw std::invalid_argument(at + "the file name is longer than this file system allows (" +
-                                std::to_string(name_max) + " bytes)");
-  // The one test that tells: create the partial file the image will be written to, and remove it
-  // (a read-only file system, /proc, a directory without write permission all refuse here).
-  const std::string probe = partial_path(path, fmt);
-  const int fd = open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
-  if (fd < 0) {
-    const int err = errno;
-    if (err == EEXIST) return;  // another render of this process writes there: it was writable
-    throw std::invalid_argument(at + "cannot create a file in '" + dir + "': " + std::strerror(err));
-  }
-  close(fd);
-  unlink(probe.c_str());
+  check_destination(path, flag, partial_path(path, image_format_for(path, flag)));
 }
 
 Imf::Compression exr_compression_from_name(const std::string& name) {

@@ -127,77 +127,123 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
   auto t_loop = std::chrono::steady_clock::now();
   st.setup_seconds = seconds_since(t0);
 
-  // The bootstrap (equation MLT.4): I of independent IBPT samples (MMLT: of each sample at
-  // every path length), in passes of at most setup.bootstrap_batch items.
-  const uint64_t lengths = mmlt ? static_cast<uint64_t>(s.max_depth) : 1;
-  const uint64_t items = plan.bootstrap * lengths;
-  std::vector<float> values(items);
-  for (uint64_t first = 0; first < items; first += setup.bootstrap_batch) {
-    if (s.stop && s.stop()) {
-      st.stopped = true;  // no chain starts: the film stays empty
-      break;
-    }
-    bp.index_base = first;
-    cp.count = static_cast<uint32_t>(std::min<uint64_t>(setup.bootstrap_batch, items - first));
-    dev.chain_bootstrap(bp, cp, values.data() + first);
-  }
-  double sum = 0, sum2 = 0;
-  for (uint64_t i = 0; i < plan.bootstrap; ++i) {
-    double v = 0;
-    for (uint64_t k = 0; k < lengths; ++k) v += values[i * lengths + k];
-    sum += v, sum2 += v * v;
-  }
-  const double n = static_cast<double>(plan.bootstrap);
-  const double b = st.stopped ? 0.0 : sum / n;  // stopped: the bootstrap is incomplete and unused
+  const ResumeState* rs = s.resume;
+  if (rs && (rs->chains != plan.chains || rs->steps_per_pass != plan.steps_per_pass || rs->steps > plan.steps ||
+             rs->stats.bootstrap != plan.bootstrap))
+    throw std::invalid_argument("the chains to resume (" + std::to_string(rs->chains) + " chains, " +
+                                std::to_string(rs->steps_per_pass) + " steps per pass, " +
+                                std::to_string(rs->stats.bootstrap) + " bootstrap samples) are not this render's (" +
+                                std::to_string(plan.chains) + ", " + std::to_string(plan.steps_per_pass) + ", " +
+                                std::to_string(plan.bootstrap) + ")");
   ChainStats& cs = st.chains;
   cs.chains = plan.chains;
   cs.bootstrap = plan.bootstrap;
   cs.every_length = mmlt;
-  cs.b = b;
-  cs.b_stderr = n > 1 && b > 0 ? std::sqrt(std::max(0.0, (sum2 / n - b * b) / (n - 1))) : 0.0;
-  cs.bootstrap_seconds = seconds_since(t_loop);
-
+  double b = 0;
   uint64_t steps_done = 0;
-  if (b > 0 && !st.stopped) {
-    // The chains start where the bootstrap found light, each at an item drawn in proportion
-    // to its I (systematic resampling): their states are distributed as I already, so no
-    // burn-in is needed or thrown away. MMLT first shares the chains out among the path lengths
-    // (equation MLT.5), then resamples each length's items for its chains.
-    std::vector<uint64_t> start;
-    std::vector<int32_t> depth;
-    std::vector<double> bk(static_cast<size_t>(lengths), 0.0);
-    for (uint64_t i = 0; i < items; ++i) bk[i % lengths] += values[i] / n;
-    const std::vector<uint32_t> nk = mmlt ? share_chains(bk, plan.chains) : std::vector<uint32_t>{plan.chains};
-    double u0 = u32_to_unit_float(hash_combine(s.seed, 0x5253u));
-    for (uint64_t k = 0; k < lengths; ++k) {
-      if (nk[k] == 0) continue;
-      const double step = bk[k] * n / nk[k];  // the sum of length k's items over its chains
-      double u = step * u0, cdf = 0;
-      uint64_t i = 0;  // item k + i * lengths
-      for (uint32_t c = 0; c < nk[k]; ++c, u += step) {
-        while (i + 1 < plan.bootstrap && cdf + values[i * lengths + k] <= u) cdf += values[(i++) * lengths + k];
-        start.push_back(cp.index_base + i);
-        depth.push_back(mmlt ? static_cast<int32_t>(k) + 1 : 0);
+  if (rs) {
+    // A resumed render: the bootstrap's results and the chains' state as the checkpoint saved
+    // them, the film holding their records so far.
+    b = rs->stats.b;
+    cs.b = b;
+    cs.b_stderr = rs->stats.b_stderr;
+    cs.bootstrap_seconds = rs->stats.bootstrap_seconds;
+    cp.b = rs->params.b;
+    std::copy(std::begin(rs->params.scale), std::end(rs->params.scale), std::begin(cp.scale));
+    std::copy(std::begin(rs->params.large_density), std::end(rs->params.large_density), std::begin(cp.large_density));
+    steps_done = rs->steps;
+    dev.chain_restore(rs->chain_state);
+  } else {
+    // The bootstrap (equation MLT.4): I of independent IBPT samples (MMLT: of each sample at
+    // every path length), in passes of at most setup.bootstrap_batch items.
+    const uint64_t lengths = mmlt ? static_cast<uint64_t>(s.max_depth) : 1;
+    const uint64_t items = plan.bootstrap * lengths;
+    std::vector<float> values(items);
+    for (uint64_t first = 0; first < items; first += setup.bootstrap_batch) {
+      if (s.stop && s.stop()) {
+        st.stopped = true;  // no chain starts: the film stays empty
+        break;
       }
+      bp.index_base = first;
+      cp.count = static_cast<uint32_t>(std::min<uint64_t>(setup.bootstrap_batch, items - first));
+      dev.chain_bootstrap(bp, cp, values.data() + first);
     }
-    cp.b = static_cast<float>(b);
-    // The record weights of equation MLT.3, per path length: the chains at length k sample
-    // n_k / C I / b_k, their large steps n_k / C large_step (uniform u).
-    for (uint64_t k = 0; k < lengths; ++k) {
-      const size_t at = mmlt ? k + 1 : 0;
-      cp.scale[at] = nk[k] ? static_cast<float>(plan.chains * bk[k] / nk[k]) : 0.0f;
-      cp.large_density[at] = static_cast<float>(s.large_step * bk[k]);
+    double sum = 0, sum2 = 0;
+    for (uint64_t i = 0; i < plan.bootstrap; ++i) {
+      double v = 0;
+      for (uint64_t k = 0; k < lengths; ++k) v += values[i * lengths + k];
+      sum += v, sum2 += v * v;
     }
-    cp.count = plan.chains;
-    dev.chain_start(bp, cp, start.data(), depth.data());
+    const double n = static_cast<double>(plan.bootstrap);
+    b = st.stopped ? 0.0 : sum / n;  // stopped: the bootstrap is incomplete and unused
+    cs.b = b;
+    cs.b_stderr = n > 1 && b > 0 ? std::sqrt(std::max(0.0, (sum2 / n - b * b) / (n - 1))) : 0.0;
+    cs.bootstrap_seconds = seconds_since(t_loop);
+    if (b > 0 && !st.stopped) {
+      // The chains start where the bootstrap found light, each at an item drawn in proportion
+      // to its I (systematic resampling): their states are distributed as I already, so no
+      // burn-in is needed or thrown away. MMLT first shares the chains out among the path
+      // lengths (equation MLT.5), then resamples each length's items for its chains.
+      std::vector<uint64_t> start;
+      std::vector<int32_t> depth;
+      std::vector<double> bk(static_cast<size_t>(lengths), 0.0);
+      for (uint64_t i = 0; i < items; ++i) bk[i % lengths] += values[i] / n;
+      const std::vector<uint32_t> nk = mmlt ? share_chains(bk, plan.chains) : std::vector<uint32_t>{plan.chains};
+      double u0 = u32_to_unit_float(hash_combine(s.seed, 0x5253u));
+      for (uint64_t k = 0; k < lengths; ++k) {
+        if (nk[k] == 0) continue;
+        const double step = bk[k] * n / nk[k];  // the sum of length k's items over its chains
+        double u = step * u0, cdf = 0;
+        uint64_t i = 0;  // item k + i * lengths
+        for (uint32_t c = 0; c < nk[k]; ++c, u += step) {
+          while (i + 1 < plan.bootstrap && cdf + values[i * lengths + k] <= u) cdf += values[(i++) * lengths + k];
+          start.push_back(cp.index_base + i);
+          depth.push_back(mmlt ? static_cast<int32_t>(k) + 1 : 0);
+        }
+      }
+      cp.b = static_cast<float>(b);
+      // The record weights of equation MLT.3, per path length: the chains at length k sample
+      // n_k / C I / b_k, their large steps n_k / C large_step (uniform u).
+      for (uint64_t k = 0; k < lengths; ++k) {
+        const size_t at = mmlt ? k + 1 : 0;
+        cp.scale[at] = nk[k] ? static_cast<float>(plan.chains * bk[k] / nk[k]) : 0.0f;
+        cp.large_density[at] = static_cast<float>(s.large_step * bk[k]);
+      }
+      cp.count = plan.chains;
+      dev.chain_start(bp, cp, start.data(), depth.data());
+    }
+  }
 
+  if (b > 0 && !st.stopped) {
+    cp.count = plan.chains;
+    // A checkpoint: every record of the passes done in the film, then the film, the chains'
+    // state and the bootstrap's results (a render whose bootstrap found nothing has none:
+    // its image is black and complete).
+    auto save = [&](uint64_t steps) {
+      auto tc = std::chrono::steady_clock::now();
+      pipe.drain();
+      ResumeState r;
+      r.done = steps * plan.chains;
+      r.chains = plan.chains;
+      r.steps_per_pass = plan.steps_per_pass;
+      r.steps = steps;
+      r.params = cp;
+      r.stats = cs;
+      r.chain_state = dev.chain_snapshot();
+      s.checkpoint(r);
+      st.checkpoints += 1;
+      st.checkpoint_seconds += seconds_since(tc);
+    };
     // Passes of steps_per_pass steps of every chain (the last one the rest).
     Progress progress(plan.steps * plan.chains, integ.unit(), s.quiet);
-    for (uint64_t t = 0; t < plan.steps; t += plan.steps_per_pass) {
+    progress.start_from(steps_done * plan.chains);
+    const uint64_t first_step = steps_done;
+    for (uint64_t t = first_step; t < plan.steps; t += plan.steps_per_pass) {
       if (s.stop && s.stop()) {
         st.stopped = true;
         break;
       }
+      if (s.checkpoint && s.checkpoint_due && t > first_step && s.checkpoint_due()) save(t);
       cp.step = t;
       cp.steps = static_cast<uint32_t>(std::min<uint64_t>(plan.steps_per_pass, plan.steps - t));
       const int slot = pipe.acquire();
@@ -206,12 +252,14 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
                   static_cast<uint64_t>(plan.chains) * cp.steps);
       st.batches += 1;
       steps_done += cp.steps;
-      progress.update(pipe.paths_completed());
+      progress.update(first_step * plan.chains + pipe.paths_completed());
     }
     pipe.drain();
-    progress.update(pipe.paths_completed());
+    if (s.checkpoint) save(steps_done);
+    progress.update(first_step * plan.chains + pipe.paths_completed());
     progress.finish();
     cs.counters = dev.chain_counters();
+    st.resumed = first_step * plan.chains;
   }
   // with b = 0 the chains would have found nothing: the steps count as run, on a black image
   cs.steps = b > 0 || st.stopped ? steps_done : plan.steps;

@@ -94,7 +94,14 @@ RenderStats render(Backend& dev, const CompiledScene& scene, const RfCamera& cam
   if (s.max_depth < 1) throw std::invalid_argument("--max-depth must be at least 1");
   if (film.width() != camera.width || film.height() != camera.height)
     throw std::invalid_argument("film and camera sizes differ");
+  if ((s.checkpoint || s.resume) && s.film != FilmMode::Host)
+    throw std::invalid_argument("checkpoints keep the host film: --film host");
+  if (s.resume && (s.resume->chains > 0) != (integ->chains() != ChainKind::None))
+    throw std::invalid_argument("the render to resume is not one of " + s.integrator);
   if (integ->chains() != ChainKind::None) return render_chains(dev, scene, camera, s, film, *integ);
+  if (s.resume && s.resume->done > s.samples)
+    throw std::invalid_argument("the render to resume has done " + std::to_string(s.resume->done) +
+                                " samples, more than the " + std::to_string(s.samples) + " asked for");
   RenderStats st;
   auto t0 = std::chrono::steady_clock::now();
   uint32_t batch = s.batch ? s.batch : dev.default_batch(s.staging_buffers);
@@ -116,37 +123,53 @@ RenderStats render(Backend& dev, const CompiledScene& scene, const RfCamera& cam
 
   // progress counts samples: an IBPT sample is a camera and a light path
   const uint64_t paths_per_sample = (integ->camera_paths() ? 1 : 0) + (integ->light_paths() ? 1 : 0);
+  const uint64_t resumed = s.resume ? s.resume->done : 0;
   Progress progress(s.samples, integ->unit(), s.quiet);
+  progress.start_from(resumed);
   auto t_loop = std::chrono::steady_clock::now();
   double flag_wait = 0;  // the host waiting to learn whether light paths are alive
   Passes passes(dev, pipe, bp, s.max_depth, st, flag_wait);
-  uint64_t done = 0;
+  uint64_t done = resumed;
+  // A checkpoint: every record of the batches done in the film, then the film and the index.
+  auto save = [&] {
+    auto tc = std::chrono::steady_clock::now();
+    pipe.drain();
+    ResumeState r;
+    r.done = done;
+    r.batch = batch;
+    s.checkpoint(r);
+    st.checkpoints += 1;
+    st.checkpoint_seconds += seconds_since(tc);
+  };
   while (done < s.samples) {
     if (s.stop && s.stop()) {
       st.stopped = true;
       break;
     }
+    if (s.checkpoint && s.checkpoint_due && done > resumed && s.checkpoint_due()) save();
     const uint32_t n = static_cast<uint32_t>(std::min<uint64_t>(batch, s.samples - done));
     bp.index_base = s.first_index + done;
     bp.count = n;
     integ->run_batch(passes);
     done += n;
     st.batches += 1;
-    progress.update(pipe.paths_completed() / paths_per_sample);
+    progress.update(resumed + pipe.paths_completed() / paths_per_sample);
   }
   pipe.drain();
+  if (s.checkpoint) save();
   dev.end(film);
   if (s.film != FilmMode::Host) {
     film.add_paths(Estimator::Camera, pipe.paths_submitted(Estimator::Camera));
     film.add_paths(Estimator::Light, pipe.paths_submitted(Estimator::Light));
   }
-  progress.update(pipe.paths_completed() / paths_per_sample);
+  progress.update(resumed + pipe.paths_completed() / paths_per_sample);
   progress.finish();
   st.pipeline = pipe.stats();
   st.pipeline.wait_seconds += flag_wait;
   st.device = dev.stats();
   if (s.film == FilmMode::Device) st.pipeline.film.rejected_coords = st.device.device_film_rejected;
   st.samples = done;
+  st.resumed = resumed;
   st.host_film_bytes = film.memory_bytes();
   st.seconds = seconds_since(t_loop);
   st.setup_seconds = seconds_since(t0) - st.seconds;

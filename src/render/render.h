@@ -11,6 +11,33 @@
 
 namespace rf {
 
+// What the Markov chains did (the summary's lines for pssmlt and mmlt).
+struct ChainStats {
+  uint32_t chains = 0;
+  uint64_t steps = 0;  // per chain
+  uint32_t steps_per_pass = 0;
+  uint64_t mutations = 0;     // chains x steps
+  uint64_t bootstrap = 0;     // bootstrap samples (MMLT: each at every path length)
+  bool every_length = false;  // MMLT: the bootstrap evaluated each sample at every path length
+  double b = 0;               // the normalization: bootstrap mean of the contribution I
+  double b_stderr = 0;        // its standard error over the bootstrap samples
+  double bootstrap_seconds = 0;
+  size_t state_bytes = 0;  // device memory of the chains' state
+  ChainCounters counters;
+};
+
+// Where a render stopped, to continue from (render/checkpoint.h keeps it on disk).
+struct ResumeState {
+  uint64_t done = 0;   // samples done past first_index (Markov chains: mutations, steps x chains)
+  uint32_t batch = 0;  // the samples per batch it ran (the same on resume: the same additions)
+  // Markov chains: chains > 0
+  uint32_t chains = 0, steps_per_pass = 0;
+  uint64_t steps = 0;      // steps done by every chain
+  RfChainParams params{};  // the normalization and record weights the bootstrap gave
+  ChainStats stats;        // the bootstrap's b, its error, its samples and time
+  ChainSnapshot chain_state;
+};
+
 struct RenderSettings {
   std::string integrator = "pt";
   uint64_t samples = 0;      // camera samples (paths) over the whole image
@@ -35,27 +62,23 @@ struct RenderSettings {
   // batches started finish, and the film holds exactly the samples of the batches done
   // (RenderStats::samples, ::stopped). An interrupt or a time budget (app/main.cpp).
   std::function<bool()> stop;
-};
-
-// What the Markov chains did (the summary's lines for pssmlt and mmlt).
-struct ChainStats {
-  uint32_t chains = 0;
-  uint64_t steps = 0;  // per chain
-  uint32_t steps_per_pass = 0;
-  uint64_t mutations = 0;     // chains x steps
-  uint64_t bootstrap = 0;     // bootstrap samples (MMLT: each at every path length)
-  bool every_length = false;  // MMLT: the bootstrap evaluated each sample at every path length
-  double b = 0;               // the normalization: bootstrap mean of the contribution I
-  double b_stderr = 0;        // its standard error over the bootstrap samples
-  double bootstrap_seconds = 0;
-  size_t state_bytes = 0;  // device memory of the chains' state
-  ChainCounters counters;
+  // Checkpoints: asked at every batch (pass) boundary; when it says yes, the records in flight
+  // are added to the film and `checkpoint` is called with where the render stands (the film
+  // holds exactly those samples). Also called once at the end, stopped or complete.
+  std::function<bool()> checkpoint_due;
+  std::function<void(const ResumeState&)> checkpoint;
+  // Continue a render from here: the film already holds its sums and path counts; s.samples
+  // is the whole render's, s.batch (index integrators) or s.chains (Markov chains) its own.
+  const ResumeState* resume = nullptr;
 };
 
 struct RenderStats {
   double seconds = 0;        // the render loop, to the last record in the film
   double setup_seconds = 0;  // scene upload, kernels or ray-query structure, buffers
-  uint64_t samples = 0;      // the samples done (fewer than asked when stopped)
+  uint64_t samples = 0;      // the samples done (fewer than asked when stopped), resumed ones included
+  uint64_t resumed = 0;      // of those, the samples a checkpoint held
+  uint64_t checkpoints = 0;  // checkpoints written, and the time they took (the film waits)
+  double checkpoint_seconds = 0;
   uint32_t batch = 0;
   uint64_t batches = 0;
   uint64_t light_bounces = 0;  // light passes run (over all batches)

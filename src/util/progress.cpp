@@ -44,7 +44,7 @@ void Progress::finish() {
 void Progress::print(bool final_line) {
   double el = elapsed();
   double frac = m_total ? static_cast<double>(m_done) / static_cast<double>(m_total) : 1.0;
-  double rate = el > 0 ? static_cast<double>(m_done) / el : 0.0;
+  double rate = el > 0 ? static_cast<double>(m_done - std::min(m_first, m_done)) / el : 0.0;
   double eta = rate > 0 ? static_cast<double>(m_total - m_done) / rate : 0.0;
   if (m_tty) {
     const int width = 30;

@@ -12,13 +12,15 @@ class Progress {
  public:
   // `unit` names what is counted ("samples", "light paths"). quiet: print nothing.
   Progress(uint64_t total, std::string unit, bool quiet = false, FILE* out = stderr);
+  // The count a resumed task starts from (its rate counts what it does itself).
+  void start_from(uint64_t done) { m_done = m_first = done; }
   void update(uint64_t done);
   void finish();
   double elapsed() const;
 
  private:
   void print(bool final_line);
-  uint64_t m_total, m_done = 0;
+  uint64_t m_total, m_done = 0, m_first = 0;
   std::string m_unit;
   bool m_quiet, m_tty;
   FILE* m_out;

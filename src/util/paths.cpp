@@ -1,0 +1,42 @@
+#include "util/paths.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+namespace rf {
+
+std::string directory_of(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+}
+
+void check_destination(const std::string& path, const std::string& flag, const std::string& probe) {
+  const std::string dir = directory_of(path), at = flag + " " + path + ": ";
+  struct stat sb;
+  if (stat(dir.c_str(), &sb) != 0) throw std::invalid_argument(at + "directory '" + dir + "' does not exist");
+  if (!S_ISDIR(sb.st_mode)) throw std::invalid_argument(at + "'" + dir + "' is not a directory");
+  if (stat(path.c_str(), &sb) == 0 && S_ISDIR(sb.st_mode)) throw std::invalid_argument(at + "is a directory");
+  if (stat(path.c_str(), &sb) == 0 && !S_ISREG(sb.st_mode))
+    throw std::invalid_argument(at + "exists and is not a regular file");
+  const std::string base = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
+  const long name_max = pathconf(dir.c_str(), _PC_NAME_MAX);
+  if (name_max > 0 && base.size() > static_cast<size_t>(name_max))
+    throw std::invalid_argument(at + "the file name is longer than this file system allows (" +
+                                std::to_string(name_max) + " bytes)");
+  // The one test that tells: create the writer's temporary file, and remove it.
+  const int fd = open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    const int err = errno;
+    if (err == EEXIST) return;  // this process writes there already: it was writable
+    throw std::invalid_argument(at + "cannot create a file in '" + dir + "': " + std::strerror(err));
+  }
+  close(fd);
+  unlink(probe.c_str());
+}
+
+}  // namespace rf

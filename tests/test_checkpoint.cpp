@@ -1,0 +1,242 @@
+// The checkpoint file (render/checkpoint.h): what is written is read back exactly, into either
+// film store; a file cut anywhere or with any byte changed is refused, never half-used; the
+// scene hash tells scenes apart and does not depend on the device. The resume itself (a render
+// killed and resumed equals one uninterrupted) is tests/resume_test.sh's.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "film/disk_film.h"
+#include "render/checkpoint.h"
+#include "scene/builtin.h"
+#include "shared/rf_record.h"
+
+namespace rf {
+namespace {
+
+std::string temp_path(const std::string& name) {
+  return (::testing::TempDir().empty() ? std::string("/tmp/") : ::testing::TempDir()) + "rf_ck_" +
+         std::to_string(getpid()) + "_" + name;
+}
+
+std::vector<unsigned char> read_all(const std::string& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::vector<unsigned char>(std::istreambuf_iterator<char>(f), {});
+}
+void write_all(const std::string& p, const std::vector<unsigned char>& b, size_t n) {
+  std::ofstream f(p, std::ios::binary | std::ios::trunc);
+  f.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(n));
+}
+
+// A film of random sums (a quarter of the pixels left zero) and its path counts.
+void fill(Film& film, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 10.0f);
+  std::vector<float4> recs;
+  for (int y = 0; y < film.height(); ++y)
+    for (int x = 0; x < film.width(); ++x)
+      if (rng() % 4 != 0)
+        for (int k = 0; k < 3; ++k)  // several records a pixel: sums that are not one float's value
+          recs.push_back(
+              record_make(make_float3(u(rng), u(rng), u(rng)), static_cast<uint32_t>(x), static_cast<uint32_t>(y)));
+  film.contribute(recs.data(), recs.size());
+  film.add_paths(Estimator::Camera, 12345);
+  film.add_paths(Estimator::Light, 678);
+}
+
+std::vector<float4> rows(const Film& f) {
+  std::vector<float4> out(static_cast<size_t>(f.width()) * f.height());
+  f.read_rows(0, f.height(), out.data());
+  return out;
+}
+
+Checkpoint chain_checkpoint(int w, int h) {
+  Checkpoint ck;
+  ck.width = w;
+  ck.height = h;
+  ck.samples = 1000;
+  ck.identity = {{"scene", "0123456789abcdef"}, {"integrator", "mmlt"}, {"large_step", "0x1.3333333333333p-2"}};
+  ck.args = {"--scene", "cornell-box", "-D", "name=a value with spaces, 100% and\na newline", "--quiet"};
+  ResumeState& r = ck.state;
+  r.chains = 4;
+  r.steps = 250;
+  r.done = 1000;
+  r.steps_per_pass = 50;
+  r.stats.bootstrap = 512;
+  r.stats.b = 0.123456789012345;
+  r.stats.b_stderr = 0.001;
+  r.stats.bootstrap_seconds = 1.5;
+  r.params.b = 0.5f;
+  r.params.scale[3] = 2.25f;
+  r.params.large_density[3] = 0.75f;
+  const uint32_t dims = 7, recs = 2;
+  for (uint32_t i = 0; i < r.chains * dims; ++i) r.chain_state.samples.push_back(static_cast<float>(i) / 29.0f);
+  for (uint32_t i = 0; i < r.chains * recs; ++i)
+    r.chain_state.records.push_back(record_make(make_float3(0.1f * i, 0.2f, 0.3f), i, 1));
+  r.chain_state.values = {1.0f, 2.0f, 0.0f, 4.5f};
+  r.chain_state.depths = {1, 2, 3, 4};
+  for (uint32_t i = 0; i < 4 * r.chains; ++i) r.chain_state.counters.push_back(i * 7);
+  return ck;
+}
+
+TEST(Checkpoint, WhatIsWrittenIsReadBackExactly) {
+  const int w = 37, h = 23;
+  MemoryFilm film(w, h, false);
+  fill(film, 1);
+  Checkpoint ck = chain_checkpoint(w, h);
+  ck.paths[0] = film.paths(Estimator::Camera);
+  ck.paths[1] = film.paths(Estimator::Light);
+  const std::string p = temp_path("roundtrip");
+  write_checkpoint(p, ck, film);
+
+  MemoryFilm back(w, h, false);
+  const Checkpoint r = read_checkpoint(p, &back);
+  std::remove(p.c_str());
+  const std::vector<float4> a = rows(film), b = rows(back);
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(std::memcmp(&a[i], &b[i], 3 * sizeof(float)), 0) << "pixel " << i;
+  }
+  EXPECT_EQ(back.paths(Estimator::Camera), 12345u);
+  EXPECT_EQ(back.paths(Estimator::Light), 678u);
+  EXPECT_EQ(r.identity, ck.identity);
+  EXPECT_EQ(r.args, ck.args);
+  EXPECT_EQ(r.samples, ck.samples);
+  EXPECT_EQ(r.state.done, 1000u);
+  EXPECT_EQ(r.state.steps, 250u);
+  EXPECT_EQ(r.state.steps_per_pass, 50u);
+  EXPECT_EQ(r.state.stats.bootstrap, 512u);
+  EXPECT_EQ(r.state.stats.b, ck.state.stats.b);  // hex floats: exact
+  EXPECT_EQ(r.state.stats.bootstrap_seconds, 1.5);
+  EXPECT_EQ(std::memcmp(&r.state.params, &ck.state.params, sizeof(RfChainParams)), 0);
+  EXPECT_EQ(r.state.chain_state.samples, ck.state.chain_state.samples);
+  EXPECT_EQ(r.state.chain_state.values, ck.state.chain_state.values);
+  EXPECT_EQ(r.state.chain_state.depths, ck.state.chain_state.depths);
+  EXPECT_EQ(r.state.chain_state.counters, ck.state.chain_state.counters);
+  ASSERT_EQ(r.state.chain_state.records.size(), ck.state.chain_state.records.size());
+  EXPECT_EQ(std::memcmp(r.state.chain_state.records.data(), ck.state.chain_state.records.data(),
+                        ck.state.chain_state.records.size() * sizeof(float4)),
+            0);
+}
+
+// An out-of-core film restored from a checkpoint reads back the same sums, and records added
+// after it sum as they would have in the uninterrupted film.
+TEST(Checkpoint, RestoresIntoAnOutOfCoreFilm) {
+  const int w = 64, h = 48;
+  MemoryFilm film(w, h, false);
+  fill(film, 2);
+  Checkpoint ck;
+  ck.width = w;
+  ck.height = h;
+  ck.samples = 10;
+  const std::string p = temp_path("disk");
+  write_checkpoint(p, ck, film);
+  DiskFilm disk(w, h, "/tmp", 64 << 10, uint64_t{1} << 30);  // 64 KiB of memory: several bands
+  ASSERT_GT(disk.layout().bands, 2);
+  read_checkpoint(p, &disk);
+  std::remove(p.c_str());
+  MemoryFilm more(w, h, false);
+  fill(more, 3);
+  std::vector<float4> recs;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float4 s = more.sum(x, y);
+      recs.push_back(record_make(make_float3(s.x, s.y, s.z), x, y));
+    }
+  disk.contribute(recs.data(), recs.size());
+  film.contribute(recs.data(), recs.size());
+  const std::vector<float4> a = rows(film), b = rows(disk);
+  for (size_t i = 0; i < a.size(); ++i) ASSERT_EQ(std::memcmp(&a[i], &b[i], 3 * sizeof(float)), 0) << "pixel " << i;
+}
+
+// Every cut of the file and a changed byte anywhere (the header, the film, the chains, the
+// trailer) is refused with std::invalid_argument before anything is used.
+TEST(Checkpoint, TruncatedOrChangedFilesAreRefused) {
+  const int w = 9, h = 5;
+  MemoryFilm film(w, h, false);
+  fill(film, 4);
+  const std::string p = temp_path("damage"), q = temp_path("damaged");
+  write_checkpoint(p, chain_checkpoint(w, h), film);
+  const std::vector<unsigned char> good = read_all(p);
+  ASSERT_GT(good.size(), 600u);
+  {
+    MemoryFilm f(w, h, false);
+    EXPECT_NO_THROW(read_checkpoint(p, &f));
+  }
+  for (size_t n = 0; n < good.size(); n += (n < 64 ? 1 : 7)) {
+    write_all(q, good, n);
+    MemoryFilm f(w, h, false);
+    EXPECT_THROW(read_checkpoint(q, &f), std::invalid_argument) << "cut to " << n << " bytes";
+  }
+  for (size_t at = 0; at < good.size(); at += 3) {
+    std::vector<unsigned char> bad = good;
+    bad[at] ^= 0x10;
+    write_all(q, bad, bad.size());
+    MemoryFilm f(w, h, false);
+    try {
+      read_checkpoint(q, &f);
+      ADD_FAILURE() << "byte " << at << " changed: accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("checkpoint " + q + ": "), std::string::npos) << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "byte " << at << ": " << e.what();
+    }
+  }
+  std::vector<unsigned char> longer = good;
+  longer.push_back(0);
+  write_all(q, longer, longer.size());
+  MemoryFilm f(w, h, false);
+  EXPECT_THROW(read_checkpoint(q, &f), std::invalid_argument);
+  std::remove(p.c_str());
+  std::remove(q.c_str());
+}
+
+TEST(Checkpoint, AFailedWriteKeepsTheLastCheckpoint) {
+  const int w = 16, h = 16;
+  MemoryFilm film(w, h, false);
+  fill(film, 5);
+  Checkpoint ck;
+  ck.width = w;
+  ck.height = h;
+  ck.samples = 1;
+  const std::string p = temp_path("keep");
+  write_checkpoint(p, ck, film);
+  const std::vector<unsigned char> before = read_all(p);
+  MemoryFilm other(w + 1, h, false);
+  EXPECT_THROW(write_checkpoint(p, ck, other), std::logic_error);  // a film of another size
+  EXPECT_THROW(write_checkpoint("/proc/rayfilm-checkpoint", ck, film), std::runtime_error);
+  EXPECT_EQ(read_all(p), before);
+  std::remove(p.c_str());
+}
+
+TEST(Checkpoint, SceneHashTellsScenesApart) {
+  const Scene box = builtin_scene("cornell-box");
+  const RfCamera cam = make_camera(box.camera, 64, 64, box.filter);
+  const std::string h = scene_hash(compile_scene(box, false), cam);
+  EXPECT_EQ(h.size(), 16u);
+  EXPECT_EQ(scene_hash(compile_scene(builtin_scene("cornell-box"), false), cam), h);
+  Scene changed = builtin_scene("cornell-box");
+  ASSERT_FALSE(changed.materials.empty());
+  changed.materials[0].albedo.x *= 0.5f;
+  EXPECT_NE(scene_hash(compile_scene(changed, false), cam), h);
+  EXPECT_NE(scene_hash(compile_scene(box, false), make_camera(box.camera, 64, 65, box.filter)), h);
+  EXPECT_NE(scene_hash(compile_scene(builtin_scene("cornell-teapot"), false), cam), h);
+}
+
+TEST(Checkpoint, IdentitiesAreComparedByName) {
+  const std::vector<std::pair<std::string, std::string>> a = {{"scene", "x"}, {"max_depth", "6"}};
+  EXPECT_EQ(compare_identity(a, a), "");
+  EXPECT_EQ(compare_identity(a, {{"scene", "x"}, {"max_depth", "3"}}),
+            "max_depth: the checkpoint has 6, this render 3");
+  EXPECT_NE(compare_identity(a, {{"scene", "x"}}), "");
+  EXPECT_NE(compare_identity(a, {{"scene", "x"}, {"max_depth", "6"}, {"seed", "1"}}), "");
+}
+
+}  // namespace
+}  // namespace rf
