@@ -1,13 +1,15 @@
 #include "scene/image_io.h"
 
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
-#include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <memory>
+#include <cstdlib>
+#include <string>
+#include <vector>
 
+#include "scene/image_decoder.h"
 #include "scene/scene_error.h"
 
 namespace rf {
@@ -15,79 +17,71 @@ namespace {
 
 float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
 
-// The densest compression an image format can reach is deflate's, about 1032:1 (PNG, EXR's
-// zip): an image that claims more pixels than that is refused before anything is allocated.
-constexpr double kMaxCompression = 1100.0;
-constexpr size_t kSmallImageBytes = size_t{64} << 20;  // always allowed (formats of constant runs)
-constexpr int64_t kMaxTexels = int64_t{1} << 28;       // 16384 x 16384
+using DecodeFn = bool (*)(const std::string&, uint64_t, DecodedImage&, std::string&);
 
-std::string first_line(std::string s) {
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  size_t nl = s.find('\n');
-  return nl == std::string::npos ? s : s.substr(0, nl);
+// The decoding module (image_decoder.h), loaded once: $RAYFILM_IMAGE_MODULE, else beside the
+// program, else where the build put it.
+DecodeFn decoder(std::string& why) {
+  static std::string failure;
+  static const DecodeFn fn = []() -> DecodeFn {
+    std::vector<std::string> tries;
+    if (const char* env = std::getenv("RAYFILM_IMAGE_MODULE"); env && *env) tries.push_back(env);
+    char exe[4096];
+    const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n > 0) {
+      std::string dir(exe, static_cast<size_t>(n));
+      dir = dir.substr(0, dir.find_last_of('/'));
+      tries.push_back(dir + "/librayfilm_images.so");
+      tries.push_back(dir + "/../lib/rayfilm/librayfilm_images.so");
+    }
+#ifdef RF_IMAGE_MODULE_PATH
+    tries.push_back(RF_IMAGE_MODULE_PATH);
+#endif
+    for (const std::string& t : tries) {
+      void* h = dlopen(t.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (!h) {
+        if (failure.empty()) failure = dlerror();
+        continue;
+      }
+      if (auto f = reinterpret_cast<DecodeFn>(dlsym(h, "rf_decode_image_v1"))) return f;
+      failure = t + " has no rf_decode_image_v1";
+    }
+    if (failure.empty()) failure = "librayfilm_images.so not found";
+    return nullptr;
+  }();
+  why = failure;
+  return fn;
 }
 
 }  // namespace
 
 Image read_image(const std::string& path, const std::string& where, bool raw) {
-  auto bad = [&](const std::string& what) -> Image { throw SceneError(where + ": image " + path + ": " + what); };
+  const std::string at = where + ": image " + path;
   struct stat sb;
-  if (stat(path.c_str(), &sb) != 0) throw SceneError(where + ": image " + path + " does not exist");
-  if (!S_ISREG(sb.st_mode)) bad("not a regular file");
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) {
-    std::string err = first_line(OIIO::geterror());
-    std::string lower = err;
-    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (lower.find("could not find a format reader") != std::string::npos)
-      return bad("unsupported format (EXR, HDR, PFM, PNG, JPEG, TIFF, TGA, BMP, ...)");
-    return bad(err.empty() ? "cannot be read" : err);
-  }
-  const OIIO::ImageSpec spec = in->spec();
-  if (spec.deep) return bad("deep images are not textures");
-  if (spec.width < 1 || spec.height < 1 || spec.depth != 1) return bad("has no 2D pixels");
-  if (spec.nchannels < 1) return bad("has no channels");
-  const int64_t texels = static_cast<int64_t>(spec.width) * spec.height;
-  if (texels > kMaxTexels) return bad(std::to_string(spec.width) + "x" + std::to_string(spec.height) + " is too large");
-  const double declared = static_cast<double>(texels) * spec.nchannels * spec.format.size();
-  if (declared > kSmallImageBytes && declared > kMaxCompression * static_cast<double>(sb.st_size))
-    return bad("declares " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-               " pixels, more than its " + std::to_string(sb.st_size) + " bytes can hold (a corrupt or hostile file)");
-  // R, G, B by name where the file names them (EXR), else the first channels; a grey image
-  // (Y, or one channel with alpha) is spread to RGB. Alpha is dropped, as Mitsuba's bitmap does.
-  int ch[3] = {0, 0, 0};
-  int r = spec.channelindex("R"), g = spec.channelindex("G"), b = spec.channelindex("B");
-  if (r >= 0 && g >= 0 && b >= 0) {
-    ch[0] = r, ch[1] = g, ch[2] = b;
-  } else if (spec.channelindex("Y") >= 0) {
-    ch[0] = ch[1] = ch[2] = spec.channelindex("Y");
-  } else if (spec.nchannels >= 3) {
-    ch[0] = 0, ch[1] = 1, ch[2] = 2;
-  }
-  int lo = std::min(ch[0], std::min(ch[1], ch[2])), hi = std::max(ch[0], std::max(ch[1], ch[2])) + 1;
-  const int n = hi - lo;
-  std::vector<float> px(static_cast<size_t>(texels) * n);
-  if (!in->read_image(0, 0, lo, hi, OIIO::TypeDesc::FLOAT, px.data()) || in->has_error()) {
-    std::string err = first_line(in->geterror());
-    return bad(err.empty() ? "cannot be read (truncated or corrupt)" : err);
-  }
-  const bool encoded = !spec.format.is_floating_point() && !raw;  // 8- and 16-bit: sRGB unless raw
+  if (stat(path.c_str(), &sb) != 0) throw SceneError(at + " does not exist");
+  if (!S_ISREG(sb.st_mode)) throw SceneError(at + ": not a regular file");
+  std::string why;
+  const DecodeFn decode = decoder(why);
+  if (!decode) throw SceneError(at + ": rayfilm's image module could not be loaded (" + why + ")");
+  DecodedImage d;
+  std::string error;
+  if (!decode(path, static_cast<uint64_t>(sb.st_size), d, error)) throw SceneError(at + ": " + error);
+  const bool encoded = !d.floating && !raw;  // 8- and 16-bit: sRGB unless raw
   Image img;
-  img.width = spec.width;
-  img.height = spec.height;
-  img.rgb.resize(static_cast<size_t>(texels) * 3);
-  for (int64_t i = 0; i < texels; ++i)
-    for (int c = 0; c < 3; ++c) {
-      float v = px[static_cast<size_t>(i) * n + (ch[c] - lo)];
-      if (!std::isfinite(v))
-        return bad("texel (" + std::to_string(i % spec.width) + ", " + std::to_string(i / spec.width) +
-                   ") is not finite");
-      if (v < 0.0f) {
-        ++img.clamped_texels;
-        v = 0.0f;
-      }
-      img.rgb[static_cast<size_t>(i) * 3 + c] = encoded ? srgb_to_linear(v) : v;
+  img.width = d.width;
+  img.height = d.height;
+  img.rgb = std::move(d.rgb);
+  for (size_t i = 0; i < img.rgb.size(); ++i) {
+    float v = img.rgb[i];
+    if (!std::isfinite(v))
+      throw SceneError(at + ": texel (" + std::to_string(i / 3 % d.width) + ", " + std::to_string(i / 3 / d.width) +
+                       ") is not finite");
+    if (v < 0.0f) {
+      ++img.clamped_texels;
+      v = 0.0f;
     }
+    img.rgb[i] = encoded ? srgb_to_linear(v) : v;
+  }
   return img;
 }
 

@@ -1,5 +1,6 @@
-// image_io.h: texture and environment images (through OpenImageIO: EXR, HDR, PFM, PNG, JPEG,
-// TIFF, TGA, BMP and more) as linear RGB float texels. docs/assets.md says why this reader.
+// image_io.h: texture and environment images as linear RGB float texels, decoded by OpenImageIO
+// in a module loaded on first use (image_decoder.h: EXR, HDR, PFM, PNG, JPEG, TIFF, TGA, BMP and
+// more). docs/assets.md says why this reader.
 #pragma once
 #include <cstdint>
 #include <string>

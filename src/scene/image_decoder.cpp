@@ -1,0 +1,92 @@
+// The image-decoding module (image_decoder.h): OpenImageIO reads EXR, HDR, PFM, PNG, JPEG,
+// TIFF, TGA, BMP and more; docs/assets.md says why this reader.
+#include "scene/image_decoder.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cctype>
+#include <exception>
+#include <memory>
+#include <new>
+
+namespace {
+
+// The densest compression an image format can reach is deflate's, about 1032:1 (PNG, EXR's
+// zip): an image that claims more pixels than that is refused before anything is allocated.
+constexpr double kMaxCompression = 1100.0;
+constexpr size_t kSmallImageBytes = size_t{64} << 20;  // always allowed (formats of constant runs)
+constexpr int64_t kMaxTexels = int64_t{1} << 28;       // 16384 x 16384
+
+std::string first_line(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  size_t nl = s.find('\n');
+  return nl == std::string::npos ? s : s.substr(0, nl);
+}
+
+bool decode(const std::string& path, uint64_t file_bytes, rf::DecodedImage& out, std::string& error) {
+  auto bad = [&](const std::string& what) {
+    error = what;
+    return false;
+  };
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) {
+    std::string err = first_line(OIIO::geterror());
+    std::string lower = err;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (lower.find("could not find a format reader") != std::string::npos)
+      return bad("unsupported format (EXR, HDR, PFM, PNG, JPEG, TIFF, TGA, BMP, ...)");
+    return bad(err.empty() ? "cannot be read" : err);
+  }
+  const OIIO::ImageSpec spec = in->spec();
+  if (spec.deep) return bad("deep images are not textures");
+  if (spec.width < 1 || spec.height < 1 || spec.depth != 1) return bad("has no 2D pixels");
+  if (spec.nchannels < 1) return bad("has no channels");
+  const int64_t texels = static_cast<int64_t>(spec.width) * spec.height;
+  if (texels > kMaxTexels) return bad(std::to_string(spec.width) + "x" + std::to_string(spec.height) + " is too large");
+  const double declared = static_cast<double>(texels) * spec.nchannels * spec.format.size();
+  if (declared > kSmallImageBytes && declared > kMaxCompression * static_cast<double>(file_bytes))
+    return bad("declares " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+               " pixels, more than its " + std::to_string(file_bytes) + " bytes can hold (a corrupt or hostile file)");
+  // R, G, B by name where the file names them (EXR), else the first channels; a grey image
+  // (Y, or one channel with alpha) is spread to RGB. Alpha is dropped, as Mitsuba's bitmap does.
+  int ch[3] = {0, 0, 0};
+  int r = spec.channelindex("R"), g = spec.channelindex("G"), b = spec.channelindex("B");
+  if (r >= 0 && g >= 0 && b >= 0) {
+    ch[0] = r, ch[1] = g, ch[2] = b;
+  } else if (spec.channelindex("Y") >= 0) {
+    ch[0] = ch[1] = ch[2] = spec.channelindex("Y");
+  } else if (spec.nchannels >= 3) {
+    ch[0] = 0, ch[1] = 1, ch[2] = 2;
+  }
+  int lo = std::min(ch[0], std::min(ch[1], ch[2])), hi = std::max(ch[0], std::max(ch[1], ch[2])) + 1;
+  const int n = hi - lo;
+  std::vector<float> px(static_cast<size_t>(texels) * n);
+  if (!in->read_image(0, 0, lo, hi, OIIO::TypeDesc::FLOAT, px.data()) || in->has_error()) {
+    std::string err = first_line(in->geterror());
+    return bad(err.empty() ? "cannot be read (truncated or corrupt)" : err);
+  }
+  out.width = spec.width;
+  out.height = spec.height;
+  out.floating = spec.format.is_floating_point();
+  out.rgb.resize(static_cast<size_t>(texels) * 3);
+  for (int64_t i = 0; i < texels; ++i)
+    for (int c = 0; c < 3; ++c) out.rgb[static_cast<size_t>(i) * 3 + c] = px[static_cast<size_t>(i) * n + (ch[c] - lo)];
+  return true;
+}
+
+}  // namespace
+
+extern "C" bool rf_decode_image_v1(const std::string& path, uint64_t file_bytes, rf::DecodedImage& out,
+                                   std::string& error) {
+  try {
+    return decode(path, file_bytes, out, error);
+  } catch (const std::bad_alloc&) {
+    error = "out of memory while decoding it";
+  } catch (const std::exception& e) {
+    error = first_line(e.what());
+  } catch (...) {
+    error = "cannot be read";
+  }
+  return false;
+}
