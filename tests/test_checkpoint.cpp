@@ -13,8 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "device/native_backend.h"
 #include "film/disk_film.h"
 #include "render/checkpoint.h"
+#include "render/markov.h"
+#include "render/render.h"
 #include "scene/builtin.h"
 #include "shared/rf_record.h"
 
@@ -236,6 +239,117 @@ TEST(Checkpoint, IdentitiesAreComparedByName) {
             "max_depth: the checkpoint has 6, this render 3");
   EXPECT_NE(compare_identity(a, {{"scene", "x"}}), "");
   EXPECT_NE(compare_identity(a, {{"scene", "x"}, {"max_depth", "6"}, {"seed", "1"}}), "");
+}
+
+// A device that fails at its `fail_at`-th pass (camera or chain step) with a DeviceError, as a
+// lost GPU or CL_OUT_OF_RESOURCES would; otherwise the native device.
+class FailingBackend final : public Backend {
+ public:
+  explicit FailingBackend(int fail_at) : m_dev(open_backend(describe_native_device())), m_fail_at(fail_at) {}
+  const DeviceDesc& desc() const override { return m_dev->desc(); }
+  uint32_t default_batch(int slots) const override { return m_dev->default_batch(slots); }
+  void begin(const CompiledScene& scene, const RfCamera& camera, const PassSetup& setup) override {
+    m_dev->begin(scene, camera, setup);
+  }
+  void camera_pass(int slot, const RfBatchParams& bp) override {
+    pass();
+    m_dev->camera_pass(slot, bp);
+  }
+  void light_pass(int slot, const RfBatchParams& bp) override { m_dev->light_pass(slot, bp); }
+  bool light_paths_alive(int bounce) override { return m_dev->light_paths_alive(bounce); }
+  void chain_bootstrap(const RfBatchParams& bp, const RfChainParams& cp, float* values) override {
+    m_dev->chain_bootstrap(bp, cp, values);
+  }
+  void chain_start(const RfBatchParams& bp, const RfChainParams& cp, const uint64_t* start,
+                   const int32_t* depth) override {
+    m_dev->chain_start(bp, cp, start, depth);
+  }
+  void chain_step(int slot, const RfBatchParams& bp, const RfChainParams& cp) override {
+    pass();
+    m_dev->chain_step(slot, bp, cp);
+  }
+  ChainCounters chain_counters() override { return m_dev->chain_counters(); }
+  ChainSnapshot chain_snapshot() override { return m_dev->chain_snapshot(); }
+  void chain_restore(const ChainSnapshot& state) override { m_dev->chain_restore(state); }
+  const float4* wait_records(int slot, uint32_t count) override { return m_dev->wait_records(slot, count); }
+  void release(int slot) override { m_dev->release(slot); }
+  void end(Film& film) override { m_dev->end(film); }
+  DeviceStats stats() const override { return m_dev->stats(); }
+
+ private:
+  void pass() {
+    if (++m_passes == m_fail_at) throw DeviceError("clEnqueueNDRangeKernel returned CL_OUT_OF_RESOURCES (-5)");
+  }
+  std::unique_ptr<Backend> m_dev;
+  int m_fail_at, m_passes = 0;
+};
+
+// A device that fails mid-render: the error names the device and the step, the checkpoint
+// written before it is the last complete one, and a render resumed from it on a working device
+// equals the uninterrupted render.
+TEST(Checkpoint, ADeviceFaultNamesTheStepAndLeavesTheLastCheckpoint) {
+  const Scene scene = builtin_scene("cornell-box");
+  const CompiledScene cs = compile_scene(scene, false);
+  const int w = 32, h = 32;
+  const RfCamera cam = make_camera(scene.camera, w, h, scene.filter);
+  for (const char* in : {"ibpt", "pssmlt"}) {
+    SCOPED_TRACE(in);
+    const bool chains = std::string(in) == "pssmlt";
+    RenderSettings s;
+    s.integrator = in;
+    s.samples = chains ? 10 * kPassMutations : 20 * 1024;  // 10 passes or 20 batches
+    s.batch = chains ? 0 : 1024;
+    s.chains = chains ? 64 : 0;
+    s.max_depth = 4;
+    s.quiet = true;
+    MemoryFilm whole(w, h, false);
+    {
+      FailingBackend ok(-1);
+      render(ok, cs, cam, s, whole);
+    }
+    const std::string p = temp_path(std::string("fault_") + in);
+    MemoryFilm film(w, h, false);
+    uint64_t saved = 0;
+    s.checkpoint_due = [] { return true; };  // one before every batch but the first
+    s.checkpoint = [&](const ResumeState& r) {
+      Checkpoint ck;
+      ck.width = w;
+      ck.height = h;
+      ck.samples = s.samples;
+      ck.paths[0] = film.paths(Estimator::Camera);
+      ck.paths[1] = film.paths(Estimator::Light);
+      ck.state = r;
+      write_checkpoint(p, ck, film);
+      saved = r.done;
+    };
+    FailingBackend failing(6);
+    try {
+      render(failing, cs, cam, s, film);
+      ADD_FAILURE() << "the failing device did not fail";
+    } catch (const DeviceError& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(m.find(failing.desc().name + " failed in "), 0u) << m;
+      EXPECT_NE(m.find(chains ? "pass 6 (steps " : "batch 6 (samples 5120 to 6143)"), std::string::npos) << m;
+      EXPECT_NE(m.find("CL_OUT_OF_RESOURCES"), std::string::npos) << m;
+    }
+    EXPECT_GT(saved, 0u);
+    MemoryFilm resumed(w, h, false);
+    Checkpoint ck = read_checkpoint(p, &resumed);
+    std::remove(p.c_str());
+    EXPECT_EQ(ck.state.done, saved);
+    RenderSettings r = s;
+    r.checkpoint = nullptr;
+    r.checkpoint_due = nullptr;
+    r.resume = &ck.state;
+    FailingBackend ok(-1);
+    render(ok, cs, cam, r, resumed);
+    int differ = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) differ += std::memcmp(&whole.sum(x, y), &resumed.sum(x, y), 3 * sizeof(float)) != 0;
+    EXPECT_EQ(differ, 0);
+    EXPECT_EQ(resumed.paths(Estimator::Camera), whole.paths(Estimator::Camera));
+    EXPECT_EQ(resumed.paths(Estimator::Light), whole.paths(Estimator::Light));
+  }
 }
 
 }  // namespace

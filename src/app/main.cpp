@@ -473,6 +473,11 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   // last checkpoint stays, and the exit status says so at the end.
   std::string checkpoint_error;
   auto last_checkpoint = std::chrono::steady_clock::now();
+  // The samples the checkpoint file holds now (-1: none written), for a device that fails.
+  int64_t checkpointed =
+      resuming && checkpoints && std::filesystem::absolute(a.resume) == std::filesystem::absolute(a.checkpoint)
+          ? static_cast<int64_t>(saved.state.done)
+          : -1;
   const std::vector<std::string> args =
       checkpoints ? resume_args(sub, write ? output : "") : std::vector<std::string>{};
   if (checkpoints) {
@@ -492,6 +497,7 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
       try {
         rf::write_checkpoint(a.checkpoint, ck, film);
         checkpoint_error.clear();
+        checkpointed = static_cast<int64_t>(state.done);
       } catch (const std::runtime_error& e) {
         checkpoint_error = e.what();
         std::fprintf(stderr, "\nrayfilm: warning: %s; the render goes on, the last checkpoint stays\n", e.what());
@@ -512,7 +518,18 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
            (budget > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t_render).count() >= budget);
   };
   catch_interrupts();
-  rf::RenderStats st = rf::render(*dev, cs, cam, s, film);
+  rf::RenderStats st;
+  try {
+    st = rf::render(*dev, cs, cam, s, film);
+  } catch (const rf::DeviceError& e) {
+    // The film holds part of a batch: no image, no checkpoint from it; the last one stays.
+    if (!checkpoints) throw;
+    throw rf::DeviceError(std::string(e.what()) +
+                          (checkpointed < 0
+                               ? "; no checkpoint was written before"
+                               : "; the last checkpoint, " + a.checkpoint + ", holds " + std::to_string(checkpointed) +
+                                     " samples (rayfilm render --resume " + a.checkpoint + " continues from it)"));
+  }
   const int sig = g_signal.load();
   const char* why = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "the time budget";
   if (st.stopped && st.samples == 0) {

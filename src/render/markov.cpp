@@ -101,7 +101,9 @@ ChainPlan plan_chains(const RenderSettings& s, const Integrator& integ, const De
 }
 
 RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
-                          Film& film, const Integrator& integ) {
+                          Film& film, const Integrator& integ, std::string* step) {
+  std::string unused;
+  std::string& at = step ? *step : unused;
   const bool mmlt = integ.chains() == ChainKind::Mmlt;
   const ChainPlan plan = plan_chains(s, integ, &dev.desc());
   RenderStats st;
@@ -152,6 +154,7 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
     std::copy(std::begin(rs->params.scale), std::end(rs->params.scale), std::begin(cp.scale));
     std::copy(std::begin(rs->params.large_density), std::end(rs->params.large_density), std::begin(cp.large_density));
     steps_done = rs->steps;
+    at = "restoring the chains' state";
     dev.chain_restore(rs->chain_state);
   } else {
     // The bootstrap (equation MLT.4): I of independent IBPT samples (MMLT: of each sample at
@@ -166,6 +169,7 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
       }
       bp.index_base = first;
       cp.count = static_cast<uint32_t>(std::min<uint64_t>(setup.bootstrap_batch, items - first));
+      at = "the bootstrap (items " + std::to_string(first) + " to " + std::to_string(first + cp.count - 1) + ")";
       dev.chain_bootstrap(bp, cp, values.data() + first);
     }
     double sum = 0, sum2 = 0;
@@ -210,6 +214,7 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
         cp.large_density[at] = static_cast<float>(s.large_step * bk[k]);
       }
       cp.count = plan.chains;
+      at = "starting the chains";
       dev.chain_start(bp, cp, start.data(), depth.data());
     }
   }
@@ -221,6 +226,7 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
     // its image is black and complete).
     auto save = [&](uint64_t steps) {
       auto tc = std::chrono::steady_clock::now();
+      at = "a checkpoint after " + std::to_string(steps) + " steps of every chain";
       pipe.drain();
       ResumeState r;
       r.done = steps * plan.chains;
@@ -246,6 +252,8 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
       if (s.checkpoint && s.checkpoint_due && t > first_step && s.checkpoint_due()) save(t);
       cp.step = t;
       cp.steps = static_cast<uint32_t>(std::min<uint64_t>(plan.steps_per_pass, plan.steps - t));
+      at = "pass " + std::to_string(st.batches + 1) + " (steps " + std::to_string(t) + " to " +
+           std::to_string(t + cp.steps - 1) + " of every chain)";
       const int slot = pipe.acquire();
       dev.chain_step(slot, bp, cp);
       pipe.submit(slot, plan.chains * cp.steps * 2 * plan.records, Estimator::Camera,
@@ -254,6 +262,7 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
       steps_done += cp.steps;
       progress.update(first_step * plan.chains + pipe.paths_completed());
     }
+    at = "the last passes' records";
     pipe.drain();
     if (s.checkpoint) save(steps_done);
     progress.update(first_step * plan.chains + pipe.paths_completed());
@@ -265,6 +274,7 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
   cs.steps = b > 0 || st.stopped ? steps_done : plan.steps;
   cs.steps_per_pass = plan.steps_per_pass;
   cs.mutations = cs.steps * plan.chains;
+  at = "finishing the render";
   dev.end(film);
   // The film's count is the mutations, steps that ran or not: with b = 0 the image is black.
   const uint64_t counted = s.film == FilmMode::Host && b > 0 ? 0 : cs.mutations;

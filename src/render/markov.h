@@ -1,6 +1,7 @@
 // markov.h: rendering with Markov chains (PSSMLT, MMLT) through the record stream and film that
 // the other integrators use (docs/estimators.md, section "MLT"; the chains' code: rf_mlt.h).
 #pragma once
+#include <string>
 #include <vector>
 
 #include "render/integrator.h"
@@ -44,7 +45,8 @@ std::vector<uint32_t> share_chains(const std::vector<double>& bk, uint32_t chain
 // normalization b and starts the chains by resampling it, then every pass is steps_per_pass
 // steps of every chain, its records into the film. s.samples counts mutations (rounded up to whole
 // steps of every chain).
+// `step`, where given, says what the render is doing (render() names it when the device fails).
 RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
-                          Film& film, const Integrator& integ);
+                          Film& film, const Integrator& integ, std::string* step = nullptr);
 
 }  // namespace rf

@@ -83,6 +83,11 @@ PassSetup pass_setup(const RenderSettings& s, uint32_t batch) {
   return setup;
 }
 
+namespace {
+RenderStats render_batches(Backend& dev, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
+                           Film& film, const Integrator& integ, std::string& step);
+}  // namespace
+
 RenderStats render(Backend& dev, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
                    Film& film) {
   const Integrator* integ = find_integrator(s.integrator);
@@ -98,10 +103,24 @@ RenderStats render(Backend& dev, const CompiledScene& scene, const RfCamera& cam
     throw std::invalid_argument("checkpoints keep the host film: --film host");
   if (s.resume && (s.resume->chains > 0) != (integ->chains() != ChainKind::None))
     throw std::invalid_argument("the render to resume is not one of " + s.integrator);
-  if (integ->chains() != ChainKind::None) return render_chains(dev, scene, camera, s, film, *integ);
-  if (s.resume && s.resume->done > s.samples)
+  if (integ->chains() == ChainKind::None && s.resume && s.resume->done > s.samples)
     throw std::invalid_argument("the render to resume has done " + std::to_string(s.resume->done) +
                                 " samples, more than the " + std::to_string(s.samples) + " asked for");
+  // A device that fails says which device and what the render was doing.
+  std::string step = "setup (the scene's upload, kernels, buffers)";
+  try {
+    if (integ->chains() != ChainKind::None) return render_chains(dev, scene, camera, s, film, *integ, &step);
+    return render_batches(dev, scene, camera, s, film, *integ, step);
+  } catch (const DeviceError& e) {
+    throw DeviceError(dev.desc().name + " failed in " + step + ": " + e.what());
+  }
+}
+
+namespace {
+
+RenderStats render_batches(Backend& dev, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
+                           Film& film, const Integrator& integ_ref, std::string& step) {
+  const Integrator* integ = &integ_ref;
   RenderStats st;
   auto t0 = std::chrono::steady_clock::now();
   uint32_t batch = s.batch ? s.batch : dev.default_batch(s.staging_buffers);
@@ -133,6 +152,7 @@ RenderStats render(Backend& dev, const CompiledScene& scene, const RfCamera& cam
   // A checkpoint: every record of the batches done in the film, then the film and the index.
   auto save = [&] {
     auto tc = std::chrono::steady_clock::now();
+    step = "a checkpoint after " + std::to_string(done) + " samples";
     pipe.drain();
     ResumeState r;
     r.done = done;
@@ -148,6 +168,8 @@ RenderStats render(Backend& dev, const CompiledScene& scene, const RfCamera& cam
     }
     if (s.checkpoint && s.checkpoint_due && done > resumed && s.checkpoint_due()) save();
     const uint32_t n = static_cast<uint32_t>(std::min<uint64_t>(batch, s.samples - done));
+    step = "batch " + std::to_string(st.batches + 1) + " (samples " + std::to_string(s.first_index + done) + " to " +
+           std::to_string(s.first_index + done + n - 1) + ")";
     bp.index_base = s.first_index + done;
     bp.count = n;
     integ->run_batch(passes);
@@ -155,8 +177,10 @@ RenderStats render(Backend& dev, const CompiledScene& scene, const RfCamera& cam
     st.batches += 1;
     progress.update(resumed + pipe.paths_completed() / paths_per_sample);
   }
+  step = "the last batches' records (samples up to " + std::to_string(s.first_index + done) + ")";
   pipe.drain();
   if (s.checkpoint) save();
+  step = "finishing the render";
   dev.end(film);
   if (s.film != FilmMode::Host) {
     film.add_paths(Estimator::Camera, pipe.paths_submitted(Estimator::Camera));
@@ -175,5 +199,7 @@ RenderStats render(Backend& dev, const CompiledScene& scene, const RfCamera& cam
   st.setup_seconds = seconds_since(t0) - st.seconds;
   return st;
 }
+
+}  // namespace
 
 }  // namespace rf
