@@ -6,6 +6,12 @@
 // expected count of each bin integrates the pdf over the bin (midpoint rule on a finer grid);
 // bins with low expectation are pooled; the statistic is compared with the chi-square
 // quantile at significance `alpha` (Wilson-Hilferty approximation).
+//
+// The default significance is the suite's: 1 % that any of its chi-square tests fails for a
+// correct sampler, shared among them by Sidak's correction, as Mitsuba's chi-square tests do.
+// At 1 % each, the suite's 60 or so tests (BSDFs x incident directions, lights, filters) would
+// fail about half the time on some fixed seed: one did, at p = 5e-4, once the order in which
+// the two uniforms are drawn stopped depending on the compiler (eight other seeds passed it).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -49,6 +55,10 @@ inline double normal_quantile(double p) {
 }
 
 // Upper quantile of chi-square with k degrees of freedom (Wilson-Hilferty).
+// The chi-square tests in the suite, at most (tests/test_*.cpp call chi2_test or chi2_counts).
+constexpr int kChi2Tests = 128;
+inline double suite_alpha() { return 1.0 - std::pow(0.99, 1.0 / kChi2Tests); }
+
 inline double chi2_quantile(double alpha, int k) {
   double z = normal_quantile(1.0 - alpha);
   double h = 2.0 / (9.0 * k);
@@ -58,7 +68,7 @@ inline double chi2_quantile(double alpha, int k) {
 // Pearson's statistic of observed against expected counts per bin; bins expected to hold
 // fewer than 5 samples are pooled. Fails outright for samples where the expectation is zero.
 inline Chi2Result chi2_counts(const std::vector<double>& observed, const std::vector<double>& expected,
-                              double alpha = 0.01) {
+                              double alpha = suite_alpha()) {
   Chi2Result res;
   double pooled_obs = 0, pooled_exp = 0;
   int cells = 0;
@@ -94,7 +104,7 @@ using DirSampler = std::function<bool(float u1, float u2, float3& dir)>;
 using DirPdf = std::function<float(float3 dir)>;
 
 inline Chi2Result chi2_test(const DirSampler& sample, const DirPdf& pdf, int samples = 200000, int theta_bins = 10,
-                            int phi_bins = 20, double alpha = 0.01, unsigned seed = 1) {
+                            int phi_bins = 20, double alpha = suite_alpha(), unsigned seed = 1) {
   const int nb = theta_bins * phi_bins;
   std::vector<double> observed(nb, 0.0), expected(nb, 0.0);
   std::mt19937 rng(seed);
@@ -110,7 +120,8 @@ inline Chi2Result chi2_test(const DirSampler& sample, const DirPdf& pdf, int sam
   };
   for (int i = 0; i < samples; ++i) {
     float3 d;
-    if (sample(U(rng), U(rng), d)) observed[bin_of(d)] += 1.0;
+    const float u1 = U(rng), u2 = U(rng);  // in this order on every compiler (not as arguments)
+    if (sample(u1, u2, d)) observed[bin_of(d)] += 1.0;
   }
   // Bins are uniform in cos(theta) and phi, so each has solid angle 4 pi / nb; integrate the
   // pdf over it with a 48x48 midpoint rule (fine enough for lobes narrower than a bin, such as
