@@ -185,6 +185,13 @@ TEST(Assets, BrokenMeshesGiveLocatedErrors) {
     expect_error(
         c.name, [&] { load_mesh_file(path, "scene.xml:12", {}); }, "scene.xml:12: mesh " + path, c.message);
   }
+  // Empty files of each format (fuzz_mesh's first finding: the PLY reader searched an empty
+  // buffer through a null pointer).
+  for (const char* name : {"empty.ply", "empty.obj", "empty.serialized"}) {
+    std::string path = write_file(name, "");
+    expect_error(
+        name, [&] { load_mesh_file(path, "scene.xml:2", {}); }, "scene.xml:2: mesh " + path, "the file is empty");
+  }
   // OBJ: an index past the vertices, relative indices reaching before the first vertex.
   std::string obj_bad = write_file("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
   expect_error(

@@ -19,11 +19,12 @@ float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c 
 
 using DecodeFn = bool (*)(const std::string&, uint64_t, DecodedImage&, std::string&);
 
-// The decoding module (image_decoder.h), loaded once: $RAYFILM_IMAGE_MODULE, else beside the
-// program, else where the build put it.
+// The decoder (image_decoder.h): one linked into the program (the fuzz target's), else the
+// module, loaded once: $RAYFILM_IMAGE_MODULE, else beside the program, else where the build put it.
 DecodeFn decoder(std::string& why) {
   static std::string failure;
   static const DecodeFn fn = []() -> DecodeFn {
+    if (auto linked = reinterpret_cast<DecodeFn>(dlsym(RTLD_DEFAULT, "rf_decode_image_v1"))) return linked;
     std::vector<std::string> tries;
     if (const char* env = std::getenv("RAYFILM_IMAGE_MODULE"); env && *env) tries.push_back(env);
     char exe[4096];

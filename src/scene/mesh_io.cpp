@@ -40,6 +40,7 @@ std::vector<char> read_file(const std::string& path, const std::string& where) {
   if (!S_ISREG(sb.st_mode)) throw SceneError(where + ": mesh file " + path + " is not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(where + ": mesh file " + path + " cannot be read");
+  if (sb.st_size == 0) throw SceneError(where + ": mesh " + path + ": the file is empty");
   std::vector<char> data(static_cast<size_t>(sb.st_size));
   if (!data.empty() && !in.read(data.data(), static_cast<std::streamsize>(data.size())))
     throw SceneError(where + ": mesh file " + path + " cannot be read");
