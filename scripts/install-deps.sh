@@ -11,7 +11,10 @@ DEBIAN_PACKAGES=(
   libtinyxml2-dev libtinyobjloader-dev
   libembree-dev
   python3 python3-pip
+  clang libclang-rt-14-dev llvm-14
 )
+# clang, its sanitizer and libFuzzer runtimes and llvm-symbolizer: the sanitizer build and the
+# fuzz targets that `make test` runs (build-san/, tests/fuzz/).
 # Python packages used only by tests and table generation (SciPy's Sobol is the oracle).
 PYTHON_PACKAGES=(numpy scipy)
 

@@ -25,8 +25,17 @@ target_compile_definitions(rayfilm_tests PRIVATE RF_SOURCE_DIR="${CMAKE_SOURCE_D
 # runs both.
 set(RF_SLOW_TESTS
     "SceneFiles/Parity.*:SceneFiles/ParityMlt.*:Devices/NativeAgreement.*:Integrators.*:Filters.SharpEdgeProfileIsTheKernelsMass:Pipeline.EverySampleIsCountedOnce:Pipeline.CopyAndMapTransfersGiveTheSameImage:Sampling.SobolImagePositionsBeatRandomOnesAtEqualSamples:Mlt.BootstrapAndImageAreUnbiasedInTheFurnace:Mlt.SameSeedSameImage:Mlt.ChainMemoryDoesNotGrowWithResolution:Mlt.ImageDoesNotDependOnThePassSplit")
-gtest_discover_tests(rayfilm_tests TEST_FILTER "-${RF_SLOW_TESTS}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS quick)
-gtest_discover_tests(rayfilm_tests TEST_FILTER "${RF_SLOW_TESTS}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS slow)
+# The door test compares integrators at equal time, from their measured speeds: under the
+# sanitizers those are the instrumentation's, so the sanitizer build leaves it out (it is not
+# registered there, not skipped).
+set(RF_SLOW_FILTER "${RF_SLOW_TESTS}")
+if(RAYFILM_SANITIZE)
+  set(RF_SLOW_FILTER "${RF_SLOW_TESTS}-Integrators.DoorSceneAtEqualTime")
+endif()
+gtest_discover_tests(rayfilm_tests TEST_FILTER "-${RF_SLOW_TESTS}" DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 1200
+                     LABELS quick)
+gtest_discover_tests(rayfilm_tests TEST_FILTER "${RF_SLOW_FILTER}" DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 1200
+                     LABELS slow)
 
 add_executable(sobol_dump sobol_dump.cpp ${CMAKE_SOURCE_DIR}/src/shared/rf_sobol_host.cpp)
 target_include_directories(sobol_dump PRIVATE ${CMAKE_SOURCE_DIR}/src)
