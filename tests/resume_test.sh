@@ -16,9 +16,24 @@ ok() { pass=$((pass + 1)); }
 bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
 RANDOM=12  # fixed kill points
 
+# inode_of FILE: the checkpoint's inode (a new one at every checkpoint: each is renamed into place).
+inode_of() { stat -c %i "$1" 2>/dev/null || echo none; }
+
+# await_checkpoint PID OLD: waits until the checkpoint is another file than OLD (a new one was
+# written) or PID has ended; at most 30 s. Then a random 0-150 ms more, so that the kill falls
+# anywhere in the render's work.
+await_checkpoint() {
+  local pid=$1 old=$2 i=0
+  while [ "$(inode_of "$T/ck")" = "$old" ] && [ $i -lt 1500 ] && kill -0 "$pid" 2>/dev/null; do
+    sleep 0.02
+    i=$((i + 1))
+  done
+  sleep "$(printf '0.%03d' $((RANDOM % 150)))"
+}
+
 # kill_and_resume NAME KILLS ARGS...: the render of ARGS, killed (SIGKILL) up to KILLS times at
-# random points and resumed from its checkpoint each time, to its end, against the render of
-# ARGS without interruption.
+# random points after a checkpoint (at least once) and resumed from it each time, to its end,
+# against the render of ARGS without interruption.
 kill_and_resume() {
   local name=$1 kills=$2
   shift 2
@@ -26,6 +41,8 @@ kill_and_resume() {
   "$RF" render "$@" -q -o "$T/full.pfm" >/dev/null 2>"$T/err" || { bad "$name: the full render failed: $(cat "$T/err")"; return; }
   local k=0 done=0
   while [ $done -eq 0 ]; do
+    local before
+    before=$(inode_of "$T/ck")
     if [ -f "$T/ck" ]; then
       "$RF" render --resume "$T/ck" >"$T/out" 2>"$T/err" &
     else
@@ -33,13 +50,12 @@ kill_and_resume() {
     fi
     local pid=$!
     if [ $k -lt "$kills" ]; then
-      # the first run starts the program and writes its first checkpoint before it is killed
-      if [ -f "$T/ck" ]; then sleep "$(printf '0.%02d' $((50 + RANDOM % 50)))"; else sleep 1.$((RANDOM % 10)); fi
-      kill -9 $pid 2>/dev/null && [ -f "$T/ck" ] && k=$((k + 1))
+      await_checkpoint $pid "$before"
+      kill -9 $pid 2>/dev/null && k=$((k + 1))
     fi
     wait $pid 2>/dev/null && done=1
   done
-  if [ $k -eq 0 ]; then bad "$name: the render ended before it could be killed"; return; fi
+  if [ $k -eq 0 ]; then bad "$name: the render ended before it could be killed (too short a render?)"; return; fi
   if cmp -s "$T/full.pfm" "$T/part.pfm"; then ok; else bad "$name: killed $k times, the resumed image differs"; fi
 }
 
@@ -56,8 +72,8 @@ stopped_and_resumed() {
   rm -f "$T/full.pfm" "$T/part.pfm" "$T/ck"
   "$RF" render "$@" -q -o "$T/full.pfm" >/dev/null 2>&1
   "$RF" render "$@" -q -o "$T/part.pfm" --checkpoint "$T/ck" --checkpoint-every 0.1 >/dev/null 2>"$T/err" &
-  local pid=$! i=0
-  while [ ! -f "$T/ck" ] && [ $i -lt 400 ] && kill -0 $pid 2>/dev/null; do sleep 0.05; i=$((i + 1)); done
+  local pid=$!
+  await_checkpoint $pid none
   kill -INT $pid 2>/dev/null
   wait $pid
   "$RF" render --resume "$T/ck" >"$T/out" 2>&1
@@ -86,9 +102,9 @@ if cmp -s "$T/a.pfm" "$T/b.pfm"; then ok; else bad "resumed to more samples: dif
 "$RF" render $B --res 128x128 --spp 64 -o "$T/full.pfm" >/dev/null
 for sig in INT TERM; do
   rm -f "$T/ck" "$T/part.pfm"
-  "$RF" render $B --res 128x128 --spp 64 -o "$T/part.pfm" --checkpoint "$T/ck" >/dev/null 2>&1 &
+  "$RF" render $B --res 128x128 --spp 64 -o "$T/part.pfm" --checkpoint "$T/ck" --checkpoint-every 0.1 >/dev/null 2>&1 &
   pid=$!
-  sleep 1.2
+  await_checkpoint $pid none
   kill -$sig $pid
   wait $pid
   rc=$?
