@@ -172,6 +172,19 @@ TEST(Assets, BrokenMeshesGiveLocatedErrors) {
        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
        "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n",
        "vertex 1 is not finite"},
+      // fuzz_mesh's second finding: a count or an index beyond any integer was cast for the message
+      {"nan_count.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\nnan 0 1 2\n",
+       "face 0 has nan vertices"},
+      {"huge_count.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3e46 0 1 2\n",
+       "face 0 has 3e+46 vertices"},
+      {"huge_index.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 1\nproperty list uchar float vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 1e30\n",
+       "face 0 has vertex index 1e+30, out of range for 3 vertices"},
   };
   {  // a polygon of 5000 vertices (more than any mesh means: kMaxPolygon is 4096)
     std::string s =

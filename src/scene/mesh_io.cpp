@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -18,6 +19,13 @@
 
 namespace rf {
 namespace {
+
+// A number read from a file, for a message: any double (a count of 1e46 or NaN is no integer to cast to).
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
 
 // A polygon of more vertices is not a mesh anyone means; bounding it bounds the fan.
 constexpr uint64_t kMaxPolygon = 4096;
@@ -323,8 +331,8 @@ Mesh load_ply(const std::string& path, const std::string& where, const MeshOptio
           double n;
           if (!body.read(pr.count_type, n))
             bad("truncated at face " + std::to_string(r) + " of " + std::to_string(e.count));
-          if (n < 0 || n > kMaxPolygon)
-            bad("face " + std::to_string(r) + " has " + std::to_string(static_cast<long long>(n)) + " vertices");
+          if (!(n >= 0 && n <= kMaxPolygon) || n != std::floor(n))  // NaN fails too
+            bad("face " + std::to_string(r) + " has " + number_text(n) + " vertices");
           const size_t cnt = static_cast<size_t>(n);
           if (static_cast<int>(k) == list) poly.assign(cnt, 0);
           for (size_t i = 0; i < cnt; ++i) {
@@ -333,7 +341,7 @@ Mesh load_ply(const std::string& path, const std::string& where, const MeshOptio
               bad("truncated at face " + std::to_string(r) + " of " + std::to_string(e.count));
             if (static_cast<int>(k) != list) continue;
             if (!(v >= 0 && v < static_cast<double>(vertex_count)) || v != std::floor(v))
-              bad("face " + std::to_string(r) + " has vertex index " + std::to_string(static_cast<long long>(v)) +
+              bad("face " + std::to_string(r) + " has vertex index " + number_text(v) +
                   ", out of range for " + std::to_string(vertex_count) + " vertices");
             poly[i] = static_cast<uint32_t>(v);
           }
