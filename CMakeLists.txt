@@ -88,6 +88,11 @@ add_library(rayfilm_core STATIC
   src/render/record_pipeline.cpp
   src/render/render.cpp
   src/render/checkpoint.cpp
+  src/render/index_range.cpp
+  src/render/index_source.cpp
+  src/render/multi_device.cpp
+  src/film/film_file.cpp
+  src/app/merge.cpp
   src/util/progress.cpp
   src/util/paths.cpp
   src/app/summary.cpp
@@ -113,8 +118,22 @@ if(RAYFILM_NATIVE_ARCH)
   set_source_files_properties(src/device/native_backend.cpp PROPERTIES COMPILE_OPTIONS "-march=native")
 endif()
 
+# MPI (Open MPI from Debian): `mpirun rayfilm render` splits a render over ranks (src/mpi/world.h).
+# Without an MPI library the same interface is a world of one process.
+option(RAYFILM_MPI "Build with MPI where an MPI library is installed" ON)
+if(RAYFILM_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(RAYFILM_MPI AND MPI_CXX_FOUND)
+  add_library(rayfilm_world STATIC src/mpi/world_mpi.cpp)
+  target_link_libraries(rayfilm_world PUBLIC rayfilm_core MPI::MPI_CXX)
+else()
+  add_library(rayfilm_world STATIC src/mpi/world_none.cpp)
+  target_link_libraries(rayfilm_world PUBLIC rayfilm_core)
+endif()
+
 add_executable(rayfilm src/app/main.cpp)
-target_link_libraries(rayfilm PRIVATE rayfilm_core CLI11::CLI11)
+target_link_libraries(rayfilm PRIVATE rayfilm_core rayfilm_world CLI11::CLI11)
 
 if(RAYFILM_TESTS)
   enable_testing()

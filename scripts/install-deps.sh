@@ -12,9 +12,11 @@ DEBIAN_PACKAGES=(
   libembree-dev
   python3 python3-pip
   clang libclang-rt-14-dev llvm-14
+  libopenmpi-dev openmpi-bin
 )
 # clang, its sanitizer and libFuzzer runtimes and llvm-symbolizer: the sanitizer build and the
-# fuzz targets that `make test` runs (build-san/, tests/fuzz/).
+# fuzz targets that `make test` runs (build-san/, tests/fuzz/). Open MPI: `mpirun rayfilm render`
+# (docs/distributed.md).
 # Python packages used only by tests and table generation (SciPy's Sobol is the oracle).
 PYTHON_PACKAGES=(numpy scipy)
 

@@ -16,7 +16,8 @@ add_executable(rayfilm_tests
   test_lights.cpp
   test_assets.cpp
   test_mlt.cpp
-  test_checkpoint.cpp)
+  test_checkpoint.cpp
+  test_distributed.cpp)
 target_link_libraries(rayfilm_tests PRIVATE rayfilm_core GTest::gtest_main OpenEXR::OpenEXR)
 target_include_directories(rayfilm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rayfilm_tests PRIVATE RF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -55,3 +56,7 @@ target_link_libraries(teapot_ply PRIVATE rayfilm_core)
 # Checkpoints and resume through the command: renders killed and resumed, interrupts, refusals.
 add_test(NAME Cli.KilledRendersResumeExactly COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:rayfilm>)
 set_tests_properties(Cli.KilledRendersResumeExactly PROPERTIES TIMEOUT 600 LABELS slow)
+
+# One render split every way (--part and merge, several devices, MPI ranks) against it whole.
+add_test(NAME Cli.SplitRendersGiveTheWholeImage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/split_test.sh $<TARGET_FILE:rayfilm>)
+set_tests_properties(Cli.SplitRendersGiveTheWholeImage PROPERTIES TIMEOUT 900 LABELS slow)

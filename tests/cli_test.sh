@@ -4,12 +4,7 @@
 # output file. Usage: cli_test.sh PATH_TO_rayfilm
 set -u
 RF=$1
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+source "$(dirname "$0")/harness.sh"
 
 # expect_error NAME ARGS... : one stderr line starting "rayfilm: error:", exit in 1..125, no file in $T/out
 expect_error() {
@@ -278,5 +273,4 @@ if "$RF" render "$T/timeout.xml" --res 64x64 --spp 1000000 --device cpu -o "$T/s
 expect_error "--time 0" $R --time 0 -o "$T/out/a.exr"
 expect_error "--time 5x" $R --time 5x -o "$T/out/a.exr"
 
-echo "cli: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish cli

@@ -8,12 +8,7 @@
 # Usage: resume_test.sh PATH_TO_rayfilm
 set -u
 RF=$1
-T=$(mktemp -d)
-trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$T"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+source "$(dirname "$0")/harness.sh"
 RANDOM=12  # fixed kill points
 
 # inode_of FILE: the checkpoint's inode (a new one at every checkpoint: each is renamed into place).
@@ -173,5 +168,4 @@ expect_refused "--checkpoint in a missing directory" "does not exist" \
 expect_refused "--checkpoint-every 0" "more than 0" \
   render $B --spp 4 --checkpoint "$T/out/ck" --checkpoint-every 0 -o "$T/out/a.exr"
 
-echo "resume_test: $pass passed, $fail failed"
-[ $fail -eq 0 ]
+finish resume_test

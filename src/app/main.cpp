@@ -21,14 +21,19 @@
 #include <vector>
 
 #include "app/bench_film.h"
+#include "app/merge.h"
 #include "app/summary.h"
 #include "device/backend.h"
 #include "device/native_backend.h"
+#include "film/film_file.h"
 #include "film/output.h"
 #include "film/placement.h"
 #include "render/checkpoint.h"
+#include "render/index_range.h"
 #include "render/integrator.h"
 #include "render/markov.h"
+#include "render/multi_device.h"
+#include "mpi/world.h"
 #include "render/render.h"
 #include "scene/builtin.h"
 #include "scene/mitsuba_xml.h"
@@ -38,9 +43,11 @@ namespace {
 constexpr int kExitUsage = 2;
 constexpr int kExitDevice = 4;
 
+// Under MPI, a rank's error stops every rank (World::abort); ranks other than 0 say who they are.
 [[noreturn]] void fail(int code, const std::string& msg) {
-  std::fprintf(stderr, "rayfilm: error: %s\n", msg.c_str());
-  std::exit(code);
+  rf::World& w = rf::World::get();
+  std::fprintf(stderr, "rayfilm: error: %s%s\n", w.rank() > 0 ? (w.who() + ": ").c_str() : "", msg.c_str());
+  w.abort(code);
 }
 
 // Numbers as people write them, checked before CLI11 converts them: CLI11 alone reads 0x4 as 4,
@@ -193,6 +200,8 @@ struct RenderArgs {
   uint32_t chains = 0;
   std::string time;
   std::string checkpoint, checkpoint_every, resume;
+  std::string part;
+  std::string mpi_schedule = "dynamic";
 };
 
 // The render's arguments as its checkpoint keeps them (`render --resume FILE` alone goes on
@@ -219,6 +228,11 @@ std::vector<std::string> resume_args(const CLI::App& sub, const std::string& out
   }
   if (!output.empty()) args.insert(args.end(), {"--output", std::filesystem::absolute(output).string()});
   return args;
+}
+
+bool chains_render_of(const std::string& integrator) {
+  const rf::Integrator* i = rf::find_integrator(integrator);
+  return i && i->chains() != rf::ChainKind::None;
 }
 
 std::string exact(double v) {
@@ -299,6 +313,19 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   rf::RenderSettings s;
   s.integrator = integrator;
   s.samples = samples;
+  // --part K/N: the K-th of N disjoint ranges of the render's sample indices (docs/distributed.md)
+  uint64_t part_k = 0, part_n = 0;
+  if (!a.part.empty()) {
+    rf::parse_part(a.part, &part_k, &part_n);
+    if (rf::find_integrator(integrator)->chains() != rf::ChainKind::None)
+      throw std::invalid_argument("--part applies to pt, lt and ibpt: Markov chains are not split by sample index");
+    const rf::IndexRange pr = rf::part_range(samples, part_k, part_n);
+    if (pr.size() == 0)
+      throw std::invalid_argument("--part " + a.part + ": " + std::to_string(samples) + " samples make no part " +
+                                  std::to_string(part_k) + " of " + std::to_string(part_n));
+    s.first_index = pr.begin;
+    s.samples = pr.size();
+  }
   s.max_depth = max_depth;
   s.rr_depth = rr_depth < 0 ? (1 << 30) : rr_depth;
   s.seed = seed;
@@ -319,7 +346,7 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   if (a.staging < 1 || a.staging > 8) throw std::invalid_argument("--staging-buffers must be between 1 and 8");
   if (sub.count("--batch") && a.batch == 0) throw std::invalid_argument("--batch must be at least 1");
   s.batch = a.batch;
-  s.quiet = a.quiet;
+  s.quiet = a.quiet || rf::World::get().rank() > 0;
   s.hide_emitters = a.hide_emitters || hint.hide_emitters;
   // Markov chains: the command line, else the scene file's <integrator type="pssmlt|mmlt">.
   const rf::Integrator* chosen = rf::find_integrator(integrator);
@@ -367,6 +394,18 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     rf::check_output_path(a.png, "--png");
   }
 
+  // Under MPI every rank renders, rank 0 alone writes (the others keep an out-of-core film in $TMPDIR).
+  rf::World& world = rf::World::get();
+  const bool root = world.rank() == 0;
+  if (!root) write = false;
+  if (a.mpi_schedule != "dynamic" && a.mpi_schedule != "static")
+    throw std::invalid_argument("--mpi-schedule " + a.mpi_schedule + ": expected dynamic or static");
+  if (world.distributed()) {
+    if (chains_render_of(s.integrator))
+      throw std::invalid_argument("--integrator " + s.integrator + ": Markov chains are not split over MPI ranks");
+    if (!a.checkpoint.empty() || !a.resume.empty())
+      throw std::invalid_argument("checkpoints and resume are for renders in one process, not under MPI");
+  }
   std::string film_dir = a.film_dir;
   if (film_dir.empty()) {
     const size_t slash = output.find_last_of('/');
@@ -383,13 +422,29 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   // for PoCL here), which a native render does not pay.
   auto devices = a.device == "cpu" || a.device == "native" ? std::vector<rf::DeviceDesc>{rf::describe_native_device()}
                                                            : rf::list_all_devices();
-  rf::DeviceDesc desc = rf::select_device_desc(devices, a.device);
-  if (sub.count("--threads") && desc.kind != "native")
+  // Several devices (--device all, --device 0,cpu) share one queue of sample indices.
+  const std::vector<rf::DeviceDesc> descs = rf::select_device_descs(devices, a.device);
+  const rf::DeviceDesc& desc = descs.front();
+  const size_t natives = static_cast<size_t>(
+      std::count_if(descs.begin(), descs.end(), [](const rf::DeviceDesc& d) { return d.kind == "native"; }));
+  if (sub.count("--threads") && natives == 0)
     throw std::invalid_argument("--threads applies to the native CPU device (--device cpu), not to " + desc.name);
-  if (desc.kind == "native" && sub.count("--transfer"))
+  if (natives == descs.size() && sub.count("--transfer"))
     throw std::invalid_argument(
         "--transfer applies to OpenCL devices: the native device writes records in host memory");
+  if (descs.size() > 1) {
+    if (chains_render_of(s.integrator))
+      throw std::invalid_argument("--device " + a.device + ": Markov chains (" + s.integrator +
+                                  ") run on one device");
+    if (!a.checkpoint.empty() || !a.resume.empty())
+      throw std::invalid_argument("--device " + a.device + ": checkpoints and resume are for renders on one device");
+  }
   rf::CompiledScene cs = rf::compile_scene(scene, !desc.own_ray_engine);
+  // a device list with both kinds: the scene also compiled the other way
+  std::unique_ptr<rf::CompiledScene> cs_other;
+  for (const rf::DeviceDesc& d : descs)
+    if (d.own_ray_engine != desc.own_ray_engine && !cs_other)
+      cs_other = std::make_unique<rf::CompiledScene>(rf::compile_scene(scene, !d.own_ray_engine));
   RfCamera cam = rf::make_camera(scene.camera, r.w, r.h, scene.filter);
   // Checkpoints and resume (render/checkpoint.h): what the image depends on, compared on resume.
   const bool checkpoints = !a.checkpoint.empty();
@@ -406,11 +461,18 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
       if (!o.empty() && std::filesystem::absolute(o) == std::filesystem::absolute(a.checkpoint))
         throw std::invalid_argument("--checkpoint " + a.checkpoint + ": the same file as the image " + o);
   }
+  // What the image depends on: kept in checkpoints (compared on resume) and written into a
+  // mergeable EXR's header (rayfilm merge compares it).
+  const bool chains_render = rf::find_integrator(s.integrator)->chains() != rf::ChainKind::None;
+  const bool mergeable = write && !chains_render && rf::image_format_for(output, "-o") == rf::ImageFormat::Exr;
   std::vector<std::pair<std::string, std::string>> identity;
   rf::Checkpoint saved;
-  if (checkpoints || resuming) {
+  if (checkpoints || resuming || mergeable) {
     const bool chains = rf::find_integrator(s.integrator)->chains() != rf::ChainKind::None;
-    identity = {{"scene", rf::scene_hash(desc.own_ray_engine ? cs : rf::compile_scene(scene, false), cam)},
+    identity = {{"scene", rf::scene_hash(desc.own_ray_engine ? cs
+                                         : cs_other           ? *cs_other
+                                                              : rf::compile_scene(scene, false),
+                                         cam)},
                 {"integrator", s.integrator},
                 {"width", std::to_string(r.w)},
                 {"height", std::to_string(r.h)},
@@ -424,23 +486,26 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
       identity.insert(identity.end(),
                       {{"large_step", exact(s.large_step)}, {"bootstrap", std::to_string(s.bootstrap)}});
   }
+  // A checkpoint also holds where its samples start (a part's checkpoint is not another part's).
+  std::vector<std::pair<std::string, std::string>> checkpoint_identity = identity;
+  checkpoint_identity.emplace_back("first_index", std::to_string(s.first_index));
   if (resuming) {
     saved = rf::read_checkpoint(a.resume);  // the header: what it is a checkpoint of
-    const std::string diff = rf::compare_identity(saved.identity, identity);
+    const std::string diff = rf::compare_identity(saved.identity, checkpoint_identity);
     if (!diff.empty())
       throw std::invalid_argument("--resume " + a.resume + ": not a checkpoint of this render: " + diff);
     if (saved.state.chains > 0) {
-      if (samples != saved.samples)
+      if (s.samples != saved.samples)
         throw std::invalid_argument("--resume " + a.resume +
                                     ": Markov chains go on only to the mutations they were "
                                     "started for, " +
                                     std::to_string(saved.samples) + " (not " + std::to_string(samples) + ")");
       if (!sub.count("--chains")) s.chains = saved.state.chains;
     } else {
-      if (saved.state.done > samples)
+      if (saved.state.done > s.samples)
         throw std::invalid_argument("--resume " + a.resume + ": the checkpoint holds " +
                                     std::to_string(saved.state.done) + " samples, more than the " +
-                                    std::to_string(samples) + " asked for");
+                                    std::to_string(s.samples) + " asked for");
       if (!sub.count("--batch")) s.batch = saved.state.batch;  // the same batches: the same additions
     }
   }
@@ -452,12 +517,14 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   fr.disk_dir = film_dir;
   fr.huge_pages = !a.no_huge_pages;
   // The film takes the host cores the device does not need: a CPU device needs them all.
-  fr.threads = a.film_threads > 0 ? a.film_threads : (desc.type == "CPU" ? 1 : std::max(1, hardware_threads() - 1));
+  const bool any_cpu =
+      std::any_of(descs.begin(), descs.end(), [](const rf::DeviceDesc& d) { return d.type == "CPU"; });
+  fr.threads = a.film_threads > 0 ? a.film_threads : (any_cpu ? 1 : std::max(1, hardware_threads() - 1));
   fr.need_dense = s.film == rf::FilmMode::Device;
   const rf::Integrator* integ = rf::find_integrator(s.integrator);
   // A bound on the records (one per camera path, one per light vertex), where there is one.
   const uint64_t per_sample = integ->records_per_sample(s.max_depth);
-  if (s.max_depth < rf::kUnlimitedDepth && samples <= UINT64_MAX / per_sample) fr.max_records = samples * per_sample;
+  if (s.max_depth < rf::kUnlimitedDepth && s.samples <= UINT64_MAX / per_sample) fr.max_records = s.samples * per_sample;
   std::string placement;
   std::unique_ptr<rf::Film> film_ptr =
       s.film == rf::FilmMode::Discard ? std::make_unique<rf::MemoryFilm>(r.w, r.h) : rf::place_film(fr, &placement);
@@ -467,7 +534,7 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     s.resume = &saved.state;
     if (!a.quiet)
       std::fprintf(stderr, "rayfilm: resuming from %s: %llu of %llu samples done\n", a.resume.c_str(),
-                   static_cast<unsigned long long>(saved.state.done), static_cast<unsigned long long>(samples));
+                   static_cast<unsigned long long>(saved.state.done), static_cast<unsigned long long>(s.samples));
   }
   // A checkpoint that cannot be written (a full disk) is a warning: the render goes on, the
   // last checkpoint stays, and the exit status says so at the end.
@@ -486,11 +553,11 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     };
     s.checkpoint = [&](const rf::ResumeState& state) {
       rf::Checkpoint ck;
-      ck.identity = identity;
+      ck.identity = checkpoint_identity;
       ck.args = args;
       ck.width = r.w;
       ck.height = r.h;
-      ck.samples = samples;
+      ck.samples = s.samples;
       ck.paths[0] = film.paths(rf::Estimator::Camera);
       ck.paths[1] = film.paths(rf::Estimator::Light);
       ck.state = state;
@@ -505,12 +572,23 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
       last_checkpoint = std::chrono::steady_clock::now();
     };
   }
-  std::unique_ptr<rf::Backend> dev = rf::open_backend(desc, a.threads);
+  // native devices named more than once share the cores, unless --threads says otherwise
+  const int native_threads =
+      a.threads > 0 ? a.threads : (natives > 1 ? std::max(1, hardware_threads() / static_cast<int>(natives)) : 0);
+  std::vector<std::unique_ptr<rf::Backend>> backends;
+  std::vector<rf::DeviceJob> jobs;
+  std::string device_names;
+  for (const rf::DeviceDesc& d : descs) {
+    backends.push_back(rf::open_backend(d, d.kind == "native" ? native_threads : 0));
+    jobs.push_back({backends.back().get(), d.own_ray_engine == desc.own_ray_engine ? &cs : cs_other.get()});
+    device_names += (device_names.empty() ? "" : ", ") + backends.back()->desc().name;
+  }
+  rf::Backend* dev = backends.front().get();
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "rayfilm: warning: %s\n", w.c_str());
   if (!a.quiet)
     std::fprintf(stderr, "rayfilm: rendering %s (%zu triangles, %zu emitters) at %dx%d, %llu samples on %s\n",
                  scene.name.c_str(), cs.tris.size(), cs.lights.size(), r.w, r.h,
-                 static_cast<unsigned long long>(samples), dev->desc().name.c_str());
+                 static_cast<unsigned long long>(s.samples), device_names.c_str());
   // The time budget and interrupts end the render early.
   const auto t_render = std::chrono::steady_clock::now();
   s.stop = [budget, t_render] {
@@ -518,9 +596,50 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
            (budget > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t_render).count() >= budget);
   };
   catch_interrupts();
+  // MPI: the ranks share the indices (rank 0 hands them out, or each takes its interleave)
+  std::unique_ptr<rf::RankSource> rank_source;
+  if (world.distributed()) {
+    rank_source = world.make_source({s.first_index, s.first_index + s.samples},
+                                    a.mpi_schedule == "static" ? rf::Schedule::Static : rf::Schedule::Dynamic);
+    s.source = rank_source.get();
+    if (root && a.mpi_schedule == "dynamic") s.progress_count = [&] { return rank_source->handed_out(); };
+    if (root && a.mpi_schedule == "static") s.quiet = true;  // rank 0 knows only its own share
+  }
   rf::RenderStats st;
+  rf::ReduceStats reduced;
+  std::vector<rf::RankShare> ranks;
   try {
-    st = rf::render(*dev, cs, cam, s, film);
+    st = rf::render_devices(jobs, cam, s, film);
+    if (world.distributed()) {
+      // every rank's film into rank 0's, band by band; the shares to rank 0's summary
+      rank_source->finish();
+      rf::RankShare mine;
+      mine.host = world.host();
+      mine.devices = static_cast<int>(jobs.size());
+      mine.samples = st.samples, mine.batches = st.batches, mine.records = st.pipeline.records;
+      mine.light_bounces = st.light_bounces;
+      mine.seconds = st.seconds, mine.device_seconds = st.device.device_seconds;
+      mine.copy_seconds = st.device.copy_seconds, mine.contribute_seconds = st.pipeline.contribute_seconds;
+      mine.wait_seconds = st.pipeline.wait_seconds, mine.film = st.pipeline.film;
+      const bool stopped = world.any(st.stopped);
+      reduced = world.reduce_film(film);
+      ranks = world.gather(mine);
+      if (!root) return g_signal.load() ? 128 + g_signal.load() : 0;
+      rf::RenderStats total = st;
+      total.samples = total.batches = total.pipeline.records = total.light_bounces = 0;
+      total.pipeline.film = {};
+      total.device.device_seconds = total.device.copy_seconds = 0;
+      total.pipeline.contribute_seconds = total.pipeline.wait_seconds = 0;
+      for (const rf::RankShare& k : ranks) {
+        total.samples += k.samples, total.batches += k.batches, total.pipeline.records += k.records;
+        total.light_bounces += k.light_bounces;
+        total.device.device_seconds += k.device_seconds, total.device.copy_seconds += k.copy_seconds;
+        total.pipeline.contribute_seconds += k.contribute_seconds, total.pipeline.wait_seconds += k.wait_seconds;
+        total.pipeline.film.merge(k.film);
+      }
+      total.stopped = stopped;
+      st = total;
+    }
   } catch (const rf::DeviceError& e) {
     // The film holds part of a batch: no image, no checkpoint from it; the last one stays.
     if (!checkpoints) throw;
@@ -538,7 +657,7 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   }
   if (st.stopped && !a.quiet)
     std::fprintf(stderr, "rayfilm: stopped by %s after %llu of %llu samples; the image holds those\n", why,
-                 static_cast<unsigned long long>(st.samples), static_cast<unsigned long long>(samples));
+                 static_cast<unsigned long long>(st.samples), static_cast<unsigned long long>(s.samples));
   write = write && st.samples > 0;
   // Records that could not be added (not finite, outside the image) never reach the film; a
   // render that lost all of them has no image to give.
@@ -563,18 +682,46 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     opt.metadata["rayfilm:spp"] = std::to_string(static_cast<double>(st.samples) / (static_cast<double>(r.w) * r.h));
     if (st.stopped)
       opt.metadata["rayfilm:stopped"] = std::string("by ") + why + " after " + std::to_string(st.samples) + " of " +
-                                        std::to_string(samples) + " samples";
+                                        std::to_string(s.samples) + " samples";
     if (resuming)
       opt.metadata["rayfilm:resumed"] = "from " + a.resume + " holding " + std::to_string(st.resumed) + " samples";
     opt.metadata["rayfilm:max_depth"] = std::to_string(s.max_depth);
     opt.metadata["rayfilm:seconds"] = std::to_string(st.seconds);
-    opt.metadata["rayfilm:device"] = dev->desc().name;
+    opt.metadata["rayfilm:device"] =
+        world.distributed() ? std::to_string(world.size()) + " MPI ranks; rank 0: " + device_names : device_names;
     opt.metadata["rayfilm:scene"] = scene.name;
+    if (!a.part.empty())
+      opt.metadata["rayfilm:part"] = std::to_string(part_k) + "/" + std::to_string(part_n) + " of " +
+                                     std::to_string(samples) + " samples";
+    if (mergeable) {
+      rf::FilmProvenance prov;
+      prov.identity = identity;
+      prov.paths[0] = film.paths(rf::Estimator::Camera);
+      prov.paths[1] = film.paths(rf::Estimator::Light);
+      prov.ranges = {{s.first_index, s.first_index + st.samples}};
+      // a stopped MPI render holds pieces from everywhere in its range: not one to merge
+      if (!world.distributed() || !st.stopped) rf::put_provenance(prov, opt.metadata);
+    }
     rf::write_image(film, output, opt);
     if (!a.png.empty()) rf::write_image(film, a.png, opt);
   }
   st.film_storage = s.film == rf::FilmMode::Host ? placement + "; " + film.storage() : "";
   rf::print_summary(stdout, dev->desc(), s, st, r.w, r.h);
+  if (world.distributed()) {
+    std::printf("  mpi             %d ranks, %s schedule; films reduced to rank 0 in %d bands (%.1f MiB from each rank) in "
+                "%.3f s, after %.3f s waiting for the last rank\n",
+                world.size(), a.mpi_schedule.c_str(), reduced.bands, static_cast<double>(reduced.bytes) / 1048576.0,
+                reduced.seconds, reduced.wait_seconds);
+    for (size_t k = 0; k < ranks.size(); ++k) {
+      const rf::RankShare& x = ranks[k];
+      std::printf("  rank %-10zu %s, %d device%s: %llu samples (%.1f%%), %.3f M/s; compute %.3f s, copy %.3f s, "
+                  "contribution %.3f s, waits %.3f s\n",
+                  k, x.host.c_str(), x.devices, x.devices == 1 ? "" : "s", static_cast<unsigned long long>(x.samples),
+                  st.samples ? 100.0 * static_cast<double>(x.samples) / static_cast<double>(st.samples) : 0.0,
+                  x.seconds > 0 ? static_cast<double>(x.samples) / x.seconds * 1e-6 : 0.0, x.device_seconds,
+                  x.copy_seconds, x.contribute_seconds, x.wait_seconds);
+    }
+  }
   if (resuming)
     std::printf("  resumed         from %s: %llu samples done before, %llu now\n", a.resume.c_str(),
                 static_cast<unsigned long long>(st.resumed), static_cast<unsigned long long>(st.samples - st.resumed));
@@ -599,8 +746,9 @@ struct Cli {
       "Integrators write (color, pixel) records that stream to a film in host RAM, so any sample may\n"
       "land on any pixel and the image may be far larger than device memory (up to 65535x65535)."};
   RenderArgs a;
+  rf::MergeArgs m;
   rf::FilmBenchOptions fb;
-  CLI::App *devices = nullptr, *render = nullptr, *bench_film = nullptr;
+  CLI::App *devices = nullptr, *render = nullptr, *merge = nullptr, *bench_film = nullptr;
   Cli();
 };
 
@@ -708,7 +856,24 @@ Cli::Cli() {
                      "Continue the render saved in this checkpoint: alone, with the arguments it was started with; "
                      "options given after it override those (--spp to render more, --time, -o); with a scene, the "
                      "render described must be the checkpoint's");
+  render->add_option("--part", a.part,
+                     "Render part K of N (K/N) of the samples: disjoint index ranges, added by `rayfilm merge`");
+  render->add_option("--mpi-schedule", a.mpi_schedule,
+                     "Under mpirun: dynamic (rank 0 hands out index ranges) or static (interleaved, no messages)")
+      ->capture_default_str();
   render->add_flag("-q,--quiet", a.quiet, "No progress output");
+
+  merge = app.add_subcommand("merge", "Add films of the same render's disjoint parts (--part) into one image");
+  merge->add_option("FILMS", m.inputs, "EXR films written by rayfilm render (of one scene, size, integrator)")
+      ->required();
+  merge->add_option("-o,--output", m.output, "The merged image: .exr (mergeable again), .pfm or .png")->required();
+  merge->add_option("--png", m.png, "Also write a tone-mapped sRGB PNG here");
+  merge->add_option("--exposure", m.exposure, "PNG exposure in stops")->check(finite_number())->capture_default_str();
+  merge->add_option("--exr-compression", m.exr_compression, "OpenEXR compression of the output")
+      ->capture_default_str();
+  merge->add_option("--film-memory", m.film_memory, "Host memory the merged film may use (as for render)");
+  merge->add_option("--film-dir", m.film_dir, "Where an out-of-core merged film keeps its bands");
+  merge->add_flag("-q,--quiet", m.quiet, "No progress output");
 
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks of rayfilm's parts on this machine");
   bench->require_subcommand(1);
@@ -728,6 +893,7 @@ Cli::Cli() {
 }
 
 int main(int argc, char** argv) {
+  rf::World& world = rf::World::init(&argc, &argv);  // MPI, when started by mpirun or srun
   // A write past a file-size limit (ulimit -f) fails with an error to report, not a kill.
   std::signal(SIGXFSZ, SIG_IGN);
   auto cli = std::make_unique<Cli>();
@@ -765,10 +931,12 @@ int main(int argc, char** argv) {
       fail(kExitUsage, "--resume " + resume + ": its arguments with the ones given: " + e.what());
     }
   }
+  int rc = 0;
   try {
-    if (cli->devices->parsed()) return cmd_devices();
-    if (cli->bench_film->parsed()) return rf::bench_film(cli->fb);
-    if (cli->render->parsed()) return cmd_render(cli->a, *cli->render);
+    if (cli->devices->parsed()) rc = cmd_devices();
+    if (cli->bench_film->parsed()) rc = rf::bench_film(cli->fb);
+    if (cli->render->parsed()) rc = cmd_render(cli->a, *cli->render);
+    if (cli->merge->parsed()) rc = rf::cmd_merge(cli->m);
   } catch (const std::invalid_argument& e) {
     fail(kExitUsage, e.what());
   } catch (const rf::DeviceError& e) {
@@ -778,5 +946,6 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     fail(1, e.what());
   }
-  return 0;
+  world.finalize();
+  return rc;
 }

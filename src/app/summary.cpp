@@ -13,7 +13,10 @@ void print_summary(FILE* out, const DeviceDesc& device, const RenderSettings& s,
   const double sec = st.seconds > 0 ? st.seconds : 1e-9;
   std::fprintf(out, "rayfilm summary\n");
   const bool is_native = device.kind == "native";
-  if (is_native)
+  if (st.shares.size() > 1)
+    std::fprintf(out, "  devices         %zu, one queue of sample indices (each device's share below)\n",
+                 st.shares.size());
+  else if (is_native)
     std::fprintf(out, "  device          %s, %u thread%s (%s)\n", device.name.c_str(), device.compute_units,
                  device.compute_units == 1 ? "" : "s", device.details.c_str());
   else
@@ -68,6 +71,18 @@ void print_summary(FILE* out, const DeviceDesc& device, const RenderSettings& s,
   std::fprintf(out,
                "  time split      device compute %.3f s, record copy %.3f s, host contribution %.3f s, waits %.3f s\n",
                d.device_seconds, d.copy_seconds, p.contribute_seconds, p.wait_seconds);
+  // several devices: each one's share of the samples, its rate and its time split
+  for (size_t i = 0; st.shares.size() > 1 && i < st.shares.size(); ++i) {
+    const DeviceShare& sh = st.shares[i];
+    std::fprintf(out,
+                 "  device %-8zu %s: %llu samples (%.1f%%) in %llu batches, %.3f M/s; compute %.3f s, copy %.3f s, "
+                 "contribution %.3f s, waits %.3f s\n",
+                 i + 1, sh.name.c_str(), static_cast<unsigned long long>(sh.samples),
+                 st.samples ? 100.0 * static_cast<double>(sh.samples) / static_cast<double>(st.samples) : 0.0,
+                 static_cast<unsigned long long>(sh.batches),
+                 sh.seconds > 0 ? static_cast<double>(sh.samples) / sh.seconds * 1e-6 : 0.0, sh.device_seconds,
+                 sh.copy_seconds, sh.contribute_seconds, sh.wait_seconds);
+  }
   if (!d.stage_seconds.empty()) {
     std::fprintf(out, is_native ? "  passes         " : "  kernels        ");
     for (size_t i = 0; i < d.stage_seconds.size(); ++i)

@@ -82,6 +82,23 @@ DeviceDesc select_device_desc(const std::vector<DeviceDesc>& devices, const std:
   throw std::invalid_argument("--device " + spec + ": no device name matches (see `rayfilm devices`)");
 }
 
+std::vector<DeviceDesc> select_device_descs(const std::vector<DeviceDesc>& devices, const std::string& spec) {
+  if (lower(spec) == "all") return devices;
+  if (spec.find(',') == std::string::npos) return {select_device_desc(devices, spec)};
+  std::vector<DeviceDesc> out;
+  size_t at = 0;
+  while (at <= spec.size()) {
+    size_t comma = spec.find(',', at);
+    if (comma == std::string::npos) comma = spec.size();
+    const std::string item = spec.substr(at, comma - at);
+    if (item.empty() || lower(item) == "all")
+      throw std::invalid_argument("--device " + spec + ": expected a list of devices such as 0,cpu (or all)");
+    out.push_back(select_device_desc(devices, item));
+    at = comma + 1;
+  }
+  return out;
+}
+
 std::unique_ptr<Backend> open_backend(const DeviceDesc& desc, int threads) {
   if (desc.kind == "native") {
     DeviceDesc d = describe_native_device(threads);

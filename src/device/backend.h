@@ -170,6 +170,9 @@ std::vector<DeviceDesc> list_all_devices();
 // index into the list, or a case-insensitive substring of a device or platform name. Throws
 // std::invalid_argument naming --device.
 DeviceDesc select_device_desc(const std::vector<DeviceDesc>& devices, const std::string& spec);
+// `spec` "all": every device; a comma-separated list: each item as above (a device may be named
+// twice: two queues on one device). Else the one device select_device_desc picks.
+std::vector<DeviceDesc> select_device_descs(const std::vector<DeviceDesc>& devices, const std::string& spec);
 // Opens a device. `threads` applies to the native device (0: every core).
 std::unique_ptr<Backend> open_backend(const DeviceDesc& desc, int threads = 0);
 

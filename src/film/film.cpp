@@ -25,6 +25,23 @@ double Film::scale() const {
   return n > 0 ? static_cast<double>(m_width) * static_cast<double>(m_height) / static_cast<double>(n) : 0.0;
 }
 
+void Film::add_rows(int y0, int y1, const float4* sums) {
+  constexpr size_t kChunk = 1 << 16;
+  std::vector<float4> records;
+  records.reserve(kChunk);
+  for (int y = y0; y < y1; ++y)
+    for (int x = 0; x < m_width; ++x) {
+      const float4& v = sums[static_cast<size_t>(y - y0) * m_width + x];
+      if (v.x == 0.0f && v.y == 0.0f && v.z == 0.0f) continue;
+      records.push_back(record_make(make_float3(v.x, v.y, v.z), static_cast<uint>(x), static_cast<uint>(y)));
+      if (records.size() == kChunk) {
+        contribute(records.data(), records.size());
+        records.clear();
+      }
+    }
+  if (!records.empty()) contribute(records.data(), records.size());
+}
+
 MemoryFilm::MemoryFilm(int width, int height, bool huge_pages, int threads)
     : Film(width, height), m_huge_pages(huge_pages), m_threads(threads < 1 ? 1 : threads) {
   m_bytes = static_cast<size_t>(width) * static_cast<size_t>(height) * sizeof(float4);
@@ -60,6 +77,16 @@ void MemoryFilm::add_image(const float* rgba) {
     m_pixels[i].x += rgba[4 * i + 0];
     m_pixels[i].y += rgba[4 * i + 1];
     m_pixels[i].z += rgba[4 * i + 2];
+  }
+}
+
+void MemoryFilm::add_rows(int y0, int y1, const float4* sums) {
+  float4* p = m_pixels + static_cast<size_t>(y0) * m_width;
+  const size_t n = static_cast<size_t>(y1 - y0) * m_width;
+  for (size_t i = 0; i < n; ++i) {
+    p[i].x += sums[i].x;
+    p[i].y += sums[i].y;
+    p[i].z += sums[i].z;
   }
 }
 

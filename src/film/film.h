@@ -34,6 +34,9 @@ class Film {
   virtual ContributeStats contribute(const float4* records, size_t count) = 0;
   // Adds a dense image of W*H float4 sums (the device-film baseline's read-back).
   virtual void add_image(const float* rgba) = 0;
+  // Adds the sums of rows [y0, y1), row-major W * (y1 - y0) float4 (.w ignored): a merged or
+  // reduced film. By default as one record per non-zero pixel (exact: 0 + s = s).
+  virtual void add_rows(int y0, int y1, const float4* sums);
   // The sums of rows [y0, y1), row-major, into out (W * (y1 - y0) float4). A film on disk
   // reads fastest when rows are asked for in increasing order, as the image writers do.
   virtual void read_rows(int y0, int y1, float4* out) const = 0;
@@ -64,6 +67,7 @@ class MemoryFilm final : public Film {
 
   ContributeStats contribute(const float4* records, size_t count) override;
   void add_image(const float* rgba) override;
+  void add_rows(int y0, int y1, const float4* sums) override;
   void read_rows(int y0, int y1, float4* out) const override;
   size_t memory_bytes() const override { return m_bytes; }
   std::string storage() const override;

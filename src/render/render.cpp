@@ -149,6 +149,15 @@ RenderStats render_batches(Backend& dev, const CompiledScene& scene, const RfCam
   double flag_wait = 0;  // the host waiting to learn whether light paths are alive
   Passes passes(dev, pipe, bp, s.max_depth, st, flag_wait);
   uint64_t done = resumed;
+  RangeQueue own(s.first_index + resumed, s.first_index + s.samples);
+  IndexSource& source = s.source ? *s.source : own;
+  uint64_t reported = 0;  // samples added to *s.completed
+  auto report = [&] {
+    const uint64_t now = pipe.paths_completed() / paths_per_sample;
+    progress.update(resumed + now);
+    if (s.completed) s.completed->fetch_add(now - reported);
+    reported = now;
+  };
   // A checkpoint: every record of the batches done in the film, then the film and the index.
   auto save = [&] {
     auto tc = std::chrono::steady_clock::now();
@@ -167,15 +176,17 @@ RenderStats render_batches(Backend& dev, const CompiledScene& scene, const RfCam
       break;
     }
     if (s.checkpoint && s.checkpoint_due && done > resumed && s.checkpoint_due()) save();
-    const uint32_t n = static_cast<uint32_t>(std::min<uint64_t>(batch, s.samples - done));
-    step = "batch " + std::to_string(st.batches + 1) + " (samples " + std::to_string(s.first_index + done) + " to " +
-           std::to_string(s.first_index + done + n - 1) + ")";
-    bp.index_base = s.first_index + done;
+    IndexRange r;
+    if (!source.next(batch, &r)) break;
+    const uint32_t n = static_cast<uint32_t>(r.size());
+    step = "batch " + std::to_string(st.batches + 1) + " (samples " + std::to_string(r.begin) + " to " +
+           std::to_string(r.end - 1) + ")";
+    bp.index_base = r.begin;
     bp.count = n;
     integ->run_batch(passes);
     done += n;
     st.batches += 1;
-    progress.update(resumed + pipe.paths_completed() / paths_per_sample);
+    report();
   }
   step = "the last batches' records (samples up to " + std::to_string(s.first_index + done) + ")";
   pipe.drain();
@@ -186,7 +197,7 @@ RenderStats render_batches(Backend& dev, const CompiledScene& scene, const RfCam
     film.add_paths(Estimator::Camera, pipe.paths_submitted(Estimator::Camera));
     film.add_paths(Estimator::Light, pipe.paths_submitted(Estimator::Light));
   }
-  progress.update(resumed + pipe.paths_completed() / paths_per_sample);
+  report();
   progress.finish();
   st.pipeline = pipe.stats();
   st.pipeline.wait_seconds += flag_wait;

@@ -1,11 +1,14 @@
 // render.h: running an integrator over a sample-index range into a film, on any device.
 #pragma once
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "device/backend.h"
 #include "film/film.h"
+#include "render/index_source.h"
 #include "render/record_pipeline.h"
 #include "scene/scene.h"
 
@@ -70,6 +73,23 @@ struct RenderSettings {
   // Continue a render from here: the film already holds its sums and path counts; s.samples
   // is the whole render's, s.batch (index integrators) or s.chains (Markov chains) its own.
   const ResumeState* resume = nullptr;
+  // Index integrators: where the batches' indices come from, shared with other devices
+  // (render/multi_device.h); nullptr: [first_index, + samples) in order, on this device alone.
+  IndexSource* source = nullptr;
+  // Where set, the samples whose records are in the film are added here as they arrive (the
+  // progress of several devices together).
+  std::atomic<uint64_t>* completed = nullptr;
+  // Where set, what the progress line counts instead of this process's own samples (rank 0 of
+  // an MPI render: the samples handed out to every rank).
+  std::function<uint64_t()> progress_count;
+};
+
+// One device's part of a render of several (render/multi_device.h), for the summary.
+struct DeviceShare {
+  std::string name;
+  uint64_t samples = 0, batches = 0, records = 0;
+  double seconds = 0;  // its render loop
+  double device_seconds = 0, copy_seconds = 0, contribute_seconds = 0, wait_seconds = 0;
 };
 
 struct RenderStats {
@@ -88,6 +108,7 @@ struct RenderStats {
   std::string film_storage;  // how the host film was placed and stored (for the summary)
   ChainStats chains;         // pssmlt, mmlt
   bool stopped = false;      // settings.stop ended the render before all its samples
+  std::vector<DeviceShare> shares;  // several devices: each one's part (empty for one device)
 };
 
 class Integrator;
