@@ -83,7 +83,14 @@ DeviceDesc select_device_desc(const std::vector<DeviceDesc>& devices, const std:
 }
 
 std::vector<DeviceDesc> select_device_descs(const std::vector<DeviceDesc>& devices, const std::string& spec) {
-  if (lower(spec) == "all") return devices;
+  if (lower(spec) == "all") {
+    // the CPU once: an OpenCL CPU device beside the native one would share its cores
+    const bool native = std::any_of(devices.begin(), devices.end(), [](const DeviceDesc& d) { return d.kind == "native"; });
+    std::vector<DeviceDesc> out;
+    for (const DeviceDesc& d : devices)
+      if (!(native && d.kind == "opencl" && d.type == "CPU")) out.push_back(d);
+    return out;
+  }
   if (spec.find(',') == std::string::npos) return {select_device_desc(devices, spec)};
   std::vector<DeviceDesc> out;
   size_t at = 0;

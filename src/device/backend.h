@@ -170,7 +170,8 @@ std::vector<DeviceDesc> list_all_devices();
 // index into the list, or a case-insensitive substring of a device or platform name. Throws
 // std::invalid_argument naming --device.
 DeviceDesc select_device_desc(const std::vector<DeviceDesc>& devices, const std::string& spec);
-// `spec` "all": every device; a comma-separated list: each item as above (a device may be named
+// `spec` "all": every GPU and accelerator and the CPU once (the native device; OpenCL CPU
+// devices would share its cores); a comma-separated list: each item as above (a device may be named
 // twice: two queues on one device). Else the one device select_device_desc picks.
 std::vector<DeviceDesc> select_device_descs(const std::vector<DeviceDesc>& devices, const std::string& spec);
 // Opens a device. `threads` applies to the native device (0: every core).

@@ -43,7 +43,8 @@ class ServingSource final : public RankSource {
   ServingSource(IndexRange all, int size) : m_queue(all.begin, all.end), m_first(all.begin) {
     m_thread = std::thread([this, size] { serve(size - 1); });
   }
-  ~ServingSource() override {
+  ~ServingSource() override {  // (an error before finish): the other ranks get no more indices
+    m_queue.close();
     if (m_thread.joinable()) m_thread.join();
   }
   bool next(uint32_t want, IndexRange* r) override { return m_queue.next(want, r); }

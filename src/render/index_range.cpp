@@ -55,7 +55,12 @@ uint64_t ranges_size(const std::vector<IndexRange>& r) {
 
 std::string format_ranges(const std::vector<IndexRange>& r) {
   std::string s;
-  for (const IndexRange& x : r) s += (s.empty() ? "" : ",") + std::to_string(x.begin) + "-" + std::to_string(x.end);
+  for (const IndexRange& x : r) {
+    if (!s.empty()) s += ',';
+    s += std::to_string(x.begin);
+    s += '-';
+    s += std::to_string(x.end);
+  }
   return s;
 }
 
