@@ -93,6 +93,8 @@ add_library(rayfilm_core STATIC
   src/render/multi_device.cpp
   src/film/film_file.cpp
   src/app/merge.cpp
+  src/app/image_tools.cpp
+  src/film/image_file.cpp
   src/util/progress.cpp
   src/util/paths.cpp
   src/app/summary.cpp

@@ -273,4 +273,27 @@ if "$RF" render "$T/timeout.xml" --res 64x64 --spp 1000000 --device cpu -o "$T/s
 expect_error "--time 0" $R --time 0 -o "$T/out/a.exr"
 expect_error "--time 5x" $R --time 5x -o "$T/out/a.exr"
 
+# the image tools: diff of an image with itself is exact zeros, convert keeps EXR values and
+# metadata, info shows rayfilm's attributes; bad input is one line
+mkdir -p "$T/img"
+"$RF" $R -o "$T/img/a.exr" >/dev/null && "$RF" $R --seed 3 -o "$T/img/b.exr" >/dev/null
+"$RF" render --scene cornell-box --res 16x16 --spp 1 -q -o "$T/img/small.exr" >/dev/null
+if "$RF" diff "$T/img/a.exr" "$T/img/a.exr" >"$T/stdout" && grep -q "mean absolute 0, RMSE 0, relative MSE 0" "$T/stdout" &&
+  grep -q "differing       0 of 3072 values" "$T/stdout"; then ok; else bad "diff of an image with itself: $(cat "$T/stdout")"; fi
+if "$RF" diff "$T/img/a.exr" "$T/img/b.exr" --error-image "$T/img/err.png" >"$T/stdout" && [ -s "$T/img/err.png" ] &&
+  ! grep -q "relative MSE 0$" "$T/stdout"; then ok; else bad "diff of two seeds: $(cat "$T/stdout")"; fi
+"$RF" diff "$T/img/a.exr" "$T/img/b.exr" --fail-above 1e-9 >/dev/null 2>&1 && bad "diff --fail-above passed two seeds" || ok
+if "$RF" convert "$T/img/a.exr" "$T/img/c.pfm" && "$RF" convert "$T/img/c.pfm" "$T/img/c.exr" &&
+  "$RF" diff "$T/img/c.exr" "$T/img/a.exr" | grep -q "differing       0 of"; then ok; else bad "convert exr -> pfm -> exr changed values"; fi
+"$RF" convert "$T/img/a.exr" "$T/img/a.png" --exposure 1 && [ -s "$T/img/a.png" ] && ok || bad "convert to png"
+if "$RF" info "$T/img/a.exr" >"$T/stdout" && grep -q "OpenEXR, 32x32" "$T/stdout" && grep -q "rayfilm:samples: 1024" "$T/stdout"
+then ok; else bad "info: $(cat "$T/stdout")"; fi
+expect_error "diff of different sizes" diff "$T/img/a.exr" "$T/img/small.exr"
+expect_error "diff of a missing file" diff "$T/img/a.exr" "$T/img/none.exr"
+printf 'PF\n4 4\n-1\nshort' >"$T/img/short.pfm"
+expect_error "diff of a truncated PFM" diff "$T/img/a.exr" "$T/img/short.pfm"
+expect_error "convert to an unknown format" convert "$T/img/a.exr" "$T/out/a.tiff"
+expect_error "convert --exr-half to png" convert "$T/img/a.exr" "$T/out/a.png" --exr-half
+expect_error "info of a missing file" info "$T/img/none.exr"
+
 finish cli

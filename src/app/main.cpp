@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "app/bench_film.h"
+#include "app/image_tools.h"
 #include "app/merge.h"
 #include "app/summary.h"
 #include "device/backend.h"
@@ -747,8 +748,12 @@ struct Cli {
       "land on any pixel and the image may be far larger than device memory (up to 65535x65535)."};
   RenderArgs a;
   rf::MergeArgs m;
+  rf::DiffArgs diff_args;
+  rf::ConvertArgs convert_args;
+  std::vector<std::string> info_files;
   rf::FilmBenchOptions fb;
   CLI::App *devices = nullptr, *render = nullptr, *merge = nullptr, *bench_film = nullptr;
+  CLI::App *diff = nullptr, *convert = nullptr, *info = nullptr;
   Cli();
 };
 
@@ -875,6 +880,26 @@ Cli::Cli() {
   merge->add_option("--film-dir", m.film_dir, "Where an out-of-core merged film keeps its bands");
   merge->add_flag("-q,--quiet", m.quiet, "No progress output");
 
+  diff = app.add_subcommand("diff", "Compare an image with a reference: means, errors, the largest difference");
+  diff->add_option("IMAGE", diff_args.a, "The image (.exr, .pfm, .png, ...)")->required();
+  diff->add_option("REFERENCE", diff_args.b, "The reference it is compared with")->required();
+  diff->add_option("--error-image", diff_args.error_image,
+                   "Write the per-pixel error in false colour (.png), or as values (.exr, .pfm)");
+  diff->add_option("--error-scale", diff_args.error_scale,
+                   "The error shown as white in the error image (default: the largest)")
+      ->check(finite_number());
+  diff->add_option("--fail-above", diff_args.fail_above, "Exit 1 when the relative MSE is above this")
+      ->check(finite_number());
+  convert = app.add_subcommand("convert", "Convert an image: .exr, .pfm, .png (tone mapped by --exposure)");
+  convert->add_option("INPUT", convert_args.input, "The image to read")->required();
+  convert->add_option("OUTPUT", convert_args.output, "The image to write (.exr, .pfm or .png)")->required();
+  convert->add_option("--exposure", convert_args.exposure, "PNG exposure in stops")->check(finite_number());
+  convert->add_option("--exr-compression", convert_args.exr_compression, "OpenEXR compression of the output")
+      ->capture_default_str();
+  convert->add_flag("--exr-half", convert_args.exr_half, "Write the EXR with 16-bit half channels");
+  info = app.add_subcommand("info", "Show images' sizes, channels and metadata (rayfilm's render attributes)");
+  info->add_option("FILES", info_files, "Images")->required();
+
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks of rayfilm's parts on this machine");
   bench->require_subcommand(1);
   bench_film = bench->add_subcommand(
@@ -937,6 +962,9 @@ int main(int argc, char** argv) {
     if (cli->bench_film->parsed()) rc = rf::bench_film(cli->fb);
     if (cli->render->parsed()) rc = cmd_render(cli->a, *cli->render);
     if (cli->merge->parsed()) rc = rf::cmd_merge(cli->m);
+    if (cli->diff->parsed()) rc = rf::cmd_diff(cli->diff_args);
+    if (cli->convert->parsed()) rc = rf::cmd_convert(cli->convert_args);
+    if (cli->info->parsed()) rc = rf::cmd_info(cli->info_files);
   } catch (const std::invalid_argument& e) {
     fail(kExitUsage, e.what());
   } catch (const rf::DeviceError& e) {

@@ -62,13 +62,22 @@ void check_output_path(const std::string& path, const std::string& flag) {
   check_destination(path, flag, partial_path(path, image_format_for(path, flag)));
 }
 
+namespace {
+const std::pair<const char*, Imf::Compression> kExrCompressions[] = {
+    {"none", Imf::NO_COMPRESSION},  {"rle", Imf::RLE_COMPRESSION},   {"zips", Imf::ZIPS_COMPRESSION},
+    {"zip", Imf::ZIP_COMPRESSION},  {"piz", Imf::PIZ_COMPRESSION},   {"pxr24", Imf::PXR24_COMPRESSION},
+    {"b44", Imf::B44_COMPRESSION},  {"b44a", Imf::B44A_COMPRESSION}, {"dwaa", Imf::DWAA_COMPRESSION},
+    {"dwab", Imf::DWAB_COMPRESSION}};
+}  // namespace
+
+const char* exr_compression_name(Imf::Compression c) {
+  for (const auto& [n, v] : kExrCompressions)
+    if (v == c) return n;
+  return "other";
+}
+
 Imf::Compression exr_compression_from_name(const std::string& name) {
-  static const std::pair<const char*, Imf::Compression> names[] = {
-      {"none", Imf::NO_COMPRESSION},  {"rle", Imf::RLE_COMPRESSION},   {"zips", Imf::ZIPS_COMPRESSION},
-      {"zip", Imf::ZIP_COMPRESSION},  {"piz", Imf::PIZ_COMPRESSION},   {"pxr24", Imf::PXR24_COMPRESSION},
-      {"b44", Imf::B44_COMPRESSION},  {"b44a", Imf::B44A_COMPRESSION}, {"dwaa", Imf::DWAA_COMPRESSION},
-      {"dwab", Imf::DWAB_COMPRESSION}};
-  for (const auto& [n, c] : names)
+  for (const auto& [n, c] : kExrCompressions)
     if (name == n) return c;
   throw std::invalid_argument("--exr-compression " + name +
                               ": expected none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa or dwab");

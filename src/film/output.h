@@ -33,6 +33,8 @@ struct OutputOptions {
 // for half, 24-bit floats otherwise), b44, b44a, dwaa, dwab (lossy). Throws
 // std::invalid_argument naming --exr-compression for any other name.
 Imf::Compression exr_compression_from_name(const std::string& name);
+// ... and back ("other" for a compression not in that list).
+const char* exr_compression_name(Imf::Compression c);
 
 // Writes the image to a partial file beside `path` (.rayfilm-partial-PID.EXT) and renames it onto
 // `path` when complete, so `path` never holds half an image; the partial file is removed on error.
