@@ -95,20 +95,21 @@ add_library(rayfilm_core STATIC
   src/app/merge.cpp
   src/app/image_tools.cpp
   src/film/image_file.cpp
+  src/film/exr_header.cpp
   src/util/progress.cpp
   src/util/paths.cpp
   src/app/summary.cpp
   ${RF_EMBEDDED})
 target_include_directories(rayfilm_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(rayfilm_core PUBLIC CL_TARGET_OPENCL_VERSION=120)
-target_link_libraries(rayfilm_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXR PNG::PNG Threads::Threads tinyxml2::tinyxml2
+target_link_libraries(rayfilm_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXR OpenEXR::OpenEXRCore PNG::PNG Threads::Threads tinyxml2::tinyxml2
                                           tinyobjloader::tinyobjloader ZLIB::ZLIB embree ${CMAKE_DL_LIBS})
 
 # Image decoding (OpenImageIO and its ~250 libraries) is a module loaded on first use, so that
 # they cost nothing at start-up (src/scene/image_decoder.h); beside the program in the build.
-add_library(rayfilm_images MODULE src/scene/image_decoder.cpp)
+add_library(rayfilm_images MODULE src/scene/image_decoder.cpp src/film/exr_header.cpp)
 target_include_directories(rayfilm_images PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(rayfilm_images PRIVATE PkgConfig::OpenImageIO)
+target_link_libraries(rayfilm_images PRIVATE PkgConfig::OpenImageIO OpenEXR::OpenEXRCore)
 set_target_properties(rayfilm_images PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(rayfilm_core PRIVATE RF_IMAGE_MODULE_PATH="$<TARGET_FILE:rayfilm_images>")
 add_dependencies(rayfilm_core rayfilm_images)

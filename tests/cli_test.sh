@@ -295,5 +295,11 @@ expect_error "diff of a truncated PFM" diff "$T/img/a.exr" "$T/img/short.pfm"
 expect_error "convert to an unknown format" convert "$T/img/a.exr" "$T/out/a.tiff"
 expect_error "convert --exr-half to png" convert "$T/img/a.exr" "$T/out/a.png" --exr-half
 expect_error "info of a missing file" info "$T/img/none.exr"
+# fuzz_image's finding: a 4 KB EXR declaring 3014720x7937 pixels is refused from its header,
+# before OpenEXR sizes its buffers by it (the fuzz input's first byte chooses the format)
+tail -c +2 "$(dirname "$0")/fuzz/regressions/image/exr-3014720-wide" >"$T/img/wide.exr"
+expect_error "info of an EXR declaring 3014720x7937 pixels" info "$T/img/wide.exr"
+expect_error "merge of an EXR declaring 3014720x7937 pixels" merge "$T/img/wide.exr" -o "$T/out/m.exr"
+grep -q "declares 3014720x7937 pixels" "$T/stderr" && ok || bad "the wide EXR's message: $(cat "$T/stderr")"
 
 finish cli

@@ -6,16 +6,17 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfStringAttribute.h>
-#include <ImfTestFile.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <stdexcept>
 #include <vector>
 
+#include "film/exr_header.h"
 #include "film/film.h"
 #include "scene/scene_error.h"
 
@@ -29,9 +30,18 @@ std::string extension(const std::string& path) {
   return e;
 }
 
-bool is_exr(const std::string& path) { return Imf::isOpenExrFile(path.c_str()); }
+bool is_exr(const std::string& path) { return is_exr_file(path); }
+
+// Throws unless the header is one OpenEXR can open at a bounded cost (exr_header.h).
+void check_exr(const std::string& path) {
+  std::error_code ec;
+  const uint64_t bytes = std::filesystem::file_size(path, ec);
+  const std::string problem = ec ? "cannot be read" : exr_header_problem(path, bytes, ExrLimits{});
+  if (!problem.empty()) throw std::invalid_argument(path + ": " + problem);
+}
 
 Image read_exr(const std::string& path) {
+  check_exr(path);
   try {
     Imf::InputFile in(path.c_str());
     const Imf::Header& h = in.header();
@@ -136,6 +146,7 @@ ImageInfo read_image_info(const std::string& path) {
   if (!probe) throw std::invalid_argument(path + ": cannot be opened");
   ImageInfo info;
   if (is_exr(path)) {
+    check_exr(path);
     try {
       Imf::InputFile in(path.c_str());
       const Imf::Header& h = in.header();

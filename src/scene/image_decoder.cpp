@@ -10,6 +10,8 @@
 #include <memory>
 #include <new>
 
+#include "film/exr_header.h"
+
 namespace {
 
 // The densest compression an image format can reach is deflate's, about 1032:1 (PNG, EXR's
@@ -29,6 +31,15 @@ bool decode(const std::string& path, uint64_t file_bytes, rf::DecodedImage& out,
     error = what;
     return false;
   };
+  if (rf::is_exr_file(path)) {  // checked before OpenEXR sizes its buffers by the header
+    rf::ExrLimits limits;
+    limits.max_side = 65536;
+    limits.max_texels = kMaxTexels;
+    limits.max_compression = kMaxCompression;
+    limits.always_allowed = kSmallImageBytes;
+    const std::string problem = rf::exr_header_problem(path, file_bytes, limits);
+    if (!problem.empty()) return bad(problem);
+  }
   auto in = OIIO::ImageInput::open(path);
   if (!in) {
     std::string err = first_line(OIIO::geterror());
