@@ -613,7 +613,9 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     st = rf::render_devices(jobs, cam, s, film);
     if (world.distributed()) {
       // every rank's film into rank 0's, band by band; the shares to rank 0's summary
-      rank_source->finish();
+      const auto t_finish = std::chrono::steady_clock::now();
+      rank_source->finish();  // rank 0: until every rank has asked for its last piece
+      const double finish_wait = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_finish).count();
       rf::RankShare mine;
       mine.host = world.host();
       mine.devices = static_cast<int>(jobs.size());
@@ -624,6 +626,7 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
       mine.wait_seconds = st.pipeline.wait_seconds, mine.film = st.pipeline.film;
       const bool stopped = world.any(st.stopped);
       reduced = world.reduce_film(film);
+      reduced.wait_seconds += finish_wait;
       ranks = world.gather(mine);
       if (!root) return g_signal.load() ? 128 + g_signal.load() : 0;
       rf::RenderStats total = st;

@@ -6,7 +6,15 @@
 
 namespace rf {
 namespace {
-void quiet(exr_const_context_t, exr_result_t, const char*) {}  // the reason is ours to give
+// OpenEXRCore reports a bad attribute (a string declared 2 GB long in a 535-byte file) through
+// this callback and goes on reading, where OpenEXR's C++ library would allocate it: the first
+// report is kept, and any report refuses the file.
+void keep_first(exr_const_context_t ctx, exr_result_t, const char* msg) {
+  void* user = nullptr;
+  if (exr_get_user_data(ctx, &user) != EXR_ERR_SUCCESS || !user) return;
+  std::string& first = *static_cast<std::string*>(user);
+  if (first.empty()) first = msg ? msg : "a damaged header";
+}
 }  // namespace
 
 bool is_exr_file(const std::string& path) {
@@ -19,16 +27,23 @@ bool is_exr_file(const std::string& path) {
 }
 
 std::string exr_header_problem(const std::string& path, uint64_t file_bytes, const ExrLimits& limits) {
+  std::string reported;
   exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-  init.error_handler_fn = &quiet;
+  init.error_handler_fn = &keep_first;
+  init.user_data = &reported;
   exr_context_t ctx = nullptr;
   if (exr_start_read(&ctx, path.c_str(), &init) != EXR_ERR_SUCCESS) {
     if (ctx) exr_finish(&ctx);
-    return "not a readable OpenEXR header";
+    return "not a readable OpenEXR file";
   }
   std::string problem;
+  if (!reported.empty()) {
+    // the message names the file first ("PATH: (CODE) text"): keep the text
+    const size_t at = reported.find(") ");
+    problem = "a damaged OpenEXR header (" + (at == std::string::npos ? reported : reported.substr(at + 2)) + ")";
+  }
   int parts = 0;
-  if (exr_get_count(ctx, &parts) != EXR_ERR_SUCCESS || parts < 1) problem = "has no image parts";
+  if (problem.empty() && (exr_get_count(ctx, &parts) != EXR_ERR_SUCCESS || parts < 1)) problem = "has no image parts";
   const int64_t max_texels = limits.max_texels > 0 ? limits.max_texels : limits.max_side * limits.max_side;
   double declared = 0;
   for (int p = 0; p < parts && problem.empty(); ++p) {

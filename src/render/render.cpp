@@ -188,7 +188,7 @@ RenderStats render_batches(Backend& dev, const CompiledScene& scene, const RfCam
     st.batches += 1;
     report();
   }
-  step = "the last batches' records (samples up to " + std::to_string(s.first_index + done) + ")";
+  step = "the last batches' records";
   pipe.drain();
   if (s.checkpoint) save();
   step = "finishing the render";
