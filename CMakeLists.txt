@@ -98,6 +98,7 @@ add_library(rayfilm_core STATIC
   src/film/exr_header.cpp
   src/util/progress.cpp
   src/util/paths.cpp
+  src/util/cpus.cpp
   src/app/summary.cpp
   ${RF_EMBEDDED})
 target_include_directories(rayfilm_core PUBLIC ${CMAKE_SOURCE_DIR}/src)

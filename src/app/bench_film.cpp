@@ -18,6 +18,7 @@
 #include "shared/rf_rng.h"
 #include "shared/rf_sobol.h"
 #include "util/work_queue.h"
+#include "util/cpus.h"
 
 namespace rf {
 namespace {
@@ -109,7 +110,7 @@ bool parse_size_arg(const std::string& s, int* w, int* h) {
 }  // namespace
 
 int bench_film(const FilmBenchOptions& opt) {
-  const int threads = opt.threads > 0 ? opt.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = opt.threads > 0 ? opt.threads : usable_cpus();
   if (opt.records < kChunk) throw std::invalid_argument("--records must be at least 65536");
   if (opt.repeats < 1 || opt.repeats > 100) throw std::invalid_argument("--repeat must be between 1 and 100");
   std::vector<std::pair<int, int>> sizes;

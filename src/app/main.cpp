@@ -38,6 +38,7 @@
 #include "render/render.h"
 #include "scene/builtin.h"
 #include "scene/mitsuba_xml.h"
+#include "util/cpus.h"
 
 namespace {
 
@@ -131,7 +132,7 @@ void catch_interrupts() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-int hardware_threads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+int hardware_threads() { return rf::usable_cpus(); }
 
 struct Resolution {
   int w = 0, h = 0;
@@ -573,6 +574,14 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
       last_checkpoint = std::chrono::steady_clock::now();
     };
   }
+  // A launcher binds ranks to cores (Open MPI: one core each for up to 2 ranks): the native
+  // device then runs on what the binding leaves it, which the user should know.
+  if (world.launched() && natives > 0 && a.threads == 0 && world.rank() == 0 &&
+      rf::usable_cpus() < static_cast<int>(std::thread::hardware_concurrency()))
+    std::fprintf(stderr,
+                 "rayfilm: warning: the launcher bound this rank to %d of the machine's %u CPUs; the native device "
+                 "uses those (mpirun --bind-to none, or --map-by ppr:1:node:PE=N, gives a rank more)\n",
+                 rf::usable_cpus(), std::thread::hardware_concurrency());
   // native devices named more than once share the cores, unless --threads says otherwise
   const int native_threads =
       a.threads > 0 ? a.threads : (natives > 1 ? std::max(1, hardware_threads() / static_cast<int>(natives)) : 0);

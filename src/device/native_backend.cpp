@@ -21,6 +21,7 @@
 #include "shared/rf_morton.h"
 #include "shared/rf_pt.h"
 #include "util/work_queue.h"
+#include "util/cpus.h"
 
 namespace rf {
 namespace {
@@ -54,7 +55,7 @@ std::string instruction_set() {
 #endif
 }
 
-int hardware_threads() { return std::max(1u, std::thread::hardware_concurrency()); }
+int hardware_threads() { return usable_cpus(); }
 
 // LSD radix sort of (key, value) pairs on 8-bit digits, over the low `key_bits` bits.
 void radix_sort(std::vector<uint32_t>& keys, std::vector<uint32_t>& vals, uint32_t n, int key_bits,

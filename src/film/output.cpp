@@ -25,6 +25,7 @@
 
 #include "util/progress.h"
 #include "util/paths.h"
+#include "util/cpus.h"
 
 namespace rf {
 
@@ -140,7 +141,7 @@ void for_each_row(const Film& f, bool show_progress, Fn fn) {
 void write_exr(const Film& f, const std::string& path, const OutputOptions& opt) {
   const int w = f.width(), h = f.height();
   static const bool threads_set = [] {
-    Imf::setGlobalThreadCount(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    Imf::setGlobalThreadCount(usable_cpus());
     return true;
   }();
   (void)threads_set;

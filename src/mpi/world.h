@@ -58,6 +58,8 @@ class World {
   int rank() const { return m_rank; }
   int size() const { return m_size; }
   bool distributed() const { return m_size > 1; }
+  // Started by an MPI launcher (and MPI initialized), even as a world of one.
+  bool launched() const { return m_mpi; }
   const std::string& host() const { return m_host; }
   // "rank 2 (node7)" for messages.
   std::string who() const;
