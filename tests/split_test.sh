@@ -5,7 +5,7 @@
 # (tests/compare_images.py): the same device kind everywhere, only the order of the float
 # additions differs: every pixel within 1e-5 relative (the sums of non-negative records cannot
 # cancel; measured at most 3e-6). Devices of two kinds (native and PoCL) round each path
-# differently: relative MSE at most 1e-5 (measured 1.6e-7; another seed gives about 1e-2).
+# differently: relative MSE at most 1e-5 (measured 1.5e-14 to 1.6e-7; another seed gives 4e-2).
 # Also: the summary's samples add up to those asked, merge refuses films that do not belong
 # together, and MPI refuses what it cannot split.
 # Usage: split_test.sh PATH_TO_rayfilm
