@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
+#include <cstring>
 #include <exception>
 #include <memory>
 #include <new>
@@ -26,6 +28,34 @@ std::string first_line(std::string s) {
   return nl == std::string::npos ? s : s.substr(0, nl);
 }
 
+// A PNG's chunks, walked before libpng sees them: a chunk that declares more bytes than the file
+// has is damage (a 388-byte PNG with a tEXt chunk of 2389061 bytes took 1.8 GB and 2.5 s inside
+// the PNG reader: fuzz_image's third finding). "" when every chunk fits, else the reason.
+std::string png_chunks_problem(const std::string& path, uint64_t file_bytes) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return "";
+  unsigned char sig[8];
+  std::string problem;
+  if (std::fread(sig, 1, 8, f) == 8 && std::memcmp(sig, "\x89PNG\r\n\x1a\n", 8) == 0) {
+    uint64_t at = 8;
+    unsigned char head[8];
+    while (at + 8 <= file_bytes && std::fseek(f, static_cast<long>(at), SEEK_SET) == 0 &&
+           std::fread(head, 1, 8, f) == 8) {
+      const uint64_t len = (uint64_t{head[0]} << 24) | (uint64_t{head[1]} << 16) | (uint64_t{head[2]} << 8) | head[3];
+      const std::string type(reinterpret_cast<const char*>(head + 4), 4);
+      if (at + 12 + len > file_bytes) {
+        problem = "a damaged PNG (chunk " + type + " declares " + std::to_string(len) + " bytes, the file has " +
+                  std::to_string(file_bytes - at) + " from there)";
+        break;
+      }
+      if (type == "IEND") break;
+      at += 12 + len;
+    }
+  }
+  std::fclose(f);
+  return problem;
+}
+
 bool decode(const std::string& path, uint64_t file_bytes, rf::DecodedImage& out, std::string& error) {
   auto bad = [&](const std::string& what) {
     error = what;
@@ -40,6 +70,8 @@ bool decode(const std::string& path, uint64_t file_bytes, rf::DecodedImage& out,
     const std::string problem = rf::exr_header_problem(path, file_bytes, limits);
     if (!problem.empty()) return bad(problem);
   }
+  const std::string png = png_chunks_problem(path, file_bytes);
+  if (!png.empty()) return bad(png);
   auto in = OIIO::ImageInput::open(path);
   if (!in) {
     std::string err = first_line(OIIO::geterror());
