@@ -3,6 +3,8 @@
 #include <openexr.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <stdexcept>
 
 namespace rf {
 namespace {
@@ -70,6 +72,13 @@ std::string exr_header_problem(const std::string& path, uint64_t file_bytes, con
   }
   exr_finish(&ctx);
   return problem;
+}
+
+void require_sound_exr(const std::string& path) {
+  std::error_code ec;
+  const uint64_t bytes = std::filesystem::file_size(path, ec);
+  const std::string problem = ec ? "cannot be read" : exr_header_problem(path, bytes, ExrLimits{});
+  if (!problem.empty()) throw std::invalid_argument(path + ": " + problem);
 }
 
 }  // namespace rf

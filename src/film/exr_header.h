@@ -28,4 +28,8 @@ struct ExrLimits {
 // `file_bytes`, else the reason in a few words ("declares 3014720x7937 pixels, ...").
 std::string exr_header_problem(const std::string& path, uint64_t file_bytes, const ExrLimits& limits);
 
+// The same with the default limits for the file as it is on disk; throws std::invalid_argument
+// "PATH: reason" (the image tools and merge, before OpenEXR's C++ library opens the file).
+void require_sound_exr(const std::string& path);
+
 }  // namespace rf

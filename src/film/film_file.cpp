@@ -46,10 +46,7 @@ void put_provenance(const FilmProvenance& p, std::map<std::string, std::string>&
 FilmFile read_film_file(const std::string& path) {
   FilmFile f;
   f.path = path;
-  std::error_code ec;
-  const uint64_t bytes = std::filesystem::file_size(path, ec);
-  const std::string problem = ec ? "cannot be read" : exr_header_problem(path, bytes, ExrLimits{});
-  if (!problem.empty()) throw std::invalid_argument(path + ": " + problem);
+  require_sound_exr(path);
   try {
     Imf::InputFile in(path.c_str());
     const Imf::Header& h = in.header();

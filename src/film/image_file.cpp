@@ -32,16 +32,8 @@ std::string extension(const std::string& path) {
 
 bool is_exr(const std::string& path) { return is_exr_file(path); }
 
-// Throws unless the header is one OpenEXR can open at a bounded cost (exr_header.h).
-void check_exr(const std::string& path) {
-  std::error_code ec;
-  const uint64_t bytes = std::filesystem::file_size(path, ec);
-  const std::string problem = ec ? "cannot be read" : exr_header_problem(path, bytes, ExrLimits{});
-  if (!problem.empty()) throw std::invalid_argument(path + ": " + problem);
-}
-
 Image read_exr(const std::string& path) {
-  check_exr(path);
+  require_sound_exr(path);
   try {
     Imf::InputFile in(path.c_str());
     const Imf::Header& h = in.header();
@@ -146,7 +138,7 @@ ImageInfo read_image_info(const std::string& path) {
   if (!probe) throw std::invalid_argument(path + ": cannot be opened");
   ImageInfo info;
   if (is_exr(path)) {
-    check_exr(path);
+    require_sound_exr(path);
     try {
       Imf::InputFile in(path.c_str());
       const Imf::Header& h = in.header();
