@@ -91,6 +91,7 @@ add_library(rayfilm_core STATIC
   src/render/index_range.cpp
   src/render/index_source.cpp
   src/render/multi_device.cpp
+  src/render/render_options.cpp
   src/film/film_file.cpp
   src/app/merge.cpp
   src/app/image_tools.cpp

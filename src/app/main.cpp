@@ -34,6 +34,7 @@
 #include "render/integrator.h"
 #include "render/markov.h"
 #include "render/multi_device.h"
+#include "render/render_options.h"
 #include "mpi/world.h"
 #include "render/render.h"
 #include "scene/builtin.h"
@@ -281,45 +282,40 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
     if (!defines.empty()) throw std::invalid_argument("-D applies to scene files only");
     scene = rf::builtin_scene(a.scene_name.empty() ? "cornell-teapot" : a.scene_name);
   }
-  // The scene file's integrator, depth, seed and sample count, unless the command line says otherwise.
-  const rf::RenderHints& hint = scene.hints;
-  std::string integrator = sub.count("--integrator") || hint.integrator.empty() ? a.integrator : hint.integrator;
-  int max_depth = sub.count("--max-depth") || hint.max_depth == 0 ? a.max_depth : hint.max_depth;
-  int rr_depth = sub.count("--rr-depth") || hint.rr_depth < 0 ? a.rr_depth : hint.rr_depth;
-  uint32_t seed = sub.count("--seed") || !hint.has_seed ? a.seed : hint.seed;
-  if (!rf::find_integrator(integrator))
-    throw std::invalid_argument("--integrator " + integrator +
-                                ": unknown integrator (available: " + rf::integrator_names() + ")");
-  if (!rf::find_integrator(integrator)->camera_paths()) {
-    // Light paths never sample the image plane, Markov chains choose their own image positions:
-    // the camera-sample options cannot apply.
-    const char* why = rf::find_integrator(integrator)->chains() != rf::ChainKind::None
-                          ? " (Markov chains choose their image positions)"
-                          : " (no camera samples)";
-    if (a.no_morton) throw std::invalid_argument("--no-morton does not apply to --integrator " + integrator + why);
-    if (sub.count("--image-sampler"))
-      throw std::invalid_argument("--image-sampler does not apply to --integrator " + integrator + why);
+  // What the command line gives, over the scene file's choices (render/render_options.h).
+  rf::RenderOptions o;
+  if (sub.count("--integrator")) o.integrator = a.integrator;
+  if (sub.count("--spp")) o.spp = a.spp;
+  if (sub.count("--samples")) o.samples = a.samples;
+  if (!a.res.empty()) {
+    const Resolution r = parse_resolution(a.res);
+    o.width = r.w, o.height = r.h;
   }
-  Resolution r{scene.default_width, scene.default_height};
-  if (!a.res.empty()) r = parse_resolution(a.res);
-  if (sub.count("--spp") && sub.count("--samples")) throw std::invalid_argument("give --spp or --samples, not both");
-  if (sub.count("--spp") && a.spp == 0) throw std::invalid_argument("--spp must be at least 1");
-  if (sub.count("--samples") && a.samples == 0) throw std::invalid_argument("--samples must be at least 1");
-  uint64_t spp = sub.count("--spp") ? a.spp : (hint.spp ? hint.spp : 16);
-  uint64_t samples = a.samples;
-  if (!sub.count("--samples") && __builtin_mul_overflow(spp, static_cast<uint64_t>(r.w) * r.h, &samples))
-    throw std::invalid_argument("--spp " + std::to_string(spp) + " at " + std::to_string(r.w) + "x" +
-                                std::to_string(r.h) + ": more samples than a 64-bit count holds");
-  if (max_depth == -1) max_depth = rf::kUnlimitedDepth;
-  if (max_depth < 1) throw std::invalid_argument("--max-depth must be at least 1, or -1 (unlimited)");
-  rf::RenderSettings s;
-  s.integrator = integrator;
-  s.samples = samples;
+  if (sub.count("--max-depth")) o.max_depth = a.max_depth;
+  if (sub.count("--rr-depth")) o.rr_depth = a.rr_depth;
+  if (sub.count("--seed")) o.seed = a.seed;
+  o.film = a.film;
+  if (sub.count("--transfer")) o.transfer = a.transfer;
+  if (sub.count("--image-sampler")) o.image_sampler = a.image_sampler;
+  o.no_morton = a.no_morton;
+  o.hide_emitters = a.hide_emitters;
+  o.staging = a.staging;
+  if (sub.count("--batch")) o.batch = a.batch;
+  if (sub.count("--large-step")) o.large_step = a.large_step;
+  if (sub.count("--bootstrap-samples")) o.bootstrap = a.bootstrap;
+  if (sub.count("--chains")) o.chains = a.chains;
+  o.filter = a.filter;
+  if (!a.time.empty()) o.time_budget = parse_duration(a.time, "--time");
+  const rf::ResolvedRender rr = rf::resolve_render(scene, o);
+  rf::RenderSettings s = rr.settings;
+  const Resolution r{rr.width, rr.height};
+  const uint64_t samples = s.samples;
+  s.quiet = a.quiet || rf::World::get().rank() > 0;
   // --part K/N: the K-th of N disjoint ranges of the render's sample indices (docs/distributed.md)
   uint64_t part_k = 0, part_n = 0;
   if (!a.part.empty()) {
     rf::parse_part(a.part, &part_k, &part_n);
-    if (rf::find_integrator(integrator)->chains() != rf::ChainKind::None)
+    if (rr.integrator->chains() != rf::ChainKind::None)
       throw std::invalid_argument("--part applies to pt, lt and ibpt: Markov chains are not split by sample index");
     const rf::IndexRange pr = rf::part_range(samples, part_k, part_n);
     if (pr.size() == 0)
@@ -327,52 +323,6 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
                                   std::to_string(part_k) + " of " + std::to_string(part_n));
     s.first_index = pr.begin;
     s.samples = pr.size();
-  }
-  s.max_depth = max_depth;
-  s.rr_depth = rr_depth < 0 ? (1 << 30) : rr_depth;
-  s.seed = seed;
-  static const std::map<std::string, rf::FilmMode> films = {
-      {"host", rf::FilmMode::Host}, {"device", rf::FilmMode::Device}, {"discard", rf::FilmMode::Discard}};
-  static const std::map<std::string, rf::TransferMode> transfers = {
-      {"auto", rf::TransferMode::Auto}, {"copy", rf::TransferMode::Copy}, {"map", rf::TransferMode::Map}};
-  if (!films.count(a.film)) throw std::invalid_argument("--film " + a.film + ": expected host, device or discard");
-  if (!transfers.count(a.transfer))
-    throw std::invalid_argument("--transfer " + a.transfer + ": expected auto, copy or map");
-  if (a.image_sampler != "sobol" && a.image_sampler != "random")
-    throw std::invalid_argument("--image-sampler " + a.image_sampler + ": expected sobol or random");
-  s.film = films.at(a.film);
-  s.transfer = transfers.at(a.transfer);
-  s.random_image = a.image_sampler == "random";
-  s.morton = !a.no_morton;
-  s.staging_buffers = a.staging;
-  if (a.staging < 1 || a.staging > 8) throw std::invalid_argument("--staging-buffers must be between 1 and 8");
-  if (sub.count("--batch") && a.batch == 0) throw std::invalid_argument("--batch must be at least 1");
-  s.batch = a.batch;
-  s.quiet = a.quiet || rf::World::get().rank() > 0;
-  s.hide_emitters = a.hide_emitters || hint.hide_emitters;
-  // Markov chains: the command line, else the scene file's <integrator type="pssmlt|mmlt">.
-  const rf::Integrator* chosen = rf::find_integrator(integrator);
-  for (const char* o : {"--large-step", "--bootstrap-samples", "--chains"})
-    if (sub.count(o) && chosen->chains() == rf::ChainKind::None)
-      throw std::invalid_argument(std::string(o) + " applies to --integrator pssmlt and mmlt (Markov chains)");
-  s.large_step = sub.count("--large-step") || hint.large_step < 0 ? a.large_step : hint.large_step;
-  s.bootstrap = sub.count("--bootstrap-samples") || hint.bootstrap == 0 ? a.bootstrap : hint.bootstrap;
-  s.chains = sub.count("--chains") || hint.chains == 0 ? a.chains : hint.chains;
-  if (sub.count("--bootstrap-samples") && a.bootstrap == 0)
-    throw std::invalid_argument("--bootstrap-samples must be at least 1");
-  if (sub.count("--chains") && a.chains == 0) throw std::invalid_argument("--chains must be at least 1");
-  if (chosen->chains() != rf::ChainKind::None) rf::plan_chains(s, *chosen);  // throws for sizes that cannot work
-  if (!a.filter.empty()) {
-    static const std::map<std::string, rf::FilterType> filters = {
-        {"box", rf::FilterType::Box}, {"tent", rf::FilterType::Tent}, {"gaussian", rf::FilterType::Gaussian}};
-    auto it = filters.find(a.filter);
-    if (it == filters.end()) throw std::invalid_argument("--filter " + a.filter + ": expected box, tent or gaussian");
-    rf::FilterDesc f;  // Mitsuba's default parameters
-    f.type = it->second;
-    f.radius = f.type == rf::FilterType::Box ? 0.5f : (f.type == rf::FilterType::Tent ? 1.0f : 2.0f);
-    f.stddev = 0.5f;
-    f.sample_border = scene.filter.sample_border;
-    scene.filter = f;
   }
 
   std::string output = a.output;
@@ -416,37 +366,16 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
                      : (tmp && *tmp ? tmp : "/var/tmp");
   }
   const uint64_t film_memory = a.film_memory.empty() ? 0 : rf::parse_size(a.film_memory, "--film-memory");
-  if (sub.count("--threads") && (a.threads < 1 || a.threads > 4096))
-    throw std::invalid_argument("--threads must be between 1 and 4096");
-  // --time, else the scene file's timeout (Mitsuba's), in seconds; 0: none
-  const double budget = !a.time.empty() ? parse_duration(a.time, "--time") : hint.time_limit;
-  // --device cpu needs no OpenCL: enumerating the platforms loads their compilers (about 1 s
-  // for PoCL here), which a native render does not pay.
-  auto devices = a.device == "cpu" || a.device == "native" ? std::vector<rf::DeviceDesc>{rf::describe_native_device()}
-                                                           : rf::list_all_devices();
-  // Several devices (--device all, --device 0,cpu) share one queue of sample indices.
-  const std::vector<rf::DeviceDesc> descs = rf::select_device_descs(devices, a.device);
+  const double budget = rr.time_budget;
+  o.device = a.device;
+  if (sub.count("--threads")) o.threads = a.threads;
+  rf::DeviceSet devices = rf::compile_for_devices(scene, rf::choose_devices(o, rr));
+  const std::vector<rf::DeviceDesc>& descs = devices.descs;
   const rf::DeviceDesc& desc = descs.front();
-  const size_t natives = static_cast<size_t>(
-      std::count_if(descs.begin(), descs.end(), [](const rf::DeviceDesc& d) { return d.kind == "native"; }));
-  if (sub.count("--threads") && natives == 0)
-    throw std::invalid_argument("--threads applies to the native CPU device (--device cpu), not to " + desc.name);
-  if (natives == descs.size() && sub.count("--transfer"))
-    throw std::invalid_argument(
-        "--transfer applies to OpenCL devices: the native device writes records in host memory");
-  if (descs.size() > 1) {
-    if (chains_render_of(s.integrator))
-      throw std::invalid_argument("--device " + a.device + ": Markov chains (" + s.integrator +
-                                  ") run on one device");
-    if (!a.checkpoint.empty() || !a.resume.empty())
-      throw std::invalid_argument("--device " + a.device + ": checkpoints and resume are for renders on one device");
-  }
-  rf::CompiledScene cs = rf::compile_scene(scene, !desc.own_ray_engine);
-  // a device list with both kinds: the scene also compiled the other way
-  std::unique_ptr<rf::CompiledScene> cs_other;
-  for (const rf::DeviceDesc& d : descs)
-    if (d.own_ray_engine != desc.own_ray_engine && !cs_other)
-      cs_other = std::make_unique<rf::CompiledScene>(rf::compile_scene(scene, !d.own_ray_engine));
+  const size_t natives = devices.natives();
+  if (descs.size() > 1 && (!a.checkpoint.empty() || !a.resume.empty()))
+    throw std::invalid_argument("--device " + a.device + ": checkpoints and resume are for renders on one device");
+  const rf::CompiledScene& cs = *devices.scene;
   RfCamera cam = rf::make_camera(scene.camera, r.w, r.h, scene.filter);
   // Checkpoints and resume (render/checkpoint.h): what the image depends on, compared on resume.
   const bool checkpoints = !a.checkpoint.empty();
@@ -472,7 +401,7 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   if (checkpoints || resuming || mergeable) {
     const bool chains = rf::find_integrator(s.integrator)->chains() != rf::ChainKind::None;
     identity = {{"scene", rf::scene_hash(desc.own_ray_engine ? cs
-                                         : cs_other           ? *cs_other
+                                         : devices.other      ? *devices.other
                                                               : rf::compile_scene(scene, false),
                                          cam)},
                 {"integrator", s.integrator},
@@ -582,18 +511,10 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
                  "rayfilm: warning: the launcher bound this rank to %d of the machine's %u CPUs; the native device "
                  "uses those (mpirun --bind-to none, or --map-by ppr:1:node:PE=N, gives a rank more)\n",
                  rf::usable_cpus(), std::thread::hardware_concurrency());
-  // native devices named more than once share the cores, unless --threads says otherwise
-  const int native_threads =
-      a.threads > 0 ? a.threads : (natives > 1 ? std::max(1, hardware_threads() / static_cast<int>(natives)) : 0);
-  std::vector<std::unique_ptr<rf::Backend>> backends;
-  std::vector<rf::DeviceJob> jobs;
-  std::string device_names;
-  for (const rf::DeviceDesc& d : descs) {
-    backends.push_back(rf::open_backend(d, d.kind == "native" ? native_threads : 0));
-    jobs.push_back({backends.back().get(), d.own_ray_engine == desc.own_ray_engine ? &cs : cs_other.get()});
-    device_names += (device_names.empty() ? "" : ", ") + backends.back()->desc().name;
-  }
-  rf::Backend* dev = backends.front().get();
+  devices.open(a.threads);
+  const std::vector<rf::DeviceJob>& jobs = devices.jobs;
+  const std::string device_names = devices.names();
+  rf::Backend* dev = devices.backends.front().get();
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "rayfilm: warning: %s\n", w.c_str());
   if (!a.quiet)
     std::fprintf(stderr, "rayfilm: rendering %s (%zu triangles, %zu emitters) at %dx%d, %llu samples on %s\n",
@@ -674,15 +595,8 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   write = write && st.samples > 0;
   // Records that could not be added (not finite, outside the image) never reach the film; a
   // render that lost all of them has no image to give.
-  const rf::ContributeStats& fs = st.pipeline.film;
-  const uint64_t dropped = fs.rejected_coords + fs.rejected_nonfinite;
-  if (dropped > 0 && fs.added == 0 && s.film != rf::FilmMode::Discard)
-    throw std::runtime_error("every record was dropped (" + std::to_string(fs.rejected_nonfinite) + " not finite, " +
-                             std::to_string(fs.rejected_coords) + " outside the image): no image written");
-  if (dropped > 0)
-    std::fprintf(stderr, "rayfilm: warning: %llu records dropped (%llu not finite, %llu outside the image)\n",
-                 static_cast<unsigned long long>(dropped), static_cast<unsigned long long>(fs.rejected_nonfinite),
-                 static_cast<unsigned long long>(fs.rejected_coords));
+  const std::string dropped = rf::dropped_records_warning(st, s.film);
+  if (!dropped.empty()) std::fprintf(stderr, "rayfilm: warning: %s\n", dropped.c_str());
 
   if (write) {
     rf::OutputOptions opt;
