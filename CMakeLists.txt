@@ -68,6 +68,7 @@ add_library(rayfilm_core STATIC
   src/scene/mesh_io.cpp
   src/scene/image_io.cpp
   src/scene/mitsuba_xml.cpp
+  src/scene/scene_file.cpp
   src/scene/mitsuba/xml.cpp
   src/scene/mitsuba/transform.cpp
   src/scene/mitsuba/spectrum.cpp

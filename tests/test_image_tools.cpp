@@ -59,7 +59,9 @@ TEST(ImageTools, ExrAndPfmRoundTripExactly) {
     EXPECT_TRUE(back.rgb == img.rgb) << ext;
     const ImageInfo info = read_image_info(p);
     EXPECT_EQ(info.width, 13);
-    if (std::string(ext) == ".exr") EXPECT_EQ(info.metadata.at("rayfilm:test"), "yes");
+    if (std::string(ext) == ".exr") {
+      EXPECT_EQ(info.metadata.at("rayfilm:test"), "yes");
+    }
     std::remove(p.c_str());
   }
   EXPECT_THROW(read_linear_image(::testing::TempDir() + "/rf_tools_none.exr"), std::invalid_argument);

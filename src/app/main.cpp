@@ -39,6 +39,7 @@
 #include "render/render.h"
 #include "scene/builtin.h"
 #include "scene/mitsuba_xml.h"
+#include "scene/scene_file.h"
 #include "util/cpus.h"
 
 namespace {
@@ -238,12 +239,6 @@ bool chains_render_of(const std::string& integrator) {
   return i && i->chains() != rf::ChainKind::None;
 }
 
-std::string exact(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%a", v);
-  return b;
-}
-
 int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   // ---- validate everything that can be validated before any work
   // An empty value is never meant as the default (--res "" from an unset shell variable).
@@ -261,23 +256,7 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   }
   rf::Scene scene;
   if (!a.scene_file.empty()) {
-    struct stat sb;
-    if (stat(a.scene_file.c_str(), &sb) != 0)
-      throw std::invalid_argument("scene file " + a.scene_file + " does not exist");
-    if (S_ISDIR(sb.st_mode)) throw std::invalid_argument("scene file " + a.scene_file + " is a directory");
-    if (!S_ISREG(sb.st_mode))  // opening a FIFO would wait for a writer forever
-      throw std::invalid_argument("scene file " + a.scene_file + " is not a regular file (a FIFO, socket or device)");
-    if (!std::ifstream(a.scene_file)) throw std::invalid_argument("scene file " + a.scene_file + " cannot be read");
-    std::string ext = a.scene_file.substr(a.scene_file.find_last_of('.') + 1);
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (ext == "xml") {
-      scene = rf::load_mitsuba_xml(a.scene_file, defines);
-    } else if (ext == "obj" || ext == "ply") {
-      if (!defines.empty()) throw std::invalid_argument("-D applies to XML scene files only");
-      scene = rf::load_mesh_scene(a.scene_file);
-    } else {
-      throw std::invalid_argument("scene file " + a.scene_file + ": unknown format (use .xml, .obj or .ply)");
-    }
+    scene = rf::load_scene_file(a.scene_file, defines);
   } else {
     if (!defines.empty()) throw std::invalid_argument("-D applies to scene files only");
     scene = rf::builtin_scene(a.scene_name.empty() ? "cornell-teapot" : a.scene_name);
@@ -371,7 +350,6 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   if (sub.count("--threads")) o.threads = a.threads;
   rf::DeviceSet devices = rf::compile_for_devices(scene, rf::choose_devices(o, rr));
   const std::vector<rf::DeviceDesc>& descs = devices.descs;
-  const rf::DeviceDesc& desc = descs.front();
   const size_t natives = devices.natives();
   if (descs.size() > 1 && (!a.checkpoint.empty() || !a.resume.empty()))
     throw std::invalid_argument("--device " + a.device + ": checkpoints and resume are for renders on one device");
@@ -399,23 +377,7 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   std::vector<std::pair<std::string, std::string>> identity;
   rf::Checkpoint saved;
   if (checkpoints || resuming || mergeable) {
-    const bool chains = rf::find_integrator(s.integrator)->chains() != rf::ChainKind::None;
-    identity = {{"scene", rf::scene_hash(desc.own_ray_engine ? cs
-                                         : devices.other      ? *devices.other
-                                                              : rf::compile_scene(scene, false),
-                                         cam)},
-                {"integrator", s.integrator},
-                {"width", std::to_string(r.w)},
-                {"height", std::to_string(r.h)},
-                {"max_depth", std::to_string(s.max_depth)},
-                {"rr_depth", std::to_string(s.rr_depth)},
-                {"seed", std::to_string(s.seed)},
-                {"image_sampler", s.random_image ? "random" : "sobol"},
-                {"morton", s.morton ? "on" : "off"},
-                {"hide_emitters", s.hide_emitters ? "on" : "off"}};
-    if (chains)
-      identity.insert(identity.end(),
-                      {{"large_step", exact(s.large_step)}, {"bootstrap", std::to_string(s.bootstrap)}});
+    identity = rf::render_identity(scene, devices, cam, s, r.w, r.h);
   }
   // A checkpoint also holds where its samples start (a part's checkpoint is not another part's).
   std::vector<std::pair<std::string, std::string>> checkpoint_identity = identity;

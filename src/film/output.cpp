@@ -121,6 +121,21 @@ class RowReader {
   std::vector<float4> m_sums;
 };
 
+}  // namespace
+
+void film_rgb(const Film& film, float* rgb) {
+  RowReader rows(film);
+  std::vector<float> chunk;
+  const int step = rows_per_chunk(film.width(), film.height());
+  for (int y0 = 0; y0 < film.height(); y0 += step) {
+    const int y1 = std::min(film.height(), y0 + step);
+    rows.read(y0, y1, chunk);
+    std::copy(chunk.begin(), chunk.end(), rgb + static_cast<size_t>(y0) * film.width() * 3);
+  }
+}
+
+namespace {
+
 // Calls fn(y, rgb) for every row, top to bottom, with its normalized RGB, reporting progress.
 template <typename Fn>
 void for_each_row(const Film& f, bool show_progress, Fn fn) {

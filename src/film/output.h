@@ -39,6 +39,10 @@ const char* exr_compression_name(Imf::Compression c);
 // Writes the image to a partial file beside `path` (.rayfilm-partial-PID.EXT) and renames it onto
 // `path` when complete, so `path` never holds half an image; the partial file is removed on error.
 void write_image(const Film& film, const std::string& path, const OutputOptions& opt);
+// The film's normalized linear RGB, width * height * 3 floats, row 0 at the top: exactly the
+// values write_image stores in a float32 EXR.
+void film_rgb(const Film& film, float* rgb);
+
 // The partial file write_image is writing now, or nullptr: async-signal-safe to read, so that an
 // abort from a signal handler can remove it.
 const char* partial_image_in_progress();

@@ -244,6 +244,13 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
     Progress progress(plan.steps * plan.chains, integ.unit(), s.quiet);
     progress.start_from(steps_done * plan.chains);
     const uint64_t first_step = steps_done;
+    uint64_t reported = 0;  // mutations added to *s.completed
+    auto report = [&] {
+      if (!s.completed) return;
+      const uint64_t now = pipe.paths_completed();
+      s.completed->fetch_add(now - reported);
+      reported = now;
+    };
     for (uint64_t t = first_step; t < plan.steps; t += plan.steps_per_pass) {
       if (s.stop && s.stop()) {
         st.stopped = true;
@@ -261,11 +268,13 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
       st.batches += 1;
       steps_done += cp.steps;
       progress.update(first_step * plan.chains + pipe.paths_completed());
+      report();
     }
     at = "the last passes' records";
     pipe.drain();
     if (s.checkpoint) save(steps_done);
     progress.update(first_step * plan.chains + pipe.paths_completed());
+    report();
     progress.finish();
     cs.counters = dev.chain_counters();
     st.resumed = first_step * plan.chains;

@@ -107,10 +107,18 @@ RenderStats render_devices(const std::vector<DeviceJob>& jobs, const RfCamera& c
     });
   }
   Progress progress(s.samples, integ->unit(), s.quiet);
+  uint64_t forwarded = 0;  // of `completed`, added to *s.completed (by the watcher, then here)
+  auto forward = [&] {
+    if (!s.completed) return;
+    const uint64_t now = completed.load();
+    s.completed->fetch_add(now - forwarded);
+    forwarded = now;
+  };
   std::atomic<bool> running{true};
   std::thread watcher([&] {
     while (running.load()) {
       progress.update(s.progress_count ? s.progress_count() : completed.load());
+      forward();
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
   });
@@ -121,6 +129,7 @@ RenderStats render_devices(const std::vector<DeviceJob>& jobs, const RfCamera& c
     if (e) std::rethrow_exception(e);
   progress.update(s.progress_count ? s.progress_count() : completed.load());
   progress.finish();
+  forward();
 
   RenderStats total;
   for (size_t i = 0; i < jobs.size(); ++i) {

@@ -76,8 +76,9 @@ struct RenderSettings {
   // Index integrators: where the batches' indices come from, shared with other devices
   // (render/multi_device.h); nullptr: [first_index, + samples) in order, on this device alone.
   IndexSource* source = nullptr;
-  // Where set, the samples whose records are in the film are added here as they arrive (the
-  // progress of several devices together).
+  // Where set, the samples (Markov chains: mutations) whose records are in the film are added
+  // here as they arrive, from the render's threads: the progress of several devices together,
+  // and what a caller that polls (the Python package's progress callback) reads.
   std::atomic<uint64_t>* completed = nullptr;
   // Where set, what the progress line counts instead of this process's own samples (rank 0 of
   // an MPI render: the samples handed out to every rank).

@@ -2,10 +2,12 @@
 #include "render/render_options.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 #include <stdexcept>
 
 #include "device/native_backend.h"
+#include "render/checkpoint.h"
 #include "render/integrator.h"
 #include "render/markov.h"
 #include "util/cpus.h"
@@ -160,6 +162,27 @@ std::string DeviceSet::names() const {
   std::string out;
   for (const auto& b : backends) out += (out.empty() ? "" : ", ") + b->desc().name;
   return out;
+}
+
+std::vector<std::pair<std::string, std::string>> render_identity(const Scene& scene, const DeviceSet& devices,
+                                                                 const RfCamera& camera, const RenderSettings& s,
+                                                                 int width, int height) {
+  // The hash is of the scene as rayfilm's own BVH compiles it, whichever device renders.
+  const CompiledScene& cs = devices.descs.front().own_ray_engine ? *devices.scene
+                            : devices.other                      ? *devices.other
+                                                                 : compile_scene(scene, false);
+  std::vector<std::pair<std::string, std::string>> id = {
+      {"scene", scene_hash(cs, camera)},          {"integrator", s.integrator},
+      {"width", std::to_string(width)},           {"height", std::to_string(height)},
+      {"max_depth", std::to_string(s.max_depth)}, {"rr_depth", std::to_string(s.rr_depth)},
+      {"seed", std::to_string(s.seed)},           {"image_sampler", s.random_image ? "random" : "sobol"},
+      {"morton", s.morton ? "on" : "off"},        {"hide_emitters", s.hide_emitters ? "on" : "off"}};
+  if (find_integrator(s.integrator)->chains() != ChainKind::None) {
+    char exact[64];  // the float exactly, as %a writes it
+    std::snprintf(exact, sizeof exact, "%a", static_cast<double>(s.large_step));
+    id.insert(id.end(), {{"large_step", exact}, {"bootstrap", std::to_string(s.bootstrap)}});
+  }
+  return id;
 }
 
 std::string dropped_records_warning(const RenderStats& st, FilmMode film) {

@@ -81,6 +81,14 @@ struct DeviceSet {
 };
 DeviceSet compile_for_devices(const Scene& scene, std::vector<DeviceDesc> descs);
 
+// What the image of a render depends on (scene content hash, integrator, size, depths, seed,
+// sampler choices; the Markov chains' parameters): kept in checkpoints and compared on resume,
+// written into a mergeable EXR's header (rayfilm merge compares it), and kept by Python films
+// that renders continue.
+std::vector<std::pair<std::string, std::string>> render_identity(const Scene& scene, const DeviceSet& devices,
+                                                                 const RfCamera& camera, const RenderSettings& s,
+                                                                 int width, int height);
+
 // The records a render could not add (not finite, outside the image): "" when none, else a
 // warning line; throws std::runtime_error when it lost every record (no image to give).
 std::string dropped_records_warning(const RenderStats& st, FilmMode film);

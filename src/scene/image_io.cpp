@@ -20,13 +20,20 @@ float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c 
 using DecodeFn = bool (*)(const std::string&, uint64_t, DecodedImage&, std::string&);
 
 // The decoder (image_decoder.h): one linked into the program (the fuzz target's), else the
-// module, loaded once: $RAYFILM_IMAGE_MODULE, else beside the program, else where the build put it.
+// module, loaded once: $RAYFILM_IMAGE_MODULE, else beside the library or program holding this
+// code, else where the build put it.
 DecodeFn decoder(std::string& why) {
   static std::string failure;
   static const DecodeFn fn = []() -> DecodeFn {
     if (auto linked = reinterpret_cast<DecodeFn>(dlsym(RTLD_DEFAULT, "rf_decode_image_v1"))) return linked;
     std::vector<std::string> tries;
     if (const char* env = std::getenv("RAYFILM_IMAGE_MODULE"); env && *env) tries.push_back(env);
+    // beside the library this code is in (the Python package's extension module), then the program
+    Dl_info self{};
+    if (dladdr(reinterpret_cast<void*>(&read_image), &self) != 0 && self.dli_fname) {
+      const std::string lib = self.dli_fname;
+      if (lib.find('/') != std::string::npos) tries.push_back(lib.substr(0, lib.find_last_of('/')) + "/librayfilm_images.so");
+    }
     char exe[4096];
     const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
     if (n > 0) {
