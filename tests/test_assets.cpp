@@ -8,7 +8,11 @@
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
+#include <ImfMultiPartOutputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfOutputPart.h>
+#include <ImfPartType.h>
+#include <ImfTiledOutputFile.h>
 #include <gtest/gtest.h>
 #include <zlib.h>
 
@@ -312,7 +316,76 @@ void write_exr(const std::string& path, int w, int h, const std::vector<float>& 
   out.writePixels(h);
 }
 
+// A tiled EXR of one level, mipmapped or ripmapped: the value v everywhere, at every level.
+void write_tiled_exr(const std::string& path, int w, int h, Imf::LevelMode mode, float v) {
+  Imf::Header header(w, h);
+  for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+  header.setTileDescription(Imf::TileDescription(16, 8, mode));
+  Imf::TiledOutputFile out(path.c_str(), header);
+  std::vector<float> rgb(3 * static_cast<size_t>(w) * h, v);
+  for (int ly = 0; ly < out.numYLevels(); ++ly)
+    for (int lx = 0; lx < out.numXLevels(); ++lx) {
+      if (mode != Imf::RIPMAP_LEVELS && lx != ly) continue;
+      Imf::FrameBuffer fb;
+      const int lw = out.levelWidth(lx);
+      for (int c = 0; c < 3; ++c)
+        fb.insert(std::string(1, "RGB"[c]), Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(rgb.data() + c),
+                                                       3 * sizeof(float), 3 * sizeof(float) * lw));
+      out.setFrameBuffer(fb);
+      out.writeTiles(0, out.numXTiles(lx) - 1, 0, out.numYTiles(ly) - 1, lx, ly);
+    }
+}
+
 }  // namespace
+
+TEST(Assets, TiledAndTruncatedExrs) {
+  // Every chunk of an EXR is checked against its offset table before OpenEXR's C++ library
+  // reads it (film/exr_header.cpp): tiled files of every level mode pass, ...
+  for (Imf::LevelMode mode : {Imf::ONE_LEVEL, Imf::MIPMAP_LEVELS, Imf::RIPMAP_LEVELS}) {
+    const std::string p = temp_path("tiled" + std::to_string(mode) + ".exr");
+    write_tiled_exr(p, 37, 21, mode, 0.25f);
+    const Image img = read_image(p, "t.xml:3", false);
+    EXPECT_EQ(img.width, 37);
+    EXPECT_EQ(img.height, 21);
+    EXPECT_FLOAT_EQ(img.rgb[3 * (10 * 37 + 36) + 1], 0.25f) << "level mode " << mode;
+  }
+  // ... and a two-part file (headers, an empty one, two offset tables)
+  {
+    const std::string p = temp_path("twoparts.exr");
+    std::vector<Imf::Header> headers(2, Imf::Header(19, 11));
+    for (int k = 0; k < 2; ++k) {
+      for (const char* c : {"R", "G", "B"}) headers[k].channels().insert(c, Imf::Channel(Imf::FLOAT));
+      headers[k].setName(k == 0 ? "beauty" : "other");
+      headers[k].setType(Imf::SCANLINEIMAGE);
+    }
+    std::vector<float> rgb(3 * 19 * 11, 0.75f);
+    {
+      Imf::MultiPartOutputFile out(p.c_str(), headers.data(), 2);
+      for (int k = 0; k < 2; ++k) {
+        Imf::OutputPart part(out, k);
+        Imf::FrameBuffer fb;
+        for (int c = 0; c < 3; ++c)
+          fb.insert(std::string(1, "RGB"[c]), Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(rgb.data() + c),
+                                                         3 * sizeof(float), 3 * sizeof(float) * 19));
+        part.setFrameBuffer(fb);
+        part.writePixels(11);
+      }
+    }
+    const Image img = read_image(p, "t.xml:5", false);
+    EXPECT_EQ(img.width, 19);
+    EXPECT_FLOAT_EQ(img.rgb[5], 0.75f);
+  }
+  // ... a file cut short (its last chunks beyond the end) is a located error, not a rebuilt table
+  std::vector<float> px(3 * 64 * 64, 0.5f);
+  const std::string whole = temp_path("whole.exr"), cut = temp_path("cut.exr");
+  write_exr(whole, 64, 64, px);
+  std::ifstream in(whole, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() - 40);
+  expect_error(
+      "cut exr", [&] { read_image(cut, "t.xml:4", false); }, "t.xml:4: image " + cut,
+      "damaged chunk table");
+}
 
 TEST(Assets, HostileImagesGiveLocatedErrors) {
   // PNGs of some 70 bytes that declare 20000 x 20000 and 12000 x 12000 pixels: refused from
