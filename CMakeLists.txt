@@ -9,6 +9,12 @@ endif()
 option(RAYFILM_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(RAYFILM_TESTS "Build the tests" ON)
 option(RAYFILM_FUZZ "Build the fuzz targets (tests/fuzz; clang's libFuzzer, with RAYFILM_SANITIZE)" OFF)
+# The Python package's extension (src/python/, python/rayfilm/): `pip install .` builds it
+# through scikit-build-core (pyproject.toml), which sets this.
+option(RAYFILM_PYTHON "Build the Python extension module (nanobind)" OFF)
+if(RAYFILM_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the core is linked into a shared module
+endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
 if(RAYFILM_SANITIZE)
@@ -140,6 +146,26 @@ endif()
 
 add_executable(rayfilm src/app/main.cpp)
 target_link_libraries(rayfilm PRIVATE rayfilm_core rayfilm_world CLI11::CLI11)
+
+if(RAYFILM_PYTHON)
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module REQUIRED)
+  execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir OUTPUT_STRIP_TRAILING_WHITESPACE
+                  OUTPUT_VARIABLE nanobind_ROOT)
+  find_package(nanobind CONFIG REQUIRED)
+  nanobind_add_module(_rayfilm NB_STATIC src/python/module.cpp)
+  target_link_libraries(_rayfilm PRIVATE rayfilm_core rayfilm_world)
+  # the image module beside the extension, where the core looks for it (scene/image_io.cpp)
+  install(TARGETS _rayfilm rayfilm_images LIBRARY DESTINATION rayfilm)
+  nanobind_add_stub(_rayfilm_stub MODULE _rayfilm OUTPUT _rayfilm.pyi PYTHON_PATH $<TARGET_FILE_DIR:_rayfilm>
+                    DEPENDS _rayfilm rayfilm_images)
+  install(FILES ${CMAKE_BINARY_DIR}/_rayfilm.pyi DESTINATION rayfilm)
+  if(SKBUILD)
+    # pip install also puts the `rayfilm` command on the environment's PATH, with its image
+    # module where the program looks for it (bin/../lib/rayfilm/)
+    install(TARGETS rayfilm RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})
+    install(TARGETS rayfilm_images LIBRARY DESTINATION ${SKBUILD_DATA_DIR}/lib/rayfilm)
+  endif()
+endif()
 
 if(RAYFILM_TESTS)
   enable_testing()

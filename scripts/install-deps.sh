@@ -10,13 +10,14 @@ DEBIAN_PACKAGES=(
   libcli11-dev libgtest-dev libbenchmark-dev
   libtinyxml2-dev libtinyobjloader-dev
   libembree-dev
-  python3 python3-pip
+  python3 python3-pip python3-venv python3-dev
   clang libclang-rt-14-dev llvm-14
   libopenmpi-dev openmpi-bin
 )
 # clang, its sanitizer and libFuzzer runtimes and llvm-symbolizer: the sanitizer build and the
 # fuzz targets that `make test` runs (build-san/, tests/fuzz/). Open MPI: `mpirun rayfilm render`
-# (docs/distributed.md).
+# (docs/distributed.md). python3-venv and python3-dev: the Python package, built by pip in a
+# virtual environment (tests/python/run.sh; scikit-build-core and nanobind come from PyPI).
 # Python packages used only by tests and table generation (SciPy's Sobol is the oracle).
 PYTHON_PACKAGES=(numpy scipy)
 

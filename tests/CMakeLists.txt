@@ -61,3 +61,10 @@ set_tests_properties(Cli.KilledRendersResumeExactly PROPERTIES TIMEOUT 600 LABEL
 # One render split every way (--part and merge, several devices, MPI ranks) against it whole.
 add_test(NAME Cli.SplitRendersGiveTheWholeImage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/split_test.sh $<TARGET_FILE:rayfilm>)
 set_tests_properties(Cli.SplitRendersGiveTheWholeImage PROPERTIES TIMEOUT 900 LABELS slow)
+
+# The Python package: pip install of this checkout into a fresh virtual environment, pytest
+# (tests/python/). Not under the sanitizers: the interpreter is not built with them.
+if(NOT RAYFILM_SANITIZE)
+  add_test(NAME Python.Package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run.sh ${CMAKE_BINARY_DIR} $<TARGET_FILE:rayfilm>)
+  set_tests_properties(Python.Package PROPERTIES TIMEOUT 1800 LABELS slow)
+endif()

@@ -46,6 +46,9 @@ class Film {
 
   void add_paths(Estimator e, uint64_t n) { m_paths[static_cast<int>(e)] += n; }
   uint64_t paths(Estimator e) const { return m_paths[static_cast<int>(e)]; }
+  // Both counts in place, in Estimator order: what a view that shares them (the Python
+  // package's Film.paths) points at.
+  uint64_t* path_counts() { return m_paths; }
   // The scale that turns sums into radiance (camera and light estimators share one film,
   // so IBPT, which traces equal counts, uses one factor; see DESIGN section 4).
   double scale() const;

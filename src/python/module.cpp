@@ -1,0 +1,686 @@
+// module.cpp: rayfilm's Python extension (`rayfilm._rayfilm`, nanobind), the same C++ core as the
+// command line: scenes, the host film as numpy views, renders on any device, the image files.
+// python/rayfilm/__init__.py is the API users see (docstrings, the Image array, keyword
+// defaults); this module holds what touches C++.
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/map.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/pair.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/tuple.h>
+#include <nanobind/stl/vector.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <regex>
+#include <thread>
+
+#include "app/image_tools.h"
+#include "app/summary.h"
+#include "device/device_error.h"
+#include "film/film.h"
+#include "film/film_file.h"
+#include "film/image_file.h"
+#include "film/output.h"
+#include "render/checkpoint.h"
+#include "render/index_range.h"
+#include "render/integrator.h"
+#include "render/multi_device.h"
+#include "render/render_options.h"
+#include "scene/builtin.h"
+#include "scene/scene_error.h"
+#include "scene/scene_file.h"
+#include "util/cpus.h"
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace {
+
+using Identity = std::vector<std::pair<std::string, std::string>>;
+using Rgb = nb::ndarray<nb::numpy, float, nb::ndim<3>>;
+using RgbIn = nb::ndarray<const float, nb::ndim<3>, nb::c_contig, nb::device::cpu>;
+
+PyObject* g_scene_error = nullptr;
+PyObject* g_device_error = nullptr;
+
+// Python's spelling of an option in messages: spp for --spp, max_depth for --max-depth.
+std::string python_name(const std::string& flag) {
+  if (flag == "--no-morton") return "morton=False";
+  if (flag == "--bootstrap-samples") return "bootstrap_samples";
+  if (flag == "--staging-buffers") return "staging_buffers";
+  std::string n = flag.substr(flag.find_first_not_of('-'));
+  std::replace(n.begin(), n.end(), '-', '_');
+  return n;
+}
+
+struct PyScene {
+  rf::Scene scene;
+};
+
+// The host film with what renders into it need to continue it: the identity of the render
+// that filled it and the sample-index ranges it holds.
+struct PyFilm {
+  std::unique_ptr<rf::MemoryFilm> film;
+  Identity identity;  // empty: no render's, or a mix (then it is not continued)
+  std::vector<rf::IndexRange> ranges;
+  bool chains = false;  // filled by Markov chains: not continued by index
+
+  bool empty() const { return film->paths(rf::Estimator::Camera) == 0 && film->paths(rf::Estimator::Light) == 0; }
+  // The samples a continuing render starts at: the end of [0, n), or -1 when the film does not
+  // hold one contiguous range of one render.
+  int64_t continues_at() const {
+    if (chains || identity.empty() || ranges.size() != 1 || ranges[0].begin != 0) return -1;
+    return static_cast<int64_t>(ranges[0].end);
+  }
+};
+
+Rgb new_rgb(int width, int height) {
+  const size_t n = static_cast<size_t>(width) * static_cast<size_t>(height) * 3;
+  float* data = new float[n];
+  nb::capsule owner(data, [](void* p) noexcept { delete[] static_cast<float*>(p); });
+  return Rgb(data, {static_cast<size_t>(height), static_cast<size_t>(width), 3}, owner);
+}
+
+rf::Image image_of(const RgbIn& a) {
+  if (a.shape(2) != 3) throw std::invalid_argument("an image is an array of shape (height, width, 3)");
+  if (a.shape(0) < 1 || a.shape(1) < 1 || a.shape(0) > 65535 || a.shape(1) > 65535)
+    throw std::invalid_argument("an image's width and height must be between 1 and 65535");
+  rf::Image img;
+  img.height = static_cast<int>(a.shape(0));
+  img.width = static_cast<int>(a.shape(1));
+  img.rgb.assign(a.data(), a.data() + a.size());
+  return img;
+}
+
+Rgb rgb_of(const rf::Image& img) {
+  Rgb out = new_rgb(img.width, img.height);
+  std::copy(img.rgb.begin(), img.rgb.end(), out.data());
+  return out;
+}
+
+// rayfilm.write's options; throws for an unknown compression
+rf::OutputOptions output_options(float exposure, const std::string& compression, bool half,
+                                 const std::map<std::string, std::string>& metadata) {
+  rf::exr_compression_from_name(compression);
+  rf::OutputOptions opt;
+  opt.exposure = exposure;
+  opt.exr_compression = compression;
+  opt.exr_half = half;
+  opt.metadata = metadata;
+  return opt;
+}
+
+nb::dict device_dict(const rf::DeviceDesc& d, bool is_default) {
+  nb::dict x;
+  x["index"] = d.index;
+  x["name"] = d.name;
+  x["kind"] = d.kind;
+  x["platform"] = d.platform;
+  x["type"] = d.type;
+  x["compute_units"] = d.compute_units;
+  x["memory_bytes"] = d.global_mem;
+  if (d.kind != "native") x["max_buffer_bytes"] = d.max_alloc;
+  x["details"] = d.details;
+  x["default"] = is_default;
+  x["spec"] = d.kind == "native" ? std::string("cpu") : std::to_string(d.index);
+  return x;
+}
+
+std::string summary_text(const rf::DeviceDesc& dev, const rf::RenderSettings& s, const rf::RenderStats& st, int w,
+                         int h) {
+  char* buf = nullptr;
+  size_t size = 0;
+  FILE* f = open_memstream(&buf, &size);
+  if (!f) return "";
+  rf::print_summary(f, dev, s, st, w, h);
+  std::fclose(f);
+  std::string out(buf, size);
+  std::free(buf);
+  return out;
+}
+
+nb::dict summary_dict(const rf::DeviceSet& devices, const rf::RenderSettings& s, const rf::RenderStats& st, int w,
+                      int h, const rf::Integrator& integ) {
+  nb::dict d;
+  d["integrator"] = s.integrator;
+  d["unit"] = std::string(integ.unit());
+  d["device"] = devices.names();
+  d["width"] = w;
+  d["height"] = h;
+  d["samples"] = st.samples;
+  d["first_index"] = s.first_index;
+  d["seed"] = s.seed;
+  d["max_depth"] = s.max_depth;
+  d["stopped"] = st.stopped;
+  d["seconds"] = st.seconds;
+  d["setup_seconds"] = st.setup_seconds;
+  const double rendered = static_cast<double>(st.samples - st.resumed);
+  d["samples_per_second"] = st.seconds > 0 ? rendered / st.seconds : 0.0;
+  d["batch"] = st.batch;
+  d["batches"] = st.batches;
+  d["records"] = st.pipeline.records;
+  d["records_per_second"] = st.seconds > 0 ? static_cast<double>(st.pipeline.records) / st.seconds : 0.0;
+  nb::dict film;
+  film["added"] = st.pipeline.film.added;
+  film["empty"] = st.pipeline.film.empty;
+  film["zero"] = st.pipeline.film.zero;
+  film["rejected_coords"] = st.pipeline.film.rejected_coords;
+  film["rejected_nonfinite"] = st.pipeline.film.rejected_nonfinite;
+  d["film_records"] = film;
+  nb::dict time;
+  time["device_compute"] = st.device.device_seconds;
+  time["copy"] = st.device.copy_seconds;
+  time["host_contribution"] = st.pipeline.contribute_seconds;
+  time["waits"] = st.pipeline.wait_seconds;
+  time["kernel_build"] = st.device.build_seconds;
+  nb::dict stages;
+  for (const auto& [name, sec] : st.device.stage_seconds) stages[name.c_str()] = sec;
+  time["stages"] = stages;
+  d["time"] = time;
+  nb::dict mem;
+  mem["staging"] = st.device.staging_bytes;
+  mem["sampling"] = st.device.sampling_bytes;
+  mem["scene"] = st.device.scene_bytes;
+  mem["host_film"] = st.host_film_bytes;
+  d["memory_bytes"] = mem;
+  if (integ.chains() != rf::ChainKind::None) {
+    const rf::ChainStats& c = st.chains;
+    nb::dict ch;
+    ch["chains"] = c.chains;
+    ch["steps"] = c.steps;
+    ch["mutations"] = c.mutations;
+    ch["bootstrap_samples"] = c.bootstrap;
+    ch["b"] = c.b;
+    ch["b_stderr"] = c.b_stderr;
+    ch["bootstrap_seconds"] = c.bootstrap_seconds;
+    ch["state_bytes"] = c.state_bytes;
+    const rf::ChainCounters& k = c.counters;
+    ch["large_step_acceptance"] =
+        k.large_proposed ? static_cast<double>(k.large_accepted) / static_cast<double>(k.large_proposed) : 0.0;
+    ch["small_step_acceptance"] =
+        k.small_proposed ? static_cast<double>(k.small_accepted) / static_cast<double>(k.small_proposed) : 0.0;
+    d["chains"] = ch;
+  }
+  if (!st.shares.empty()) {
+    nb::list shares;
+    for (const rf::DeviceShare& x : st.shares) {
+      nb::dict y;
+      y["device"] = x.name;
+      y["samples"] = x.samples;
+      y["seconds"] = x.seconds;
+      shares.append(y);
+    }
+    d["devices"] = shares;
+  }
+  d["report"] = summary_text(devices.backends.front()->desc(), s, st, w, h);
+  return d;
+}
+
+// The render itself runs on a thread of its own; the calling thread keeps the GIL only to ask
+// for Ctrl-C (PyErr_CheckSignals, which only the main thread can answer) and to call the
+// progress callback, every 50 ms. Either one stops the render at its next batch boundary.
+struct Poller {
+  std::mutex m;
+  std::condition_variable cv;
+  bool done = false;
+};
+
+nb::tuple render(PyScene& py_scene, std::optional<std::string> integrator, std::optional<uint64_t> spp,
+                 std::optional<uint64_t> samples, std::optional<std::pair<int, int>> res, std::optional<int> max_depth,
+                 std::optional<int> rr_depth, std::optional<uint32_t> seed, std::string device,
+                 std::optional<int> threads, PyFilm* film_in, nb::object progress, bool print_progress,
+                 std::optional<double> time, bool hide_emitters, std::string filter, std::optional<float> large_step,
+                 std::optional<uint64_t> bootstrap, std::optional<uint32_t> chains, std::optional<uint32_t> batch,
+                 std::optional<std::string> image_sampler, bool morton) {
+  rf::Scene scene = py_scene.scene;  // resolve_render may set its filter
+  rf::RenderOptions o;
+  o.name_of = python_name;
+  o.integrator = integrator;
+  o.spp = spp;
+  o.samples = samples;
+  if (res) o.width = res->first, o.height = res->second;
+  if (film_in && !res) o.width = film_in->film->width(), o.height = film_in->film->height();
+  o.max_depth = max_depth;
+  o.rr_depth = rr_depth;
+  o.seed = seed;
+  o.hide_emitters = hide_emitters;
+  o.filter = filter;
+  o.large_step = large_step;
+  o.bootstrap = bootstrap;
+  o.chains = chains;
+  o.batch = batch;
+  o.image_sampler = image_sampler;
+  o.no_morton = !morton;
+  o.time_budget = time;
+  o.device = device;
+  o.threads = threads;
+  const rf::ResolvedRender rr = rf::resolve_render(scene, o);
+  rf::RenderSettings s = rr.settings;
+  const bool chain_render = rr.integrator->chains() != rf::ChainKind::None;
+  if (film_in && (film_in->film->width() != rr.width || film_in->film->height() != rr.height))
+    throw std::invalid_argument("film is " + std::to_string(film_in->film->width()) + "x" +
+                                std::to_string(film_in->film->height()) + ", the render " + std::to_string(rr.width) +
+                                "x" + std::to_string(rr.height));
+  rf::DeviceSet devices = rf::compile_for_devices(scene, rf::choose_devices(o, rr));
+  const RfCamera cam = rf::make_camera(scene.camera, rr.width, rr.height, scene.filter);
+  Identity identity = rf::render_identity(scene, devices, cam, s, rr.width, rr.height);
+  // A film that holds samples is continued: the next samples of the same render.
+  if (film_in && !film_in->empty()) {
+    if (chain_render)
+      throw std::invalid_argument("film: Markov chains (" + s.integrator +
+                                  ") do not continue a film; render into a new Film and add them with Film.add");
+    const int64_t at = film_in->continues_at();
+    if (at < 0)
+      throw std::invalid_argument(
+          "film: it holds samples of no single render to continue (added films, or a Markov-chain render)");
+    const std::string diff = rf::compare_identity(film_in->identity, identity);
+    if (!diff.empty()) throw std::invalid_argument("film: it holds another render: " + diff);
+    s.first_index = static_cast<uint64_t>(at);
+  }
+  devices.open(threads ? *threads : 0);
+  std::unique_ptr<PyFilm> own;
+  PyFilm* film = film_in;
+  if (!film) {
+    // the film takes the host cores the device does not need: a CPU device needs them all
+    const bool any_cpu = std::any_of(devices.descs.begin(), devices.descs.end(),
+                                     [](const rf::DeviceDesc& d) { return d.type == "CPU"; });
+    own = std::make_unique<PyFilm>();
+    own->film =
+        std::make_unique<rf::MemoryFilm>(rr.width, rr.height, true, any_cpu ? 1 : std::max(1, rf::usable_cpus() - 1));
+    film = own.get();
+  }
+  std::atomic<uint64_t> completed{0};
+  std::atomic<bool> cancel{false};
+  const auto t0 = std::chrono::steady_clock::now();
+  const double budget = rr.time_budget;
+  s.completed = &completed;
+  s.quiet = !print_progress;
+  s.stop = [&cancel, budget, t0] {
+    return cancel.load() ||
+           (budget > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= budget);
+  };
+  rf::RenderStats st;
+  std::exception_ptr error;
+  Poller poll;
+  std::optional<nb::python_error> python_error;
+  bool interrupted = false;
+  {
+    std::thread worker([&] {
+      try {
+        st = rf::render_devices(devices.jobs, cam, s, *film->film);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(poll.m);
+      poll.done = true;
+      poll.cv.notify_all();
+    });
+    for (;;) {
+      {
+        nb::gil_scoped_release unlocked;
+        std::unique_lock<std::mutex> lock(poll.m);
+        poll.cv.wait_for(lock, std::chrono::milliseconds(50), [&] { return poll.done; });
+        if (poll.done) break;
+      }
+      if (cancel.load()) continue;
+      if (PyErr_CheckSignals() != 0) {
+        // Ctrl-C: the render stops at its next batch; the film keeps what was done
+        interrupted = PyErr_ExceptionMatches(PyExc_KeyboardInterrupt);
+        python_error.emplace();
+        cancel.store(true);
+        continue;
+      }
+      if (progress.is_none()) continue;
+      try {
+        nb::object r = progress(completed.load(), s.samples);
+        if (r.ptr() == Py_False) cancel.store(true);
+      } catch (nb::python_error& e) {
+        python_error.emplace(std::move(e));
+        cancel.store(true);
+      }
+    }
+    nb::gil_scoped_release unlocked;
+    worker.join();
+  }
+  if (error) std::rethrow_exception(error);
+  if (python_error && !interrupted) throw std::move(*python_error);
+  if (!progress.is_none() && !interrupted && !python_error) progress(completed.load(), s.samples);
+  python_error.reset();  // a KeyboardInterrupt: the Python side raises it, with the film
+  if (st.samples > s.first_index || film->empty()) {
+    const std::string warning = rf::dropped_records_warning(st, s.film);
+    if (!warning.empty()) PyErr_WarnEx(PyExc_RuntimeWarning, warning.c_str(), 1);
+  }
+  // What the film now holds: this render's identity and its ranges.
+  const uint64_t done = st.samples;  // of this call (a fresh render starts at its first index)
+  if (done > 0) {
+    film->identity = identity;
+    film->chains = chain_render;
+    if (!chain_render) {
+      if (film->ranges.empty())
+        film->ranges.push_back({s.first_index, s.first_index + done});
+      else
+        film->ranges.back().end += done;
+    }
+  }
+  st.host_film_bytes = film->film->bytes();
+  nb::dict summary = summary_dict(devices, s, st, rr.width, rr.height, *rr.integrator);
+  summary["interrupted"] = interrupted;
+  nb::object film_obj = own ? nb::cast(own.release(), nb::rv_policy::take_ownership) : nb::find(film_in);
+  return nb::make_tuple(film_obj, summary);
+}
+
+// "FILE:LINE: what" (or "FILE: what") from a SceneError's message.
+void scene_error_location(const std::string& what, nb::object& exc) {
+  static const std::regex located(R"(^(.+?):(\d+): )");
+  std::smatch m;
+  if (std::regex_search(what, m, located)) {
+    nb::setattr(exc, "file", nb::str(m[1].str().c_str()));
+    nb::setattr(exc, "line", nb::int_(std::stol(m[2].str())));
+    return;
+  }
+  const size_t colon = what.find(": ");
+  if (colon == std::string::npos)
+    nb::setattr(exc, "file", nb::none());
+  else
+    nb::setattr(exc, "file", nb::str(what.substr(0, colon).c_str()));
+  nb::setattr(exc, "line", nb::none());
+}
+
+}  // namespace
+
+NB_MODULE(_rayfilm, m) {
+  m.doc() = "rayfilm's C++ core (the rayfilm package wraps it: use `import rayfilm`)";
+
+  g_scene_error = PyErr_NewExceptionWithDoc(
+      "rayfilm.SceneError",
+      "A scene file or an asset it names is bad: .file and .line say where (line None where none applies).",
+      PyExc_ValueError, nullptr);
+  g_device_error = PyErr_NewExceptionWithDoc("rayfilm.DeviceError",
+                                             "A device failed (out of memory, a driver error, a lost device).",
+                                             PyExc_RuntimeError, nullptr);
+  m.attr("SceneError") = nb::handle(g_scene_error);
+  m.attr("DeviceError") = nb::handle(g_device_error);
+  nb::register_exception_translator([](const std::exception_ptr& p, void*) {
+    try {
+      std::rethrow_exception(p);
+    } catch (const rf::SceneError& e) {
+      nb::object exc = nb::borrow(g_scene_error)(nb::str(e.what()));
+      scene_error_location(e.what(), exc);
+      PyErr_SetObject(g_scene_error, exc.ptr());
+    } catch (const rf::DeviceError& e) {
+      PyErr_SetString(g_device_error, e.what());
+    }
+  });
+
+  m.def(
+      "devices",
+      [] {
+        const std::vector<rf::DeviceDesc> all = rf::list_all_devices();
+        const rf::DeviceDesc def = rf::select_device_desc(all, "");
+        nb::list out;
+        for (const rf::DeviceDesc& d : all) out.append(device_dict(d, d.index == def.index));
+        return out;
+      },
+      "The devices: the native CPU device and every OpenCL device.");
+
+  nb::class_<PyScene>(m, "Scene", "A loaded scene (rayfilm.load_file, rayfilm.load_builtin).")
+      .def_prop_ro("name", [](const PyScene& s) { return s.scene.name; })
+      .def_prop_ro(
+          "width", [](const PyScene& s) { return s.scene.default_width; }, "The film's width in the file.")
+      .def_prop_ro("height", [](const PyScene& s) { return s.scene.default_height; })
+      .def_prop_ro(
+          "triangles",
+          [](const PyScene& s) {
+            size_t n = 0;
+            for (const rf::Mesh& mesh : s.scene.meshes) n += mesh.indices.size() / 3;
+            return n;
+          },
+          "Triangles over every shape.")
+      .def_prop_ro(
+          "warnings", [](const PyScene& s) { return s.scene.warnings; }, "What the loader accepted with a caveat.")
+      .def_prop_ro(
+          "hints",
+          [](const PyScene& s) {
+            const rf::RenderHints& h = s.scene.hints;
+            nb::dict d;
+            if (!h.integrator.empty()) d["integrator"] = h.integrator;
+            if (h.max_depth != 0) d["max_depth"] = h.max_depth;
+            if (h.rr_depth >= 0) d["rr_depth"] = h.rr_depth;
+            if (h.spp) d["spp"] = h.spp;
+            if (h.has_seed) d["seed"] = h.seed;
+            if (h.hide_emitters) d["hide_emitters"] = true;
+            if (h.time_limit > 0) d["time"] = h.time_limit;
+            return d;
+          },
+          "What the scene file chooses for a render (its <integrator>, <sampler>), where it does.")
+      .def("__repr__", [](const PyScene& s) {
+        size_t n = 0;
+        for (const rf::Mesh& mesh : s.scene.meshes) n += mesh.indices.size() / 3;
+        return "<rayfilm.Scene '" + s.scene.name + "' " + std::to_string(s.scene.default_width) + "x" +
+               std::to_string(s.scene.default_height) + ", " + std::to_string(n) + " triangles>";
+      });
+
+  m.def(
+      "load_file",
+      [](const std::string& path, const std::map<std::string, std::string>& defines) {
+        auto s = std::make_unique<PyScene>();
+        s->scene = rf::load_scene_file(path, defines, "keyword arguments (<default> values)");
+        return s.release();
+      },
+      "path"_a, "defines"_a, nb::rv_policy::take_ownership);
+  m.def(
+      "load_builtin",
+      [](const std::string& name) {
+        auto s = std::make_unique<PyScene>();
+        s->scene = rf::builtin_scene(name);
+        return s.release();
+      },
+      "name"_a, nb::rv_policy::take_ownership);
+  m.def("builtin_names", &rf::builtin_scene_names);
+  m.def("integrator_names", [] { return rf::integrator_names(); });
+
+  nb::class_<PyFilm>(m, "Film",
+                     "The host film: unnormalized RGB sums per pixel and the path counts of the camera and light\n"
+                     "estimators (pixel = sum * W * H / N). Renders add into it (render(..., film=f)); a film that\n"
+                     "holds one render's samples is continued by the next render of the same scene and options.")
+      .def(
+          "__init__",
+          [](PyFilm* f, int width, int height, int threads) {
+            if (width < 1 || height < 1 || width > RF_MAX_IMAGE_DIM || height > RF_MAX_IMAGE_DIM)
+              throw std::invalid_argument("Film: width and height must be between 1 and 65535");
+            if (threads < 1 || threads > 4096) throw std::invalid_argument("Film: threads must be between 1 and 4096");
+            new (f) PyFilm();
+            f->film = std::make_unique<rf::MemoryFilm>(width, height, true, threads);
+          },
+          "width"_a, "height"_a, "threads"_a = 1,
+          "A black film of width x height pixels; `threads` add the records into it (more pay with a GPU).")
+      .def_prop_ro("width", [](const PyFilm& f) { return f.film->width(); })
+      .def_prop_ro("height", [](const PyFilm& f) { return f.film->height(); })
+      .def_prop_ro(
+          "sums",
+          [](nb::handle self) {
+            PyFilm& f = nb::cast<PyFilm&>(self);
+            const rf::PixelSums p = f.film->pixel_sums();
+            // float4 per pixel: RGB and a padding channel, skipped by the strides (in floats)
+            return nb::ndarray<nb::numpy, float, nb::ndim<3>>(reinterpret_cast<float*>(p.pixels),
+                                                              {p.height, p.width, 3}, self,
+                                                              {4 * static_cast<int64_t>(p.width), 4, 1});
+          },
+          nb::rv_policy::reference_internal,
+          "The sums as a writable numpy view (height, width, 3) of float32, without a copy.")
+      .def_prop_ro(
+          "paths",
+          [](nb::handle self) {
+            PyFilm& f = nb::cast<PyFilm&>(self);
+            return nb::ndarray<nb::numpy, uint64_t, nb::ndim<1>>(f.film->path_counts(), {2}, self);
+          },
+          nb::rv_policy::reference_internal,
+          "The path counts [camera, light] as a numpy view of two uint64, without a copy.")
+      .def_prop_ro(
+          "scale", [](const PyFilm& f) { return f.film->scale(); }, "W * H / N: sums to radiance.")
+      .def_prop_ro(
+          "data_address", [](const PyFilm& f) { return reinterpret_cast<uintptr_t>(f.film->pixel_sums().pixels); },
+          "The address of the sums in memory (the views' data pointer).")
+      .def_prop_ro(
+          "ranges",
+          [](const PyFilm& f) {
+            std::vector<std::pair<uint64_t, uint64_t>> r;
+            for (const rf::IndexRange& x : f.ranges) r.emplace_back(x.begin, x.end);
+            return r;
+          },
+          "The sample-index ranges [begin, end) of the render the film holds.")
+      .def_prop_ro(
+          "identity", [](const PyFilm& f) { return f.identity; },
+          "What the render it holds depends on (scene hash, integrator, size, depths, seed, ...); empty\n"
+          "for a film of no render or of several.")
+      .def(
+          "image",
+          [](const PyFilm& f) {
+            Rgb out = new_rgb(f.film->width(), f.film->height());
+            rf::film_rgb(*f.film, out.data());
+            return out;
+          },
+          "The normalized image, a new float32 array (height, width, 3): the values an EXR of it holds.")
+      .def(
+          "add",
+          [](PyFilm& f, const PyFilm& o) {
+            if (&f == &o) throw std::invalid_argument("Film.add: a film cannot be added to itself");
+            if (o.film->width() != f.film->width() || o.film->height() != f.film->height())
+              throw std::invalid_argument("Film.add: the films' sizes differ");
+            const bool was_empty = f.empty();
+            // The sum is still one render's where both are the same render's disjoint ranges.
+            bool same = !f.chains && !o.chains && !o.identity.empty() &&
+                        (was_empty || rf::compare_identity(f.identity, o.identity).empty());
+            std::vector<rf::IndexRange> ranges = f.ranges;
+            ranges.insert(ranges.end(), o.ranges.begin(), o.ranges.end());
+            std::sort(ranges.begin(), ranges.end(),
+                      [](const rf::IndexRange& a, const rf::IndexRange& b) { return a.begin < b.begin; });
+            std::vector<rf::IndexRange> merged;
+            for (const rf::IndexRange& r : ranges) {
+              if (!merged.empty() && r.begin < merged.back().end) same = false;  // overlap
+              if (!merged.empty() && r.begin == merged.back().end)
+                merged.back().end = r.end;
+              else
+                merged.push_back(r);
+            }
+            f.film->merge(*o.film);
+            if (same) {
+              f.identity = o.identity;
+              f.ranges = merged;
+            } else {
+              f.identity.clear();
+              f.ranges.clear();
+              f.chains = f.chains || o.chains;
+            }
+          },
+          "other"_a,
+          "Adds another film of the same size (sums and path counts). Two disjoint parts of one render\n"
+          "add to that render; films of different renders (other seeds) add to their average.")
+      .def(
+          "write",
+          [](const PyFilm& f, const std::string& path, float exposure, const std::string& compression, bool half,
+             const std::map<std::string, std::string>& metadata) {
+            rf::OutputOptions opt = output_options(exposure, compression, half, metadata);
+            const bool exr = rf::image_format_for(path, "path") == rf::ImageFormat::Exr;
+            if (exr && !half && !f.identity.empty() && !f.chains) {
+              rf::FilmProvenance prov;
+              prov.identity = f.identity;
+              prov.paths[0] = f.film->paths(rf::Estimator::Camera);
+              prov.paths[1] = f.film->paths(rf::Estimator::Light);
+              prov.ranges = f.ranges;
+              rf::put_provenance(prov, opt.metadata);
+            }
+            rf::check_output_path(path, "path");
+            nb::gil_scoped_release unlocked;
+            rf::write_image(*f.film, path, opt);
+          },
+          "path"_a, "exposure"_a = 0.0f, "compression"_a = "zip", "half"_a = false,
+          "metadata"_a = std::map<std::string, std::string>{},
+          "Writes the image as .exr, .pfm or .png (rayfilm.write); an EXR of one render's film carries its\n"
+          "provenance, so that `rayfilm merge` and Film.read take it.")
+      .def_static(
+          "read",
+          [](const std::string& path) {
+            const rf::FilmFile file = rf::read_film_file(path);
+            auto f = std::make_unique<PyFilm>();
+            f->film = std::make_unique<rf::MemoryFilm>(file.width, file.height, true, 1);
+            rf::add_film_file(file, *f->film);
+            f->identity = file.provenance.identity;
+            f->ranges = file.provenance.ranges;
+            return f.release();
+          },
+          "path"_a, nb::rv_policy::take_ownership,
+          "A film from an EXR that rayfilm wrote of one render (its sums, counts and index ranges).");
+
+  m.def("render", &render, "scene"_a, "integrator"_a.none(), "spp"_a.none(), "samples"_a.none(), "res"_a.none(),
+        "max_depth"_a.none(), "rr_depth"_a.none(), "seed"_a.none(), "device"_a, "threads"_a.none(), "film"_a.none(),
+        "progress"_a.none(), "print_progress"_a, "time"_a.none(), "hide_emitters"_a, "filter"_a, "large_step"_a.none(),
+        "bootstrap_samples"_a.none(), "chains"_a.none(), "batch"_a.none(), "image_sampler"_a.none(), "morton"_a);
+
+  m.def(
+      "read_image",
+      [](const std::string& path) {
+        rf::Image img;
+        {
+          nb::gil_scoped_release unlocked;
+          img = rf::read_linear_image(path);
+        }
+        return rgb_of(img);
+      },
+      "path"_a);
+  m.def(
+      "write_image",
+      [](const RgbIn& a, const std::string& path, float exposure, const std::string& compression, bool half,
+         const std::map<std::string, std::string>& metadata) {
+        const rf::OutputOptions opt = output_options(exposure, compression, half, metadata);
+        rf::check_output_path(path, "path");
+        const rf::Image img = image_of(a);
+        nb::gil_scoped_release unlocked;
+        rf::write_linear_image(img, path, opt);
+      },
+      "image"_a, "path"_a, "exposure"_a, "compression"_a, "half"_a, "metadata"_a);
+  m.def(
+      "image_info",
+      [](const std::string& path) {
+        const rf::ImageInfo i = rf::read_image_info(path);
+        nb::dict d;
+        d["width"] = i.width;
+        d["height"] = i.height;
+        d["format"] = i.format;
+        d["details"] = i.details;
+        d["metadata"] = i.metadata;
+        return d;
+      },
+      "path"_a);
+  m.def(
+      "diff",
+      [](const RgbIn& a, const RgbIn& b) {
+        const rf::DiffStats d = rf::diff_images(image_of(a), image_of(b));
+        nb::dict x;
+        x["values"] = d.values;
+        x["differing"] = d.differing;
+        x["mean_a"] = d.mean_a;
+        x["mean_b"] = d.mean_b;
+        x["mean_abs"] = d.mean_abs;
+        x["rmse"] = d.rmse;
+        x["relmse"] = d.relmse;
+        x["max_abs"] = d.max_abs;
+        x["max_at"] = nb::make_tuple(d.max_y, d.max_x, d.max_c);
+        return x;
+      },
+      "a"_a, "b"_a);
+  m.def(
+      "error_image",
+      [](const RgbIn& a, const RgbIn& b, double scale) {
+        return rgb_of(rf::false_colour_error(image_of(a), image_of(b), scale));
+      },
+      "a"_a, "b"_a, "scale"_a);
+}

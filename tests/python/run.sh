@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# The Python package's tests (tests/python/test_rayfilm.py): `pip install` of this checkout into
+# a fresh virtual environment, as a user does, then pytest against the installed package.
+# Usage: run.sh BUILD_DIR RAYFILM_PROGRAM. The package's CMake build is kept in
+# BUILD_DIR/python-build, so that a second run compiles only what changed.
+set -euo pipefail
+src=$(cd "$(dirname "$0")/../.." && pwd)
+build=$(cd "$1" && pwd)
+cli=$(cd "$(dirname "$2")" && pwd)/$(basename "$2")
+env=$build/python-env
+rm -rf "$env"
+"${PYTHON:-python3}" -m venv "$env"
+pip=("$env/bin/python" -m pip --disable-pip-version-check -q)
+"${pip[@]}" install numpy pytest
+CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)} \
+  "${pip[@]}" install --config-settings=build-dir="$build/python-build" "$src"
+cd "$build"  # away from the source tree: the tests import the installed package
+RAYFILM_CLI=$cli "$env/bin/python" -m pytest -q -p no:cacheprovider "$src/tests/python"
