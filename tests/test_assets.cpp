@@ -387,6 +387,42 @@ TEST(Assets, TiledAndTruncatedExrs) {
       "damaged chunk table");
 }
 
+TEST(Assets, ImagesAreReadByTheReaderTheirSignatureNames) {
+  // 2x1 pixels, left (255, 0, 0), right (0, 0, 255), as BMP (24-bit, rows padded to 4 bytes,
+  // bottom-up, BGR) and TGA (type 2, 24-bit, BGR, bottom-up): decoded sRGB to linear.
+  auto le = [](uint32_t v, int n) {
+    std::string s;
+    for (int i = 0; i < n; ++i) s += static_cast<char>((v >> (8 * i)) & 0xFF);
+    return s;
+  };
+  const std::string pixels = std::string("\x00\x00\xff\xff\x00\x00", 6);
+  const std::string bmp = "BM" + le(54 + 8, 4) + le(0, 4) + le(54, 4) + le(40, 4) + le(2, 4) + le(1, 4) + le(1, 2) +
+                          le(24, 2) + le(0, 4) + le(8, 4) + le(2835, 4) + le(2835, 4) + le(0, 4) + le(0, 4) + pixels +
+                          std::string(2, '\0');
+  const std::string tga = std::string("\x00\x00\x02", 3) + std::string(9, '\0') + le(2, 2) + le(1, 2) +
+                          std::string("\x18\x00", 2) + pixels;
+  struct File {
+    const char* name;
+    std::string bytes;
+  };
+  for (const File& f : {File{"two.bmp", bmp}, File{"two.tga", tga}, File{"bmp_named.jpg", bmp}}) {
+    const std::string p = temp_path(f.name);
+    std::ofstream(p, std::ios::binary) << f.bytes;
+    const Image img = read_image(p, "t.xml:6", false);
+    ASSERT_EQ(img.width, 2) << f.name;
+    ASSERT_EQ(img.height, 1) << f.name;
+    EXPECT_NEAR(img.rgb[0], 1.0f, 1e-3f) << f.name;
+    EXPECT_NEAR(img.rgb[2], 0.0f, 1e-3f) << f.name;
+    EXPECT_NEAR(img.rgb[5], 1.0f, 1e-3f) << f.name;
+  }
+  // a file of no signature rayfilm reads never reaches OpenImageIO's other readers
+  const std::string odd = temp_path("odd.bmp");
+  std::ofstream(odd, std::ios::binary) << std::string("\x02\xff\xd8\x12\xff\xff\xcf\x00", 8) << std::string(300, '\0');
+  expect_error(
+      "no signature", [&] { read_image(odd, "t.xml:7", false); }, "t.xml:7: image " + odd,
+      "not an image rayfilm reads");
+}
+
 TEST(Assets, HostileImagesGiveLocatedErrors) {
   // PNGs of some 70 bytes that declare 20000 x 20000 and 12000 x 12000 pixels: refused from
   // their headers, before any of their gigabytes could be allocated.

@@ -134,7 +134,7 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "does not exist"},
       {"bitmap_format",
        "<texture type=\"bitmap\" id=\"t\"> <!--X-->\n<string name=\"filename\" value=\"$self\"/>\n</texture>",
-       "unsupported format"},
+       "not an image rayfilm reads"},
       {"texture_not_allowed",
        "<bsdf type=\"roughconductor\" id=\"b\">\n<texture type=\"checkerboard\" name=\"specular_reflectance\"/> "
        "<!--X-->\n</bsdf>",

@@ -1,5 +1,6 @@
 // The image-decoding module (image_decoder.h): OpenImageIO reads EXR, HDR, PFM, PNG, JPEG,
-// TIFF, TGA, BMP and more; docs/assets.md says why this reader.
+// TIFF, TGA and BMP, each file by the one reader its signature names; docs/assets.md says why
+// this library.
 #include "scene/image_decoder.h"
 
 #include <OpenImageIO/imageio.h>
@@ -56,6 +57,31 @@ std::string png_chunks_problem(const std::string& path, uint64_t file_bytes) {
   return problem;
 }
 
+// The reader for an image file, by its signature (TGA, which has none, by its name), or "" for
+// a format rayfilm does not read. Only that reader ever sees the file: OpenImageIO's
+// ImageInput::open hands a file its own reader refuses to every other reader it has (RLA,
+// DICOM, FITS, raw camera formats, ...), and RLA's asserted and aborted on a 300-byte input
+// (fuzz_image's sixth finding).
+std::string reader_for(const std::string& path) {
+  unsigned char m[8] = {0};
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return "";
+  const size_t n = std::fread(m, 1, sizeof m, f);
+  std::fclose(f);
+  auto starts = [&](const char* sig, size_t len) { return n >= len && std::memcmp(m, sig, len) == 0; };
+  if (starts("\x89PNG\r\n\x1a\n", 8)) return "png";
+  if (starts("\xff\xd8\xff", 3)) return "jpeg";
+  if (starts("\x76\x2f\x31\x01", 4)) return "openexr";
+  if (starts("#?", 2)) return "hdr";  // #?RADIANCE, #?RGBE
+  if (starts("PF", 2) || starts("Pf", 2)) return "pnm";  // PFM
+  if (starts("BM", 2)) return "bmp";
+  if (starts("II*\0", 4) || starts("MM\0*", 4)) return "tiff";
+  std::string ext = path.substr(path.find_last_of('.') + 1);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (path.find('.') != std::string::npos && (ext == "tga" || ext == "tpic")) return "targa";
+  return "";
+}
+
 bool decode(const std::string& path, uint64_t file_bytes, rf::DecodedImage& out, std::string& error) {
   auto bad = [&](const std::string& what) {
     error = what;
@@ -72,13 +98,12 @@ bool decode(const std::string& path, uint64_t file_bytes, rf::DecodedImage& out,
   }
   const std::string png = png_chunks_problem(path, file_bytes);
   if (!png.empty()) return bad(png);
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) {
-    std::string err = first_line(OIIO::geterror());
-    std::string lower = err;
-    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (lower.find("could not find a format reader") != std::string::npos)
-      return bad("unsupported format (EXR, HDR, PFM, PNG, JPEG, TIFF, TGA, BMP, ...)");
+  const std::string reader = reader_for(path);
+  if (reader.empty()) return bad("not an image rayfilm reads (EXR, HDR, PFM, PNG, JPEG, TIFF, TGA, BMP)");
+  auto in = OIIO::ImageInput::create(reader);
+  OIIO::ImageSpec opened;
+  if (!in || !in->open(path, opened)) {
+    std::string err = first_line(in ? in->geterror() : OIIO::geterror());
     return bad(err.empty() ? "cannot be read" : err);
   }
   const OIIO::ImageSpec spec = in->spec();

@@ -1,6 +1,6 @@
 // image_io.h: texture and environment images as linear RGB float texels, decoded by OpenImageIO
-// in a module loaded on first use (image_decoder.h: EXR, HDR, PFM, PNG, JPEG, TIFF, TGA, BMP and
-// more). docs/assets.md says why this reader.
+// in a module loaded on first use (image_decoder.h: EXR, HDR, PFM, PNG, JPEG, TIFF, TGA and
+// BMP, each by the one reader its signature names). docs/assets.md says why this reader.
 #pragma once
 #include <cstdint>
 #include <string>
