@@ -22,6 +22,8 @@ import mitsuba as mi
 
 SCENES = ["cbox", "mirror", "meshes", "rough", "point", "spot", "sun", "dof", "teapot", "glass", "plastic",
           "textured", "envlit",
+          # Mitsuba's principled BSDF as Blender's exporter writes it
+          "principled",
           # the real-files corpus (tests/scenes/real; its assets from scripts/make_real_corpus.py)
           "real/studio", "real/filter_tent", "real/filter_gaussian", "real/masked", "real/clipped", "real/sky",
           # difficult visibility, for the Metropolis integrators (tests/test_integrators.cpp)

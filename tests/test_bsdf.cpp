@@ -3,11 +3,14 @@
 // energy (albedo at most 1); then closed-form checks of Fresnel, Snell and the limits.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "chi2.h"
+#include "scene/mitsuba_xml.h"
 #include "scene/scene.h"
 #include "shared/rf_bsdf.h"
 #include "test_util.h"
@@ -70,6 +73,36 @@ std::vector<Case> cases() {
   rf::MaterialDesc nl = desc(RF_MAT_ROUGH_PLASTIC, 0.3f, 0.3f);
   nl.nonlinear = true;
   c.push_back({"rough_plastic_nonlinear", nl, false});
+  // principled over a grid of its parameters: each lobe at its ends and middle, alone and mixed
+  struct P {
+    const char* name;
+    float roughness, anisotropic, metallic, spec_trans, spec_tint, sheen, sheen_tint, clearcoat, gloss, flatness;
+  };
+  const P grid[] = {
+      {"principled_default", 0.5f, 0, 0, 0, 0, 0, 0, 0, 0, 0},
+      {"principled_smooth", 0.1f, 0, 0, 0, 0, 0, 0, 0, 0, 0},
+      {"principled_rough", 1.0f, 0, 0, 0, 0, 0, 0, 0, 0, 0},
+      {"principled_metal", 0.3f, 0, 1, 0, 0, 0, 0, 0, 0, 0},
+      {"principled_half_metal_aniso", 0.4f, 0.8f, 0.5f, 0, 0.5f, 0, 0, 0, 0, 0},
+      {"principled_glass", 0.2f, 0, 0, 1, 0, 0, 0, 0, 0, 0},
+      {"principled_half_glass", 0.5f, 0.5f, 0.2f, 0.5f, 0.3f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f},
+      {"principled_sheen", 0.6f, 0, 0, 0, 0, 1, 1, 0, 0, 0},
+      {"principled_clearcoat", 0.5f, 0, 0, 0, 0, 0, 0, 1, 0.9f, 0},
+      {"principled_clearcoat_rough", 0.5f, 0, 0, 0, 0, 0, 0, 1, 0, 0},
+      {"principled_flat", 0.7f, 0, 0, 0, 0, 0, 0, 0, 0, 1},
+  };
+  for (const P& g : grid) {
+    rf::MaterialDesc md = desc(RF_MAT_PRINCIPLED);
+    rf::MaterialDesc::Principled& p = md.principled;
+    p.roughness = g.roughness, p.metallic = g.metallic, p.spec_trans = g.spec_trans, p.spec_tint = g.spec_tint;
+    p.sheen = g.sheen, p.sheen_tint = g.sheen_tint, p.clearcoat = g.clearcoat, p.clearcoat_gloss = g.gloss;
+    p.flatness = g.flatness;
+    const float r2 = g.roughness * g.roughness, aspect = std::sqrt(1.0f - 0.9f * g.anisotropic);
+    md.alpha_u = std::max(0.001f, r2 / aspect);
+    md.alpha_v = std::max(0.001f, r2 * aspect);
+    md.ior = 1.5f;
+    c.push_back({g.name, md, g.spec_trans > 0});
+  }
   return c;
 }
 
@@ -325,3 +358,54 @@ TEST(Bsdf, PlasticAlbedoMatchesItsClosedForm) {
 }
 
 }  // namespace
+
+// principled_eval against Mitsuba 3.9.1's own eval of the same BSDF (scripts/principled_table.py,
+// tests/data/principled/eval.txt): 12 parameter sets (each lobe alone and mixed, transmission
+// from both sides), 40 direction pairs each, both transport modes. Each material is loaded from
+// XML as a scene file gives it, so the parameter mapping (roughness and anisotropic to GGX
+// alphas, eta) is checked too. Bound: 1e-4 relative (float arithmetic in a different order).
+TEST(Bsdf, PrincipledEvalEqualsMitsuba) {
+  std::ifstream in(std::string(RF_SOURCE_DIR) + "/tests/data/principled/eval.txt");
+  ASSERT_TRUE(in) << "tests/data/principled/eval.txt";
+  static const char* const names[] = {"roughness", "anisotropic", "metallic",        "spec_trans", "spec_tint",
+                                      "sheen",     "sheen_tint",  "clearcoat",       "clearcoat_gloss", "flatness"};
+  std::string line, last_params;
+  Compiled c{};
+  int checked = 0, nonzero = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    std::vector<double> v;
+    for (double x; ss >> x;) v.push_back(x);
+    ASSERT_EQ(v.size(), 24u) << line;
+    std::ostringstream key;
+    for (int i = 0; i < 14; ++i) key << v[i] << ' ';
+    if (key.str() != last_params) {
+      last_params = key.str();
+      std::ostringstream xml;
+      xml << "<scene version=\"3.0.0\"><sensor type=\"perspective\"/><shape type=\"rectangle\"><bsdf type=\"principled\">"
+          << "<rgb name=\"base_color\" value=\"" << v[0] << ", " << v[1] << ", " << v[2] << "\"/>"
+          << "<float name=\"eta\" value=\"" << v[13] << "\"/>";
+      for (int i = 0; i < 10; ++i)
+        if (v[3 + i] != 0) xml << "<float name=\"" << names[i] << "\" value=\"" << v[3 + i] << "\"/>";
+      xml << "</bsdf></shape></scene>";
+      const std::string path = ::testing::TempDir() + "/rf_principled.xml";
+      std::ofstream(path) << xml.str();
+      rf::Scene s = rf::load_mitsuba_xml(path);
+      ASSERT_EQ(s.materials.size(), 1u);
+      c = compile(s.materials[0]);
+    }
+    const float3 wo = make_float3(static_cast<float>(v[14]), static_cast<float>(v[15]), static_cast<float>(v[16]));
+    const float3 wi = make_float3(static_cast<float>(v[17]), static_cast<float>(v[18]), static_cast<float>(v[19]));
+    const int mode = v[20] == 0 ? RF_RADIANCE : RF_IMPORTANCE;
+    const float3 f = bsdf_eval(c.m, c.data.data(), wo, wi, mode);
+    const double expect[3] = {v[21], v[22], v[23]}, got[3] = {f.x, f.y, f.z};
+    for (int k = 0; k < 3; ++k)
+      ASSERT_NEAR(got[k], expect[k], 1e-4 * std::max(1.0, std::fabs(expect[k])))
+          << "channel " << k << " of: " << line;
+    ++checked;
+    nonzero += expect[0] + expect[1] + expect[2] > 0;
+  }
+  EXPECT_EQ(checked, 960);
+  EXPECT_GT(nonzero, 400);  // most pairs reach a lobe: the table checks values, not zeros
+}

@@ -29,7 +29,7 @@ TEST(Device, StructLayoutMatchesHost) {
   cl_mem o = out.get();
   set_args(k.get(), o);
   test::run_kernel(k.get(), 1);
-  auto v = download<cl_uint>(o, 32);
+  auto v = download<cl_uint>(o, 33);
   const size_t expect[] = {sizeof(RfBvhNode),
                            offsetof(RfBvhNode, offset),
                            offsetof(RfBvhNode, count),
@@ -61,9 +61,10 @@ TEST(Device, StructLayoutMatchesHost) {
                            sizeof(RfChainParams),
                            offsetof(RfChainParams, chains),
                            offsetof(RfChainParams, b),
-                           offsetof(RfChainParams, large_density)};
-  static_assert(sizeof(expect) / sizeof(expect[0]) == 32);
-  for (size_t i = 0; i < 32; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
+                           offsetof(RfChainParams, large_density),
+                           offsetof(RfMaterial, lobes2)};
+  static_assert(sizeof(expect) / sizeof(expect[0]) == 33);
+  for (size_t i = 0; i < 33; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
 }
 
 TEST(Device, SobolMatchesHostBitForBit) {

@@ -230,6 +230,7 @@ INSTANTIATE_TEST_SUITE_P(Devices, NativeAgreement,
                                            AgreeCase{"meshes", {"pt", "lt", "ibpt"}},
                                            AgreeCase{"textured", {"pt", "lt", "ibpt"}},
                                            AgreeCase{"envlit", {"pt", "lt", "ibpt"}},
+                                           AgreeCase{"principled", {"pt", "lt", "ibpt"}},
                                            AgreeCase{"real/clipped", {"pt", "lt", "ibpt"}}),
                          [](const ::testing::TestParamInfo<AgreeCase>& i) {
                            std::string n = i.param.scene;

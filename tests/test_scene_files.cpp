@@ -465,7 +465,7 @@ INSTANTIATE_TEST_SUITE_P(
                       ParityCase{"sun", {"pt", "lt", "ibpt"}}, ParityCase{"dof", {"pt", "lt", "ibpt"}, 4},
                       ParityCase{"teapot", {"pt", "lt", "ibpt"}}, ParityCase{"glass", {"pt", "ibpt"}},
                       ParityCase{"plastic", {"pt", "ibpt"}}, ParityCase{"textured", {"pt", "lt", "ibpt"}},
-                      ParityCase{"envlit", {"pt", "lt", "ibpt"}},
+                      ParityCase{"envlit", {"pt", "lt", "ibpt"}}, ParityCase{"principled", {"pt", "ibpt"}},
                       // the real-files corpus: scenes in the styles of Mitsuba's own files
                       ParityCase{"real/studio", {"pt", "lt", "ibpt"}},
                       ParityCase{"real/filter_tent", {"pt", "lt", "ibpt"}, 4},

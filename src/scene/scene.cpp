@@ -89,6 +89,12 @@ RfMaterial compile_material(const MaterialDesc& md, const Scene& scene, std::vec
   m.nonlinear = md.nonlinear ? 1 : 0;
   m.opacity = md.opacity;
   m.opacity_texture = md.opacity_texture;
+  if (md.type == RF_MAT_PRINCIPLED) {
+    const MaterialDesc::Principled& p = md.principled;
+    m.lobes = make_float4(p.metallic, p.spec_trans, p.spec_tint, p.sheen);
+    m.lobes2 = make_float4(p.sheen_tint, p.clearcoat, p.clearcoat_gloss, p.flatness);
+    m.spec = make_float4(p.rate_diffuse, p.rate_specular, p.rate_clearcoat, p.roughness);
+  }
   m.flags = bsdf_flags(m);
   if (md.type == RF_MAT_PLASTIC || md.type == RF_MAT_ROUGH_PLASTIC) {
     // Sample the coating in proportion to the mean specular and diffuse reflectances (Mitsuba).

@@ -22,6 +22,13 @@ struct MaterialDesc {
   bool nonlinear = false;           // plastics
   float opacity = 1.0f;             // Mitsuba's `mask`: probability of scattering (1: opaque)
   int opacity_texture = -1;         // Scene::textures index of `opacity` (its luminance), -1: constant
+  // Mitsuba's `principled` (rf_bsdf_principled.h; albedo is its base_color, ior its eta, alpha_u
+  // and alpha_v come from roughness and anisotropic): its other parameters, Mitsuba's defaults.
+  struct Principled {
+    float roughness = 0.5f, metallic = 0, spec_trans = 0, spec_tint = 0, sheen = 0, sheen_tint = 0;
+    float clearcoat = 0, clearcoat_gloss = 0, flatness = 0;
+    float rate_diffuse = 1, rate_specular = 1, rate_clearcoat = 1;  // the lobes' sampling rates
+  } principled;
 };
 
 // An image or procedural texture; texels are linear RGB, row 0 the image's top row.

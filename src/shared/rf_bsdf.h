@@ -21,6 +21,7 @@
 #include "rf_bsdf_dielectric.h"
 #include "rf_bsdf_diffuse.h"
 #include "rf_bsdf_plastic.h"
+#include "rf_bsdf_principled.h"
 #include "rf_bsdf_rough_dielectric.h"
 
 /* The flags of a material: its BSDF's own, and what the material adds to them (a twosided
@@ -52,6 +53,9 @@ RF_FN uint bsdf_flags(RfMaterial m) {
     case RF_MAT_ROUGH_PLASTIC:
       f = plastic_flags(1);
       break;
+    case RF_MAT_PRINCIPLED:
+      f = principled_flags(m);
+      break;
     default: /* RF_MAT_NONE: absorbs */
       break;
   }
@@ -75,6 +79,8 @@ RF_FN float3 bsdf_eval_nested(RfMaterial m, RF_GLOBAL const float* data, float3 
     case RF_MAT_PLASTIC:
     case RF_MAT_ROUGH_PLASTIC:
       return plastic_eval(m, data, wo, wi);
+    case RF_MAT_PRINCIPLED:
+      return principled_eval(m, wo, wi, mode);
     default: /* delta only, or none */
       return f3_splat(0.0f);
   }
@@ -91,6 +97,8 @@ RF_FN float bsdf_pdf_nested(RfMaterial m, RF_GLOBAL const float* data, float3 wo
     case RF_MAT_PLASTIC:
     case RF_MAT_ROUGH_PLASTIC:
       return plastic_pdf(m, data, wo, wi);
+    case RF_MAT_PRINCIPLED:
+      return principled_pdf(m, wo, wi);
     default:
       return 0.0f;
   }
@@ -114,6 +122,8 @@ RF_FN RfBsdfSample bsdf_sample_nested(RfMaterial m, RF_GLOBAL const float* data,
     case RF_MAT_PLASTIC:
     case RF_MAT_ROUGH_PLASTIC:
       return plastic_sample(m, data, wo, u_lobe, u1, u2);
+    case RF_MAT_PRINCIPLED:
+      return principled_sample(m, wo, u_lobe, u1, u2, mode);
     default:
       return bsdf_sample_none();
   }

@@ -42,6 +42,7 @@ typedef struct {
 #define RF_MAT_THIN_DIELECTRIC 5
 #define RF_MAT_PLASTIC 6
 #define RF_MAT_ROUGH_PLASTIC 7
+#define RF_MAT_PRINCIPLED 8 /* Mitsuba's `principled` (rf_bsdf_principled.h) */
 
 /* Material flags (RfMaterial.flags), computed once on the host by bsdf_flags(). */
 #define RF_BSDF_SMOOTH 1u       /* a non-delta lobe: next-event estimation and connections use it */
@@ -60,7 +61,9 @@ typedef struct {
   float4 eta;          /* conductor: real part of the complex index of refraction, per channel */
   float4 k;            /* conductor: imaginary part (absorption), per channel */
   float4 spec;         /* dielectrics: specular transmittance; plastics: specular reflectance
-                          (w: the probability of sampling the specular lobe at normal incidence) */
+                          (w: the probability of sampling the specular lobe at normal incidence);
+                          principled: the sampling rates of its diffuse, specular and clearcoat
+                          lobes, and (w) its roughness */
   int type;            /* RF_MAT_* */
   float ior;           /* interior / exterior index of refraction (dielectrics, plastics) */
   int two_sided;       /* 0: black seen from the back, as Mitsuba's BSDFs without `twosided` */
@@ -75,6 +78,8 @@ typedef struct {
   float opacity;       /* opacity mask: probability of scattering (1: opaque) */
   int opacity_texture; /* texture of `opacity` (its luminance), -1: constant */
   int pad0, pad1, pad2;
+  float4 lobes;        /* principled: metallic, spec_trans, spec_tint, sheen */
+  float4 lobes2;       /* principled: sheen_tint, clearcoat, clearcoat_gloss, flatness */
 } RfMaterial;
 
 /* A texture: an image in the scene's float data (RGB per texel, row 0 at v = 0 after

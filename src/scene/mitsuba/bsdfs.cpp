@@ -1,5 +1,7 @@
 // bsdfs.cpp: <bsdf> plugins. Each parser fills a MaterialDesc from Mitsuba's parameters;
 // wrappers (twosided, mask) parse their nested BSDF through Builder::bsdf().
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <map>
 
@@ -130,6 +132,59 @@ void parse_plastic(Builder& bl, Object& b, MaterialDesc& md) {
   if (md.type == RF_MAT_ROUGH_PLASTIC) roughness(b, md, false);
 }
 
+// Mitsuba's `principled` (rf_bsdf_principled.h, docs/materials.md). base_color may be a
+// texture; the other parameters are numbers here (a texture on them is refused by name).
+void parse_principled(Builder& bl, Object& b, MaterialDesc& md) {
+  b.check_children({"texture"});
+  md.type = RF_MAT_PRINCIPLED;
+  md.albedo = bl.color(b, "base_color", {0.5f, 0.5f, 0.5f}, SpectrumUse::Reflectance, &md.texture);
+  auto number = [&](const char* name, float def, bool unit) {
+    if (ObjectPtr t = bl.texture_child(b, name))
+      t->fail(std::string("a texture for '") + name + "' is not supported yet (only base_color takes one)");
+    const float v = b.get_float(name, def);
+    if (unit && !(v >= 0.0f && v <= 1.0f)) b.fail(std::string("'") + name + "' must be between 0 and 1");
+    if (!unit && !(v >= 0.0f && std::isfinite(v))) b.fail(std::string("'") + name + "' must be at least 0");
+    return v;
+  };
+  MaterialDesc::Principled& p = md.principled;
+  p.roughness = number("roughness", 0.5f, true);
+  const float anisotropic = number("anisotropic", 0.0f, true);
+  p.metallic = number("metallic", 0.0f, true);
+  p.spec_trans = number("spec_trans", 0.0f, true);
+  p.spec_tint = number("spec_tint", 0.0f, true);
+  p.sheen = number("sheen", 0.0f, true);
+  p.sheen_tint = number("sheen_tint", 0.0f, true);
+  p.clearcoat = number("clearcoat", 0.0f, true);
+  p.clearcoat_gloss = number("clearcoat_gloss", 0.0f, true);
+  p.flatness = number("flatness", 0.0f, true);
+  p.rate_diffuse = number("diffuse_reflectance_sampling_rate", 1.0f, false);
+  p.rate_specular = number("main_specular_sampling_rate", 1.0f, false);
+  p.rate_clearcoat = number("clearcoat_sampling_rate", 1.0f, false);
+  if (p.rate_diffuse + p.rate_specular + p.rate_clearcoat <= 0.0f) b.fail("the sampling rates are all 0");
+  // (P.2) eta, or `specular`, its Schlick reflectance at normal incidence: one or the other
+  if (b.has("eta") && b.has("specular")) b.fail("give eta or specular, not both");
+  if (b.has("eta")) {
+    md.ior = number("eta", 1.5f, false);
+    if (!(md.ior > 0.0f)) b.fail("'eta' must be more than 0");
+    if (p.spec_trans > 0.0f && md.ior == 1.0f) md.ior = 1.001f;  // Mitsuba's: eta 1 cannot transmit
+  } else {
+    float specular = number("specular", 0.5f, false);
+    if (!(specular < 12.5f)) b.fail("'specular' must be below 12.5 (an eta of at most infinity)");
+    if (p.spec_trans > 0.0f && specular == 0.0f) specular = 1e-3f;  // Mitsuba's, as for eta 1
+    md.ior = 2.0f / (1.0f - std::sqrt(0.08f * specular)) - 1.0f;
+  }
+  // (P.1) GGX roughness from roughness and anisotropic, as Mitsuba maps them
+  const float r2 = p.roughness * p.roughness;
+  if (anisotropic > 0.0f) {
+    const float aspect = std::sqrt(1.0f - 0.9f * anisotropic);
+    md.alpha_u = std::max(0.001f, r2 / aspect);
+    md.alpha_v = std::max(0.001f, r2 * aspect);
+  } else {
+    md.alpha_u = md.alpha_v = std::max(0.001f, r2);
+  }
+  md.distribution = RF_DIST_GGX;
+}
+
 // The one nested BSDF of a wrapper.
 Object& nested_bsdf(Object& b) {
   auto inner = b.children_of("bsdf");
@@ -180,7 +235,8 @@ const std::map<std::string, BsdfParser>& bsdf_parsers() {
                                                       {"roughplastic", parse_plastic},
                                                       {"twosided", parse_twosided},
                                                       {"mask", parse_mask},
-                                                      {"null", parse_null}};
+                                                      {"null", parse_null},
+                                                      {"principled", parse_principled}};
   return t;
 }
 
