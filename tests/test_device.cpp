@@ -29,7 +29,7 @@ TEST(Device, StructLayoutMatchesHost) {
   cl_mem o = out.get();
   set_args(k.get(), o);
   test::run_kernel(k.get(), 1);
-  auto v = download<cl_uint>(o, 33);
+  auto v = download<cl_uint>(o, 34);
   const size_t expect[] = {sizeof(RfBvhNode),
                            offsetof(RfBvhNode, offset),
                            offsetof(RfBvhNode, count),
@@ -62,9 +62,10 @@ TEST(Device, StructLayoutMatchesHost) {
                            offsetof(RfChainParams, chains),
                            offsetof(RfChainParams, b),
                            offsetof(RfChainParams, large_density),
-                           offsetof(RfMaterial, lobes2)};
-  static_assert(sizeof(expect) / sizeof(expect[0]) == 33);
-  for (size_t i = 0; i < 33; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
+                           offsetof(RfMaterial, lobes2),
+                           offsetof(RfMaterial, lobe_textures)};
+  static_assert(sizeof(expect) / sizeof(expect[0]) == 34);
+  for (size_t i = 0; i < 34; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
 }
 
 TEST(Device, SobolMatchesHostBitForBit) {

@@ -139,6 +139,19 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "<bsdf type=\"roughconductor\" id=\"b\">\n<texture type=\"checkerboard\" name=\"specular_reflectance\"/> "
        "<!--X-->\n</bsdf>",
        "not allowed inside <bsdf type=\"roughconductor\">"},
+      {"principled_eta_texture",
+       "<bsdf type=\"principled\" id=\"b\">\n<texture type=\"checkerboard\" name=\"eta\"/> <!--X-->\n</bsdf>",
+       "'eta' is a number, not a texture"},
+      {"principled_range", "<bsdf type=\"principled\" id=\"b\"> <!--X-->\n<float name=\"metallic\" value=\"1.5\"/>\n</bsdf>",
+       "'metallic' must be between 0 and 1"},
+      {"principled_eta_and_specular",
+       "<bsdf type=\"principled\" id=\"b\"> <!--X-->\n<float name=\"eta\" value=\"1.3\"/>\n"
+       "<float name=\"specular\" value=\"0.4\"/>\n</bsdf>",
+       "give eta or specular, not both"},
+      {"twosided_principled_glass",
+       "<bsdf type=\"twosided\" id=\"b\">\n<bsdf type=\"principled\"> <!--X-->\n"
+       "<texture type=\"checkerboard\" name=\"spec_trans\"/>\n</bsdf>\n</bsdf>",
+       "twosided is for opaque BSDFs"},
       {"wrap_mode",
        "<texture type=\"bitmap\" id=\"t\"> <!--X-->\n<string name=\"filename\" value=\"$png\"/>\n"
        "<string name=\"wrap_mode\" value=\"tile\"/>\n</texture>",

@@ -72,7 +72,9 @@ void rough_interface_albedo(const RfMaterial& m, float mu, float& R, float& T) {
 // Rough plastics with the same coat share one table: (distribution, alpha, ior) -> (offset, Fdr).
 using CoatCache = std::map<std::tuple<int, float, float>, std::pair<int, float>>;
 
-RfMaterial compile_material(const MaterialDesc& md, const Scene& scene, std::vector<float>& data, CoatCache& coats) {
+}  // namespace
+
+RfMaterial material_fields(const MaterialDesc& md) {
   RfMaterial m{};
   m.albedo = make_float4(md.albedo.x, md.albedo.y, md.albedo.z, 0.0f);
   m.type = md.type;
@@ -94,8 +96,22 @@ RfMaterial compile_material(const MaterialDesc& md, const Scene& scene, std::vec
     m.lobes = make_float4(p.metallic, p.spec_trans, p.spec_tint, p.sheen);
     m.lobes2 = make_float4(p.sheen_tint, p.clearcoat, p.clearcoat_gloss, p.flatness);
     m.spec = make_float4(p.rate_diffuse, p.rate_specular, p.rate_clearcoat, p.roughness);
+    m.k = make_float4(p.anisotropic, 0.0f, 0.0f, 0.0f);
+    m.roughness_texture = p.textures[0];
+    m.anisotropic_texture = p.textures[1];
+    for (int i = 0; i < 8; ++i) m.lobe_textures[i] = p.textures[2 + i];
+  } else {
+    m.roughness_texture = m.anisotropic_texture = -1;
+    for (int& t : m.lobe_textures) t = -1;
   }
   m.flags = bsdf_flags(m);
+  return m;
+}
+
+namespace {
+
+RfMaterial compile_material(const MaterialDesc& md, const Scene& scene, std::vector<float>& data, CoatCache& coats) {
+  RfMaterial m = material_fields(md);
   if (md.type == RF_MAT_PLASTIC || md.type == RF_MAT_ROUGH_PLASTIC) {
     // Sample the coating in proportion to the mean specular and diffuse reflectances (Mitsuba).
     float3 d = md.texture >= 0 ? scene.textures.at(md.texture).mean() : md.albedo;

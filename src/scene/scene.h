@@ -28,6 +28,10 @@ struct MaterialDesc {
     float roughness = 0.5f, metallic = 0, spec_trans = 0, spec_tint = 0, sheen = 0, sheen_tint = 0;
     float clearcoat = 0, clearcoat_gloss = 0, flatness = 0;
     float rate_diffuse = 1, rate_specular = 1, rate_clearcoat = 1;  // the lobes' sampling rates
+    float anisotropic = 0;
+    // Scene::textures indices (their luminance), -1: constant: roughness, anisotropic, then
+    // metallic, spec_trans, spec_tint, sheen, sheen_tint, clearcoat, clearcoat_gloss, flatness
+    int textures[10] = {-1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
   } principled;
 };
 
@@ -157,6 +161,9 @@ struct CompiledScene {
 // is one leaf over every triangle in input order (correct, slow to traverse; nothing else
 // changes), which spares the SAH build of large meshes.
 CompiledScene compile_scene(const Scene& scene, bool own_bvh = true);
+// A material's device fields and flags as compile_scene() gives them, without the tables that
+// need the whole scene (rough plastics' coats): what the loader asks of a nested BSDF.
+RfMaterial material_fields(const MaterialDesc& md);
 
 // The device camera for an image of width x height with the film's reconstruction filter.
 RfCamera make_camera(const CameraDesc& desc, int width, int height, const FilterDesc& filter = FilterDesc{});

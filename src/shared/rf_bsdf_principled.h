@@ -16,8 +16,33 @@
 #include "rf_bsdf_common.h"
 
 RF_FN uint principled_flags(RfMaterial m) {
-  if (m.lobes.y > 0.0f) return RF_BSDF_SMOOTH | RF_BSDF_TRANSMISSION | RF_BSDF_TWO_SIDED | RF_BSDF_ORIENTED;
-  return RF_BSDF_SMOOTH;
+  uint f = RF_BSDF_SMOOTH;
+  if (m.lobes.y > 0.0f || m.lobe_textures[1] >= 0)
+    f |= RF_BSDF_TRANSMISSION | RF_BSDF_TWO_SIDED | RF_BSDF_ORIENTED; /* spec_trans */
+  int textured = m.roughness_texture >= 0 || m.anisotropic_texture >= 0;
+  for (int i = 0; i < 8; ++i) textured = textured || m.lobe_textures[i] >= 0;
+  return textured ? f | RF_BSDF_NEEDS_UV : f;
+}
+
+/* (P.1) The GGX alphas of roughness r and anisotropic A (A given, even as 0, takes the
+   anisotropic mapping, as Mitsuba's; with A = 0 both give max(0.001, r^2)). */
+RF_FN float2 principled_alphas(float roughness, float anisotropic) {
+  float r2 = roughness * roughness;
+  float s = sqrt(1.0f - 0.9f * anisotropic);
+  return make_float2(maxf(0.001f, r2 / s), maxf(0.001f, r2 * s));
+}
+
+/* The parameters at a surface point: each textured one the luminance of its texture there,
+   clamped to [0, 1] (Mitsuba's eval_1), and the alphas again where roughness or anisotropic
+   are textured. Called by material_at() (rf_pt.h) with the texture lookups done there. */
+RF_FN RfMaterial principled_at(RfMaterial m, float roughness, float anisotropic) {
+  if (m.roughness_texture >= 0 || m.anisotropic_texture >= 0) {
+    float2 a = principled_alphas(roughness, anisotropic);
+    m.alpha_u = a.x;
+    m.alpha_v = a.y;
+    m.spec.w = roughness;
+  }
+  return m;
 }
 
 RF_FN float principled_schlick_weight(float c) {

@@ -92,6 +92,28 @@ RF_FN RfMaterial material_at(const RfSceneView* sc, RfSurface s) {
   if (m.texture >= 0) m.albedo = f3_to_f4(texture_eval(sc->textures, sc->data, m.texture, uv), 0.0f);
   if (m.opacity_texture >= 0)
     m.opacity = clamp(luminance(texture_eval(sc->textures, sc->data, m.opacity_texture, uv)), 0.0f, 1.0f);
+  if (m.type == RF_MAT_PRINCIPLED) {
+    float v[8];
+    for (int i = 0; i < 8; ++i)
+      v[i] = m.lobe_textures[i] >= 0
+                 ? clamp(luminance(texture_eval(sc->textures, sc->data, m.lobe_textures[i], uv)), 0.0f, 1.0f)
+                 : -1.0f;
+    if (v[0] >= 0.0f) m.lobes.x = v[0];
+    if (v[1] >= 0.0f) m.lobes.y = v[1];
+    if (v[2] >= 0.0f) m.lobes.z = v[2];
+    if (v[3] >= 0.0f) m.lobes.w = v[3];
+    if (v[4] >= 0.0f) m.lobes2.x = v[4];
+    if (v[5] >= 0.0f) m.lobes2.y = v[5];
+    if (v[6] >= 0.0f) m.lobes2.z = v[6];
+    if (v[7] >= 0.0f) m.lobes2.w = v[7];
+    float r = m.roughness_texture >= 0
+                  ? clamp(luminance(texture_eval(sc->textures, sc->data, m.roughness_texture, uv)), 0.0f, 1.0f)
+                  : m.spec.w;
+    float a = m.anisotropic_texture >= 0
+                  ? clamp(luminance(texture_eval(sc->textures, sc->data, m.anisotropic_texture, uv)), 0.0f, 1.0f)
+                  : m.k.x; /* k.x: the constant anisotropic (principled) */
+    m = principled_at(m, r, a);
+  }
   return m;
 }
 

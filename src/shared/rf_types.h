@@ -59,7 +59,8 @@ typedef struct {
 typedef struct {
   float4 albedo;       /* diffuse reflectance (diffuse, plastics), or specular reflectance */
   float4 eta;          /* conductor: real part of the complex index of refraction, per channel */
-  float4 k;            /* conductor: imaginary part (absorption), per channel */
+  float4 k;            /* conductor: imaginary part (absorption), per channel; principled: (x)
+                          its anisotropic, for alphas recomputed from a roughness texture */
   float4 spec;         /* dielectrics: specular transmittance; plastics: specular reflectance
                           (w: the probability of sampling the specular lobe at normal incidence);
                           principled: the sampling rates of its diffuse, specular and clearcoat
@@ -77,9 +78,12 @@ typedef struct {
   uint flags;          /* RF_BSDF_*, from bsdf_flags() */
   float opacity;       /* opacity mask: probability of scattering (1: opaque) */
   int opacity_texture; /* texture of `opacity` (its luminance), -1: constant */
-  int pad0, pad1, pad2;
-  float4 lobes;        /* principled: metallic, spec_trans, spec_tint, sheen */
-  float4 lobes2;       /* principled: sheen_tint, clearcoat, clearcoat_gloss, flatness */
+  int roughness_texture;   /* principled: textures of roughness and anisotropic (their luminance), */
+  int anisotropic_texture; /* -1: constant */
+  int pad0;
+  float4 lobes;            /* principled: metallic, spec_trans, spec_tint, sheen */
+  float4 lobes2;           /* principled: sheen_tint, clearcoat, clearcoat_gloss, flatness */
+  int lobe_textures[8];    /* principled: textures of lobes and lobes2, in that order, -1: constant */
 } RfMaterial;
 
 /* A texture: an image in the scene's float data (RGB per texel, row 0 at v = 0 after

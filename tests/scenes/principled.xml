@@ -2,7 +2,8 @@
      separated rgb values, materials by id inside twosided, every principled parameter written
      out): a rough anisotropic metal, a rough glass (spec_trans 1), a clearcoated red with sheen,
      a textured base_color with spec_tint and flatness, and a principled floor with the exporter's
-     defaults, under a square area light and a dim sky. -->
+     defaults and a checkerboard metallic, under a square area light and a dim sky; roughness,
+     anisotropic and metallic also as textures (their luminance). -->
 <scene version="2.1.0">
     <default name="spp" value="64"/>
     <default name="res" value="64"/>
@@ -29,7 +30,11 @@
             <rgb value="0.8 0.8 0.8" name="base_color"/>
             <float name="spec_tint" value="0.0"/>
             <float name="spec_trans" value="0.0"/>
-            <float name="metallic" value="0.0"/>
+            <texture type="checkerboard" name="metallic">
+                <rgb name="color0" value="0.0"/>
+                <rgb name="color1" value="0.8"/>
+                <transform name="to_uv"><scale x="6" y="6"/></transform>
+            </texture>
             <float name="anisotropic" value="0.0"/>
             <float name="roughness" value="0.5"/>
             <float name="sheen" value="0.0"/>
@@ -44,7 +49,10 @@
             <rgb value="0.95 0.64 0.37" name="base_color"/>
             <float name="metallic" value="1.0"/>
             <float name="roughness" value="0.35"/>
-            <float name="anisotropic" value="0.6"/>
+            <texture type="bitmap" name="anisotropic">
+                <string name="filename" value="checker.png"/>
+                <boolean name="raw" value="true"/>
+            </texture>
             <float name="specular" value="0.5"/>
         </bsdf>
     </bsdf>
@@ -57,7 +65,11 @@
     <bsdf type="twosided" id="mat-Coat">
         <bsdf type="principled">
             <rgb value="0.7 0.08 0.05" name="base_color"/>
-            <float name="roughness" value="0.6"/>
+            <texture type="checkerboard" name="roughness">
+                <rgb name="color0" value="0.15"/>
+                <rgb name="color1" value="0.9"/>
+                <transform name="to_uv"><scale x="4" y="4"/></transform>
+            </texture>
             <float name="sheen" value="0.8"/>
             <float name="sheen_tint" value="0.4"/>
             <float name="clearcoat" value="1.0"/>

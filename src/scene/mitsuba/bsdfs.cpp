@@ -132,56 +132,58 @@ void parse_plastic(Builder& bl, Object& b, MaterialDesc& md) {
   if (md.type == RF_MAT_ROUGH_PLASTIC) roughness(b, md, false);
 }
 
-// Mitsuba's `principled` (rf_bsdf_principled.h, docs/materials.md). base_color may be a
-// texture; the other parameters are numbers here (a texture on them is refused by name).
+// Mitsuba's `principled` (rf_bsdf_principled.h, docs/materials.md): every parameter a number
+// or a texture (of which it takes the luminance), but eta, specular and the sampling rates.
 void parse_principled(Builder& bl, Object& b, MaterialDesc& md) {
   b.check_children({"texture"});
   md.type = RF_MAT_PRINCIPLED;
   md.albedo = bl.color(b, "base_color", {0.5f, 0.5f, 0.5f}, SpectrumUse::Reflectance, &md.texture);
-  auto number = [&](const char* name, float def, bool unit) {
-    if (ObjectPtr t = bl.texture_child(b, name))
-      t->fail(std::string("a texture for '") + name + "' is not supported yet (only base_color takes one)");
-    const float v = b.get_float(name, def);
-    if (unit && !(v >= 0.0f && v <= 1.0f)) b.fail(std::string("'") + name + "' must be between 0 and 1");
-    if (!unit && !(v >= 0.0f && std::isfinite(v))) b.fail(std::string("'") + name + "' must be at least 0");
+  MaterialDesc::Principled& p = md.principled;
+  auto weight = [&](int slot, const char* name, float def) {
+    int* tex = &p.textures[slot];
+    const float v = bl.scalar(b, name, def, tex);
+    if (*tex < 0 && !(v >= 0.0f && v <= 1.0f)) b.fail(std::string("'") + name + "' must be between 0 and 1");
     return v;
   };
-  MaterialDesc::Principled& p = md.principled;
-  p.roughness = number("roughness", 0.5f, true);
-  const float anisotropic = number("anisotropic", 0.0f, true);
-  p.metallic = number("metallic", 0.0f, true);
-  p.spec_trans = number("spec_trans", 0.0f, true);
-  p.spec_tint = number("spec_tint", 0.0f, true);
-  p.sheen = number("sheen", 0.0f, true);
-  p.sheen_tint = number("sheen_tint", 0.0f, true);
-  p.clearcoat = number("clearcoat", 0.0f, true);
-  p.clearcoat_gloss = number("clearcoat_gloss", 0.0f, true);
-  p.flatness = number("flatness", 0.0f, true);
-  p.rate_diffuse = number("diffuse_reflectance_sampling_rate", 1.0f, false);
-  p.rate_specular = number("main_specular_sampling_rate", 1.0f, false);
-  p.rate_clearcoat = number("clearcoat_sampling_rate", 1.0f, false);
+  auto number = [&](const char* name, float def) {
+    if (ObjectPtr t = bl.texture_child(b, name)) t->fail(std::string("'") + name + "' is a number, not a texture");
+    const float v = b.get_float(name, def);
+    if (!(v >= 0.0f && std::isfinite(v))) b.fail(std::string("'") + name + "' must be at least 0");
+    return v;
+  };
+  p.roughness = weight(0, "roughness", 0.5f);
+  p.anisotropic = weight(1, "anisotropic", 0.0f);
+  p.metallic = weight(2, "metallic", 0.0f);
+  p.spec_trans = weight(3, "spec_trans", 0.0f);
+  p.spec_tint = weight(4, "spec_tint", 0.0f);
+  p.sheen = weight(5, "sheen", 0.0f);
+  p.sheen_tint = weight(6, "sheen_tint", 0.0f);
+  p.clearcoat = weight(7, "clearcoat", 0.0f);
+  p.clearcoat_gloss = weight(8, "clearcoat_gloss", 0.0f);
+  p.flatness = weight(9, "flatness", 0.0f);
+  p.rate_diffuse = number("diffuse_reflectance_sampling_rate", 1.0f);
+  p.rate_specular = number("main_specular_sampling_rate", 1.0f);
+  p.rate_clearcoat = number("clearcoat_sampling_rate", 1.0f);
   if (p.rate_diffuse + p.rate_specular + p.rate_clearcoat <= 0.0f) b.fail("the sampling rates are all 0");
+  const bool transmits = p.spec_trans > 0.0f || p.textures[3] >= 0;
   // (P.2) eta, or `specular`, its Schlick reflectance at normal incidence: one or the other
+  for (const char* n : {"eta", "specular"})
+    if (ObjectPtr t = bl.texture_child(b, n)) t->fail(std::string("'") + n + "' is a number, not a texture");
   if (b.has("eta") && b.has("specular")) b.fail("give eta or specular, not both");
   if (b.has("eta")) {
-    md.ior = number("eta", 1.5f, false);
+    md.ior = number("eta", 1.5f);
     if (!(md.ior > 0.0f)) b.fail("'eta' must be more than 0");
-    if (p.spec_trans > 0.0f && md.ior == 1.0f) md.ior = 1.001f;  // Mitsuba's: eta 1 cannot transmit
+    if (transmits && md.ior == 1.0f) md.ior = 1.001f;  // Mitsuba's: eta 1 cannot transmit
   } else {
-    float specular = number("specular", 0.5f, false);
+    float specular = number("specular", 0.5f);
     if (!(specular < 12.5f)) b.fail("'specular' must be below 12.5 (an eta of at most infinity)");
-    if (p.spec_trans > 0.0f && specular == 0.0f) specular = 1e-3f;  // Mitsuba's, as for eta 1
+    if (transmits && specular == 0.0f) specular = 1e-3f;  // Mitsuba's, as for eta 1
     md.ior = 2.0f / (1.0f - std::sqrt(0.08f * specular)) - 1.0f;
   }
-  // (P.1) GGX roughness from roughness and anisotropic, as Mitsuba maps them
-  const float r2 = p.roughness * p.roughness;
-  if (anisotropic > 0.0f) {
-    const float aspect = std::sqrt(1.0f - 0.9f * anisotropic);
-    md.alpha_u = std::max(0.001f, r2 / aspect);
-    md.alpha_v = std::max(0.001f, r2 * aspect);
-  } else {
-    md.alpha_u = md.alpha_v = std::max(0.001f, r2);
-  }
+  // (P.1) GGX alphas; a textured roughness or anisotropic has them computed at each hit
+  const float2 a = principled_alphas(p.roughness, p.anisotropic);
+  md.alpha_u = a.x;
+  md.alpha_v = a.y;
   md.distribution = RF_DIST_GGX;
 }
 
@@ -197,12 +199,10 @@ void parse_twosided(Builder& bl, Object& b, MaterialDesc& md) {
   Object& inner = nested_bsdf(b);
   if (inner.type == "twosided") inner.fail("twosided inside twosided");
   md = bl.bsdf(inner);
-  RfMaterial probe{};
-  probe.type = md.type;
-  probe.opacity = 1.0f;
-  probe.opacity_texture = -1;
-  if (bsdf_flags(probe) & RF_BSDF_TWO_SIDED)
-    inner.fail("a dielectric is two-sided already; twosided is for opaque BSDFs");
+  MaterialDesc opaque = md;
+  opaque.opacity = 1.0f, opaque.opacity_texture = -1;
+  if (material_fields(opaque).flags & RF_BSDF_TWO_SIDED)
+    inner.fail("a transmissive BSDF is two-sided already; twosided is for opaque BSDFs (as in Mitsuba)");
   md.two_sided = true;
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace rf::mitsuba {
 
@@ -44,6 +45,20 @@ float Builder::scalar(Object& o, const std::string& name, float def, int* tex) {
   if (ObjectPtr t = texture_child(o, name)) {
     if (p) t->fail("'" + name + "' is given twice");
     *tex = texture(t);
+    // Mitsuba 3.9.1's checkerboard, read as one number (eval_1), gives color0 where the uv
+    // parities differ, the other way round from its color (eval): a copy with the colors
+    // swapped renders such a scene as Mitsuba does (docs/materials.md, "Textures").
+    const TextureDesc& td = m_scene.textures[*tex];
+    if (td.type == RF_TEX_CHECKER) {
+      auto it = m_scalar_checkerboards.find(*tex);
+      if (it == m_scalar_checkerboards.end()) {
+        TextureDesc swapped = td;
+        std::swap(swapped.color0, swapped.color1);
+        m_scene.textures.push_back(swapped);
+        it = m_scalar_checkerboards.emplace(*tex, static_cast<int>(m_scene.textures.size()) - 1).first;
+      }
+      *tex = it->second;
+    }
     return def;
   }
   if (!p) return def;

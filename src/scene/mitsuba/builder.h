@@ -52,6 +52,7 @@ class Builder {
   Document& m_doc;
   Scene& m_scene;
   std::map<const Object*, int> m_materials, m_textures;
+  std::map<int, int> m_scalar_checkerboards;  // a checkerboard read as one number: its swapped copy
   int m_default_material = -1, m_default_emitter_material = -1;
   bool m_have_sensor = false, m_have_integrator = false;
 
