@@ -22,6 +22,8 @@ namespace {
 constexpr double kMaxCompression = 1100.0;
 constexpr size_t kSmallImageBytes = size_t{64} << 20;  // always allowed (formats of constant runs)
 constexpr int64_t kMaxTexels = int64_t{1} << 28;       // 16384 x 16384
+constexpr int kMaxSide = 65536;                         // the EXR check's limit too
+constexpr double kMaxReadChunk = double(1 << 30);       // bytes of OpenImageIO's read buffer
 
 std::string first_line(std::string s) {
   while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
@@ -111,7 +113,14 @@ bool decode(const std::string& path, uint64_t file_bytes, rf::DecodedImage& out,
   if (spec.width < 1 || spec.height < 1 || spec.depth != 1) return bad("has no 2D pixels");
   if (spec.nchannels < 1) return bad("has no channels");
   const int64_t texels = static_cast<int64_t>(spec.width) * spec.height;
-  if (texels > kMaxTexels) return bad(std::to_string(spec.width) + "x" + std::to_string(spec.height) + " is too large");
+  if (texels > kMaxTexels || spec.width > kMaxSide || spec.height > kMaxSide)
+    return bad(std::to_string(spec.width) + "x" + std::to_string(spec.height) + " is too large");
+  // OpenImageIO reads scanline images in chunks of at least 256 rows whatever the height: a
+  // 27-byte PFM declaring 998999x2 pixels cost a 3 GB buffer (fuzz_image's seventh finding).
+  const double chunk = 256.0 * static_cast<double>(spec.width) * spec.nchannels * spec.format.size();
+  if (chunk > kMaxReadChunk)
+    return bad(std::to_string(spec.width) + " pixels of " + std::to_string(spec.nchannels) +
+               " channels per row: too wide to read");
   const double declared = static_cast<double>(texels) * spec.nchannels * spec.format.size();
   if (declared > kSmallImageBytes && declared > kMaxCompression * static_cast<double>(file_bytes))
     return bad("declares " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
