@@ -354,9 +354,9 @@ nb::tuple render(PyScene& py_scene, std::optional<std::string> integrator, std::
   if (python_error && !interrupted) throw std::move(*python_error);
   if (!progress.is_none() && !interrupted && !python_error) progress(completed.load(), s.samples);
   python_error.reset();  // a KeyboardInterrupt: the Python side raises it, with the film
-  if (st.samples > s.first_index || film->empty()) {
+  if (st.samples > 0) {  // records that never reached the film: a warning, or no image at all
     const std::string warning = rf::dropped_records_warning(st, s.film);
-    if (!warning.empty()) PyErr_WarnEx(PyExc_RuntimeWarning, warning.c_str(), 1);
+    if (!warning.empty() && PyErr_WarnEx(PyExc_RuntimeWarning, warning.c_str(), 1) != 0) throw nb::python_error();
   }
   // What the film now holds: this render's identity and its ranges.
   const uint64_t done = st.samples;  // of this call (a fresh render starts at its first index)
