@@ -59,7 +59,7 @@ static std::string lower(std::string s) {
   return s;
 }
 
-DeviceDesc select_device_desc(const std::vector<DeviceDesc>& devices, const std::string& spec) {
+DeviceDesc select_device_desc(const std::vector<DeviceDesc>& devices, const std::string& spec, const std::string& flag) {
   if (spec.empty()) {
     for (const auto& d : devices)
       if (d.is_gpu) return d;
@@ -74,15 +74,16 @@ DeviceDesc select_device_desc(const std::vector<DeviceDesc>& devices, const std:
   if (std::all_of(spec.begin(), spec.end(), [](unsigned char c) { return std::isdigit(c); })) {
     size_t i = spec.size() > 6 ? devices.size() : std::stoul(spec);
     if (i < devices.size()) return devices[i];
-    throw std::invalid_argument("--device " + spec + ": no device with that index (" + std::to_string(devices.size()) +
+    throw std::invalid_argument(flag + " " + spec + ": no device with that index (" + std::to_string(devices.size()) +
                                 " found; see `rayfilm devices`)");
   }
   for (const auto& d : devices)
     if (lower(d.name).find(s) != std::string::npos || lower(d.platform).find(s) != std::string::npos) return d;
-  throw std::invalid_argument("--device " + spec + ": no device name matches (see `rayfilm devices`)");
+  throw std::invalid_argument(flag + " " + spec + ": no device name matches (see `rayfilm devices`)");
 }
 
-std::vector<DeviceDesc> select_device_descs(const std::vector<DeviceDesc>& devices, const std::string& spec) {
+std::vector<DeviceDesc> select_device_descs(const std::vector<DeviceDesc>& devices, const std::string& spec,
+                                            const std::string& flag) {
   if (lower(spec) == "all") {
     // the CPU once: an OpenCL CPU device beside the native one would share its cores
     const bool native = std::any_of(devices.begin(), devices.end(), [](const DeviceDesc& d) { return d.kind == "native"; });
@@ -91,7 +92,7 @@ std::vector<DeviceDesc> select_device_descs(const std::vector<DeviceDesc>& devic
       if (!(native && d.kind == "opencl" && d.type == "CPU")) out.push_back(d);
     return out;
   }
-  if (spec.find(',') == std::string::npos) return {select_device_desc(devices, spec)};
+  if (spec.find(',') == std::string::npos) return {select_device_desc(devices, spec, flag)};
   std::vector<DeviceDesc> out;
   size_t at = 0;
   while (at <= spec.size()) {
@@ -99,8 +100,8 @@ std::vector<DeviceDesc> select_device_descs(const std::vector<DeviceDesc>& devic
     if (comma == std::string::npos) comma = spec.size();
     const std::string item = spec.substr(at, comma - at);
     if (item.empty() || lower(item) == "all")
-      throw std::invalid_argument("--device " + spec + ": expected a list of devices such as 0,cpu (or all)");
-    out.push_back(select_device_desc(devices, item));
+      throw std::invalid_argument(flag + " " + spec + ": expected a list of devices such as 0,cpu (or all)");
+    out.push_back(select_device_desc(devices, item, flag));
     at = comma + 1;
   }
   return out;

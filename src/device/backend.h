@@ -168,12 +168,14 @@ inline uint32_t pow2_floor(uint64_t v) {
 std::vector<DeviceDesc> list_all_devices();
 // `spec` empty: the first GPU, else the native CPU device. Otherwise "cpu" (or "native"), an
 // index into the list, or a case-insensitive substring of a device or platform name. Throws
-// std::invalid_argument naming --device.
-DeviceDesc select_device_desc(const std::vector<DeviceDesc>& devices, const std::string& spec);
+// std::invalid_argument naming `flag` (the option as the caller spells it).
+DeviceDesc select_device_desc(const std::vector<DeviceDesc>& devices, const std::string& spec,
+                              const std::string& flag = "--device");
 // `spec` "all": every GPU and accelerator and the CPU once (the native device; OpenCL CPU
 // devices would share its cores); a comma-separated list: each item as above (a device may be named
 // twice: two queues on one device). Else the one device select_device_desc picks.
-std::vector<DeviceDesc> select_device_descs(const std::vector<DeviceDesc>& devices, const std::string& spec);
+std::vector<DeviceDesc> select_device_descs(const std::vector<DeviceDesc>& devices, const std::string& spec,
+                                            const std::string& flag = "--device");
 // Opens a device. `threads` applies to the native device (0: every core).
 std::unique_ptr<Backend> open_backend(const DeviceDesc& desc, int threads = 0);
 

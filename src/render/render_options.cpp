@@ -115,14 +115,7 @@ std::vector<DeviceDesc> choose_devices(const RenderOptions& o, const ResolvedRen
                                               ? std::vector<DeviceDesc>{describe_native_device()}
                                               : list_all_devices();
   // Several devices (--device all, --device 0,cpu) share one queue of sample indices.
-  std::vector<DeviceDesc> descs;
-  try {
-    descs = select_device_descs(devices, o.device);
-  } catch (const std::invalid_argument& e) {  // its messages name --device
-    const std::string what = e.what(), flag = "--device";
-    if (what.rfind(flag, 0) != 0 || o.name(flag) == flag) throw;
-    throw std::invalid_argument(o.name(flag) + what.substr(flag.size()));
-  }
+  std::vector<DeviceDesc> descs = select_device_descs(devices, o.device, o.name("--device"));
   const size_t natives = static_cast<size_t>(
       std::count_if(descs.begin(), descs.end(), [](const DeviceDesc& d) { return d.kind == "native"; }));
   if (o.threads && (*o.threads < 1 || *o.threads > 4096))
