@@ -13,6 +13,7 @@
 #include "scene/mitsuba_xml.h"
 #include "scene/scene.h"
 #include "shared/rf_bsdf.h"
+#include "shared/rf_bump.h"
 #include "test_util.h"
 
 namespace {
@@ -408,4 +409,148 @@ TEST(Bsdf, PrincipledEvalEqualsMitsuba) {
   }
   EXPECT_EQ(checked, 960);
   EXPECT_GT(nonzero, 400);  // most pairs reach a lobe: the table checks values, not zeros
+}
+
+// Bump and normal maps (rf_bump.h) against Mitsuba 3.9.1's own bumpmap and normalmap eval at
+// random surface points (tests/data/maps/eval.txt, scripts/map_table.py): diffuse, rough
+// conductor and principled, each one-sided, inside twosided and around twosided, two bump
+// scales and a normal map; a rough dielectric; the flip_invalid_normals and shadowing
+// switches. The sample of each perturbed shading is checked too: weight = eval / pdf.
+TEST(Bsdf, MapsEvalEqualMitsuba) {
+  const std::string dir = std::string(RF_SOURCE_DIR) + "/tests/data/maps/";
+  rf::CompiledScene cs = rf::compile_scene(rf::load_mitsuba_xml(dir + "maps.xml"));
+  ASSERT_EQ(cs.materials.size(), 32u);
+  std::ifstream in(dir + "eval.txt");
+  ASSERT_TRUE(in) << "tests/data/maps/eval.txt";
+  std::string line;
+  int checked = 0, nonzero = 0, sampled = 0;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    std::vector<float> v;
+    for (float x; ss >> x;) v.push_back(x);
+    ASSERT_EQ(v.size(), 24u) << line;
+    auto vec = [&](int i) { return make_float3(v[i], v[i + 1], v[i + 2]); };
+    const RfMaterial m = cs.materials.at(static_cast<size_t>(v[0]));
+    ASSERT_TRUE(m.flags & RF_BSDF_MAPPED);
+    const float3 ng = vec(1), ns = vec(4), dpdu = vec(7), dpdv = vec(10), wo = vec(15), wi = vec(18);
+    const float2 uv = make_float2(v[13], v[14]);
+    RfFrame u;
+    u.n = ns;
+    u.s = f3_normalize(dpdu - ns * dot(ns, dpdu));
+    u.t = cross(ns, u.s);
+    const int back = dot(wo, ng) < 0.0f;
+    float3 f = f3_splat(0.0f);
+    RfShading sh{};
+    // the back of a one-sided BSDF absorbs (material_facing, rf_pt.h)
+    if (!back || (m.flags & RF_BSDF_TWO_SIDED)) {
+      sh = map_shading(cs.textures.data(), cs.data.data(), m, uv, u, dpdu, dpdv, ng, back,
+                       (m.flags & RF_BSDF_ORIENTED) != 0u, wo);
+      const float3 wol = frame_to_local(sh.f, wo), wil = frame_to_local(sh.f, wi);
+      f = bsdf_eval(m, cs.data.data(), wol, wil, RF_RADIANCE) * shading_factor(sh, wi);
+      // the sample through the same frame: its weight is its eval over its pdf
+      for (int k = 0; k < 4; ++k) {
+        RfBsdfSample bs = bsdf_sample(m, cs.data.data(), wol, U(rng), U(rng), U(rng), RF_RADIANCE);
+        if (bs.pdf <= 0.0f || bs.is_delta || f3_is_zero(bs.weight)) continue;
+        const float3 e = bsdf_eval(m, cs.data.data(), wol, bs.wi, RF_RADIANCE);
+        const float p = bsdf_pdf(m, cs.data.data(), wol, bs.wi);
+        ASSERT_NEAR(bs.weight.x, e.x / p, 1e-3f * std::max(1.0f, e.x / p)) << line;
+        ++sampled;
+      }
+    }
+    const double expect[3] = {v[21], v[22], v[23]}, got[3] = {f.x, f.y, f.z};
+    for (int k = 0; k < 3; ++k)
+      ASSERT_NEAR(got[k], expect[k], 2e-4 * std::max(1.0, std::fabs(expect[k]))) << "channel " << k << " of: " << line;
+    ++checked;
+    nonzero += expect[0] + expect[1] + expect[2] > 0;
+  }
+  EXPECT_EQ(checked, 768);
+  EXPECT_GT(nonzero, 500);
+  EXPECT_GT(sampled, 1000);
+}
+
+// The samplers of a mapped BSDF are unbiased for its integral, in both directions: the camera
+// side's (the nested sampler in the frame of wo, its weight times the map's factor) and the
+// light side's (the mixture over the frame's forms, rf_bump.h M.6, whose frame depends on the
+// direction it samples). For each BSDF of tests/data/maps/maps.xml at random surface points,
+// the mean sample weight is compared with the integral of the exact value over the sphere by
+// uniform directions; both means are within 5 standard errors (combined) plus 2e-3, with fixed
+// seeds. The light side's pdf, integrated the same way, is at most 1.
+TEST(Bsdf, MapSamplersAreUnbiased) {
+  const std::string dir = std::string(RF_SOURCE_DIR) + "/tests/data/maps/";
+  rf::CompiledScene cs = rf::compile_scene(rf::load_mitsuba_xml(dir + "maps.xml"));
+  const RfTexture* tex = cs.textures.data();
+  const float* data = cs.data.data();
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  auto unit = [&](float3 v) { return f3_normalize(v); };
+  auto rand_dir = [&]() { return sample_uniform_sphere(U(rng), U(rng)); };
+  struct Mean {
+    double s = 0, s2 = 0;
+    int n = 0;
+    void add(double x) { s += x, s2 += x * x, ++n; }
+    double mean() const { return s / n; }
+    double se() const { return std::sqrt(std::max(0.0, s2 / n - mean() * mean()) / n); }
+  };
+  const int kSamples = 10000, kUniform = 40000;
+  int compared = 0, flipped_forms = 0;
+  for (size_t mi = 0; mi < cs.materials.size(); ++mi) {
+    const RfMaterial m = cs.materials[mi];
+    const bool oriented = (m.flags & RF_BSDF_ORIENTED) != 0u;
+    for (int j = 0; j < 4; ++j) {
+      const float3 ng = rand_dir();
+      const float3 ns = unit(ng + rand_dir() * 0.3f);
+      const float3 a = unit(cross(ng, rand_dir())), c = unit(cross(ng, a));
+      const float3 dpdu = a * (0.5f + 1.5f * U(rng)), dpdv = (c + a * (U(rng) - 0.5f)) * (0.5f + 1.5f * U(rng));
+      const float2 uv = make_float2(1.5f * U(rng), 1.5f * U(rng));
+      RfFrame u;
+      u.n = ns;
+      u.s = unit(dpdu - ns * dot(ns, dpdu));
+      u.t = cross(ns, u.s);
+      const int side = (j % 2 == 0 || (m.flags & RF_BSDF_TWO_SIDED)) ? (j < 2 ? 1 : -1) : 1;
+      float3 w;  // the fixed direction, on the side of both normals
+      do w = rand_dir();
+      while (!(dot(w, ng) * side > 0.05f && dot(w, ns) * side > 0.05f));
+      const RfMap mp = map_at(tex, data, m, uv, u, dpdu, dpdv, ng, side < 0, oriented);
+      bool form_changes = false;  // some direction with a value has a frame other than w's
+      // camera side: w = wo; light side: w = wl
+      for (int mode : {RF_RADIANCE, RF_IMPORTANCE}) {
+        Mean smp, uni, pdf_int;
+        const RfShading sh_w = map_shading_for(mp, w);
+        for (int k = 0; k < kSamples; ++k) {
+          RfBsdfSample bs;
+          if (mode == RF_RADIANCE) {
+            bs = bsdf_sample(m, data, frame_to_local(sh_w.f, w), U(rng), U(rng), U(rng), RF_RADIANCE);
+            bs.weight = bs.weight * shading_factor(sh_w, frame_to_world(sh_w.f, bs.wi));
+          } else {
+            bs = map_light_sample(m, data, mp, w, U(rng), U(rng), U(rng)).bs;
+          }
+          const bool ok = bs.pdf > 0.0f && !bs.is_delta;
+          smp.add(ok ? bs.weight.x + bs.weight.y + bs.weight.z : 0.0);
+        }
+        for (int k = 0; k < kUniform; ++k) {
+          const float3 v = rand_dir();
+          const RfShading sh = mode == RF_RADIANCE ? sh_w : map_shading_for(mp, v);
+          const float3 wl = mode == RF_RADIANCE ? v : w;  // the light-side direction
+          const float3 f =
+              bsdf_eval(m, data, frame_to_local(sh.f, w), frame_to_local(sh.f, v), mode) * shading_factor(sh, wl);
+          uni.add((f.x + f.y + f.z) * 4.0 * M_PI);
+          if (sh.state != sh_w.state && !f3_is_zero(f)) form_changes = true;
+          if (mode == RF_IMPORTANCE) pdf_int.add(map_light_pdf(m, data, mp, w, v) * 4.0 * M_PI);
+        }
+        const double tol = 5.0 * std::hypot(smp.se(), uni.se()) + 2e-3;
+        EXPECT_NEAR(smp.mean(), uni.mean(), tol)
+            << "material " << mi << " point " << j << (mode == RF_RADIANCE ? " camera side" : " light side");
+        if (mode == RF_IMPORTANCE) {
+          EXPECT_LT(pdf_int.mean(), 1.0 + 5.0 * pdf_int.se() + 1e-3) << "material " << mi;
+        }
+        ++compared;
+      }
+      flipped_forms += form_changes;
+    }
+  }
+  EXPECT_EQ(compared, 32 * 4 * 2);
+  EXPECT_GT(flipped_forms, 10);  // points where the sampled direction can change the frame
 }

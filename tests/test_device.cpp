@@ -29,7 +29,7 @@ TEST(Device, StructLayoutMatchesHost) {
   cl_mem o = out.get();
   set_args(k.get(), o);
   test::run_kernel(k.get(), 1);
-  auto v = download<cl_uint>(o, 34);
+  auto v = download<cl_uint>(o, 36);
   const size_t expect[] = {sizeof(RfBvhNode),
                            offsetof(RfBvhNode, offset),
                            offsetof(RfBvhNode, count),
@@ -63,9 +63,11 @@ TEST(Device, StructLayoutMatchesHost) {
                            offsetof(RfChainParams, b),
                            offsetof(RfChainParams, large_density),
                            offsetof(RfMaterial, lobes2),
-                           offsetof(RfMaterial, lobe_textures)};
-  static_assert(sizeof(expect) / sizeof(expect[0]) == 34);
-  for (size_t i = 0; i < 34; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
+                           offsetof(RfMaterial, lobe_textures),
+                           offsetof(RfMaterial, map),
+                           offsetof(RfMaterial, map_texture)};
+  static_assert(sizeof(expect) / sizeof(expect[0]) == 36);
+  for (size_t i = 0; i < 36; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
 }
 
 TEST(Device, SobolMatchesHostBitForBit) {

@@ -142,7 +142,8 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
       {"principled_eta_texture",
        "<bsdf type=\"principled\" id=\"b\">\n<texture type=\"checkerboard\" name=\"eta\"/> <!--X-->\n</bsdf>",
        "'eta' is a number, not a texture"},
-      {"principled_range", "<bsdf type=\"principled\" id=\"b\"> <!--X-->\n<float name=\"metallic\" value=\"1.5\"/>\n</bsdf>",
+      {"principled_range",
+       "<bsdf type=\"principled\" id=\"b\"> <!--X-->\n<float name=\"metallic\" value=\"1.5\"/>\n</bsdf>",
        "'metallic' must be between 0 and 1"},
       {"principled_eta_and_specular",
        "<bsdf type=\"principled\" id=\"b\"> <!--X-->\n<float name=\"eta\" value=\"1.3\"/>\n"
@@ -152,6 +153,30 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "<bsdf type=\"twosided\" id=\"b\">\n<bsdf type=\"principled\"> <!--X-->\n"
        "<texture type=\"checkerboard\" name=\"spec_trans\"/>\n</bsdf>\n</bsdf>",
        "twosided is for opaque BSDFs"},
+      {"bumpmap_checkerboard",
+       "<bsdf type=\"bumpmap\" id=\"b\">\n<texture type=\"checkerboard\" name=\"bumpmap_tex\"/> <!--X-->\n"
+       "<bsdf type=\"diffuse\"/>\n</bsdf>",
+       "a bump map's heights must be a bitmap"},
+      {"bumpmap_two_textures",
+       "<bsdf type=\"bumpmap\" id=\"b\">\n<texture type=\"bitmap\" name=\"a\"><string name=\"filename\" "
+       "value=\"$png\"/>"
+       "</texture>\n<texture type=\"bitmap\" name=\"c\"> <!--X-->\n<string name=\"filename\" "
+       "value=\"$png\"/></texture>\n"
+       "<bsdf type=\"diffuse\"/>\n</bsdf>",
+       "bumpmap takes exactly one texture"},
+      {"normalmap_no_texture", "<bsdf type=\"normalmap\" id=\"b\"> <!--X-->\n<bsdf type=\"diffuse\"/>\n</bsdf>",
+       "needs a <texture name=\"normalmap\">"},
+      {"map_in_map",
+       "<bsdf type=\"bumpmap\" id=\"b\">\n<texture type=\"bitmap\" name=\"h\"><string name=\"filename\" "
+       "value=\"$png\"/>"
+       "</texture>\n<bsdf type=\"normalmap\"> <!--X-->\n<texture type=\"bitmap\" name=\"normalmap\">"
+       "<string name=\"filename\" value=\"$png\"/></texture>\n<bsdf type=\"diffuse\"/>\n</bsdf>\n</bsdf>",
+       "a bump or normal map inside another"},
+      {"mask_in_map",
+       "<bsdf type=\"normalmap\" id=\"b\">\n<texture type=\"bitmap\" name=\"normalmap\">"
+       "<string name=\"filename\" value=\"$png\"/></texture>\n<bsdf type=\"mask\"> <!--X-->\n"
+       "<bsdf type=\"diffuse\"/>\n</bsdf>\n</bsdf>",
+       "a mask or null inside a map"},
       {"wrap_mode",
        "<texture type=\"bitmap\" id=\"t\"> <!--X-->\n<string name=\"filename\" value=\"$png\"/>\n"
        "<string name=\"wrap_mode\" value=\"tile\"/>\n</texture>",
@@ -479,6 +504,7 @@ INSTANTIATE_TEST_SUITE_P(
                       ParityCase{"teapot", {"pt", "lt", "ibpt"}}, ParityCase{"glass", {"pt", "ibpt"}},
                       ParityCase{"plastic", {"pt", "ibpt"}}, ParityCase{"textured", {"pt", "lt", "ibpt"}},
                       ParityCase{"envlit", {"pt", "lt", "ibpt"}}, ParityCase{"principled", {"pt", "ibpt"}},
+                      ParityCase{"bumped", {"pt", "lt", "ibpt"}},
                       // the real-files corpus: scenes in the styles of Mitsuba's own files
                       ParityCase{"real/studio", {"pt", "lt", "ibpt"}},
                       ParityCase{"real/filter_tent", {"pt", "lt", "ibpt"}, 4},

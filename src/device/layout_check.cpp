@@ -7,7 +7,9 @@
 static_assert(sizeof(RfBvhNode) == 32 && offsetof(RfBvhNode, offset) == 12 && offsetof(RfBvhNode, count) == 28);
 static_assert(sizeof(RfTriangle) == 48 && offsetof(RfTriangle, e2) == 32);
 static_assert(sizeof(RfTriNormals) == 48);
-static_assert(sizeof(RfMaterial) == 192 && offsetof(RfMaterial, lobes) == 128 && offsetof(RfMaterial, lobe_textures) == 160 && offsetof(RfMaterial, flags) == 104 &&
+static_assert(sizeof(RfMaterial) == 208 && offsetof(RfMaterial, map) == 124 &&
+              offsetof(RfMaterial, map_texture) == 192 && offsetof(RfMaterial, lobes) == 128 &&
+              offsetof(RfMaterial, lobe_textures) == 160 && offsetof(RfMaterial, flags) == 104 &&
               offsetof(RfMaterial, opacity_texture) == 112 && offsetof(RfMaterial, spec) == 48 &&
               offsetof(RfMaterial, type) == 64 && offsetof(RfMaterial, ior) == 68 &&
               offsetof(RfMaterial, two_sided) == 72 && offsetof(RfMaterial, texture) == 88 &&

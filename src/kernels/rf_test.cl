@@ -49,6 +49,8 @@ __kernel void layout_probe(__global uint* out) {
   out[i++] = offsetof(RfChainParams, large_density);
   out[i++] = offsetof(RfMaterial, lobes2);
   out[i++] = offsetof(RfMaterial, lobe_textures);
+  out[i++] = offsetof(RfMaterial, map);
+  out[i++] = offsetof(RfMaterial, map_texture);
 }
 
 __kernel void sobol_probe(__global const ulong* index, __global const uint* dim, uint seed, __global float* out,

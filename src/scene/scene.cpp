@@ -104,6 +104,10 @@ RfMaterial material_fields(const MaterialDesc& md) {
     m.roughness_texture = m.anisotropic_texture = -1;
     for (int& t : m.lobe_textures) t = -1;
   }
+  m.map = md.map;
+  m.map_texture = md.map_texture;
+  m.map_scale = md.map_scale;
+  m.map_flags = md.map_flags;
   m.flags = bsdf_flags(m);
   return m;
 }
@@ -201,7 +205,7 @@ CompiledScene compile_scene(const Scene& scene, bool own_bvh) {
   if (scene.materials.empty()) throw std::invalid_argument("scene '" + scene.name + "' has no materials");
   std::vector<float> verts;     // 9 floats per triangle
   std::vector<float> vnormals;  // 9 floats per triangle (zero: flat)
-  std::vector<float> vuvs;      // 6 floats per triangle (zero without uv)
+  std::vector<float> vuvs;      // 6 floats per triangle (barycentric without uv)
   std::vector<int> tri_mesh;
   for (size_t mi = 0; mi < scene.meshes.size(); ++mi) {
     const Mesh& m = scene.meshes[mi];
@@ -232,7 +236,10 @@ CompiledScene compile_scene(const Scene& scene, bool own_bvh) {
           float3 n = m.normals[m.indices[i + k]];
           vnormals.insert(vnormals.end(), {n.x, n.y, n.z});
         }
-        float2 uv = m.uvs.empty() ? float2{} : m.uvs[m.indices[i + k]];
+        // without texture coordinates the parameterization is barycentric, as in Mitsuba
+        // (mesh.cpp): textures are looked up at (b1, b2) and dp/du, dp/dv are the edges
+        static const float2 corner[3] = {{0.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 1.0f}};
+        float2 uv = m.uvs.empty() ? corner[k] : m.uvs[m.indices[i + k]];
         vuvs.insert(vuvs.end(), {uv.x, uv.y});
       }
       tri_mesh.push_back(static_cast<int>(mi));
@@ -283,7 +290,8 @@ CompiledScene compile_scene(const Scene& scene, bool own_bvh) {
   CoatCache coats;
   for (const MaterialDesc& md : scene.materials) {
     if (md.texture >= static_cast<int>(scene.textures.size()) ||
-        md.opacity_texture >= static_cast<int>(scene.textures.size()))
+        md.opacity_texture >= static_cast<int>(scene.textures.size()) ||
+        md.map_texture >= static_cast<int>(scene.textures.size()) || (md.map != RF_MAP_NONE && md.map_texture < 0))
       throw std::invalid_argument("material texture index out of range");
     cs.materials.push_back(compile_material(md, scene, cs.data, coats));
   }

@@ -33,6 +33,11 @@ struct MaterialDesc {
     // metallic, spec_trans, spec_tint, sheen, sheen_tint, clearcoat, clearcoat_gloss, flatness
     int textures[10] = {-1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
   } principled;
+  // Mitsuba's `bumpmap` or `normalmap` around the BSDF (rf_bump.h)
+  int map = RF_MAP_NONE;
+  int map_texture = -1;  // Scene::textures index: heights (bump) or tangent-space normals
+  float map_scale = 1.0f;
+  unsigned map_flags = 0;  // RF_MAPF_*
 };
 
 // An image or procedural texture; texels are linear RGB, row 0 the image's top row.

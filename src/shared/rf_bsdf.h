@@ -25,7 +25,8 @@
 #include "rf_bsdf_rough_dielectric.h"
 
 /* The flags of a material: its BSDF's own, and what the material adds to them (a twosided
-   wrapper, an opacity mask, textures or an anisotropic frame that need uv). */
+   wrapper, an opacity mask, textures or an anisotropic frame that need uv, a bump or normal
+   map). */
 RF_FN uint bsdf_flags(RfMaterial m) {
   uint f = 0u;
   switch (m.type) {
@@ -62,6 +63,7 @@ RF_FN uint bsdf_flags(RfMaterial m) {
   if (m.two_sided) f |= RF_BSDF_TWO_SIDED;
   if (m.opacity < 1.0f || m.opacity_texture >= 0) f |= RF_BSDF_NULL | RF_BSDF_DELTA;
   if (m.texture >= 0 || m.opacity_texture >= 0 || m.alpha_u != m.alpha_v) f |= RF_BSDF_NEEDS_UV;
+  if (m.map != RF_MAP_NONE) f |= RF_BSDF_MAPPED | RF_BSDF_NEEDS_UV;
   return f;
 }
 

@@ -158,8 +158,11 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
     return rec;
   }
   int delta = bsdf_is_delta(m);
-  RfFrame fr = bsdf_frame(sc, m, surf);
   float3 wl_w = -d;
+  /* a mapped material's frame depends on the camera-side direction: this is the one wl_w
+     would give it, a starting point for map_shading_for and map_light_sample */
+  RfShading sh = bsdf_shading(sc, m, surf, wl_w);
+  RfFrame fr = sh.f;
   float3 wl = frame_to_local(fr, wl_w);
 
   /* Connect to the camera: a path of n + 1 segments. */
@@ -171,11 +174,16 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
     float u_filter = filter_needs_choice(cam) ? sampler_get(&smp, dim + 6u) : 0.5f;
     RfCameraConnection cc = camera_connect(cam, surf.p, lens, u_filter);
     float cos_c = dot(cc.dir, surf.ng);
-    float3 wc = frame_to_local(fr, cc.dir);
+    /* a mapped material's frame is the one of the camera-side direction (rf_bump.h, M.6) */
+    RfShading sh_c = sh.mapped ? map_shading_for(sh.map, cc.dir) : sh;
+    float3 wl_c = sh.mapped ? frame_to_local(sh_c.f, wl_w) : wl;
+    float3 wc = frame_to_local(sh_c.f, cc.dir);
     /* the camera behind the surface only through a transmitting lobe (as for NEE in rf_pt.h) */
-    int ok = cos_c < 0.0f ? ((m.flags & RF_BSDF_TRANSMISSION) != 0u && wc.z * wl.z < 0.0f) : wc.z * wl.z > 0.0f;
+    int ok = cos_c < 0.0f ? ((m.flags & RF_BSDF_TRANSMISSION) != 0u && wc.z * wl_c.z < 0.0f) : wc.z * wl_c.z > 0.0f;
     if (cc.valid && ok) {
-      float3 f = bsdf_eval(m, sc->data, wl, wc, RF_IMPORTANCE) * shading_correction(wl_w, cc.dir, surf.ng, surf.ns);
+      float3 f =
+          bsdf_eval(m, sc->data, wl_c, wc, RF_IMPORTANCE) *
+          (shading_correction(wl_w, cc.dir, surf.ng, sh.mapped ? sh_c.f.n : surf.ns) * shading_factor(sh_c, wl_w));
       if (!f3_is_zero(f)) {
         float3 org = offset_origin(surf.p, surf.ng, cc.dir, sc->epsilon);
         float3 seg = lens - org;
@@ -184,7 +192,7 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
           float3 c = beta * f * (cc.we * cc.cos_cam / (cc.dist * cc.dist));
           if (mis) {
             float p_cam = camera_pdf_dir(cam, cc.cos_cam) * fabs(cos_c) / (cc.dist * cc.dist);
-            float r_conn = bsdf_pdf(m, sc->data, wc, wl) * g_prev;
+            float r_conn = bsdf_pdf(m, sc->data, wc, wl_c) * g_prev;
             float pa, pb;
             if (n == 1) {
               pb = p_cam * A;
@@ -207,15 +215,29 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
     st->alive = 0;
     return rec;
   }
-  RfBsdfSample bs = bsdf_sample(m, sc->data, wl, sampler_get(&smp, dim), sampler_get(&smp, dim + 1u),
-                                sampler_get(&smp, dim + 2u), RF_IMPORTANCE);
-  float3 wi_w = frame_to_world(fr, bs.wi);
+  RfBsdfSample bs;
+  float3 wi_w, ns_at = surf.ns;
+  if (sh.mapped) {
+    /* sampled in the forms the camera-side direction may give the frame (rf_bump.h, M.6) */
+    RfMapSample ms = map_light_sample(m, sc->data, sh.map, wl_w, sampler_get(&smp, dim), sampler_get(&smp, dim + 1u),
+                                      sampler_get(&smp, dim + 2u));
+    bs = ms.bs;
+    wi_w = bs.wi;
+    fr = ms.at.f; /* the camera side's frame toward wi, for r(y_n) below */
+    wl = frame_to_local(fr, wl_w);
+    bs.wi = frame_to_local(fr, wi_w);
+    if (!bs.null_lobe) ns_at = fr.n;
+  } else {
+    bs = bsdf_sample(m, sc->data, wl, sampler_get(&smp, dim), sampler_get(&smp, dim + 1u), sampler_get(&smp, dim + 2u),
+                     RF_IMPORTANCE);
+    wi_w = frame_to_world(fr, bs.wi);
+  }
   int below = dot(wi_w, surf.ng) < 0.0f;
   if (bs.pdf <= 0.0f || f3_is_zero(bs.weight) || below != bs.transmitted) {
     st->alive = 0;
     return rec;
   }
-  beta = beta * bs.weight * shading_correction(wl_w, wi_w, surf.ng, surf.ns);
+  beta = beta * bs.weight * shading_correction(wl_w, wi_w, surf.ng, ns_at);
   float pdf_w = bs.pdf; /* for a delta lobe, its probability */
   if (mis) {
     /* r(y_n): the camera side's pdf of sampling toward y_(n-1), arriving from y_(n+1) */

@@ -11,6 +11,7 @@
 #ifndef RF_PT_H
 #define RF_PT_H
 #include "rf_bsdf.h"
+#include "rf_bump.h"
 #include "rf_bvh.h"
 #include "rf_camera.h"
 #include "rf_light.h"
@@ -74,14 +75,24 @@ RF_FN RfSurface surface_at(const RfSceneView* sc, RfHit h, float3 o, float3 d) {
 /* Texture coordinates at the hit, interpolated from the triangle's vertices. */
 RF_FN float2 surface_uv(const RfSceneView* sc, RfSurface s) { return tri_uv(sc, s.tri, s.b1, s.b2); }
 
-/* dp/du of the triangle's texture parameterization (zero without texture coordinates). */
-RF_FN float3 surface_dpdu(const RfSceneView* sc, RfSurface s) {
+/* Mitsuba's surface derivatives dp/du and dp/dv (mesh.cpp): from the triangle's texture
+   coordinates (a mesh without them has the barycentric ones, as in Mitsuba), or, where those
+   are degenerate, the basis around the geometric normal (front side). docs/materials.md M.1. */
+RF_FN void surface_dp_duv(const RfSceneView* sc, RfSurface s, float3* dpdu, float3* dpdv) {
   RfTriUV tu = sc->uvs[s.tri];
   RfTriangle t = sc->tris[s.tri];
   float du1 = tu.uv01.z - tu.uv01.x, dv1 = tu.uv01.w - tu.uv01.y;
   float du2 = tu.uv2.x - tu.uv01.x, dv2 = tu.uv2.y - tu.uv01.y;
   float det = du1 * dv2 - du2 * dv1;
-  return det != 0.0f ? (f4_xyz(t.e1) * dv2 - f4_xyz(t.e2) * dv1) * (1.0f / det) : f3_splat(0.0f);
+  if (det != 0.0f) {
+    float inv = 1.0f / det;
+    *dpdu = (f4_xyz(t.e1) * dv2 - f4_xyz(t.e2) * dv1) * inv;
+    *dpdv = (f4_xyz(t.e2) * du1 - f4_xyz(t.e1) * du2) * inv;
+  } else {
+    RfFrame g = frame_from_normal(tri_geometric_normal(t));
+    *dpdu = g.s;
+    *dpdv = g.t;
+  }
 }
 
 /* The material at a surface point, its textured reflectance and opacity looked up. */
@@ -135,14 +146,15 @@ RF_FN float3 bsdf_frame_normal(RfMaterial m, RfSurface s) {
   return (m.flags & RF_BSDF_ORIENTED) != 0u ? s.ns_front : s.ns;
 }
 
-/* The shading frame. Anisotropic roughness needs the tangent: along dp/du where the mesh has
-   texture coordinates, else the frame of the front normal (as Mitsuba); seen from the back
-   the normal flips and the tangents stay. */
+/* The shading frame. Anisotropic roughness needs the tangent: along dp/du (surface_dp_duv:
+   the triangle's first edge on a mesh without texture coordinates, as in Mitsuba), else the
+   frame of the front normal; seen from the back the normal flips and the tangents stay. */
 RF_FN RfFrame bsdf_frame(const RfSceneView* sc, RfMaterial m, RfSurface s) {
   if (m.alpha_u == m.alpha_v) return frame_from_normal(bsdf_frame_normal(m, s));
   float3 n = s.ns_front;
   RfFrame f = frame_from_normal(n);
-  float3 dpdu = surface_dpdu(sc, s);
+  float3 dpdu, dpdv;
+  surface_dp_duv(sc, s, &dpdu, &dpdv);
   float3 t = dpdu - n * dot(n, dpdu);
   float tl = dot(t, t);
   if (tl > 1e-20f) {
@@ -151,6 +163,24 @@ RF_FN RfFrame bsdf_frame(const RfSceneView* sc, RfMaterial m, RfSurface s) {
   }
   if (dot(bsdf_frame_normal(m, s), n) < 0.0f) f.n = -n;
   return f;
+}
+
+/* The shading of a material at a surface point seen from direction wo (world, pointing away):
+   bsdf_frame(), or for a bump- or normal-mapped material the perturbed frame (rf_bump.h) from
+   Mitsuba's unperturbed one (M.1). */
+RF_FN RfShading bsdf_shading(const RfSceneView* sc, RfMaterial m, RfSurface s, float3 wo) {
+  if ((m.flags & RF_BSDF_MAPPED) == 0u) return shading_unmapped(bsdf_frame(sc, m, s));
+  float3 dpdu, dpdv;
+  surface_dp_duv(sc, s, &dpdu, &dpdv);
+  RfFrame u;
+  u.n = s.ns_front;
+  u.s = dpdu - u.n * dot(u.n, dpdu);
+  float l2 = dot(u.s, u.s);
+  u.s = l2 > 0.0f ? u.s * (1.0f / sqrt(l2)) : frame_from_normal(u.n).s;
+  u.t = cross(u.n, u.s);
+  float3 ng_front = s.front ? s.ng : -s.ng;
+  return map_shading(sc->textures, sc->data, m, surface_uv(sc, s), u, dpdu, dpdv, ng_front, !s.front,
+                     (m.flags & RF_BSDF_ORIENTED) != 0u, wo);
 }
 
 /* Offsets a ray origin off the surface, to the side of direction d. */
@@ -238,7 +268,8 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
 
     /* S_j for this vertex; a specular first vertex cannot be connected to the camera */
     if (with_lt) S = depth == 0 ? (delta ? 0.0f : 1.0f / r_area) : T_prev / r_area;
-    RfFrame fr = bsdf_frame(sc, m, surf);
+    RfShading sh = bsdf_shading(sc, m, surf, -d);
+    RfFrame fr = sh.f;
     float3 wo = frame_to_local(fr, -d);
     uint dim = RF_PT_FIRST_DIM + RF_PT_DIMS_PER_BOUNCE * (uint)depth;
 
@@ -262,7 +293,7 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
       int ok = behind ? ((m.flags & RF_BSDF_TRANSMISSION) != 0u && wi.z * wo.z < 0.0f) : wi.z * wo.z > 0.0f;
       cos_x = fabs(cos_x);
       if (cos_l > 0.0f && ok) {
-        float3 f = bsdf_eval(m, sc->data, wo, wi, RF_RADIANCE);
+        float3 f = bsdf_eval(m, sc->data, wo, wi, RF_RADIANCE) * shading_factor(sh, wi_w);
         if (!f3_is_zero(f)) {
           float pdf_l = pdf_area_to_solid_angle(ls.pdf_area, dist2, cos_l);
           float3 org = offset_origin(surf.p, surf.ng, wi_w, sc->epsilon);
@@ -278,7 +309,11 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
             float pa_pb = ls.delta ? 0.0f : bsdf_pdf(m, sc->data, wo, wi) / pdf_l; /* no ray hits a point */
             float pc_pb = 0.0f;
             if (with_lt) {
-              float q = depth == 0 ? 1.0f : bsdf_pdf(m, sc->data, wi, wo) * cos_prev_out / t2;
+              /* the light side's density toward wo (a mapped one: rf_bump.h, M.6) */
+              float q = depth == 0 ? 1.0f
+                                   : (sh.mapped ? map_light_pdf(m, sc->data, sh.map, wi_w, -d)
+                                                : bsdf_pdf(m, sc->data, wi, wo)) *
+                                         cos_prev_out / t2;
               pc_pb = light_emission_pdf(ls, cos_l) * cos_x / dist2 * S * q;
             }
             float w = 1.0f / (1.0f + pa_pb * pa_pb + pc_pb * pc_pb);
@@ -296,13 +331,24 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
     /* reject samples that cross the geometric surface on the wrong side (shading normals) */
     int below = dot(wi_w, surf.ng) < 0.0f;
     if (below != bs.transmitted) break;
+    if (sh.mapped && !bs.null_lobe) { /* a mask outside the map passes light unweighted */
+      bs.weight = bs.weight * shading_factor(sh, wi_w);
+      if (f3_is_zero(bs.weight)) break;
+    }
     if (with_lt) {
       /* T_j = S_j q_j: q_j is the light side's pdf at this vertex toward the previous one. A
          first vertex that followed a delta lobe cannot be connected to the camera. */
-      float q = depth == 0 ? (bs.is_delta ? 0.0f : 1.0f)
-                           : (bs.is_delta ? bsdf_delta_lobe_prob(m, sc->data, bs.wi, wo, bs.null_lobe)
-                                          : bsdf_pdf(m, sc->data, bs.wi, wo)) *
-                                 cos_prev_out / t2;
+      float q = 0.0f;
+      if (depth == 0)
+        q = bs.is_delta ? 0.0f : 1.0f;
+      else if (sh.mapped)
+        q = (bs.is_delta ? map_light_delta_prob(m, sc->data, sh, wi_w, -d, bs.null_lobe)
+                         : map_light_pdf(m, sc->data, sh.map, wi_w, -d)) *
+            cos_prev_out / t2;
+      else
+        q = (bs.is_delta ? bsdf_delta_lobe_prob(m, sc->data, bs.wi, wo, bs.null_lobe)
+                         : bsdf_pdf(m, sc->data, bs.wi, wo)) *
+            cos_prev_out / t2;
       T_prev = S * q;
     }
     beta *= bs.weight;

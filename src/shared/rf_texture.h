@@ -66,6 +66,33 @@ RF_FN float3 texture_eval(RF_GLOBAL const RfTexture* texs, RF_GLOBAL const float
   return texel_bilinear(data, t.offset, t.width, x0, x1, y0, y1, wx, wy);
 }
 
+/* The gradient (d/du, d/dv) of a texture's luminance at uv, for bump maps (rf_bump.h), as
+   Mitsuba 3.9.1's bitmap eval_1_grad computes it: the derivative of the bilinear blend of the
+   four texels' luminances in texel units, taken through the transpose of the uv transform's
+   linear part, then scaled by the resolution (W, H) (Mitsuba applies the resolution last, so
+   for a rotated or sheared transform of a non-square image this is not the exact derivative).
+   Nearest lookup: zero, as in Mitsuba (a step's derivative). Mitsuba has no gradient of a
+   checkerboard (its render stops); the loader refuses one under a bump map. */
+RF_FN float2 texture_grad1(RF_GLOBAL const RfTexture* texs, RF_GLOBAL const float* data, int ti, float2 uv_in) {
+  RfTexture t = texs[ti];
+  if (t.type != RF_TEX_BITMAP || !t.bilinear) return make_float2(0.0f, 0.0f);
+  float u = t.uv_row0.x * uv_in.x + t.uv_row0.y * uv_in.y + t.uv_row0.z;
+  float v = t.uv_row1.x * uv_in.x + t.uv_row1.y * uv_in.y + t.uv_row1.z;
+  float x = u * (float)t.width - 0.5f, y = v * (float)t.height - 0.5f;
+  float fx = floor(x), fy = floor(y);
+  float wx = x - fx, wy = y - fy;
+  int x0 = texel_wrap((int)fx, t.width, t.wrap), x1 = texel_wrap((int)fx + 1, t.width, t.wrap);
+  int y0 = texel_wrap((int)fy, t.height, t.wrap), y1 = texel_wrap((int)fy + 1, t.height, t.wrap);
+  float f00 = luminance(texel_fetch(data, t.offset, t.width, x0, y0));
+  float f10 = luminance(texel_fetch(data, t.offset, t.width, x1, y0));
+  float f01 = luminance(texel_fetch(data, t.offset, t.width, x0, y1));
+  float f11 = luminance(texel_fetch(data, t.offset, t.width, x1, y1));
+  float dx = (1.0f - wy) * (f10 - f00) + wy * (f11 - f01);
+  float dy = (1.0f - wx) * (f01 - f00) + wx * (f11 - f10);
+  return make_float2((t.uv_row0.x * dx + t.uv_row1.x * dy) * (float)t.width,
+                     (t.uv_row0.y * dx + t.uv_row1.y * dy) * (float)t.height);
+}
+
 /* ---- environment ---- */
 
 RF_FN float3 env_to_local(RfLight l, float3 d) {

@@ -52,6 +52,15 @@ typedef struct {
 #define RF_BSDF_ORIENTED 16u    /* knows inside from outside: its frame keeps the mesh's front side */
 #define RF_BSDF_NULL 32u        /* an opacity mask: a pass-through delta lobe of probability 1 - opacity */
 #define RF_BSDF_NEEDS_UV 64u    /* reads texture coordinates (a texture, or an anisotropic tangent frame) */
+#define RF_BSDF_MAPPED 128u     /* a bump or normal map perturbs its shading frame (rf_bump.h) */
+
+/* Shading-frame perturbations (RfMaterial.map): Mitsuba's bumpmap and normalmap wrappers. */
+#define RF_MAP_NONE 0
+#define RF_MAP_BUMP 1           /* heights: a scalar texture (its luminance) times map_scale */
+#define RF_MAP_NORMAL 2         /* tangent-space normals: an RGB texture, n = 2 rgb - 1 */
+#define RF_MAPF_MIRRORED 1u     /* the map is inside `twosided`, which mirrors it on the back */
+#define RF_MAPF_KEEP_INVALID 2u /* Mitsuba's flip_invalid_normals = false */
+#define RF_MAPF_NO_SHADOWING 4u /* Mitsuba's use_shadowing_function = false */
 
 #define RF_DIST_GGX 0
 #define RF_DIST_BECKMANN 1
@@ -80,10 +89,14 @@ typedef struct {
   int opacity_texture; /* texture of `opacity` (its luminance), -1: constant */
   int roughness_texture;   /* principled: textures of roughness and anisotropic (their luminance), */
   int anisotropic_texture; /* -1: constant */
-  int pad0;
+  int map;                 /* RF_MAP_*: a bump or normal map around the BSDF (rf_bump.h) */
   float4 lobes;            /* principled: metallic, spec_trans, spec_tint, sheen */
   float4 lobes2;           /* principled: sheen_tint, clearcoat, clearcoat_gloss, flatness */
   int lobe_textures[8];    /* principled: textures of lobes and lobes2, in that order, -1: constant */
+  int map_texture;         /* the map's texture (RfTexture index) */
+  float map_scale;         /* bump: the heights' scale */
+  uint map_flags;          /* RF_MAPF_* (rf_bump.h) */
+  int pad0;
 } RfMaterial;
 
 /* A texture: an image in the scene's float data (RGB per texel, row 0 at v = 0 after

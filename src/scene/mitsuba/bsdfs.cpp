@@ -1,5 +1,5 @@
 // bsdfs.cpp: <bsdf> plugins. Each parser fills a MaterialDesc from Mitsuba's parameters;
-// wrappers (twosided, mask) parse their nested BSDF through Builder::bsdf().
+// wrappers (twosided, mask, bumpmap, normalmap) parse their nested BSDF through Builder::bsdf().
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -199,11 +199,49 @@ void parse_twosided(Builder& bl, Object& b, MaterialDesc& md) {
   Object& inner = nested_bsdf(b);
   if (inner.type == "twosided") inner.fail("twosided inside twosided");
   md = bl.bsdf(inner);
+  if (md.two_sided) inner.fail("twosided inside twosided");
+  // a map inside twosided is mirrored with the frame on the back (rf_bump.h, M.5)
+  if (md.map != RF_MAP_NONE) md.map_flags |= RF_MAPF_MIRRORED;
   MaterialDesc opaque = md;
   opaque.opacity = 1.0f, opaque.opacity_texture = -1;
   if (material_fields(opaque).flags & RF_BSDF_TWO_SIDED)
     inner.fail("a transmissive BSDF is two-sided already; twosided is for opaque BSDFs (as in Mitsuba)");
   md.two_sided = true;
+}
+
+// Mitsuba's bumpmap and normalmap (rf_bump.h, docs/materials.md M): a texture perturbs the
+// nested BSDF's shading frame. bumpmap: its one texture child (any name) holds heights, of
+// which the gradient of the luminance is taken (a bilinear bitmap: Mitsuba has no gradient
+// for other textures); normalmap: the texture `normalmap` holds tangent-space normals.
+void parse_map(Builder& bl, Object& b, MaterialDesc& md) {
+  b.check_children({"bsdf", "texture"});
+  Object& inner = nested_bsdf(b);
+  ObjectPtr tex;
+  if (b.type == "normalmap") {
+    tex = bl.texture_child(b, "normalmap");
+    if (!tex) b.fail("needs a <texture name=\"normalmap\"> of tangent-space normals");
+  } else {
+    for (Child& c : b.children)
+      if (c.object->tag == "texture") {
+        if (tex) c.object->fail("bumpmap takes exactly one texture");
+        tex = c.object;
+        c.used = true;
+      }
+    if (!tex) b.fail("needs a <texture> of heights");
+  }
+  if (tex->type != "bitmap")
+    tex->fail(b.type == "bumpmap"
+                  ? "a bump map's heights must be a bitmap (Mitsuba has no gradient of a " + tex->type + ")"
+                  : "a normal map must be a bitmap");
+  md = bl.bsdf(inner);
+  if (md.map != RF_MAP_NONE) inner.fail("a bump or normal map inside another is not supported");
+  if (md.opacity < 1.0f || md.opacity_texture >= 0 || md.type == RF_MAT_NONE)
+    inner.fail("a mask or null inside a map is not supported (put the mask outside the map)");
+  md.map = b.type == "bumpmap" ? RF_MAP_BUMP : RF_MAP_NORMAL;
+  md.map_texture = bl.texture(tex);
+  if (md.map == RF_MAP_BUMP) md.map_scale = b.get_float("scale", 1.0f);  // finite: the parser checks
+  if (!b.get_bool("flip_invalid_normals", true)) md.map_flags |= RF_MAPF_KEEP_INVALID;
+  if (!b.get_bool("use_shadowing_function", true)) md.map_flags |= RF_MAPF_NO_SHADOWING;
 }
 
 // Mitsuba's mask: the nested BSDF where the opacity says so, a pass-through elsewhere.
@@ -236,7 +274,9 @@ const std::map<std::string, BsdfParser>& bsdf_parsers() {
                                                       {"twosided", parse_twosided},
                                                       {"mask", parse_mask},
                                                       {"null", parse_null},
-                                                      {"principled", parse_principled}};
+                                                      {"principled", parse_principled},
+                                                      {"bumpmap", parse_map},
+                                                      {"normalmap", parse_map}};
   return t;
 }
 
