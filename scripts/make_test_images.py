@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Writes the images the parity scenes use: tests/scenes/checker.png (an sRGB texture) and
-tests/scenes/sky.exr (a small latitude-longitude environment map with a bright sun).
+tests/scenes/sky.exr (a small latitude-longitude environment map with a bright sun), and
+tests/scenes/bumps.png, normals.png (the bump- and normal-mapped scene's heights and normals).
 Run once: python3 scripts/make_test_images.py (needs numpy and mitsuba for the writers).
 Also tests/scenes/checker.jpg, the PNG as a JPEG, for the image reader's tests."""
 import os
@@ -41,3 +42,19 @@ for y in range(H):
         c = c + np.array([40.0, 36.0, 30.0]) * np.exp(-(1 - np.dot(d, sun)) / 0.004)
         sky[y, x] = c
 mi.Bitmap(sky).write(os.path.join(root, "sky.exr"))
+
+# 64x64 heights and tangent-space normals for the bump- and normal-mapped parity scene
+# (tests/scenes/bumped.xml), as 8-bit images read raw, as Blender's exporter writes its
+# non-color textures: rounded bumps on a grid with a ridge, and the normals of tilted tiles.
+N = 64
+yy, xx = np.mgrid[0:N, 0:N].astype(np.float32)
+h = 0.5 + 0.35 * np.sin(xx * 2 * np.pi / 16) * np.sin(yy * 2 * np.pi / 16) + 0.15 * np.cos((xx + 2 * yy) * 0.2)
+h8 = (np.clip(h, 0, 1) * 255 + 0.5).astype(np.uint8)
+mi.Bitmap(np.repeat(h8[:, :, None], 3, axis=2), mi.Bitmap.PixelFormat.RGB).write(os.path.join(root, "bumps.png"))
+tile = (xx // 16 + 4 * (yy // 16)).astype(np.int32)
+ang = tile * 2.4
+tilt = 0.25 + 0.5 * ((tile * 7) % 5) / 4.0
+nrm = np.stack([np.cos(ang) * tilt, np.sin(ang) * tilt, np.ones_like(ang)], axis=2)
+nrm /= np.linalg.norm(nrm, axis=2, keepdims=True)
+n8 = ((nrm * 0.5 + 0.5) * 255 + 0.5).astype(np.uint8)
+mi.Bitmap(n8, mi.Bitmap.PixelFormat.RGB).write(os.path.join(root, "normals.png"))

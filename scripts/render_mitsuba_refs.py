@@ -24,6 +24,8 @@ SCENES = ["cbox", "mirror", "meshes", "rough", "point", "spot", "sun", "dof", "t
           "textured", "envlit",
           # Mitsuba's principled BSDF as Blender's exporter writes it
           "principled",
+          # bump and normal maps, as the exporter writes them
+          "bumped",
           # the real-files corpus (tests/scenes/real; its assets from scripts/make_real_corpus.py)
           "real/studio", "real/filter_tent", "real/filter_gaussian", "real/masked", "real/clipped", "real/sky",
           # difficult visibility, for the Metropolis integrators (tests/test_integrators.cpp)

@@ -13,7 +13,8 @@
 #include "scene/scene.h"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  for (const char* f : {"cbox_walls.xml", "tetra.obj", "prism.ply", "checker.png", "checker.jpg", "sky.exr"})
+  for (const char* f : {"cbox_walls.xml", "tetra.obj", "prism.ply", "checker.png", "checker.jpg", "sky.exr",
+                        "bumps.png", "normals.png"})
     std::filesystem::copy_file(std::string(RF_SOURCE_DIR) + "/tests/scenes/" + f, rf_fuzz::work_dir() + "/" + f,
                                std::filesystem::copy_options::overwrite_existing);
   return 0;
