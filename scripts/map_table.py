@@ -56,6 +56,10 @@ def bsdf_set():
     out.append(maps(NESTED["rough"])[1].replace('<float name="scale"',
                                                 '<boolean name="flip_invalid_normals" value="false"/><float name="scale"'))
     out.append(maps(NESTED["rough"])[2].replace('<texture', '<boolean name="use_shadowing_function" value="false"/><texture', 1))
+    # a normal map of one constant normal (Mitsuba cannot evaluate a checkerboard's eval_3)
+    out.append('<bsdf type="normalmap"><rgb name="normalmap" value="0.7, 0.4, 0.85"/>' + NESTED["rough"] + '</bsdf>')
+    out.append('<bsdf type="twosided"><bsdf type="normalmap"><rgb name="normalmap" value="0.3, 0.6, 0.9"/>'
+               + NESTED["diffuse"] + '</bsdf></bsdf>')
     return out
 
 

@@ -415,11 +415,12 @@ TEST(Bsdf, PrincipledEvalEqualsMitsuba) {
 // random surface points (tests/data/maps/eval.txt, scripts/map_table.py): diffuse, rough
 // conductor and principled, each one-sided, inside twosided and around twosided, two bump
 // scales and a normal map; a rough dielectric; the flip_invalid_normals and shadowing
-// switches. The sample of each perturbed shading is checked too: weight = eval / pdf.
+// switches; a constant normal map, plain and in twosided. The sample of each perturbed shading
+// is checked too: weight = eval / pdf.
 TEST(Bsdf, MapsEvalEqualMitsuba) {
   const std::string dir = std::string(RF_SOURCE_DIR) + "/tests/data/maps/";
   rf::CompiledScene cs = rf::compile_scene(rf::load_mitsuba_xml(dir + "maps.xml"));
-  ASSERT_EQ(cs.materials.size(), 32u);
+  ASSERT_EQ(cs.materials.size(), 34u);
   std::ifstream in(dir + "eval.txt");
   ASSERT_TRUE(in) << "tests/data/maps/eval.txt";
   std::string line;
@@ -466,7 +467,7 @@ TEST(Bsdf, MapsEvalEqualMitsuba) {
     ++checked;
     nonzero += expect[0] + expect[1] + expect[2] > 0;
   }
-  EXPECT_EQ(checked, 768);
+  EXPECT_EQ(checked, 816);
   EXPECT_GT(nonzero, 500);
   EXPECT_GT(sampled, 1000);
 }
@@ -551,6 +552,6 @@ TEST(Bsdf, MapSamplersAreUnbiased) {
       flipped_forms += form_changes;
     }
   }
-  EXPECT_EQ(compared, 32 * 4 * 2);
+  EXPECT_EQ(compared, 34 * 4 * 2);
   EXPECT_GT(flipped_forms, 10);  // points where the sampled direction can change the frame
 }

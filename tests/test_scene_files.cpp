@@ -166,6 +166,10 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "bumpmap takes exactly one texture"},
       {"normalmap_no_texture", "<bsdf type=\"normalmap\" id=\"b\"> <!--X-->\n<bsdf type=\"diffuse\"/>\n</bsdf>",
        "needs a <texture name=\"normalmap\">"},
+      {"normalmap_checkerboard",
+       "<bsdf type=\"normalmap\" id=\"b\">\n<texture type=\"checkerboard\" name=\"normalmap\"/> <!--X-->\n"
+       "<bsdf type=\"diffuse\"/>\n</bsdf>",
+       "a normal map must be a bitmap or a constant"},
       {"map_in_map",
        "<bsdf type=\"bumpmap\" id=\"b\">\n<texture type=\"bitmap\" name=\"h\"><string name=\"filename\" "
        "value=\"$png\"/>"

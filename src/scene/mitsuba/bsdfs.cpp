@@ -211,16 +211,31 @@ void parse_twosided(Builder& bl, Object& b, MaterialDesc& md) {
 
 // Mitsuba's bumpmap and normalmap (rf_bump.h, docs/materials.md M): a texture perturbs the
 // nested BSDF's shading frame. bumpmap: its one texture child (any name) holds heights, of
-// which the gradient of the luminance is taken (a bilinear bitmap: Mitsuba has no gradient
-// for other textures); normalmap: the texture `normalmap` holds tangent-space normals.
+// which the gradient of the luminance is taken (a bitmap: Mitsuba has no gradient for other
+// textures); normalmap: `normalmap` holds tangent-space normals, a bitmap or a constant (one
+// normal everywhere, as Mitsuba allows: a 1x1 bitmap here).
 void parse_map(Builder& bl, Object& b, MaterialDesc& md) {
   b.check_children({"bsdf", "texture"});
   Object& inner = nested_bsdf(b);
-  ObjectPtr tex;
+  int tex_index = -1;
   if (b.type == "normalmap") {
-    tex = bl.texture_child(b, "normalmap");
-    if (!tex) b.fail("needs a <texture name=\"normalmap\"> of tangent-space normals");
+    if (!b.find("normalmap", {"rgb", "float", "spectrum"}) && !bl.texture_child(b, "normalmap"))
+      b.fail("needs a <texture name=\"normalmap\"> of tangent-space normals (or an <rgb name=\"normalmap\">)");
+    const float3 c = bl.color(b, "normalmap", float3{0.5f, 0.5f, 1.0f}, SpectrumUse::Unbounded, &tex_index);
+    if (tex_index >= 0 && bl.scene().textures[tex_index].type != RF_TEX_BITMAP)
+      bl.texture_child(b, "normalmap")
+          ->fail(
+              "a normal map must be a bitmap or a constant (Mitsuba 3.9.1 cannot evaluate a checkerboard's colors "
+              "there)");
+    if (tex_index < 0) {
+      TextureDesc td;
+      td.width = td.height = 1;
+      td.texels = {c.x, c.y, c.z};
+      bl.scene().textures.push_back(std::move(td));
+      tex_index = static_cast<int>(bl.scene().textures.size()) - 1;
+    }
   } else {
+    ObjectPtr tex;
     for (Child& c : b.children)
       if (c.object->tag == "texture") {
         if (tex) c.object->fail("bumpmap takes exactly one texture");
@@ -228,17 +243,16 @@ void parse_map(Builder& bl, Object& b, MaterialDesc& md) {
         c.used = true;
       }
     if (!tex) b.fail("needs a <texture> of heights");
+    if (tex->type != "bitmap")
+      tex->fail("a bump map's heights must be a bitmap (Mitsuba has no gradient of a " + tex->type + ")");
+    tex_index = bl.texture(tex);
   }
-  if (tex->type != "bitmap")
-    tex->fail(b.type == "bumpmap"
-                  ? "a bump map's heights must be a bitmap (Mitsuba has no gradient of a " + tex->type + ")"
-                  : "a normal map must be a bitmap");
   md = bl.bsdf(inner);
   if (md.map != RF_MAP_NONE) inner.fail("a bump or normal map inside another is not supported");
   if (md.opacity < 1.0f || md.opacity_texture >= 0 || md.type == RF_MAT_NONE)
     inner.fail("a mask or null inside a map is not supported (put the mask outside the map)");
   md.map = b.type == "bumpmap" ? RF_MAP_BUMP : RF_MAP_NORMAL;
-  md.map_texture = bl.texture(tex);
+  md.map_texture = tex_index;
   if (md.map == RF_MAP_BUMP) md.map_scale = b.get_float("scale", 1.0f);  // finite: the parser checks
   if (!b.get_bool("flip_invalid_normals", true)) md.map_flags |= RF_MAPF_KEEP_INVALID;
   if (!b.get_bool("use_shadowing_function", true)) md.map_flags |= RF_MAPF_NO_SHADOWING;
