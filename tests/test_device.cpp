@@ -10,7 +10,9 @@
 #include <random>
 
 #include "scene/builtin.h"
+#include "scene/mitsuba_xml.h"
 #include "shared/rf_bsdf.h"
+#include "shared/rf_bump.h"
 #include "shared/rf_bvh.h"
 #include "shared/rf_morton.h"
 #include "shared/rf_record.h"
@@ -159,6 +161,75 @@ TEST(Device, BsdfSamplingMatchesHost) {
       }
     }
   }
+}
+
+// The maps of tests/data/maps/maps.xml (rf_bump.h) on the device against the host: the frame
+// for a camera-side direction, its factor, the light side's sample and mixture pdf, and the
+// heights' gradient, at random surface points.
+TEST(Device, MapsMatchHost) {
+  CompiledScene cs = compile_scene(load_mitsuba_xml(std::string(RF_SOURCE_DIR) + "/tests/data/maps/maps.xml"));
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  auto dir = [&]() { return sample_uniform_sphere(U(rng), U(rng)); };
+  const size_t n = 256;
+  Mem bt = upload(cs.textures), bd = upload(cs.data);
+  Kernel k = create_kernel(test::test_program(), "map_probe");
+  int compared = 0, light_samples = 0;
+  for (const RfMaterial& m : cs.materials) {
+    std::vector<float4> in(6 * n);
+    for (size_t i = 0; i < n; ++i) {
+      const float3 ng = dir(), ns = f3_normalize(ng + dir() * 0.3f);
+      const float3 t = f3_normalize(cross(ng, dir())), b = f3_normalize(cross(ng, t));
+      const bool back = i % 3 == 2 && (m.flags & RF_BSDF_TWO_SIDED);
+      float3 w = dir();
+      if ((dot(w, ng) < 0.0f) != back) w = -w;
+      in[6 * i + 0] = f3_to_f4(ng, back ? 1.0f : 0.0f);
+      in[6 * i + 1] = f3_to_f4(ns, 1.5f * U(rng));
+      in[6 * i + 2] = f3_to_f4(t * (0.5f + U(rng)), 1.5f * U(rng));
+      in[6 * i + 3] = f3_to_f4((b + t * (U(rng) - 0.5f)) * (0.5f + U(rng)), 0.0f);
+      in[6 * i + 4] = f3_to_f4(w, 0.0f);
+      in[6 * i + 5] = make_float4(U(rng), U(rng), U(rng), 0.0f);
+    }
+    Mem bi = upload(in), bo = device().create_buffer(4 * n * 16, CL_MEM_WRITE_ONLY);
+    cl_mem a = bt.get(), d = bd.get(), ii = bi.get(), o = bo.get();
+    set_args(k.get(), m, a, d, ii, o);
+    test::run_kernel(k.get(), n);
+    auto out = download<float4>(o, 4 * n);
+    for (size_t i = 0; i < n; ++i) {
+      const float4* v = &in[6 * i];
+      RfFrame u;
+      u.n = f4_xyz(v[1]);
+      u.s = f3_normalize(f4_xyz(v[2]) - u.n * dot(u.n, f4_xyz(v[2])));
+      u.t = cross(u.n, u.s);
+      const float2 uv = make_float2(v[1].w, v[2].w);
+      const RfMap mp = map_at(cs.textures.data(), cs.data.data(), m, uv, u, f4_xyz(v[2]), f4_xyz(v[3]), f4_xyz(v[0]),
+                              v[0].w != 0.0f, (m.flags & RF_BSDF_ORIENTED) != 0u);
+      const float3 w = f4_xyz(v[4]);
+      const RfShading sh = map_shading_for(mp, w);
+      const RfMapSample ms = map_light_sample(m, cs.data.data(), mp, w, v[5].x, v[5].y, v[5].z);
+      const float2 g = m.map == RF_MAP_BUMP ? texture_grad1(cs.textures.data(), cs.data.data(), m.map_texture, uv)
+                                            : make_float2(0.0f, 0.0f);
+      const float4* r = &out[4 * i];
+      ASSERT_NEAR(r[0].x, sh.f.n.x, 1e-4f) << "item " << i;
+      ASSERT_NEAR(r[0].z, sh.f.n.z, 1e-4f) << "item " << i;
+      ASSERT_NEAR(r[0].w, shading_factor(sh, u.n), 1e-4f) << "item " << i;
+      ASSERT_NEAR(r[3].x, g.x, 1e-3f * std::max(1.0f, std::fabs(g.x))) << "item " << i;
+      ASSERT_NEAR(r[3].y, g.y, 1e-3f * std::max(1.0f, std::fabs(g.y))) << "item " << i;
+      // a sample near a form boundary may fall into the other form on the device
+      if (r[3].z == static_cast<float>(ms.at.state) && ms.bs.pdf > 0.0f) {
+        ASSERT_NEAR(r[1].x, ms.bs.wi.x, 2e-3f) << "item " << i;
+        ASSERT_NEAR(r[1].z, ms.bs.wi.z, 2e-3f) << "item " << i;
+        ASSERT_NEAR(r[1].w, ms.bs.pdf, 5e-3f * std::max(1.0f, ms.bs.pdf)) << "item " << i;
+        ASSERT_NEAR(r[2].y, ms.bs.weight.y, 5e-3f * std::max(1.0f, ms.bs.weight.y)) << "item " << i;
+        const float lp = map_light_pdf(m, cs.data.data(), mp, w, ms.bs.wi);
+        ASSERT_NEAR(r[2].w, lp, 5e-3f * std::max(1.0f, lp)) << "item " << i;
+        ++light_samples;
+      }
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, static_cast<int>(34 * n));
+  EXPECT_GT(light_samples, 34 * static_cast<int>(n) / 2);
 }
 
 TEST(Device, TexturesAndEnvironmentMatchHost) {

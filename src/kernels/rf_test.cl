@@ -91,6 +91,30 @@ __kernel void texture_probe(__global const RfTexture* texs, __global const float
   out[2 * j + 1] = (float4)(e.x, e.y, e.z, 0.0f);
 }
 
+/* bump and normal maps (rf_bump.h): per item in = [ng, back], [ns, uv.x], [dp/du, uv.y], [dp/dv, -],
+   [w, -], [u_lobe, u1, u2, -]; out = [the frame's normal for camera-side w, the factor toward ns],
+   [the light side's sample from w: wi, pdf], [its weight, the light side's pdf toward wi],
+   [the heights' gradient at uv, the form of wi, -] */
+__kernel void map_probe(RfMaterial m, __global const RfTexture* texs, __global const float* data,
+                        __global const float4* in, __global float4* out) {
+  uint j = get_global_id(0);
+  __global const float4* a = in + 6 * j;
+  float3 ng = a[0].xyz, ns = a[1].xyz, dpdu = a[2].xyz, dpdv = a[3].xyz, w = a[4].xyz;
+  float2 uv = (float2)(a[1].w, a[2].w);
+  RfFrame u;
+  u.n = ns;
+  u.s = normalize(dpdu - ns * dot(ns, dpdu));
+  u.t = cross(ns, u.s);
+  RfMap mp = map_at(texs, data, m, uv, u, dpdu, dpdv, ng, a[0].w != 0.0f, (m.flags & RF_BSDF_ORIENTED) != 0u);
+  RfShading sh = map_shading_for(mp, w);
+  RfMapSample ms = map_light_sample(m, data, mp, w, a[5].x, a[5].y, a[5].z);
+  float2 g = m.map == RF_MAP_BUMP ? texture_grad1(texs, data, m.map_texture, uv) : (float2)(0.0f, 0.0f);
+  out[4 * j + 0] = (float4)(sh.f.n, shading_factor(sh, ns));
+  out[4 * j + 1] = (float4)(ms.bs.wi, ms.bs.pdf);
+  out[4 * j + 2] = (float4)(ms.bs.weight, map_light_pdf(m, data, mp, w, ms.bs.wi));
+  out[4 * j + 3] = (float4)(g.x, g.y, (float)ms.at.state, 0.0f);
+}
+
 /* closest hit of rays (o, d) against a scene */
 __kernel void intersect_probe(__global const RfBvhNode* nodes, __global const RfTriangle* tris,
                               __global const float4* rays, __global float4* out) {
