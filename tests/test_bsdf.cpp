@@ -555,3 +555,105 @@ TEST(Bsdf, MapSamplersAreUnbiased) {
   EXPECT_EQ(compared, 34 * 4 * 2);
   EXPECT_GT(flipped_forms, 10);  // points where the sampled direction can change the frame
 }
+
+// Both sides of a mapped BSDF estimate the same transport, delta lobes included: the integral
+// of h(wc) f(wc, wl) |cos wl| k(wl) over both directions, by the camera side (wc uniform on the
+// sphere, wl from the path tracer's sampler in the frame of wc) and by the light side (wl
+// uniform, wc from map_light_sample, its weight times |cos wl| / |cos wc| in the frame of wc,
+// the shading-normal correction of rf_lt.h). The hit side is the arriving direction's on each
+// side (a one-sided BSDF absorbs there on the back), and a sample crosses the geometric surface
+// only through transmission, as in the integrators. Mirrors, a thin sheet (whose transmission
+// leaves on the other side, with the frame turned over) and a rough metal, in bump and normal
+// maps, twosided outside and inside; the two estimates agree within 5 combined standard
+// errors plus 1e-3, fixed seeds.
+TEST(Bsdf, MapSidesAgreeWithDeltaLobes) {
+  const std::string maps = std::string(RF_SOURCE_DIR) + "/tests/data/maps/";
+  const std::string nrm = "<texture type=\"bitmap\" name=\"normalmap\"><string name=\"filename\" value=\"" + maps +
+                          "normals.exr\"/><boolean name=\"raw\" value=\"true\"/></texture>";
+  const std::string hts = "<texture type=\"bitmap\" name=\"h\"><string name=\"filename\" value=\"" + maps +
+                          "heights.exr\"/><boolean name=\"raw\" value=\"true\"/></texture><float name=\"scale\" "
+                          "value=\"0.3\"/>";
+  const std::string mirror = "<bsdf type=\"conductor\"/>", thin = "<bsdf type=\"thindielectric\"/>",
+                    rough = "<bsdf type=\"roughconductor\"><float name=\"alpha\" value=\"0.3\"/></bsdf>";
+  const std::vector<std::string> bsdfs = {
+      "<bsdf type=\"normalmap\">" + nrm + mirror + "</bsdf>",
+      "<bsdf type=\"twosided\"><bsdf type=\"bumpmap\">" + hts + mirror + "</bsdf></bsdf>",
+      "<bsdf type=\"normalmap\">" + nrm + "<bsdf type=\"twosided\">" + mirror + "</bsdf></bsdf>",
+      "<bsdf type=\"normalmap\">" + nrm + thin + "</bsdf>",
+      "<bsdf type=\"bumpmap\">" + hts + thin + "</bsdf>",
+      "<bsdf type=\"twosided\"><bsdf type=\"normalmap\">" + nrm + rough + "</bsdf></bsdf>",
+  };
+  std::ostringstream xml;
+  xml << "<scene version=\"3.0.0\"><sensor type=\"perspective\"/>";
+  for (const std::string& b : bsdfs) xml << "<shape type=\"rectangle\">" << b << "</shape>";
+  xml << "</scene>";
+  const std::string path = ::testing::TempDir() + "/rf_map_sides.xml";
+  std::ofstream(path) << xml.str();
+  rf::CompiledScene cs = rf::compile_scene(rf::load_mitsuba_xml(path));
+  ASSERT_EQ(cs.materials.size(), bsdfs.size());
+  const RfTexture* tex = cs.textures.data();
+  const float* data = cs.data.data();
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  auto rand_dir = [&]() { return sample_uniform_sphere(U(rng), U(rng)); };
+  auto h = [](float3 w) { return 1.0 + 0.6 * w.x + 0.3 * w.z; };
+  auto k = [](float3 w) { return 1.0 - 0.5 * w.y + 0.4 * w.z; };
+  const int kSamples = 100000;
+  int compared = 0;
+  for (size_t mi = 0; mi < cs.materials.size(); ++mi) {
+    const RfMaterial m = cs.materials[mi];
+    const bool oriented = (m.flags & RF_BSDF_ORIENTED) != 0u, two_sided = (m.flags & RF_BSDF_TWO_SIDED) != 0u;
+    for (int j = 0; j < 3; ++j) {
+      const float3 ng = rand_dir(), ns = f3_normalize(ng + rand_dir() * 0.25f);
+      const float3 a = f3_normalize(cross(ng, rand_dir())), c = f3_normalize(cross(ng, a));
+      const float3 dpdu = a * (0.5f + U(rng)), dpdv = (c + a * (U(rng) - 0.5f)) * (0.5f + U(rng));
+      const float2 uv = make_float2(1.5f * U(rng), 1.5f * U(rng));
+      RfFrame u;
+      u.n = ns;
+      u.s = f3_normalize(dpdu - ns * dot(ns, dpdu));
+      u.t = cross(ns, u.s);
+      // the map as seen by a direction arriving from w's side; none where a one-sided BSDF absorbs
+      auto map_from = [&](float3 w, RfMap* mp) {
+        const int back = dot(w, ng) < 0.0f;
+        if (back && !two_sided) return false;
+        *mp = map_at(tex, data, m, uv, u, dpdu, dpdv, ng, back, oriented);
+        return true;
+      };
+      // the integrators' rule: a sample crosses the geometric surface only through transmission
+      auto crosses = [&](float3 w0, float3 w1) { return (dot(w0, ng) < 0.0f) != (dot(w1, ng) < 0.0f); };
+      double cam = 0, cam2 = 0, light = 0, light2 = 0;
+      for (int s = 0; s < kSamples; ++s) {
+        double x = 0;
+        const float3 wc = rand_dir();
+        RfMap mp;
+        if (map_from(wc, &mp)) {
+          const RfShading sh = map_shading_for(mp, wc);
+          RfBsdfSample bs = bsdf_sample(m, data, frame_to_local(sh.f, wc), U(rng), U(rng), U(rng), RF_RADIANCE);
+          const float3 wl = frame_to_world(sh.f, bs.wi);
+          if (bs.pdf > 0.0f && crosses(wc, wl) == (bs.transmitted != 0)) {
+            const float3 wt = bs.weight * shading_factor(sh, wl);
+            x = (wt.x + wt.y + wt.z) * h(wc) * k(wl) * 4.0 * M_PI;
+          }
+        }
+        cam += x, cam2 += x * x;
+        x = 0;
+        const float3 wl = rand_dir();
+        if (map_from(wl, &mp)) {
+          const RfMapSample ms = map_light_sample(m, data, mp, wl, U(rng), U(rng), U(rng));
+          if (ms.bs.pdf > 0.0f && crosses(wl, ms.bs.wi) == (ms.bs.transmitted != 0)) {
+            const float3 wc2 = ms.bs.wi, n = ms.at.f.n;
+            const double corr = std::fabs(dot(wl, n)) / std::max(1e-8f, std::fabs(dot(wc2, n)));
+            x = (ms.bs.weight.x + ms.bs.weight.y + ms.bs.weight.z) * corr * h(wc2) * k(wl) * 4.0 * M_PI;
+          }
+        }
+        light += x, light2 += x * x;
+      }
+      cam /= kSamples, light /= kSamples;
+      const double se = std::sqrt((cam2 / kSamples - cam * cam + light2 / kSamples - light * light) / kSamples);
+      EXPECT_NEAR(light, cam, 5.0 * se + 1e-3) << "BSDF " << mi << " point " << j << ": " << bsdfs[mi];
+      EXPECT_GT(cam, 0.05) << "BSDF " << mi << " point " << j;  // the transport is not empty
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 18);
+}

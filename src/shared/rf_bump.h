@@ -170,7 +170,7 @@ RF_FN RfShading map_shading(RF_GLOBAL const RfTexture* tex, RF_GLOBAL const floa
  * unflipped and the flipped normal with probability 1/2 each (one form where the map keeps
  * invalid normals), and weighs the sample by the exact f(wc, wl) over the mixture's density:
  * unbiased wherever some form can reach wc. A delta lobe reaches one direction per form: the
- * sample counts only where wc's own form is the one sampled. */
+ * sample counts only where wc's own form (its flip) is the one sampled. */
 
 /* The forms a light path samples: their number, and form k for light-side direction wl. */
 RF_FN int map_light_forms(RfMap mp) { return (mp.flags & RF_MAPF_KEEP_INVALID) != 0u ? 1 : 2; }
@@ -229,8 +229,10 @@ RF_FN RfMapSample map_light_sample(RfMaterial m, RF_GLOBAL const float* data, Rf
   RfShading sc = map_shading_for(mp, wc);
   r.at = sc;
   if (bs.is_delta) {
-    /* the delta direction of form k counts where k is wc's own form */
-    if (sc.state != sk.state) bs.weight = f3_splat(0.0f);
+    /* the delta direction of form k counts where k is wc's own form. The turn may differ (a
+       thin sheet's transmission leaves on the other side): a BSDF that does not know its
+       sides has the same value in both turns, and so has the factor */
+    if ((sc.state & RF_MAP_FLIPPED) != (sk.state & RF_MAP_FLIPPED)) bs.weight = f3_splat(0.0f);
     bs.weight = bs.weight * (shading_factor(sk, wl) * (float)forms);
     bs.pdf = bs.pdf / (float)forms;
     r.bs = bs;
