@@ -563,8 +563,9 @@ TEST(Bsdf, MapSamplersAreUnbiased) {
 // the shading-normal correction of rf_lt.h). The hit side is the arriving direction's on each
 // side (a one-sided BSDF absorbs there on the back), and a sample crosses the geometric surface
 // only through transmission, as in the integrators. Mirrors, a thin sheet (whose transmission
-// leaves on the other side, with the frame turned over) and a rough metal, in bump and normal
-// maps, twosided outside and inside; the two estimates agree within 5 combined standard
+// leaves on the other side, with the frame turned over), a rough metal and smooth glass (the
+// light side's importance adjoint carries its eta^2), in bump and normal maps, twosided outside
+// and inside; the two estimates agree within 5 combined standard
 // errors plus 1e-3, fixed seeds.
 TEST(Bsdf, MapSidesAgreeWithDeltaLobes) {
   const std::string maps = std::string(RF_SOURCE_DIR) + "/tests/data/maps/";
@@ -574,7 +575,8 @@ TEST(Bsdf, MapSidesAgreeWithDeltaLobes) {
                           "heights.exr\"/><boolean name=\"raw\" value=\"true\"/></texture><float name=\"scale\" "
                           "value=\"0.3\"/>";
   const std::string mirror = "<bsdf type=\"conductor\"/>", thin = "<bsdf type=\"thindielectric\"/>",
-                    rough = "<bsdf type=\"roughconductor\"><float name=\"alpha\" value=\"0.3\"/></bsdf>";
+                    rough = "<bsdf type=\"roughconductor\"><float name=\"alpha\" value=\"0.3\"/></bsdf>",
+                    glass = "<bsdf type=\"dielectric\"><float name=\"int_ior\" value=\"1.5\"/></bsdf>";
   const std::vector<std::string> bsdfs = {
       "<bsdf type=\"normalmap\">" + nrm + mirror + "</bsdf>",
       "<bsdf type=\"twosided\"><bsdf type=\"bumpmap\">" + hts + mirror + "</bsdf></bsdf>",
@@ -582,6 +584,8 @@ TEST(Bsdf, MapSidesAgreeWithDeltaLobes) {
       "<bsdf type=\"normalmap\">" + nrm + thin + "</bsdf>",
       "<bsdf type=\"bumpmap\">" + hts + thin + "</bsdf>",
       "<bsdf type=\"twosided\"><bsdf type=\"normalmap\">" + nrm + rough + "</bsdf></bsdf>",
+      "<bsdf type=\"normalmap\">" + nrm + glass + "</bsdf>",
+      "<bsdf type=\"bumpmap\">" + hts + glass + "</bsdf>",
   };
   std::ostringstream xml;
   xml << "<scene version=\"3.0.0\"><sensor type=\"perspective\"/>";
@@ -655,5 +659,5 @@ TEST(Bsdf, MapSidesAgreeWithDeltaLobes) {
       ++compared;
     }
   }
-  EXPECT_EQ(compared, 18);
+  EXPECT_EQ(compared, 24);
 }
