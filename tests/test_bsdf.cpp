@@ -3,6 +3,8 @@
 // energy (albedo at most 1); then closed-form checks of Fresnel, Snell and the limits.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -14,6 +16,7 @@
 #include "scene/scene.h"
 #include "shared/rf_bsdf.h"
 #include "shared/rf_bump.h"
+#include "shared/rf_pt.h"
 #include "test_util.h"
 
 namespace {
@@ -660,4 +663,78 @@ TEST(Bsdf, MapSidesAgreeWithDeltaLobes) {
     }
   }
   EXPECT_EQ(compared, 24);
+}
+
+// blendbsdf (docs/materials.md B): material_at chooses the material of weight 1 with
+// probability w, so that over the lobe number u the expected eval and pdf are the blend's,
+// (1 - w) f_0 + w f_1 (B.1), nested blends included; and what it leaves of u for the chosen
+// material's own lobe choice is uniform again (B.2). A midpoint grid of N values of u gives
+// the expectation to within a grid step: the chosen fractions are exact to 1/N, the means
+// (here of smooth functions of u's remainder) to a few 1/N.
+TEST(Bsdf, BlendChoosesEachPartByItsWeight) {
+  rf::Scene s;
+  s.name = "blend";
+  rf::MaterialDesc red = desc(RF_MAT_DIFFUSE), metal = desc(RF_MAT_ROUGH_CONDUCTOR, 0.2f, 0.2f),
+                   plastic = desc(RF_MAT_ROUGH_PLASTIC, 0.3f, 0.3f);
+  red.albedo = {0.9f, 0.1f, 0.1f};
+  rf::MaterialDesc inner;  // 3: 0.7 red + 0.3 metal
+  inner.type = RF_MAT_BLEND;
+  inner.blend[0] = 0, inner.blend[1] = 1, inner.blend_weight = 0.3f, inner.blend_depth = 1;
+  rf::MaterialDesc outer;  // 4: (1 - w) inner + w plastic, w a checkerboard's luminance at the hit
+  outer.type = RF_MAT_BLEND;
+  outer.blend[0] = 3, outer.blend[1] = 2, outer.blend_texture = 0, outer.blend_depth = 2;
+  rf::TextureDesc checker;
+  checker.type = RF_TEX_CHECKER;
+  checker.color0 = {0.6f, 0.6f, 0.6f}, checker.color1 = {0.2f, 0.2f, 0.2f};
+  s.textures = {checker};
+  s.materials = {red, metal, plastic, inner, outer};
+  rf::Mesh tri;
+  tri.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  tri.indices = {0, 1, 2};
+  tri.material = 4;
+  s.meshes = {tri};
+  rf::CompiledScene cs = rf::compile_scene(s);
+  RfSceneView sc = rf::host_view(cs);
+  RfSurface surf{};
+  surf.tri = 0, surf.b1 = 0.2f, surf.b2 = 0.3f, surf.material = 4, surf.front = 1;
+  const float w = luminance(texture_eval(sc.textures, sc.data, 0, surface_uv(&sc, surf)));
+  ASSERT_NEAR(w, 0.6f, 1e-6f);  // (0.2, 0.3) is in the checkerboard's first square
+
+  const float3 wo = f3_normalize(make_float3(0.3f, -0.2f, 0.9f)), wi = f3_normalize(make_float3(-0.4f, 0.1f, 0.8f));
+  const float probs[3] = {(1 - w) * 0.7f, (1 - w) * 0.3f, w};  // red, metal, plastic
+  float3 f_expect = f3_splat(0.0f);
+  float pdf_expect = 0.0f;
+  for (int k = 0; k < 3; ++k) {
+    f_expect += bsdf_eval(cs.materials[k], sc.data, wo, wi, RF_RADIANCE) * probs[k];
+    pdf_expect += bsdf_pdf(cs.materials[k], sc.data, wo, wi) * probs[k];
+  }
+  const int N = 1 << 14;
+  int chosen[3] = {0, 0, 0};
+  std::vector<float> rest[3];
+  float3 f_mean = f3_splat(0.0f);
+  double pdf_mean = 0;
+  for (int i = 0; i < N; ++i) {
+    float u = (i + 0.5f) / N;
+    RfMaterial m = material_at(&sc, surf, &u);
+    ASSERT_NE(m.type, RF_MAT_BLEND);
+    ASSERT_GE(u, 0.0f);
+    ASSERT_LT(u, 1.0f);
+    const int k = m.type == RF_MAT_DIFFUSE ? 0 : m.type == RF_MAT_ROUGH_CONDUCTOR ? 1 : 2;
+    ++chosen[k];
+    rest[k].push_back(u);
+    f_mean += bsdf_eval(m, sc.data, wo, wi, RF_RADIANCE) * (1.0f / N);
+    pdf_mean += bsdf_pdf(m, sc.data, wo, wi) / N;
+  }
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(chosen[k], probs[k] * N, 1.5) << "part " << k;
+    // the remainder is uniform: its empirical distribution within a grid step or two of u's
+    std::sort(rest[k].begin(), rest[k].end());
+    const int n = static_cast<int>(rest[k].size());
+    float worst = 0;
+    for (int j = 0; j < n; ++j) worst = std::max(worst, std::fabs(rest[k][j] - (j + 0.5f) / n));
+    EXPECT_LT(worst, 2.0f / n) << "part " << k << ": the lobe number left is not uniform";
+  }
+  const float fm[3] = {f_mean.x, f_mean.y, f_mean.z}, fe[3] = {f_expect.x, f_expect.y, f_expect.z};
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(fm[c], fe[c], 1e-3f * fe[c] + 1e-6f) << "channel " << c;
+  EXPECT_NEAR(pdf_mean, pdf_expect, 1e-3 * pdf_expect);
 }

@@ -31,7 +31,7 @@ TEST(Device, StructLayoutMatchesHost) {
   cl_mem o = out.get();
   set_args(k.get(), o);
   test::run_kernel(k.get(), 1);
-  auto v = download<cl_uint>(o, 36);
+  auto v = download<cl_uint>(o, 38);
   const size_t expect[] = {sizeof(RfBvhNode),
                            offsetof(RfBvhNode, offset),
                            offsetof(RfBvhNode, count),
@@ -67,9 +67,11 @@ TEST(Device, StructLayoutMatchesHost) {
                            offsetof(RfMaterial, lobes2),
                            offsetof(RfMaterial, lobe_textures),
                            offsetof(RfMaterial, map),
-                           offsetof(RfMaterial, map_texture)};
-  static_assert(sizeof(expect) / sizeof(expect[0]) == 36);
-  for (size_t i = 0; i < 36; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
+                           offsetof(RfMaterial, map_texture),
+                           offsetof(RfMaterial, blend_texture),
+                           offsetof(RfMaterial, blend_weight)};
+  static_assert(sizeof(expect) / sizeof(expect[0]) == 38);
+  for (size_t i = 0; i < 38; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
 }
 
 TEST(Device, SobolMatchesHostBitForBit) {

@@ -180,7 +180,21 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "<bsdf type=\"normalmap\" id=\"b\">\n<texture type=\"bitmap\" name=\"normalmap\">"
        "<string name=\"filename\" value=\"$png\"/></texture>\n<bsdf type=\"mask\"> <!--X-->\n"
        "<bsdf type=\"diffuse\"/>\n</bsdf>\n</bsdf>",
-       "a mask or null inside a map"},
+       "a mask inside a map"},
+      {"blend_one_bsdf", "<bsdf type=\"blendbsdf\" id=\"b\"> <!--X-->\n<bsdf type=\"diffuse\"/>\n</bsdf>",
+       "needs exactly two nested <bsdf>"},
+      {"blend_weight_range",
+       "<bsdf type=\"blendbsdf\" id=\"b\"> <!--X-->\n<float name=\"weight\" value=\"1.2\"/>\n"
+       "<bsdf type=\"diffuse\"/>\n<bsdf type=\"diffuse\"/>\n</bsdf>",
+       "weight must be between 0 and 1"},
+      {"mask_of_blend_of_mask",
+       "<bsdf type=\"mask\" id=\"b\">\n<bsdf type=\"blendbsdf\"> <!--X-->\n<bsdf type=\"mask\">"
+       "<bsdf type=\"diffuse\"/></bsdf>\n<bsdf type=\"diffuse\"/>\n</bsdf>\n</bsdf>",
+       "a mask inside a mask"},
+      {"twosided_blend_glass",
+       "<bsdf type=\"twosided\" id=\"b\">\n<bsdf type=\"blendbsdf\"> <!--X-->\n<bsdf type=\"dielectric\"/>\n"
+       "<bsdf type=\"diffuse\"/>\n</bsdf>\n</bsdf>",
+       "twosided is for opaque BSDFs"},
       {"wrap_mode",
        "<texture type=\"bitmap\" id=\"t\"> <!--X-->\n<string name=\"filename\" value=\"$png\"/>\n"
        "<string name=\"wrap_mode\" value=\"tile\"/>\n</texture>",

@@ -7,7 +7,8 @@
 static_assert(sizeof(RfBvhNode) == 32 && offsetof(RfBvhNode, offset) == 12 && offsetof(RfBvhNode, count) == 28);
 static_assert(sizeof(RfTriangle) == 48 && offsetof(RfTriangle, e2) == 32);
 static_assert(sizeof(RfTriNormals) == 48);
-static_assert(sizeof(RfMaterial) == 208 && offsetof(RfMaterial, map) == 124 &&
+static_assert(sizeof(RfMaterial) == 224 && offsetof(RfMaterial, map) == 124 &&
+              offsetof(RfMaterial, blend_texture) == 204 && offsetof(RfMaterial, blend_weight) == 216 &&
               offsetof(RfMaterial, map_texture) == 192 && offsetof(RfMaterial, lobes) == 128 &&
               offsetof(RfMaterial, lobe_textures) == 160 && offsetof(RfMaterial, flags) == 104 &&
               offsetof(RfMaterial, opacity_texture) == 112 && offsetof(RfMaterial, spec) == 48 &&

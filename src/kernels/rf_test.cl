@@ -51,6 +51,8 @@ __kernel void layout_probe(__global uint* out) {
   out[i++] = offsetof(RfMaterial, lobe_textures);
   out[i++] = offsetof(RfMaterial, map);
   out[i++] = offsetof(RfMaterial, map_texture);
+  out[i++] = offsetof(RfMaterial, blend_texture);
+  out[i++] = offsetof(RfMaterial, blend_weight);
 }
 
 __kernel void sobol_probe(__global const ulong* index, __global const uint* dim, uint seed, __global float* out,

@@ -108,6 +108,10 @@ RfMaterial material_fields(const MaterialDesc& md) {
   m.map_texture = md.map_texture;
   m.map_scale = md.map_scale;
   m.map_flags = md.map_flags;
+  m.blend0 = md.blend[0];
+  m.blend1 = md.blend[1];
+  m.blend_weight = md.blend_weight;
+  m.blend_texture = md.blend_texture;
   m.flags = bsdf_flags(m);
   return m;
 }
@@ -293,6 +297,14 @@ CompiledScene compile_scene(const Scene& scene, bool own_bvh) {
         md.opacity_texture >= static_cast<int>(scene.textures.size()) ||
         md.map_texture >= static_cast<int>(scene.textures.size()) || (md.map != RF_MAP_NONE && md.map_texture < 0))
       throw std::invalid_argument("material texture index out of range");
+    if (md.type == RF_MAT_BLEND) {
+      const int n = static_cast<int>(scene.materials.size());
+      if (md.blend[0] < 0 || md.blend[0] >= n || md.blend[1] < 0 || md.blend[1] >= n ||
+          md.blend_texture >= static_cast<int>(scene.textures.size()) || md.blend_depth < 1 ||
+          md.blend_depth > RF_MAX_BLEND_DEPTH || scene.materials[md.blend[0]].blend_depth >= md.blend_depth ||
+          scene.materials[md.blend[1]].blend_depth >= md.blend_depth)
+        throw std::invalid_argument("blend material: component, texture or depth out of range");
+    }
     cs.materials.push_back(compile_material(md, scene, cs.data, coats));
   }
   std::map<int, float3> emission_means;  // textured emitters: the mean of each texture

@@ -38,6 +38,12 @@ struct MaterialDesc {
   int map_texture = -1;  // Scene::textures index: heights (bump) or tangent-space normals
   float map_scale = 1.0f;
   unsigned map_flags = 0;  // RF_MAPF_*
+  // Mitsuba's `blendbsdf` (type RF_MAT_BLEND): Scene::materials indices of the materials of
+  // weight 0 and weight 1, the weight (constant, or a texture's luminance), the nesting depth
+  int blend[2] = {-1, -1};
+  float blend_weight = 0.5f;
+  int blend_texture = -1;
+  int blend_depth = 0;  // 1: a blend of two non-blends
 };
 
 // An image or procedural texture; texels are linear RGB, row 0 the image's top row.

@@ -149,5 +149,6 @@ RF_FN float maxf(float a, float b) { return a > b ? a : b; }
 #define RF_PI 3.14159265358979323846f
 #define RF_INV_PI 0.31830988618379067154f
 #define RF_INF 3.0e38f
+#define RF_ONE_MINUS_EPSILON 0.99999994f /* the largest float below 1 */
 
 #endif

@@ -95,9 +95,31 @@ RF_FN void surface_dp_duv(const RfSceneView* sc, RfSurface s, float3* dpdu, floa
   }
 }
 
-/* The material at a surface point, its textured reflectance and opacity looked up. */
-RF_FN RfMaterial material_at(const RfSceneView* sc, RfSurface s) {
+/* The material at a surface point, its textured reflectance and opacity looked up.
+ *
+ * A blend (Mitsuba's blendbsdf, f = (1 - w) f_0 + w f_1, docs/materials.md B.1) is resolved
+ * here to one of its two materials, material 1 with probability w: the vertex then scatters,
+ * connects and weighs its MIS as that material alone. Every strategy that can produce a vertex
+ * chooses with the same probabilities, so the expected contribution is the blend's (B.2). The
+ * choice takes the lobe number *u_lobe and leaves in it a fresh uniform number for the chosen
+ * material's own lobe choice (as a mask does for its null lobe). */
+RF_FN RfMaterial material_at(const RfSceneView* sc, RfSurface s, float* u_lobe) {
   RfMaterial m = sc->materials[s.material];
+  for (int level = 0; level < RF_MAX_BLEND_DEPTH && m.type == RF_MAT_BLEND; ++level) {
+    float w = m.blend_weight;
+    if (m.blend_texture >= 0)
+      w = clamp(luminance(texture_eval(sc->textures, sc->data, m.blend_texture, surface_uv(sc, s))), 0.0f, 1.0f);
+    float u = *u_lobe;
+    int pick = m.blend0;
+    if (u < w) {
+      pick = m.blend1;
+      u = u / w;
+    } else {
+      u = (u - w) / (1.0f - w); /* u >= w, u < 1: 1 - w > 0 */
+    }
+    *u_lobe = fmin(u, RF_ONE_MINUS_EPSILON);
+    m = sc->materials[pick];
+  }
   if ((m.flags & RF_BSDF_NEEDS_UV) == 0u) return m;
   float2 uv = surface_uv(sc, s);
   if (m.texture >= 0) m.albedo = f3_to_f4(texture_eval(sc->textures, sc->data, m.texture, uv), 0.0f);
@@ -237,7 +259,9 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
       break;
     }
     RfSurface surf = surface_at(sc, h, o, d);
-    RfMaterial m = material_at(sc, surf);
+    uint dim = RF_PT_FIRST_DIM + RF_PT_DIMS_PER_BOUNCE * (uint)depth;
+    float u_lobe = sampler_get(smp, dim + 3u);
+    RfMaterial m = material_at(sc, surf, &u_lobe);
     float t2 = h.t * h.t;
     /* the back of a one-sided surface neither emits nor scatters (but for an opacity mask) */
     if (!material_facing(&m, surf)) break;
@@ -271,7 +295,6 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
     RfShading sh = bsdf_shading(sc, m, surf, -d);
     RfFrame fr = sh.f;
     float3 wo = frame_to_local(fr, -d);
-    uint dim = RF_PT_FIRST_DIM + RF_PT_DIMS_PER_BOUNCE * (uint)depth;
 
     /* Next-event estimation: one point on one emitter. */
     if (!delta && sc->num_lights > 0 && strategy_kept(only, depth + 2, RF_STRATEGY_NEE)) {
@@ -324,8 +347,8 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
     }
 
     /* Continue the path by sampling the BSDF. */
-    RfBsdfSample bs = bsdf_sample(m, sc->data, wo, sampler_get(smp, dim + 3u), sampler_get(smp, dim + 4u),
-                                  sampler_get(smp, dim + 5u), RF_RADIANCE);
+    RfBsdfSample bs =
+        bsdf_sample(m, sc->data, wo, u_lobe, sampler_get(smp, dim + 4u), sampler_get(smp, dim + 5u), RF_RADIANCE);
     if (bs.pdf <= 0.0f || f3_is_zero(bs.weight)) break;
     float3 wi_w = frame_to_world(fr, bs.wi);
     /* reject samples that cross the geometric surface on the wrong side (shading normals) */

@@ -43,6 +43,8 @@ typedef struct {
 #define RF_MAT_PLASTIC 6
 #define RF_MAT_ROUGH_PLASTIC 7
 #define RF_MAT_PRINCIPLED 8 /* Mitsuba's `principled` (rf_bsdf_principled.h) */
+#define RF_MAT_BLEND 9      /* Mitsuba's `blendbsdf`: one of two materials, chosen per vertex (material_at) */
+#define RF_MAX_BLEND_DEPTH 8 /* blends inside blends: the loader refuses deeper nests */
 
 /* Material flags (RfMaterial.flags), computed once on the host by bsdf_flags(). */
 #define RF_BSDF_SMOOTH 1u       /* a non-delta lobe: next-event estimation and connections use it */
@@ -96,6 +98,10 @@ typedef struct {
   int map_texture;         /* the map's texture (RfTexture index) */
   float map_scale;         /* bump: the heights' scale */
   uint map_flags;          /* RF_MAPF_* (rf_bump.h) */
+  int blend_texture;       /* blend: texture of the weight (its luminance), -1: constant */
+  int blend0;              /* blend: the materials (indices) of weight 0 and weight 1 */
+  int blend1;
+  float blend_weight; /* blend: the constant weight, the probability of blend1 */
   int pad0;
 } RfMaterial;
 

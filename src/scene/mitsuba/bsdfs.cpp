@@ -1,5 +1,6 @@
 // bsdfs.cpp: <bsdf> plugins. Each parser fills a MaterialDesc from Mitsuba's parameters;
-// wrappers (twosided, mask, bumpmap, normalmap) parse their nested BSDF through Builder::bsdf().
+// wrappers (twosided, mask, bumpmap, normalmap, blendbsdf) parse their nested BSDFs through
+// Builder::bsdf().
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -194,19 +195,30 @@ Object& nested_bsdf(Object& b) {
   return *inner[0];
 }
 
+// A wrapper around a blend wraps each of the blend's materials (docs/materials.md B.3: every
+// wrapper is linear in the BSDF it wraps, so twosided(blend(a, b)) = blend(twosided(a),
+// twosided(b)), and likewise for maps and masks): `f` is applied to every non-blend material
+// of the blend tree, or to `md` itself when it is no blend.
+void for_each_leaf(Builder& bl, MaterialDesc& md, const std::function<void(MaterialDesc&)>& f) {
+  if (md.type != RF_MAT_BLEND) return f(md);
+  for (int k = 0; k < 2; ++k) for_each_leaf(bl, bl.scene().materials[md.blend[k]], f);
+}
+
 void parse_twosided(Builder& bl, Object& b, MaterialDesc& md) {
   b.check_children({"bsdf"});
   Object& inner = nested_bsdf(b);
   if (inner.type == "twosided") inner.fail("twosided inside twosided");
   md = bl.bsdf(inner);
-  if (md.two_sided) inner.fail("twosided inside twosided");
-  // a map inside twosided is mirrored with the frame on the back (rf_bump.h, M.5)
-  if (md.map != RF_MAP_NONE) md.map_flags |= RF_MAPF_MIRRORED;
-  MaterialDesc opaque = md;
-  opaque.opacity = 1.0f, opaque.opacity_texture = -1;
-  if (material_fields(opaque).flags & RF_BSDF_TWO_SIDED)
-    inner.fail("a transmissive BSDF is two-sided already; twosided is for opaque BSDFs (as in Mitsuba)");
-  md.two_sided = true;
+  for_each_leaf(bl, md, [&](MaterialDesc& leaf) {
+    if (leaf.two_sided) inner.fail("twosided inside twosided");
+    // a map inside twosided is mirrored with the frame on the back (rf_bump.h, M.5)
+    if (leaf.map != RF_MAP_NONE) leaf.map_flags |= RF_MAPF_MIRRORED;
+    MaterialDesc opaque = leaf;
+    opaque.opacity = 1.0f, opaque.opacity_texture = -1;
+    if (material_fields(opaque).flags & RF_BSDF_TWO_SIDED)
+      inner.fail("a transmissive BSDF is two-sided already; twosided is for opaque BSDFs (as in Mitsuba)");
+    leaf.two_sided = true;
+  });
 }
 
 // Mitsuba's bumpmap and normalmap (rf_bump.h, docs/materials.md M): a texture perturbs the
@@ -248,14 +260,22 @@ void parse_map(Builder& bl, Object& b, MaterialDesc& md) {
     tex_index = bl.texture(tex);
   }
   md = bl.bsdf(inner);
-  if (md.map != RF_MAP_NONE) inner.fail("a bump or normal map inside another is not supported");
-  if (md.opacity < 1.0f || md.opacity_texture >= 0 || md.type == RF_MAT_NONE)
-    inner.fail("a mask or null inside a map is not supported (put the mask outside the map)");
-  md.map = b.type == "bumpmap" ? RF_MAP_BUMP : RF_MAP_NORMAL;
-  md.map_texture = tex_index;
-  if (md.map == RF_MAP_BUMP) md.map_scale = b.get_float("scale", 1.0f);  // finite: the parser checks
-  if (!b.get_bool("flip_invalid_normals", true)) md.map_flags |= RF_MAPF_KEEP_INVALID;
-  if (!b.get_bool("use_shadowing_function", true)) md.map_flags |= RF_MAPF_NO_SHADOWING;
+  if (md.type == RF_MAT_NONE) inner.fail("a null BSDF inside a map is not supported (it has no frame to perturb)");
+  const int map = b.type == "bumpmap" ? RF_MAP_BUMP : RF_MAP_NORMAL;
+  const float scale = map == RF_MAP_BUMP ? b.get_float("scale", 1.0f) : 1.0f;  // finite: the parser checks
+  unsigned flags = 0;
+  if (!b.get_bool("flip_invalid_normals", true)) flags |= RF_MAPF_KEEP_INVALID;
+  if (!b.get_bool("use_shadowing_function", true)) flags |= RF_MAPF_NO_SHADOWING;
+  for_each_leaf(bl, md, [&](MaterialDesc& leaf) {
+    if (leaf.type == RF_MAT_NONE) return;  // a blend's null part passes light whatever its frame
+    if (leaf.map != RF_MAP_NONE) inner.fail("a bump or normal map inside another is not supported");
+    if (leaf.opacity < 1.0f || leaf.opacity_texture >= 0)
+      inner.fail("a mask inside a map is not supported (put the mask outside the map)");
+    leaf.map = map;
+    leaf.map_texture = tex_index;
+    leaf.map_scale = scale;
+    leaf.map_flags |= flags;
+  });
 }
 
 // Mitsuba's mask: the nested BSDF where the opacity says so, a pass-through elsewhere.
@@ -264,8 +284,42 @@ void parse_mask(Builder& bl, Object& b, MaterialDesc& md) {
   Object& inner = nested_bsdf(b);
   if (inner.type == "mask" || inner.type == "null") inner.fail("a mask needs an opaque BSDF inside");
   md = bl.bsdf(inner);
-  md.opacity = bl.scalar(b, "opacity", 0.5f, &md.opacity_texture);
-  if (!(md.opacity >= 0.0f && md.opacity <= 1.0f)) b.fail("opacity must be between 0 and 1");
+  int texture = -1;
+  const float opacity = bl.scalar(b, "opacity", 0.5f, &texture);
+  if (!(opacity >= 0.0f && opacity <= 1.0f)) b.fail("opacity must be between 0 and 1");
+  for_each_leaf(bl, md, [&](MaterialDesc& leaf) {
+    if (leaf.type == RF_MAT_NONE) return;  // a blend's null part: a mask of it is null still
+    if (leaf.opacity < 1.0f || leaf.opacity_texture >= 0) inner.fail("a mask inside a mask is not supported");
+    leaf.opacity = opacity;
+    leaf.opacity_texture = texture;
+  });
+}
+
+// Mitsuba's blendbsdf: (1 - weight) times the first BSDF plus weight times the second, the
+// two in the alphanumeric order of their names (Mitsuba's; unnamed ones are _arg_0, _arg_1...
+// there). Each becomes a material of its own; the integrators choose one per vertex
+// (material_at, docs/materials.md B).
+void parse_blend(Builder& bl, Object& b, MaterialDesc& md) {
+  b.check_children({"bsdf", "texture"});
+  std::vector<std::pair<std::string, ObjectPtr>> parts;
+  int unnamed = 0;
+  for (Child& c : b.children)
+    if (c.object->tag == "bsdf")
+      parts.emplace_back(c.name.empty() ? "_arg_" + std::to_string(unnamed++) : c.name, c.object);
+  if (parts.size() != 2) b.fail("needs exactly two nested <bsdf> (the blend of weight 0 and of weight 1)");
+  std::stable_sort(parts.begin(), parts.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  md.type = RF_MAT_BLEND;
+  md.blend_weight = bl.scalar(b, "weight", 0.5f, &md.blend_texture);
+  if (!(md.blend_weight >= 0.0f && md.blend_weight <= 1.0f)) b.fail("weight must be between 0 and 1");
+  md.blend_depth = 1;
+  for (int k = 0; k < 2; ++k) {
+    MaterialDesc part = bl.bsdf(*parts[k].second);
+    md.blend_depth = std::max(md.blend_depth, part.blend_depth + 1);
+    if (md.blend_depth > RF_MAX_BLEND_DEPTH)
+      parts[k].second->fail("blends nested deeper than " + std::to_string(RF_MAX_BLEND_DEPTH) + " are not supported");
+    bl.scene().materials.push_back(part);
+    md.blend[k] = static_cast<int>(bl.scene().materials.size()) - 1;
+  }
 }
 
 // Mitsuba's null: a surface that light passes through unchanged (an emitter's invisible
@@ -289,6 +343,7 @@ const std::map<std::string, BsdfParser>& bsdf_parsers() {
                                                       {"mask", parse_mask},
                                                       {"null", parse_null},
                                                       {"principled", parse_principled},
+                                                      {"blendbsdf", parse_blend},
                                                       {"bumpmap", parse_map},
                                                       {"normalmap", parse_map}};
   return t;
