@@ -523,6 +523,8 @@ INSTANTIATE_TEST_SUITE_P(
                       ParityCase{"plastic", {"pt", "ibpt"}}, ParityCase{"textured", {"pt", "lt", "ibpt"}},
                       ParityCase{"envlit", {"pt", "lt", "ibpt"}}, ParityCase{"principled", {"pt", "ibpt"}},
                       ParityCase{"bumped", {"pt", "lt", "ibpt"}},
+                      // the camera sees a null part and a smooth plastic's delta lobe: no lt
+                      ParityCase{"blended", {"pt", "ibpt"}},
                       // the real-files corpus: scenes in the styles of Mitsuba's own files
                       ParityCase{"real/studio", {"pt", "lt", "ibpt"}},
                       ParityCase{"real/filter_tent", {"pt", "lt", "ibpt"}, 4},
