@@ -153,8 +153,8 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
   float g_prev = (n == 1 && st->mis.w == 3.0f) ? 1.0f : cos_prev / dist2;
 
   uint dim = RF_LT_FIRST_BOUNCE_DIM + RF_LT_DIMS_PER_BOUNCE * (uint)(n - 1);
-  float u_lobe = sampler_get(&smp, dim);
-  RfMaterial m = material_at(sc, surf, &u_lobe);
+  float u_lobe;
+  RfMaterial m = material_at_vertex(sc, surf, &smp, dim, &u_lobe);
   if (!material_facing(&m, surf)) {
     st->alive = 0; /* the back of a one-sided surface absorbs */
     return rec;
@@ -220,8 +220,8 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
   float3 wi_w, ns_at = surf.ns;
   if (sh.mapped) {
     /* sampled in the forms the camera-side direction may give the frame (rf_bump.h, M.6) */
-    RfMapSample ms =
-        map_light_sample(m, sc->data, sh.map, wl_w, u_lobe, sampler_get(&smp, dim + 1u), sampler_get(&smp, dim + 2u));
+    RfMapSample ms = map_light_sample(m, sc->data, sh.map, wl_w, lobe_number(&smp, dim, u_lobe),
+                                      sampler_get(&smp, dim + 1u), sampler_get(&smp, dim + 2u));
     bs = ms.bs;
     wi_w = bs.wi;
     fr = ms.at.f; /* the camera side's frame toward wi, for r(y_n) below */
@@ -229,7 +229,8 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
     bs.wi = frame_to_local(fr, wi_w);
     if (!bs.null_lobe) ns_at = fr.n;
   } else {
-    bs = bsdf_sample(m, sc->data, wl, u_lobe, sampler_get(&smp, dim + 1u), sampler_get(&smp, dim + 2u), RF_IMPORTANCE);
+    bs = bsdf_sample(m, sc->data, wl, lobe_number(&smp, dim, u_lobe), sampler_get(&smp, dim + 1u),
+                     sampler_get(&smp, dim + 2u), RF_IMPORTANCE);
     wi_w = frame_to_world(fr, bs.wi);
   }
   int below = dot(wi_w, surf.ng) < 0.0f;

@@ -150,6 +150,17 @@ RF_FN RfMaterial material_at(const RfSceneView* sc, RfSurface s, float* u_lobe) 
   return m;
 }
 
+/* The material at a path vertex whose lobe number is dimension `dim` of `smp`: a blend takes
+   that number now (material_at); *u_lobe is then what it leaves, else -1, and lobe_number()
+   fetches it only when the vertex samples (one Sobol number fewer on a path's last vertex). */
+RF_FN RfMaterial material_at_vertex(const RfSceneView* sc, RfSurface s, RfSampler* smp, uint dim, float* u_lobe) {
+  *u_lobe = sc->materials[s.material].type == RF_MAT_BLEND ? sampler_get(smp, dim) : -1.0f;
+  return material_at(sc, s, u_lobe);
+}
+RF_FN float lobe_number(RfSampler* smp, uint dim, float u_lobe) {
+  return u_lobe >= 0.0f ? u_lobe : sampler_get(smp, dim);
+}
+
 /* The material as the side of the surface that was hit sees it: one-sided BSDFs absorb on
    their back (Mitsuba's convention), where an opacity mask still lets light pass. Returns 0
    when nothing scatters there. */
@@ -260,8 +271,8 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
     }
     RfSurface surf = surface_at(sc, h, o, d);
     uint dim = RF_PT_FIRST_DIM + RF_PT_DIMS_PER_BOUNCE * (uint)depth;
-    float u_lobe = sampler_get(smp, dim + 3u);
-    RfMaterial m = material_at(sc, surf, &u_lobe);
+    float u_lobe;
+    RfMaterial m = material_at_vertex(sc, surf, smp, dim + 3u, &u_lobe);
     float t2 = h.t * h.t;
     /* the back of a one-sided surface neither emits nor scatters (but for an opacity mask) */
     if (!material_facing(&m, surf)) break;
@@ -347,8 +358,8 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
     }
 
     /* Continue the path by sampling the BSDF. */
-    RfBsdfSample bs =
-        bsdf_sample(m, sc->data, wo, u_lobe, sampler_get(smp, dim + 4u), sampler_get(smp, dim + 5u), RF_RADIANCE);
+    RfBsdfSample bs = bsdf_sample(m, sc->data, wo, lobe_number(smp, dim + 3u, u_lobe), sampler_get(smp, dim + 4u),
+                                  sampler_get(smp, dim + 5u), RF_RADIANCE);
     if (bs.pdf <= 0.0f || f3_is_zero(bs.weight)) break;
     float3 wi_w = frame_to_world(fr, bs.wi);
     /* reject samples that cross the geometric surface on the wrong side (shading normals) */
