@@ -738,3 +738,33 @@ TEST(Bsdf, BlendChoosesEachPartByItsWeight) {
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(fm[c], fe[c], 1e-3f * fe[c] + 1e-6f) << "channel " << c;
   EXPECT_NEAR(pdf_mean, pdf_expect, 1e-3 * pdf_expect);
 }
+
+// A twosided of two BSDFs (docs/materials.md B.4): material_at gives the front's material on
+// the front and the back's, two-sided (mirrored), on the back, leaving the lobe number alone.
+TEST(Bsdf, TwoFacedShowsEachSideItsMaterial) {
+  rf::Scene s;
+  s.name = "two-faced";
+  rf::MaterialDesc front = desc(RF_MAT_DIFFUSE), back = desc(RF_MAT_ROUGH_CONDUCTOR, 0.2f, 0.2f), faced;
+  front.two_sided = back.two_sided = true;
+  faced.type = RF_MAT_TWO_FACED;
+  faced.blend[0] = 0, faced.blend[1] = 1, faced.blend_depth = 1;
+  s.materials = {front, back, faced};
+  rf::Mesh tri;
+  tri.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  tri.indices = {0, 1, 2};
+  tri.material = 2;
+  s.meshes = {tri};
+  rf::CompiledScene cs = rf::compile_scene(s);
+  RfSceneView sc = rf::host_view(cs);
+  RfSurface surf{};
+  surf.tri = 0, surf.b1 = 0.2f, surf.b2 = 0.3f, surf.material = 2;
+  for (int side = 0; side < 2; ++side) {
+    surf.front = side;
+    float u = 0.375f;
+    RfMaterial m = material_at(&sc, surf, &u);
+    EXPECT_EQ(m.type, side ? RF_MAT_DIFFUSE : RF_MAT_ROUGH_CONDUCTOR) << "front " << side;
+    EXPECT_TRUE(m.flags & RF_BSDF_TWO_SIDED);
+    EXPECT_EQ(u, 0.375f);
+    EXPECT_TRUE(material_facing(&m, surf));
+  }
+}

@@ -77,6 +77,37 @@ void expect_located_error(const std::string& name, const std::string& text, cons
 
 }  // namespace
 
+// blendbsdf and a twosided of two BSDFs take their parts in the alphanumeric order of the
+// parts' names, unnamed ones in the order written (Mitsuba's _arg_0, _arg_1): the blend's
+// weight-1 part and the back face are the second in that order (docs/materials.md B.1, B.4).
+TEST(SceneFiles, BlendAndTwoFacedPartsInMitsubasOrder) {
+  const std::string body =
+      "<bsdf type=\"blendbsdf\" id=\"b\">\n<float name=\"weight\" value=\"0.25\"/>\n"
+      "<bsdf type=\"roughconductor\" name=\"zeta\"/>\n<bsdf type=\"diffuse\" name=\"alpha\"/>\n</bsdf>\n"
+      "<shape type=\"rectangle\"><bsdf type=\"twosided\">\n<bsdf type=\"plastic\"/>\n"
+      "<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0.1 0.2 0.3\"/></bsdf>\n</bsdf></shape>\n";
+  rf::Scene s = load_mitsuba_xml(write_temp("parts_order", scene_with(body)));
+  int blends = 0, faced = 0;
+  for (const rf::MaterialDesc& md : s.materials) {
+    if (md.type == RF_MAT_BLEND) {
+      ++blends;
+      EXPECT_FLOAT_EQ(md.blend_weight, 0.25f);
+      EXPECT_EQ(s.materials.at(md.blend[0]).type, RF_MAT_DIFFUSE);  // "alpha" before "zeta"
+      EXPECT_EQ(s.materials.at(md.blend[1]).type, RF_MAT_ROUGH_CONDUCTOR);
+    }
+    if (md.type == RF_MAT_TWO_FACED) {
+      ++faced;
+      const rf::MaterialDesc &front = s.materials.at(md.blend[0]), &back = s.materials.at(md.blend[1]);
+      EXPECT_EQ(front.type, RF_MAT_PLASTIC);  // unnamed: as written
+      EXPECT_EQ(back.type, RF_MAT_DIFFUSE);
+      EXPECT_FLOAT_EQ(back.albedo.z, 0.3f);
+      EXPECT_TRUE(front.two_sided && back.two_sided);  // the back's BSDF is mirrored onto it
+    }
+  }
+  EXPECT_EQ(blends, 1);
+  EXPECT_EQ(faced, 1);
+}
+
 TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
   const std::vector<BadScene> cases = {
       {"unclosed", "<shape type=\"cube\"> <!--X-->", "malformed XML"},
@@ -191,6 +222,14 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "<bsdf type=\"mask\" id=\"b\">\n<bsdf type=\"blendbsdf\"> <!--X-->\n<bsdf type=\"mask\">"
        "<bsdf type=\"diffuse\"/></bsdf>\n<bsdf type=\"diffuse\"/>\n</bsdf>\n</bsdf>",
        "a mask inside a mask"},
+      {"twosided_three",
+       "<bsdf type=\"twosided\" id=\"b\"> <!--X-->\n<bsdf type=\"diffuse\"/>\n"
+       "<bsdf type=\"diffuse\"/>\n<bsdf type=\"diffuse\"/>\n</bsdf>",
+       "needs one nested <bsdf>, or two"},
+      {"twosided_two_glass_back",
+       "<bsdf type=\"twosided\" id=\"b\">\n<bsdf type=\"diffuse\"/>\n<bsdf type=\"roughdielectric\"/> <!--X-->\n"
+       "</bsdf>",
+       "twosided is for opaque BSDFs"},
       {"twosided_blend_glass",
        "<bsdf type=\"twosided\" id=\"b\">\n<bsdf type=\"blendbsdf\"> <!--X-->\n<bsdf type=\"dielectric\"/>\n"
        "<bsdf type=\"diffuse\"/>\n</bsdf>\n</bsdf>",
@@ -264,7 +303,7 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "must increase"},
       {"unknown_property_element", "<shape type=\"cube\">\n<color name=\"c\" value=\"1\"/> <!--X-->\n</shape>",
        "unknown element inside <shape>"},
-      {"twosided_empty", "<bsdf type=\"twosided\" id=\"b\"/> <!--X-->", "exactly one nested"},
+      {"twosided_empty", "<bsdf type=\"twosided\" id=\"b\"/> <!--X-->", "needs one nested <bsdf>, or two"},
       {"thinlens", "<sensor type=\"thinlens\"/> <!--X-->", "needs aperture_radius"},
       {"fov_and_focal_length",
        "<sensor type=\"perspective\"> <!--X-->\n<float name=\"fov\" value=\"30\"/>\n<string name=\"focal_length\" "

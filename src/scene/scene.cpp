@@ -297,13 +297,13 @@ CompiledScene compile_scene(const Scene& scene, bool own_bvh) {
         md.opacity_texture >= static_cast<int>(scene.textures.size()) ||
         md.map_texture >= static_cast<int>(scene.textures.size()) || (md.map != RF_MAP_NONE && md.map_texture < 0))
       throw std::invalid_argument("material texture index out of range");
-    if (md.type == RF_MAT_BLEND) {
+    if (md.type == RF_MAT_BLEND || md.type == RF_MAT_TWO_FACED) {
       const int n = static_cast<int>(scene.materials.size());
       if (md.blend[0] < 0 || md.blend[0] >= n || md.blend[1] < 0 || md.blend[1] >= n ||
           md.blend_texture >= static_cast<int>(scene.textures.size()) || md.blend_depth < 1 ||
           md.blend_depth > RF_MAX_BLEND_DEPTH || scene.materials[md.blend[0]].blend_depth >= md.blend_depth ||
           scene.materials[md.blend[1]].blend_depth >= md.blend_depth)
-        throw std::invalid_argument("blend material: component, texture or depth out of range");
+        throw std::invalid_argument("blend or two-faced material: part, texture or depth out of range");
     }
     cs.materials.push_back(compile_material(md, scene, cs.data, coats));
   }

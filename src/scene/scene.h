@@ -39,7 +39,8 @@ struct MaterialDesc {
   float map_scale = 1.0f;
   unsigned map_flags = 0;  // RF_MAPF_*
   // Mitsuba's `blendbsdf` (type RF_MAT_BLEND): Scene::materials indices of the materials of
-  // weight 0 and weight 1, the weight (constant, or a texture's luminance), the nesting depth
+  // weight 0 and weight 1, the weight (constant, or a texture's luminance), the nesting depth;
+  // a `twosided` of two BSDFs (RF_MAT_TWO_FACED): the front's and the back's materials
   int blend[2] = {-1, -1};
   float blend_weight = 0.5f;
   int blend_texture = -1;

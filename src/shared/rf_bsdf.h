@@ -12,8 +12,9 @@
  * mask.cpp). Shadow rays and camera connections are blocked by masked surfaces, as in Mitsuba:
  * light that passes is carried by the null lobe's vertex, a delta vertex like any other.
  *
- * A blend (Mitsuba's blendbsdf, RF_MAT_BLEND) never reaches these functions: material_at()
- * (rf_pt.h) resolves it at each vertex to one of its two materials (docs/materials.md, B).
+ * A blend (Mitsuba's blendbsdf, RF_MAT_BLEND) and a two-faced material (RF_MAT_TWO_FACED)
+ * never reach these functions: material_at() (rf_pt.h) resolves them at each vertex to one of
+ * their two materials (docs/materials.md, B).
  *
  * Adding a BSDF: its header, a type tag (rf_types.h), a case in each switch below, and its
  * parser in the scene loader (src/scene/mitsuba/bsdfs.cpp).
@@ -60,7 +61,7 @@ RF_FN uint bsdf_flags(RfMaterial m) {
     case RF_MAT_PRINCIPLED:
       f = principled_flags(m);
       break;
-    default: /* RF_MAT_NONE: absorbs; RF_MAT_BLEND: its parts have the flags */
+    default: /* RF_MAT_NONE: absorbs; blends and two-faced materials: their parts have the flags */
       break;
   }
   if (m.two_sided) f |= RF_BSDF_TWO_SIDED;

@@ -102,10 +102,15 @@ RF_FN void surface_dp_duv(const RfSceneView* sc, RfSurface s, float3* dpdu, floa
  * connects and weighs its MIS as that material alone. Every strategy that can produce a vertex
  * chooses with the same probabilities, so the expected contribution is the blend's (B.2). The
  * choice takes the lobe number *u_lobe and leaves in it a fresh uniform number for the chosen
- * material's own lobe choice (as a mask does for its null lobe). */
+ * material's own lobe choice (as a mask does for its null lobe). A two-faced material
+ * (Mitsuba's twosided of two BSDFs) is resolved here too, to the one of the side hit (B.4). */
 RF_FN RfMaterial material_at(const RfSceneView* sc, RfSurface s, float* u_lobe) {
   RfMaterial m = sc->materials[s.material];
-  for (int level = 0; level < RF_MAX_BLEND_DEPTH && m.type == RF_MAT_BLEND; ++level) {
+  for (int level = 0; level < RF_MAX_BLEND_DEPTH && (m.type == RF_MAT_BLEND || m.type == RF_MAT_TWO_FACED); ++level) {
+    if (m.type == RF_MAT_TWO_FACED) { /* the side the ray arrived on (B.4) */
+      m = sc->materials[s.front ? m.blend0 : m.blend1];
+      continue;
+    }
     float w = m.blend_weight;
     if (m.blend_texture >= 0)
       w = clamp(luminance(texture_eval(sc->textures, sc->data, m.blend_texture, surface_uv(sc, s))), 0.0f, 1.0f);
@@ -154,7 +159,8 @@ RF_FN RfMaterial material_at(const RfSceneView* sc, RfSurface s, float* u_lobe) 
    that number now (material_at); *u_lobe is then what it leaves, else -1, and lobe_number()
    fetches it only when the vertex samples (one Sobol number fewer on a path's last vertex). */
 RF_FN RfMaterial material_at_vertex(const RfSceneView* sc, RfSurface s, RfSampler* smp, uint dim, float* u_lobe) {
-  *u_lobe = sc->materials[s.material].type == RF_MAT_BLEND ? sampler_get(smp, dim) : -1.0f;
+  const int type = sc->materials[s.material].type;
+  *u_lobe = type == RF_MAT_BLEND || type == RF_MAT_TWO_FACED ? sampler_get(smp, dim) : -1.0f;
   return material_at(sc, s, u_lobe);
 }
 RF_FN float lobe_number(RfSampler* smp, uint dim, float u_lobe) {

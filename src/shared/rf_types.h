@@ -44,7 +44,8 @@ typedef struct {
 #define RF_MAT_ROUGH_PLASTIC 7
 #define RF_MAT_PRINCIPLED 8 /* Mitsuba's `principled` (rf_bsdf_principled.h) */
 #define RF_MAT_BLEND 9      /* Mitsuba's `blendbsdf`: one of two materials, chosen per vertex (material_at) */
-#define RF_MAX_BLEND_DEPTH 8 /* blends inside blends: the loader refuses deeper nests */
+#define RF_MAT_TWO_FACED 10 /* Mitsuba's `twosided` of two BSDFs: one material on the front, one on the back */
+#define RF_MAX_BLEND_DEPTH 8 /* blends and two-faced materials inside each other: the loader refuses deeper nests */
 
 /* Material flags (RfMaterial.flags), computed once on the host by bsdf_flags(). */
 #define RF_BSDF_SMOOTH 1u       /* a non-delta lobe: next-event estimation and connections use it */
@@ -99,8 +100,8 @@ typedef struct {
   float map_scale;         /* bump: the heights' scale */
   uint map_flags;          /* RF_MAPF_* (rf_bump.h) */
   int blend_texture;       /* blend: texture of the weight (its luminance), -1: constant */
-  int blend0;              /* blend: the materials (indices) of weight 0 and weight 1 */
-  int blend1;
+  int blend0;              /* blend: the materials (indices) of weight 0 and weight 1; two-faced: */
+  int blend1;              /* the front's and the back's */
   float blend_weight; /* blend: the constant weight, the probability of blend1 */
   int pad0;
 } RfMaterial;

@@ -2,9 +2,10 @@
      header, space-separated rgb values, materials by id, the blend's two BSDFs named bsdf1
      and bsdf2, each inside twosided): a floor blending a principled BSDF with rough copper, a
      back wall whose blend weight is a checkerboard (Mitsuba's textured weight), a cube
-     blending two plastics under a bump map, and a sphere blending diffuse with a null BSDF
-     (a see-through surface), under a square area light and a dim sky. Rendered as a
-     reference by Mitsuba's ptracer (scripts/render_mitsuba_refs.py says why). -->
+     blending two plastics under a bump map, a sphere blending diffuse with a null BSDF (a
+     see-through surface), and two panels of one twosided material with two BSDFs (diffuse in
+     front, gold behind), one showing the camera its front and one its back, under a square
+     area light and a dim sky. -->
 <scene version="2.1.0">
     <default name="spp" value="64"/>
     <default name="res" value="64"/>
@@ -80,6 +81,14 @@
             <bsdf type="diffuse"><rgb name="reflectance" value="0.8 0.75 0.3"/></bsdf>
         </bsdf>
     </bsdf>
+    <bsdf type="twosided" id="mat-Panel">
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.8 0.5 0.2"/></bsdf>
+        <bsdf type="roughconductor">
+            <string name="material" value="Au"/>
+            <string name="distribution" value="ggx"/>
+            <float name="alpha" value="0.25"/>
+        </bsdf>
+    </bsdf>
     <emitter type="constant"><rgb name="radiance" value="0.15 0.17 0.2"/></emitter>
     <shape type="rectangle">
         <transform name="to_world"><scale value="0.5"/><rotate x="1" angle="90"/><translate x="0.5" y="3" z="0.8"/></transform>
@@ -100,5 +109,13 @@
     <shape type="sphere">
         <transform name="to_world"><scale value="0.45"/><translate x="0.9" y="0.45" z="0.3"/></transform>
         <ref id="mat-Veil" name="bsdf"/>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="0.3"/><translate x="-0.35" y="0.3" z="-0.6"/></transform>
+        <ref id="mat-Panel" name="bsdf"/>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="0.3"/><rotate y="1" angle="180"/><translate x="0.35" y="0.3" z="-0.6"/></transform>
+        <ref id="mat-Panel" name="bsdf"/>
     </shape>
 </scene>

@@ -191,34 +191,76 @@ void parse_principled(Builder& bl, Object& b, MaterialDesc& md) {
 // The one nested BSDF of a wrapper.
 Object& nested_bsdf(Object& b) {
   auto inner = b.children_of("bsdf");
-  if (inner.size() != 1) b.fail("needs exactly one nested <bsdf> (different front and back are not supported)");
+  if (inner.size() != 1) b.fail("needs exactly one nested <bsdf>");
   return *inner[0];
 }
 
-// A wrapper around a blend wraps each of the blend's materials (docs/materials.md B.3: every
-// wrapper is linear in the BSDF it wraps, so twosided(blend(a, b)) = blend(twosided(a),
-// twosided(b)), and likewise for maps and masks): `f` is applied to every non-blend material
-// of the blend tree, or to `md` itself when it is no blend.
+// A wrapper around a blend or a two-faced twosided wraps both of its materials
+// (docs/materials.md B.3: each wrapper is linear in the BSDF it wraps, so twosided(blend(a,
+// b)) = blend(twosided(a), twosided(b)), and likewise for maps and masks): `f` is applied to
+// every material of the tree that is neither, or to `md` itself when it is neither.
 void for_each_leaf(Builder& bl, MaterialDesc& md, const std::function<void(MaterialDesc&)>& f) {
-  if (md.type != RF_MAT_BLEND) return f(md);
+  if (md.type != RF_MAT_BLEND && md.type != RF_MAT_TWO_FACED) return f(md);
   for (int k = 0; k < 2; ++k) for_each_leaf(bl, bl.scene().materials[md.blend[k]], f);
 }
 
+// The nested BSDFs of a blend or a twosided, in the order Mitsuba gives them: the alphanumeric
+// order of their names, unnamed ones named _arg_0, _arg_1... as Mitsuba names them.
+std::vector<ObjectPtr> ordered_parts(Object& b) {
+  std::vector<std::pair<std::string, ObjectPtr>> parts;
+  int unnamed = 0;
+  for (Child& c : b.children)
+    if (c.object->tag == "bsdf")
+      parts.emplace_back(c.name.empty() ? "_arg_" + std::to_string(unnamed++) : c.name, c.object);
+  std::stable_sort(parts.begin(), parts.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::vector<ObjectPtr> r;
+  for (auto& p : parts) r.push_back(p.second);
+  return r;
+}
+
+// A material made of two (a blend's, a two-faced twosided's): each part its own material.
+void add_parts(Builder& bl, const std::vector<ObjectPtr>& parts, MaterialDesc& md,
+               const std::function<void(Object&, MaterialDesc&)>& each = nullptr) {
+  md.blend_depth = 1;
+  for (int k = 0; k < 2; ++k) {
+    MaterialDesc part = bl.bsdf(*parts[k]);
+    if (each) each(*parts[k], part);
+    md.blend_depth = std::max(md.blend_depth, part.blend_depth + 1);
+    if (md.blend_depth > RF_MAX_BLEND_DEPTH)
+      parts[k]->fail("blends and twosided nested deeper than " + std::to_string(RF_MAX_BLEND_DEPTH) +
+                     " are not supported");
+    bl.scene().materials.push_back(part);
+    md.blend[k] = static_cast<int>(bl.scene().materials.size()) - 1;
+  }
+}
+
+// Mitsuba's twosided: one opaque BSDF seen alike from both sides (mirrored on the back), or
+// two, the first on the front and the second, mirrored, on the back (a two-faced material,
+// resolved by material_at: docs/materials.md B.4).
 void parse_twosided(Builder& bl, Object& b, MaterialDesc& md) {
   b.check_children({"bsdf"});
-  Object& inner = nested_bsdf(b);
-  if (inner.type == "twosided") inner.fail("twosided inside twosided");
-  md = bl.bsdf(inner);
-  for_each_leaf(bl, md, [&](MaterialDesc& leaf) {
-    if (leaf.two_sided) inner.fail("twosided inside twosided");
-    // a map inside twosided is mirrored with the frame on the back (rf_bump.h, M.5)
-    if (leaf.map != RF_MAP_NONE) leaf.map_flags |= RF_MAPF_MIRRORED;
-    MaterialDesc opaque = leaf;
-    opaque.opacity = 1.0f, opaque.opacity_texture = -1;
-    if (material_fields(opaque).flags & RF_BSDF_TWO_SIDED)
-      inner.fail("a transmissive BSDF is two-sided already; twosided is for opaque BSDFs (as in Mitsuba)");
-    leaf.two_sided = true;
-  });
+  std::vector<ObjectPtr> parts = ordered_parts(b);
+  if (parts.empty() || parts.size() > 2) b.fail("needs one nested <bsdf>, or two (the front's and the back's)");
+  auto make_two_sided = [&](Object& inner, MaterialDesc& m) {
+    if (inner.type == "twosided") inner.fail("twosided inside twosided");
+    for_each_leaf(bl, m, [&](MaterialDesc& leaf) {
+      if (leaf.two_sided) inner.fail("twosided inside twosided");
+      // a map inside twosided is mirrored with the frame on the back (rf_bump.h, M.5)
+      if (leaf.map != RF_MAP_NONE) leaf.map_flags |= RF_MAPF_MIRRORED;
+      MaterialDesc opaque = leaf;
+      opaque.opacity = 1.0f, opaque.opacity_texture = -1;
+      if (material_fields(opaque).flags & RF_BSDF_TWO_SIDED)
+        inner.fail("a transmissive BSDF is two-sided already; twosided is for opaque BSDFs (as in Mitsuba)");
+      leaf.two_sided = true;
+    });
+  };
+  if (parts.size() == 1 || parts[0] == parts[1]) {  // the same object twice: Mitsuba's one-BSDF case
+    md = bl.bsdf(*parts[0]);
+    make_two_sided(*parts[0], md);
+    return;
+  }
+  md.type = RF_MAT_TWO_FACED;
+  add_parts(bl, parts, md, make_two_sided);
 }
 
 // Mitsuba's bumpmap and normalmap (rf_bump.h, docs/materials.md M): a texture perturbs the
@@ -295,31 +337,17 @@ void parse_mask(Builder& bl, Object& b, MaterialDesc& md) {
   });
 }
 
-// Mitsuba's blendbsdf: (1 - weight) times the first BSDF plus weight times the second, the
-// two in the alphanumeric order of their names (Mitsuba's; unnamed ones are _arg_0, _arg_1...
-// there). Each becomes a material of its own; the integrators choose one per vertex
+// Mitsuba's blendbsdf: (1 - weight) times the first BSDF plus weight times the second
+// (ordered_parts). Each becomes a material of its own; the integrators choose one per vertex
 // (material_at, docs/materials.md B).
 void parse_blend(Builder& bl, Object& b, MaterialDesc& md) {
   b.check_children({"bsdf", "texture"});
-  std::vector<std::pair<std::string, ObjectPtr>> parts;
-  int unnamed = 0;
-  for (Child& c : b.children)
-    if (c.object->tag == "bsdf")
-      parts.emplace_back(c.name.empty() ? "_arg_" + std::to_string(unnamed++) : c.name, c.object);
+  std::vector<ObjectPtr> parts = ordered_parts(b);
   if (parts.size() != 2) b.fail("needs exactly two nested <bsdf> (the blend of weight 0 and of weight 1)");
-  std::stable_sort(parts.begin(), parts.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
   md.type = RF_MAT_BLEND;
   md.blend_weight = bl.scalar(b, "weight", 0.5f, &md.blend_texture);
   if (!(md.blend_weight >= 0.0f && md.blend_weight <= 1.0f)) b.fail("weight must be between 0 and 1");
-  md.blend_depth = 1;
-  for (int k = 0; k < 2; ++k) {
-    MaterialDesc part = bl.bsdf(*parts[k].second);
-    md.blend_depth = std::max(md.blend_depth, part.blend_depth + 1);
-    if (md.blend_depth > RF_MAX_BLEND_DEPTH)
-      parts[k].second->fail("blends nested deeper than " + std::to_string(RF_MAX_BLEND_DEPTH) + " are not supported");
-    bl.scene().materials.push_back(part);
-    md.blend[k] = static_cast<int>(bl.scene().materials.size()) - 1;
-  }
+  add_parts(bl, parts, md);
 }
 
 // Mitsuba's null: a surface that light passes through unchanged (an emitter's invisible

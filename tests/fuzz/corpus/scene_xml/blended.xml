@@ -74,6 +74,14 @@
             <bsdf type="diffuse"><rgb name="reflectance" value="0.8 0.75 0.3"/></bsdf>
         </bsdf>
     </bsdf>
+    <bsdf type="twosided" id="mat-Panel">
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.8 0.5 0.2"/></bsdf>
+        <bsdf type="roughconductor">
+            <string name="material" value="Au"/>
+            <string name="distribution" value="ggx"/>
+            <float name="alpha" value="0.25"/>
+        </bsdf>
+    </bsdf>
     <emitter type="constant"><rgb name="radiance" value="0.15 0.17 0.2"/></emitter>
     <shape type="rectangle">
         <transform name="to_world"><scale value="0.5"/><rotate x="1" angle="90"/><translate x="0.5" y="3" z="0.8"/></transform>
@@ -94,5 +102,13 @@
     <shape type="sphere">
         <transform name="to_world"><scale value="0.45"/><translate x="0.9" y="0.45" z="0.3"/></transform>
         <ref id="mat-Veil" name="bsdf"/>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="0.3"/><translate x="-0.35" y="0.3" z="-0.6"/></transform>
+        <ref id="mat-Panel" name="bsdf"/>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="0.3"/><rotate y="1" angle="180"/><translate x="0.35" y="0.3" z="-0.6"/></transform>
+        <ref id="mat-Panel" name="bsdf"/>
     </shape>
 </scene>
