@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Mitsuba 3's principled BSDF evaluated over a grid of its parameters and of direction pairs,
 written to tests/data/principled/eval.txt: the values tests/test_bsdf.cpp
-(Bsdf.PrincipledEvalEqualsMitsuba) compares rayfilm's principled_eval with, lobe by lobe.
+(Bsdf.PrincipledEvalEqualsMitsuba) compares rayfilm's principled_eval with, lobe by lobe; and
+principledthin likewise, to thin_eval.txt (Bsdf.PrincipledThinEvalEqualsMitsuba).
 
     python3 -m pip install mitsuba==3.9.1 && python3 scripts/principled_table.py
 
@@ -79,5 +80,54 @@ def main():
     print(len(lines), "values to", out)
 
 
+THIN_NAMES = ["roughness", "anisotropic", "spec_trans", "spec_tint", "sheen", "sheen_tint", "flatness", "diff_trans"]
+THIN_SETS = [
+    # base_color, roughness, anisotropic, spec_trans, spec_tint, sheen, sheen_tint, flatness, diff_trans, eta
+    ((0.8, 0.6, 0.4), 0.5, 0, 0, 0, 0, 0, 0, 0, 1.5),
+    ((0.8, 0.6, 0.4), 0.1, 0, 0.5, 0, 0, 0, 0, 0, 1.5),
+    ((0.9, 0.95, 1.0), 0.2, 0, 1, 0, 0, 0, 0, 0, 1.45),
+    ((0.3, 0.7, 0.2), 0.6, 0, 0, 0, 0, 0, 0, 1.0, 1.5),
+    ((0.3, 0.7, 0.2), 0.6, 0, 0, 0, 0, 0, 0, 2.0, 1.5),
+    ((0.7, 0.08, 0.05), 0.6, 0, 0, 0, 1, 1, 0, 0, 1.5),
+    ((0.2, 0.5, 0.9), 0.7, 0, 0, 0, 0, 0, 1, 0, 1.5),
+    ((0.8, 0.6, 0.4), 0.4, 0.7, 0.6, 0.5, 0, 0, 0, 0, 1.5),
+    ((0.8, 0.6, 0.4), 0.5, 0.5, 0.5, 0.3, 0.5, 0.5, 0.5, 0.8, 1.3),
+    ((0.6, 0.6, 0.3), 0.3, 0, 0.8, 1, 0, 0, 0, 0.4, 2.0),
+]
+
+
+def thin():
+    """principledthin (Bsdf.PrincipledThinEvalEqualsMitsuba): each line the parameters
+    (base_color r g b, roughness, anisotropic, spec_trans, spec_tint, sheen, sheen_tint,
+    flatness, diff_trans, eta), si.wi, the other direction, and Mitsuba's eval as r g b. The
+    BSDF has no inside: both directions are drawn from both sides."""
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    out = os.path.join(root, "tests", "data", "principled", "thin_eval.txt")
+    rng = random.Random(11)
+    lines = []
+    for p in THIN_SETS:
+        d = {"type": "principledthin", "base_color": {"type": "rgb", "value": list(p[0])}, "eta": p[9]}
+        for name, v in zip(THIN_NAMES, p[1:9]):
+            if v != 0:
+                d[name] = v
+        bsdf = mi.load_dict(d)
+        for k in range(40):
+            wi = direction(rng, k % 4 == 3)
+            wo = direction(rng, k % 2 == 1)
+            si = mi.SurfaceInteraction3f()
+            si.wi = mi.Vector3f(wi)
+            si.n = mi.Normal3f(0, 0, 1)
+            si.sh_frame = mi.Frame3f(si.n)
+            si.uv = mi.Point2f(0.5, 0.5)
+            f = bsdf.eval(mi.BSDFContext(), si, mi.Vector3f(wo))
+            vals = list(p[0]) + list(p[1:])
+            lines.append(" ".join(f"{x:.9g}" for x in vals + wi + wo + [f[0], f[1], f[2]]))
+    with open(out, "w") as fh:
+        fh.write("# Mitsuba %s scalar_rgb principledthin eval (scripts/principled_table.py)\n" % mi.__version__)
+        fh.write("\n".join(lines) + "\n")
+    print(len(lines), "values to", out)
+
+
 if __name__ == "__main__":
     main()
+    thin()

@@ -42,6 +42,10 @@ struct Case {
   std::string name;
   rf::MaterialDesc md;
   bool transmits;  // incident directions from below too
+  // false: Mitsuba's model transmits reciprocally only where its facet masks let both
+  // directions through (principledthin's specular transmission, docs/materials.md T.2); its
+  // importance mode is the adjoint instead, which the test below still asserts
+  bool reciprocal = true;
 };
 
 rf::MaterialDesc desc(int type, float au = 0.1f, float av = 0.1f, int dist = RF_DIST_GGX) {
@@ -107,6 +111,30 @@ std::vector<Case> cases() {
     md.ior = 1.5f;
     c.push_back({g.name, md, g.spec_trans > 0});
   }
+  // principledthin: each lobe alone and mixed; it has no inside, so from below too
+  struct T {
+    const char* name;
+    float roughness, anisotropic, spec_trans, spec_tint, sheen, sheen_tint, flatness, diff_trans, eta;
+  };
+  const T thin[] = {
+      {"thin_diffuse", 0.5f, 0, 0, 0, 0, 0, 0, 0, 1.5f},
+      {"thin_glossy", 0.15f, 0, 0.6f, 0, 0, 0, 0, 0, 1.5f},
+      {"thin_glass", 0.3f, 0, 1, 0, 0, 0, 0, 0, 1.45f},
+      {"thin_translucent", 0.6f, 0, 0, 0, 0, 0, 0, 1.2f, 1.5f},
+      {"thin_all_transmitted", 0.6f, 0, 0, 0, 0, 0, 0, 2.0f, 1.5f},
+      {"thin_aniso_tinted", 0.4f, 0.7f, 0.6f, 0.5f, 0, 0, 0, 0, 1.5f},
+      {"thin_mixed", 0.5f, 0.5f, 0.5f, 0.3f, 0.5f, 0.5f, 0.5f, 0.8f, 1.3f},
+  };
+  for (const T& g : thin) {
+    rf::MaterialDesc md = desc(RF_MAT_PRINCIPLED_THIN);
+    rf::MaterialDesc::Principled& p = md.principled;
+    p.roughness = g.roughness, p.anisotropic = g.anisotropic, p.spec_trans = g.spec_trans, p.spec_tint = g.spec_tint;
+    p.sheen = g.sheen, p.sheen_tint = g.sheen_tint, p.flatness = g.flatness, p.diff_trans = g.diff_trans;
+    const float2 a = principled_alphas(g.roughness, g.anisotropic);
+    md.alpha_u = a.x, md.alpha_v = a.y;
+    md.ior = g.eta;
+    c.push_back({g.name, md, true, g.spec_trans == 0});
+  }
   return c;
 }
 
@@ -149,7 +177,7 @@ TEST_P(BsdfCase, WeightIsEvalOverPdfAndAdjointIsReciprocal) {
   const float* data = c.data.data();
   std::mt19937 rng(17);
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
-  int checked = 0;
+  int checked = 0, masked = 0;
   for (int i = 0; i < 4000; ++i) {
     float3 a = sample_uniform_sphere(U(rng), U(rng));
     if (!GetParam().transmits) a.z = std::fabs(a.z);
@@ -164,12 +192,21 @@ TEST_P(BsdfCase, WeightIsEvalOverPdfAndAdjointIsReciprocal) {
       if (mode == RF_RADIANCE) {
         float3 fr = bsdf_eval(c.m, data, s.wi, a, RF_IMPORTANCE);
         float l = f.x / std::fabs(s.wi.z), r = fr.x / std::fabs(a.z);
-        ASSERT_NEAR(l, r, 2e-3f * std::max(1.0f, l)) << GetParam().name << " a.z " << a.z << " b.z " << s.wi.z;
         ++checked;
+        if (!GetParam().reciprocal) {
+          // Mitsuba's facet masks may close one direction of a transmission (T.2): counted;
+          // importance mode is the adjoint all the same (asserted below)
+          const float back = bsdf_eval(c.m, data, s.wi, a, RF_RADIANCE).x / std::fabs(a.z);
+          masked += std::fabs(l - back) > 2e-3f * std::max(1.0f, l);
+        }
+        ASSERT_NEAR(l, r, 2e-3f * std::max(1.0f, l)) << GetParam().name << " a.z " << a.z << " b.z " << s.wi.z;
       }
     }
   }
   EXPECT_GT(checked, 500);
+  RecordProperty("masked", masked);
+  RecordProperty("checked", checked);
+  EXPECT_LT(masked, checked / 10) << GetParam().name << ": not reciprocal in " << masked << " of " << checked;
 }
 
 // Directional albedo, estimated by the mean sample weight over all lobes in importance mode
@@ -363,6 +400,41 @@ TEST(Bsdf, PlasticAlbedoMatchesItsClosedForm) {
 
 }  // namespace
 
+namespace {
+
+// A line of a Mitsuba eval table (scripts/principled_table.py) as numbers, and its first n
+// (the parameters) as a key.
+std::vector<double> table_numbers(const std::string& line) {
+  std::istringstream ss(line);
+  std::vector<double> v;
+  for (double x; ss >> x;) v.push_back(x);
+  return v;
+}
+std::string table_key(const std::vector<double>& v, int n) {
+  std::ostringstream key;
+  for (int i = 0; i < n; ++i) key << v[i] << ' ';
+  return key.str();
+}
+
+// A principled-family BSDF of a table line loaded from XML as a scene file gives it: base_color
+// v[0..2], eta v[eta], and the named parameters v[3..3+n) where not 0 (as Mitsuba's get_flag).
+Compiled load_principled(const char* type, const std::vector<double>& v, int eta, const char* const* names, int n) {
+  std::ostringstream xml;
+  xml << "<scene version=\"3.0.0\"><sensor type=\"perspective\"/><shape type=\"rectangle\"><bsdf type=\"" << type
+      << "\"><rgb name=\"base_color\" value=\"" << v[0] << ", " << v[1] << ", " << v[2] << "\"/>"
+      << "<float name=\"eta\" value=\"" << v[eta] << "\"/>";
+  for (int i = 0; i < n; ++i)
+    if (v[3 + i] != 0) xml << "<float name=\"" << names[i] << "\" value=\"" << v[3 + i] << "\"/>";
+  xml << "</bsdf></shape></scene>";
+  const std::string path = ::testing::TempDir() + "/rf_" + type + ".xml";
+  std::ofstream(path) << xml.str();
+  rf::Scene s = rf::load_mitsuba_xml(path);
+  EXPECT_EQ(s.materials.size(), 1u);
+  return compile(s.materials.at(0));
+}
+
+}  // namespace
+
 // principled_eval against Mitsuba 3.9.1's own eval of the same BSDF (scripts/principled_table.py,
 // tests/data/principled/eval.txt): 12 parameter sets (each lobe alone and mixed, transmission
 // from both sides), 40 direction pairs each, both transport modes. Each material is loaded from
@@ -378,26 +450,12 @@ TEST(Bsdf, PrincipledEvalEqualsMitsuba) {
   int checked = 0, nonzero = 0;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    std::vector<double> v;
-    for (double x; ss >> x;) v.push_back(x);
+    const std::vector<double> v = table_numbers(line);
     ASSERT_EQ(v.size(), 24u) << line;
-    std::ostringstream key;
-    for (int i = 0; i < 14; ++i) key << v[i] << ' ';
-    if (key.str() != last_params) {
-      last_params = key.str();
-      std::ostringstream xml;
-      xml << "<scene version=\"3.0.0\"><sensor type=\"perspective\"/><shape type=\"rectangle\"><bsdf type=\"principled\">"
-          << "<rgb name=\"base_color\" value=\"" << v[0] << ", " << v[1] << ", " << v[2] << "\"/>"
-          << "<float name=\"eta\" value=\"" << v[13] << "\"/>";
-      for (int i = 0; i < 10; ++i)
-        if (v[3 + i] != 0) xml << "<float name=\"" << names[i] << "\" value=\"" << v[3 + i] << "\"/>";
-      xml << "</bsdf></shape></scene>";
-      const std::string path = ::testing::TempDir() + "/rf_principled.xml";
-      std::ofstream(path) << xml.str();
-      rf::Scene s = rf::load_mitsuba_xml(path);
-      ASSERT_EQ(s.materials.size(), 1u);
-      c = compile(s.materials[0]);
+    const std::string key = table_key(v, 14);
+    if (key != last_params) {
+      last_params = key;
+      c = load_principled("principled", v, 13, names, 10);
     }
     const float3 wo = make_float3(static_cast<float>(v[14]), static_cast<float>(v[15]), static_cast<float>(v[16]));
     const float3 wi = make_float3(static_cast<float>(v[17]), static_cast<float>(v[18]), static_cast<float>(v[19]));
@@ -412,6 +470,42 @@ TEST(Bsdf, PrincipledEvalEqualsMitsuba) {
   }
   EXPECT_EQ(checked, 960);
   EXPECT_GT(nonzero, 400);  // most pairs reach a lobe: the table checks values, not zeros
+}
+
+// principled_thin_eval against Mitsuba 3.9.1's own principledthin (scripts/principled_table.py,
+// tests/data/principled/thin_eval.txt): 10 parameter sets (each lobe alone and mixed, diff_trans
+// up to 2, three etas), 40 direction pairs each from both sides, each material loaded from XML.
+// Bound: 1e-4 relative, as for principled.
+TEST(Bsdf, PrincipledThinEvalEqualsMitsuba) {
+  std::ifstream in(std::string(RF_SOURCE_DIR) + "/tests/data/principled/thin_eval.txt");
+  ASSERT_TRUE(in) << "tests/data/principled/thin_eval.txt";
+  static const char* const names[] = {"roughness", "anisotropic", "spec_trans", "spec_tint",
+                                      "sheen",     "sheen_tint",  "flatness",   "diff_trans"};
+  std::string line, last_params;
+  Compiled c{};
+  int checked = 0, reflected = 0, transmitted = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::vector<double> v = table_numbers(line);
+    ASSERT_EQ(v.size(), 21u) << line;
+    const std::string key = table_key(v, 12);
+    if (key != last_params) {
+      last_params = key;
+      c = load_principled("principledthin", v, 11, names, 8);
+    }
+    const float3 wo = make_float3(static_cast<float>(v[12]), static_cast<float>(v[13]), static_cast<float>(v[14]));
+    const float3 wi = make_float3(static_cast<float>(v[15]), static_cast<float>(v[16]), static_cast<float>(v[17]));
+    // Mitsuba's value is the same in both modes; rayfilm's importance mode is its adjoint (T.2)
+    const float3 f = bsdf_eval(c.m, c.data.data(), wo, wi, RF_RADIANCE);
+    const double expect[3] = {v[18], v[19], v[20]}, got[3] = {f.x, f.y, f.z};
+    for (int k = 0; k < 3; ++k)
+      ASSERT_NEAR(got[k], expect[k], 1e-4 * std::max(1.0, std::fabs(expect[k]))) << "channel " << k << " of: " << line;
+    ++checked;
+    if (v[18] + v[19] + v[20] > 0) ++(wo.z * wi.z > 0 ? reflected : transmitted);
+  }
+  EXPECT_EQ(checked, 400);
+  EXPECT_GT(reflected, 100);  // the table checks values, not zeros, on both sides
+  EXPECT_GT(transmitted, 40);
 }
 
 // Bump and normal maps (rf_bump.h) against Mitsuba 3.9.1's own bumpmap and normalmap eval at

@@ -129,8 +129,9 @@ TEST(Device, BsdfSamplingMatchesHost) {
     wo[i] = f3_to_f4(w, 0);
     u[i] = make_float4(U(rng), U(rng), U(rng), 0);
   }
-  for (int type : {RF_MAT_DIFFUSE, RF_MAT_MIRROR, RF_MAT_GLASS, RF_MAT_ROUGH_CONDUCTOR, RF_MAT_ROUGH_DIELECTRIC,
-                   RF_MAT_THIN_DIELECTRIC, RF_MAT_PLASTIC, RF_MAT_ROUGH_PLASTIC}) {
+  for (int type :
+       {RF_MAT_DIFFUSE, RF_MAT_MIRROR, RF_MAT_GLASS, RF_MAT_ROUGH_CONDUCTOR, RF_MAT_ROUGH_DIELECTRIC,
+        RF_MAT_THIN_DIELECTRIC, RF_MAT_PLASTIC, RF_MAT_ROUGH_PLASTIC, RF_MAT_PRINCIPLED, RF_MAT_PRINCIPLED_THIN}) {
     for (int dist : {RF_DIST_GGX, RF_DIST_BECKMANN}) {
       MaterialDesc md;
       md.type = type;
@@ -141,6 +142,15 @@ TEST(Device, BsdfSamplingMatchesHost) {
       md.distribution = dist;
       md.eta = {0.2f, 0.9f, 1.1f};
       md.k = {3.0f, 2.5f, 2.0f};
+      if (type == RF_MAT_PRINCIPLED || type == RF_MAT_PRINCIPLED_THIN) {  // every lobe on
+        MaterialDesc::Principled& p = md.principled;
+        p.roughness = 0.4f, p.anisotropic = 0.5f, p.metallic = 0.3f, p.spec_trans = 0.5f, p.spec_tint = 0.3f;
+        p.sheen = 0.5f, p.sheen_tint = 0.5f, p.clearcoat = 0.5f, p.clearcoat_gloss = 0.5f, p.flatness = 0.5f;
+        p.diff_trans = 0.8f;
+        const float2 a = principled_alphas(p.roughness, p.anisotropic);
+        md.alpha_u = a.x, md.alpha_v = a.y, md.distribution = RF_DIST_GGX;
+        if (type == RF_MAT_PRINCIPLED_THIN) md.two_sided = true;
+      }
       Scene sc;
       sc.materials = {md};
       CompiledScene cs = test::compile_with_one_triangle(sc);

@@ -100,6 +100,15 @@ RfMaterial material_fields(const MaterialDesc& md) {
     m.roughness_texture = p.textures[0];
     m.anisotropic_texture = p.textures[1];
     for (int i = 0; i < 8; ++i) m.lobe_textures[i] = p.textures[2 + i];
+  } else if (md.type == RF_MAT_PRINCIPLED_THIN) {  // the layout of rf_bsdf_principled_thin.h
+    const MaterialDesc::Principled& p = md.principled;
+    m.lobes = make_float4(p.diff_trans, p.spec_trans, p.spec_tint, p.sheen);
+    m.lobes2 = make_float4(p.sheen_tint, 0.0f, 0.0f, p.flatness);
+    m.spec = make_float4(p.rate_diffuse, p.rate_specular, p.rate_transmission, p.roughness);
+    m.k = make_float4(p.anisotropic, p.rate_diffuse_transmission, 0.0f, 0.0f);
+    m.roughness_texture = p.textures[0];
+    m.anisotropic_texture = p.textures[1];
+    for (int i = 0; i < 8; ++i) m.lobe_textures[i] = p.textures[2 + i];
   } else {
     m.roughness_texture = m.anisotropic_texture = -1;
     for (int& t : m.lobe_textures) t = -1;

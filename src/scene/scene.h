@@ -29,6 +29,9 @@ struct MaterialDesc {
     float clearcoat = 0, clearcoat_gloss = 0, flatness = 0;
     float rate_diffuse = 1, rate_specular = 1, rate_clearcoat = 1;  // the lobes' sampling rates
     float anisotropic = 0;
+    // principledthin: diff_trans (in [0, 2]; in the metallic slot of `textures`) and the
+    // sampling rates of its specular and diffuse transmission (rate_specular: its reflection)
+    float diff_trans = 0, rate_transmission = 1, rate_diffuse_transmission = 1;
     // Scene::textures indices (their luminance), -1: constant: roughness, anisotropic, then
     // metallic, spec_trans, spec_tint, sheen, sheen_tint, clearcoat, clearcoat_gloss, flatness
     int textures[10] = {-1, -1, -1, -1, -1, -1, -1, -1, -1, -1};

@@ -26,6 +26,7 @@
 #include "rf_bsdf_diffuse.h"
 #include "rf_bsdf_plastic.h"
 #include "rf_bsdf_principled.h"
+#include "rf_bsdf_principled_thin.h"
 #include "rf_bsdf_rough_dielectric.h"
 
 /* The flags of a material: its BSDF's own, and what the material adds to them (a twosided
@@ -61,6 +62,9 @@ RF_FN uint bsdf_flags(RfMaterial m) {
     case RF_MAT_PRINCIPLED:
       f = principled_flags(m);
       break;
+    case RF_MAT_PRINCIPLED_THIN:
+      f = principled_thin_flags(m);
+      break;
     default: /* RF_MAT_NONE: absorbs; blends and two-faced materials: their parts have the flags */
       break;
   }
@@ -87,6 +91,8 @@ RF_FN float3 bsdf_eval_nested(RfMaterial m, RF_GLOBAL const float* data, float3 
       return plastic_eval(m, data, wo, wi);
     case RF_MAT_PRINCIPLED:
       return principled_eval(m, wo, wi, mode);
+    case RF_MAT_PRINCIPLED_THIN:
+      return principled_thin_eval(m, wo, wi, mode);
     default: /* delta only, or none */
       return f3_splat(0.0f);
   }
@@ -105,6 +111,8 @@ RF_FN float bsdf_pdf_nested(RfMaterial m, RF_GLOBAL const float* data, float3 wo
       return plastic_pdf(m, data, wo, wi);
     case RF_MAT_PRINCIPLED:
       return principled_pdf(m, wo, wi);
+    case RF_MAT_PRINCIPLED_THIN:
+      return principled_thin_pdf(m, wo, wi);
     default:
       return 0.0f;
   }
@@ -130,6 +138,8 @@ RF_FN RfBsdfSample bsdf_sample_nested(RfMaterial m, RF_GLOBAL const float* data,
       return plastic_sample(m, data, wo, u_lobe, u1, u2);
     case RF_MAT_PRINCIPLED:
       return principled_sample(m, wo, u_lobe, u1, u2, mode);
+    case RF_MAT_PRINCIPLED_THIN:
+      return principled_thin_sample(m, wo, u_lobe, u1, u2, mode);
     default:
       return bsdf_sample_none();
   }

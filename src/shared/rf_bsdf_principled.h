@@ -41,6 +41,7 @@ RF_FN RfMaterial principled_at(RfMaterial m, float roughness, float anisotropic)
     m.alpha_u = a.x;
     m.alpha_v = a.y;
     m.spec.w = roughness;
+    m.k.x = anisotropic; /* principledthin's transmission alphas read both */
   }
   return m;
 }

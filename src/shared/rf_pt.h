@@ -130,12 +130,15 @@ RF_FN RfMaterial material_at(const RfSceneView* sc, RfSurface s, float* u_lobe) 
   if (m.texture >= 0) m.albedo = f3_to_f4(texture_eval(sc->textures, sc->data, m.texture, uv), 0.0f);
   if (m.opacity_texture >= 0)
     m.opacity = clamp(luminance(texture_eval(sc->textures, sc->data, m.opacity_texture, uv)), 0.0f, 1.0f);
-  if (m.type == RF_MAT_PRINCIPLED) {
+  if (m.type == RF_MAT_PRINCIPLED || m.type == RF_MAT_PRINCIPLED_THIN) {
     float v[8];
-    for (int i = 0; i < 8; ++i)
+    for (int i = 0; i < 8; ++i) {
+      /* principledthin's diff_trans (slot 0) ranges over [0, 2] */
+      const float hi = i == 0 && m.type == RF_MAT_PRINCIPLED_THIN ? 2.0f : 1.0f;
       v[i] = m.lobe_textures[i] >= 0
-                 ? clamp(luminance(texture_eval(sc->textures, sc->data, m.lobe_textures[i], uv)), 0.0f, 1.0f)
+                 ? clamp(luminance(texture_eval(sc->textures, sc->data, m.lobe_textures[i], uv)), 0.0f, hi)
                  : -1.0f;
+    }
     if (v[0] >= 0.0f) m.lobes.x = v[0];
     if (v[1] >= 0.0f) m.lobes.y = v[1];
     if (v[2] >= 0.0f) m.lobes.z = v[2];

@@ -45,6 +45,7 @@ typedef struct {
 #define RF_MAT_PRINCIPLED 8 /* Mitsuba's `principled` (rf_bsdf_principled.h) */
 #define RF_MAT_BLEND 9      /* Mitsuba's `blendbsdf`: one of two materials, chosen per vertex (material_at) */
 #define RF_MAT_TWO_FACED 10 /* Mitsuba's `twosided` of two BSDFs: one material on the front, one on the back */
+#define RF_MAT_PRINCIPLED_THIN 11 /* Mitsuba's `principledthin` (rf_bsdf_principled_thin.h) */
 #define RF_MAX_BLEND_DEPTH 8 /* blends and two-faced materials inside each other: the loader refuses deeper nests */
 
 /* Material flags (RfMaterial.flags), computed once on the host by bsdf_flags(). */

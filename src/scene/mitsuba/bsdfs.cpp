@@ -135,23 +135,32 @@ void parse_plastic(Builder& bl, Object& b, MaterialDesc& md) {
 
 // Mitsuba's `principled` (rf_bsdf_principled.h, docs/materials.md): every parameter a number
 // or a texture (of which it takes the luminance), but eta, specular and the sampling rates.
+// A principled parameter that may be a texture (its luminance, Scene::textures index in
+// p.textures[slot]); a constant must lie in [0, hi].
+float principled_weight(Builder& bl, Object& b, MaterialDesc::Principled& p, int slot, const char* name, float def,
+                        float hi = 1.0f) {
+  int* tex = &p.textures[slot];
+  const float v = bl.scalar(b, name, def, tex);
+  if (*tex < 0 && !(v >= 0.0f && v <= hi))
+    b.fail(std::string("'") + name + "' must be between 0 and " + (hi == 1.0f ? "1" : "2"));
+  return v;
+}
+
+// A principled parameter that is a number at least 0 (eta, specular, the sampling rates).
+float principled_number(Builder& bl, Object& b, const char* name, float def) {
+  if (ObjectPtr t = bl.texture_child(b, name)) t->fail(std::string("'") + name + "' is a number, not a texture");
+  const float v = b.get_float(name, def);
+  if (!(v >= 0.0f && std::isfinite(v))) b.fail(std::string("'") + name + "' must be at least 0");
+  return v;
+}
+
 void parse_principled(Builder& bl, Object& b, MaterialDesc& md) {
   b.check_children({"texture"});
   md.type = RF_MAT_PRINCIPLED;
   md.albedo = bl.color(b, "base_color", {0.5f, 0.5f, 0.5f}, SpectrumUse::Reflectance, &md.texture);
   MaterialDesc::Principled& p = md.principled;
-  auto weight = [&](int slot, const char* name, float def) {
-    int* tex = &p.textures[slot];
-    const float v = bl.scalar(b, name, def, tex);
-    if (*tex < 0 && !(v >= 0.0f && v <= 1.0f)) b.fail(std::string("'") + name + "' must be between 0 and 1");
-    return v;
-  };
-  auto number = [&](const char* name, float def) {
-    if (ObjectPtr t = bl.texture_child(b, name)) t->fail(std::string("'") + name + "' is a number, not a texture");
-    const float v = b.get_float(name, def);
-    if (!(v >= 0.0f && std::isfinite(v))) b.fail(std::string("'") + name + "' must be at least 0");
-    return v;
-  };
+  auto weight = [&](int slot, const char* name, float def) { return principled_weight(bl, b, p, slot, name, def); };
+  auto number = [&](const char* name, float def) { return principled_number(bl, b, name, def); };
   p.roughness = weight(0, "roughness", 0.5f);
   p.anisotropic = weight(1, "anisotropic", 0.0f);
   p.metallic = weight(2, "metallic", 0.0f);
@@ -183,6 +192,40 @@ void parse_principled(Builder& bl, Object& b, MaterialDesc& md) {
   }
   // (P.1) GGX alphas; a textured roughness or anisotropic has them computed at each hit
   const float2 a = principled_alphas(p.roughness, p.anisotropic);
+  md.alpha_u = a.x;
+  md.alpha_v = a.y;
+  md.distribution = RF_DIST_GGX;
+}
+
+// Mitsuba's principledthin (rf_bsdf_principled_thin.h, docs/materials.md T): a sheet with no
+// inside. Every parameter but eta and the sampling rates may be a texture, as in principled.
+void parse_principled_thin(Builder& bl, Object& b, MaterialDesc& md) {
+  b.check_children({"texture"});
+  md.type = RF_MAT_PRINCIPLED_THIN;
+  md.two_sided = true;  // symmetric: either side is its front
+  md.albedo = bl.color(b, "base_color", {0.5f, 0.5f, 0.5f}, SpectrumUse::Reflectance, &md.texture);
+  MaterialDesc::Principled& p = md.principled;
+  auto weight = [&](int slot, const char* name, float def, float hi = 1.0f) {
+    return principled_weight(bl, b, p, slot, name, def, hi);
+  };
+  auto number = [&](const char* name, float def) { return principled_number(bl, b, name, def); };
+  p.roughness = weight(0, "roughness", 0.5f);
+  p.anisotropic = weight(1, "anisotropic", 0.0f);
+  p.diff_trans = weight(2, "diff_trans", 0.0f, 2.0f);
+  p.spec_trans = weight(3, "spec_trans", 0.0f);
+  p.spec_tint = weight(4, "spec_tint", 0.0f);
+  p.sheen = weight(5, "sheen", 0.0f);
+  p.sheen_tint = weight(6, "sheen_tint", 0.0f);
+  p.flatness = weight(9, "flatness", 0.0f);
+  p.rate_diffuse = number("diffuse_reflectance_sampling_rate", 1.0f);
+  p.rate_specular = number("specular_reflectance_sampling_rate", 1.0f);
+  p.rate_transmission = number("specular_transmittance_sampling_rate", 1.0f);
+  p.rate_diffuse_transmission = number("diffuse_transmittance_sampling_rate", 1.0f);
+  if (p.rate_diffuse + p.rate_specular + p.rate_transmission + p.rate_diffuse_transmission <= 0.0f)
+    b.fail("the sampling rates are all 0");
+  md.ior = number("eta", 1.5f);
+  if (!(md.ior > 0.0f)) b.fail("'eta' must be more than 0");
+  const float2 a = principled_alphas(p.roughness, p.anisotropic);  // (P.1)
   md.alpha_u = a.x;
   md.alpha_v = a.y;
   md.distribution = RF_DIST_GGX;
@@ -244,6 +287,11 @@ void parse_twosided(Builder& bl, Object& b, MaterialDesc& md) {
   auto make_two_sided = [&](Object& inner, MaterialDesc& m) {
     if (inner.type == "twosided") inner.fail("twosided inside twosided");
     for_each_leaf(bl, m, [&](MaterialDesc& leaf) {
+      if (leaf.type == RF_MAT_PRINCIPLED_THIN) {  // symmetric already, as Mitsuba's
+        if (material_fields(leaf).flags & RF_BSDF_TRANSMISSION)
+          inner.fail("twosided is for opaque BSDFs (as in Mitsuba): this principledthin transmits");
+        return;
+      }
       if (leaf.two_sided) inner.fail("twosided inside twosided");
       // a map inside twosided is mirrored with the frame on the back (rf_bump.h, M.5)
       if (leaf.map != RF_MAP_NONE) leaf.map_flags |= RF_MAPF_MIRRORED;
@@ -371,6 +419,7 @@ const std::map<std::string, BsdfParser>& bsdf_parsers() {
                                                       {"mask", parse_mask},
                                                       {"null", parse_null},
                                                       {"principled", parse_principled},
+                                                      {"principledthin", parse_principled_thin},
                                                       {"blendbsdf", parse_blend},
                                                       {"bumpmap", parse_map},
                                                       {"normalmap", parse_map}};
