@@ -26,8 +26,10 @@ SCENES = ["cbox", "mirror", "meshes", "rough", "point", "spot", "sun", "dof", "t
           "principled",
           # bump and normal maps, as the exporter writes them
           "bumped",
-          # blendbsdf (with a null part, a textured weight, under a bump map)
+          # blendbsdf (with a null part, a textured weight, under a bump map), twosided of two
           "blended",
+          # principledthin
+          "thin",
           # the real-files corpus (tests/scenes/real; its assets from scripts/make_real_corpus.py)
           "real/studio", "real/filter_tent", "real/filter_gaussian", "real/masked", "real/clipped", "real/sky",
           # difficult visibility, for the Metropolis integrators (tests/test_integrators.cpp)

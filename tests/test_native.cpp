@@ -230,7 +230,7 @@ INSTANTIATE_TEST_SUITE_P(
                       AgreeCase{"meshes", {"pt", "lt", "ibpt"}}, AgreeCase{"textured", {"pt", "lt", "ibpt"}},
                       AgreeCase{"envlit", {"pt", "lt", "ibpt"}}, AgreeCase{"principled", {"pt", "lt", "ibpt"}},
                       AgreeCase{"bumped", {"pt", "lt", "ibpt"}}, AgreeCase{"blended", {"pt", "lt", "ibpt"}},
-                      AgreeCase{"real/clipped", {"pt", "lt", "ibpt"}}),
+                      AgreeCase{"thin", {"pt", "lt", "ibpt"}}, AgreeCase{"real/clipped", {"pt", "lt", "ibpt"}}),
     [](const ::testing::TestParamInfo<AgreeCase>& i) {
       std::string n = i.param.scene;
       for (char& ch : n)

@@ -230,6 +230,16 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "<bsdf type=\"twosided\" id=\"b\">\n<bsdf type=\"diffuse\"/>\n<bsdf type=\"roughdielectric\"/> <!--X-->\n"
        "</bsdf>",
        "twosided is for opaque BSDFs"},
+      {"thin_diff_trans_range",
+       "<bsdf type=\"principledthin\" id=\"b\"> <!--X-->\n<float name=\"diff_trans\" value=\"2.5\"/>\n</bsdf>",
+       "'diff_trans' must be between 0 and 2"},
+      {"thin_eta_texture",
+       "<bsdf type=\"principledthin\" id=\"b\">\n<texture type=\"checkerboard\" name=\"eta\"/> <!--X-->\n</bsdf>",
+       "'eta' is a number, not a texture"},
+      {"twosided_thin_transmitting",
+       "<bsdf type=\"twosided\" id=\"b\">\n<bsdf type=\"principledthin\"> <!--X-->\n"
+       "<float name=\"spec_trans\" value=\"0.5\"/>\n</bsdf>\n</bsdf>",
+       "this principledthin transmits"},
       {"twosided_blend_glass",
        "<bsdf type=\"twosided\" id=\"b\">\n<bsdf type=\"blendbsdf\"> <!--X-->\n<bsdf type=\"dielectric\"/>\n"
        "<bsdf type=\"diffuse\"/>\n</bsdf>\n</bsdf>",
@@ -563,7 +573,7 @@ INSTANTIATE_TEST_SUITE_P(
                       ParityCase{"envlit", {"pt", "lt", "ibpt"}}, ParityCase{"principled", {"pt", "ibpt"}},
                       ParityCase{"bumped", {"pt", "lt", "ibpt"}},
                       // the camera sees a null part and a smooth plastic's delta lobe: no lt
-                      ParityCase{"blended", {"pt", "ibpt"}},
+                      ParityCase{"blended", {"pt", "ibpt"}}, ParityCase{"thin", {"pt", "lt", "ibpt"}},
                       // the real-files corpus: scenes in the styles of Mitsuba's own files
                       ParityCase{"real/studio", {"pt", "lt", "ibpt"}},
                       ParityCase{"real/filter_tent", {"pt", "lt", "ibpt"}, 4},
