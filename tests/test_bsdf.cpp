@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <random>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -861,4 +862,36 @@ TEST(Bsdf, TwoFacedShowsEachSideItsMaterial) {
     EXPECT_EQ(u, 0.375f);
     EXPECT_TRUE(material_facing(&m, surf));
   }
+}
+
+// principledthin's eta may be a texture (as in Mitsuba, unlike principled's): material_at
+// looks it up at the hit into the ior, unclamped above 1 (docs/materials.md T).
+TEST(Bsdf, PrincipledThinTexturedEtaIsLookedUpAtTheHit) {
+  // a 2x1 float image of etas 1.2 and 1.8 (grey), as PFM: header, then rows bottom-up
+  const std::string img = ::testing::TempDir() + "/rf_thin_eta.pfm";
+  {
+    std::ofstream f(img, std::ios::binary);
+    f << "PF\n2 1\n-1.0\n";
+    const float px[6] = {1.2f, 1.2f, 1.2f, 1.8f, 1.8f, 1.8f};
+    f.write(reinterpret_cast<const char*>(px), sizeof(px));
+  }
+  const std::string path = ::testing::TempDir() + "/rf_thin_eta.xml";
+  std::ofstream(path) << "<scene version=\"3.0.0\"><sensor type=\"perspective\"/><shape type=\"rectangle\">"
+                         "<bsdf type=\"principledthin\"><float name=\"spec_trans\" value=\"0.5\"/>"
+                         "<texture type=\"bitmap\" name=\"eta\"><string name=\"filename\" value=\""
+                      << img << "\"/><string name=\"filter_type\" value=\"nearest\"/></texture></bsdf></shape></scene>";
+  rf::CompiledScene cs = rf::compile_scene(rf::load_mitsuba_xml(path));
+  RfSceneView sc = rf::host_view(cs);
+  ASSERT_EQ(cs.materials.at(0).type, RF_MAT_PRINCIPLED_THIN);
+  ASSERT_TRUE(cs.materials[0].flags & RF_BSDF_NEEDS_UV);
+  std::set<float> seen;
+  for (int tri = 0; tri < 2; ++tri)
+    for (float b : {0.05f, 0.9f}) {
+      RfSurface surf{};
+      surf.tri = tri, surf.b1 = b, surf.b2 = 0.2f, surf.material = 0, surf.front = 1;
+      float u = 0.5f;
+      RfMaterial m = material_at(&sc, surf, &u);
+      seen.insert(std::round(m.ior * 1000.0f) / 1000.0f);
+    }
+  EXPECT_EQ(seen, (std::set<float>{1.2f, 1.8f}));
 }

@@ -233,9 +233,6 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
       {"thin_diff_trans_range",
        "<bsdf type=\"principledthin\" id=\"b\"> <!--X-->\n<float name=\"diff_trans\" value=\"2.5\"/>\n</bsdf>",
        "'diff_trans' must be between 0 and 2"},
-      {"thin_eta_texture",
-       "<bsdf type=\"principledthin\" id=\"b\">\n<texture type=\"checkerboard\" name=\"eta\"/> <!--X-->\n</bsdf>",
-       "'eta' is a number, not a texture"},
       {"twosided_thin_transmitting",
        "<bsdf type=\"twosided\" id=\"b\">\n<bsdf type=\"principledthin\"> <!--X-->\n"
        "<float name=\"spec_trans\" value=\"0.5\"/>\n</bsdf>\n</bsdf>",

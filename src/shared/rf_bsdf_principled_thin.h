@@ -5,7 +5,8 @@
  * direction over, with a roughness scaled by the ior (spec_trans). docs/materials.md, T.1-T.4.
  *
  * Parameters (the host fills them, src/scene/mitsuba/bsdfs.cpp): albedo = base_color (or its
- * texture), alpha_u, alpha_v from roughness and anisotropic (P.1), ior = eta, lobes =
+ * texture), alpha_u, alpha_v from roughness and anisotropic (P.1), ior = eta (its texture in
+ * lobe_textures[5], principled's clearcoat slot), lobes =
  * (diff_trans in [0, 2], spec_trans, spec_tint, sheen), lobes2 = (sheen_tint, -, -, flatness),
  * spec = (the sampling rates of the diffuse reflection, the specular reflection and the
  * specular transmission, roughness), k = (anisotropic, the diffuse transmission's sampling

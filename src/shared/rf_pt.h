@@ -132,13 +132,15 @@ RF_FN RfMaterial material_at(const RfSceneView* sc, RfSurface s, float* u_lobe) 
     m.opacity = clamp(luminance(texture_eval(sc->textures, sc->data, m.opacity_texture, uv)), 0.0f, 1.0f);
   if (m.type == RF_MAT_PRINCIPLED || m.type == RF_MAT_PRINCIPLED_THIN) {
     float v[8];
+    const int thin = m.type == RF_MAT_PRINCIPLED_THIN;
     for (int i = 0; i < 8; ++i) {
-      /* principledthin's diff_trans (slot 0) ranges over [0, 2] */
-      const float hi = i == 0 && m.type == RF_MAT_PRINCIPLED_THIN ? 2.0f : 1.0f;
+      /* principledthin's diff_trans (slot 0) ranges over [0, 2], its eta (slot 5) above 0 */
+      const float lo = thin && i == 5 ? 1e-3f : 0.0f, hi = thin && i == 0 ? 2.0f : thin && i == 5 ? RF_INF : 1.0f;
       v[i] = m.lobe_textures[i] >= 0
-                 ? clamp(luminance(texture_eval(sc->textures, sc->data, m.lobe_textures[i], uv)), 0.0f, hi)
+                 ? clamp(luminance(texture_eval(sc->textures, sc->data, m.lobe_textures[i], uv)), lo, hi)
                  : -1.0f;
     }
+    if (thin && v[5] >= 0.0f) m.ior = v[5], v[5] = -1.0f;
     if (v[0] >= 0.0f) m.lobes.x = v[0];
     if (v[1] >= 0.0f) m.lobes.y = v[1];
     if (v[2] >= 0.0f) m.lobes.z = v[2];

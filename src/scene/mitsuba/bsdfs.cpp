@@ -198,7 +198,7 @@ void parse_principled(Builder& bl, Object& b, MaterialDesc& md) {
 }
 
 // Mitsuba's principledthin (rf_bsdf_principled_thin.h, docs/materials.md T): a sheet with no
-// inside. Every parameter but eta and the sampling rates may be a texture, as in principled.
+// inside. Every parameter but the sampling rates may be a texture, eta too (unlike principled).
 void parse_principled_thin(Builder& bl, Object& b, MaterialDesc& md) {
   b.check_children({"texture"});
   md.type = RF_MAT_PRINCIPLED_THIN;
@@ -223,8 +223,9 @@ void parse_principled_thin(Builder& bl, Object& b, MaterialDesc& md) {
   p.rate_diffuse_transmission = number("diffuse_transmittance_sampling_rate", 1.0f);
   if (p.rate_diffuse + p.rate_specular + p.rate_transmission + p.rate_diffuse_transmission <= 0.0f)
     b.fail("the sampling rates are all 0");
-  md.ior = number("eta", 1.5f);
-  if (!(md.ior > 0.0f)) b.fail("'eta' must be more than 0");
+  // eta may be a texture here (Mitsuba's eval_1: its luminance), in the unused clearcoat slot
+  md.ior = bl.scalar(b, "eta", 1.5f, &p.textures[7]);
+  if (p.textures[7] < 0 && !(md.ior > 0.0f && std::isfinite(md.ior))) b.fail("'eta' must be more than 0");
   const float2 a = principled_alphas(p.roughness, p.anisotropic);  // (P.1)
   md.alpha_u = a.x;
   md.alpha_v = a.y;
