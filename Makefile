@@ -40,7 +40,7 @@ build-san: deps $(SAN_BUILD)/CMakeCache.txt
 test-sanitize: build-san
 	cd $(SAN_BUILD) && LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp \
 	  ASAN_OPTIONS=detect_leaks=1 ASAN_SYMBOLIZER_PATH=$$(command -v llvm-symbolizer-14 || true) \
-	  ctest --output-on-failure -j 2 --timeout 1800
+	  bash $(CURDIR)/tests/sanitize_ctest.sh --output-on-failure -j 2 --timeout 1800
 
 # The tests that run in seconds (label `quick`); `make test` runs these and the slow ones.
 test-quick: build
