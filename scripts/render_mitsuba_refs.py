@@ -30,6 +30,8 @@ SCENES = ["cbox", "mirror", "meshes", "rough", "point", "spot", "sun", "dof", "t
           "blended",
           # principledthin
           "thin",
+          # a crop window and a principal point offset (Blender's camera shift)
+          "framed",
           # the real-files corpus (tests/scenes/real; its assets from scripts/make_real_corpus.py)
           "real/studio", "real/filter_tent", "real/filter_gaussian", "real/masked", "real/clipped", "real/sky",
           # difficult visibility, for the Metropolis integrators (tests/test_integrators.cpp)

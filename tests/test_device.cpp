@@ -31,7 +31,7 @@ TEST(Device, StructLayoutMatchesHost) {
   cl_mem o = out.get();
   set_args(k.get(), o);
   test::run_kernel(k.get(), 1);
-  auto v = download<cl_uint>(o, 38);
+  auto v = download<cl_uint>(o, 39);
   const size_t expect[] = {sizeof(RfBvhNode),
                            offsetof(RfBvhNode, offset),
                            offsetof(RfBvhNode, count),
@@ -69,9 +69,10 @@ TEST(Device, StructLayoutMatchesHost) {
                            offsetof(RfMaterial, map),
                            offsetof(RfMaterial, map_texture),
                            offsetof(RfMaterial, blend_texture),
-                           offsetof(RfMaterial, blend_weight)};
-  static_assert(sizeof(expect) / sizeof(expect[0]) == 38);
-  for (size_t i = 0; i < 38; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
+                           offsetof(RfMaterial, blend_weight),
+                           offsetof(RfCamera, shift_x)};
+  static_assert(sizeof(expect) / sizeof(expect[0]) == 39);
+  for (size_t i = 0; i < 39; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
 }
 
 TEST(Device, SobolMatchesHostBitForBit) {

@@ -14,6 +14,7 @@
 #include "scene/image_io.h"
 #include "scene/mitsuba/spectrum.h"
 #include "scene/mitsuba_xml.h"
+#include "shared/rf_camera.h"
 #include "test_util.h"
 
 using namespace rf;
@@ -274,10 +275,18 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "<sensor type=\"perspective\"><film type=\"hdrfilm\">\n<rfilter type=\"gaussian\"> <!--X-->\n<float "
        "name=\"stddev\" value=\"-1\"/></rfilter>\n</film></sensor>",
        "stddev must be"},
-      {"crop_window",
+      {"crop_window_outside",
        "<sensor type=\"perspective\"><film type=\"hdrfilm\"> <!--X-->\n<integer name=\"crop_width\" "
-       "value=\"4\"/>\n</film></sensor>",
-       "crop windows are not supported"},
+       "value=\"4\"/>\n<integer name=\"crop_offset_x\" value=\"766\"/>\n</film></sensor>",
+       "does not lie inside the 768x576 film"},
+      {"crop_window_empty",
+       "<sensor type=\"perspective\"><film type=\"hdrfilm\"> <!--X-->\n<integer name=\"crop_height\" "
+       "value=\"0\"/>\n</film></sensor>",
+       "does not lie inside"},
+      {"thinlens_principal_point",
+       "<sensor type=\"thinlens\"> <!--X-->\n<float name=\"aperture_radius\" value=\"0.1\"/>\n<float "
+       "name=\"principal_point_offset_x\" value=\"0.1\"/>\n</sensor>",
+       "a thinlens sensor has no principal point offset"},
       {"integrator_type", "<integrator type=\"stokes\"/> <!--X-->", "unsupported integrator"},
       {"two_integrators", "<integrator type=\"path\"/>\n<integrator type=\"path\"/> <!--X-->",
        "more than one <integrator>"},
@@ -571,6 +580,8 @@ INSTANTIATE_TEST_SUITE_P(
                       ParityCase{"bumped", {"pt", "lt", "ibpt"}},
                       // the camera sees a null part and a smooth plastic's delta lobe: no lt
                       ParityCase{"blended", {"pt", "ibpt"}}, ParityCase{"thin", {"pt", "lt", "ibpt"}},
+                      // a crop window and a principal point offset
+                      ParityCase{"framed", {"pt", "lt", "ibpt"}},
                       // the real-files corpus: scenes in the styles of Mitsuba's own files
                       ParityCase{"real/studio", {"pt", "lt", "ibpt"}},
                       ParityCase{"real/filter_tent", {"pt", "lt", "ibpt"}, 4},
@@ -626,6 +637,92 @@ TEST(SceneFiles, DefaultFieldOfViewIsMitsubas50mmLens) {
     EXPECT_NEAR(half_diag, std::sqrt(36.0 * 36 + 24 * 24) / (2 * mm), 1e-5) << mm;
     EXPECT_NEAR(c.tan_x / c.tan_y, 1.5, 1e-5);
   }
+}
+
+namespace {
+
+Scene camera_scene(const std::string& name, const std::string& sensor, const std::string& film) {
+  return load_mitsuba_xml(write_temp(name,
+                                     "<scene version=\"3.0.0\">\n<sensor type=\"perspective\">\n<float "
+                                     "name=\"fov\" value=\"50\"/>\n<string name=\"fov_axis\" value=\"smaller\"/>\n" +
+                                         sensor +
+                                         "<film type=\"hdrfilm\"><integer name=\"width\" value=\"300\"/><integer "
+                                         "name=\"height\" value=\"200\"/>" +
+                                         film +
+                                         "<rfilter type=\"box\"/></film></sensor>\n<shape "
+                                         "type=\"cube\"/>\n</scene>\n"));
+}
+
+void expect_same_direction(float3 a, float3 b, const std::string& where) {
+  EXPECT_NEAR(a.x, b.x, 2e-6f) << where;
+  EXPECT_NEAR(a.y, b.y, 2e-6f) << where;
+  EXPECT_NEAR(a.z, b.z, 2e-6f) << where;
+}
+
+}  // namespace
+
+// A crop window is that window of the whole film (Mitsuba's hdrfilm crop_*): its pixel (x, y)
+// looks where the film's pixel (x + offset) does, and a light path's connection lands there,
+// with the importance of an image of the window's area (docs/estimators.md, "Camera window").
+// The fov_axis "smaller" is resolved on the whole 300x200 film (y), not on the 120x80 window.
+TEST(SceneFiles, CropWindowIsThatWindowOfTheFilm) {
+  const std::string ppo =
+      "<float name=\"principal_point_offset_x\" value=\"0.1\"/><float name=\"principal_point_offset_y\" "
+      "value=\"-0.2\"/>";
+  Scene whole = camera_scene("crop_whole", ppo, "");
+  Scene crop = camera_scene("crop_window", ppo,
+                            "<integer name=\"crop_offset_x\" value=\"30\"/><integer name=\"crop_offset_y\" "
+                            "value=\"50\"/><integer name=\"crop_width\" value=\"120\"/><integer "
+                            "name=\"crop_height\" value=\"80\"/>");
+  EXPECT_EQ(crop.default_width, 120);
+  EXPECT_EQ(crop.default_height, 80);
+  const RfCamera f = make_camera(whole.camera, 300, 200, whole.filter);
+  const RfCamera c = make_camera(crop.camera, 120, 80, crop.filter);
+  for (float py = 0; py <= 80; py += 7.5f)
+    for (float px = 0; px <= 120; px += 9.5f)
+      expect_same_direction(camera_direction(c, px, py), camera_direction(f, px + 30, py + 50),
+                            std::to_string(px) + "," + std::to_string(py));
+  // --res 240x160: the window keeps its place, at twice the pixels
+  const RfCamera c2 = make_camera(crop.camera, 240, 160, crop.filter);
+  for (float p = 0; p <= 80; p += 10)
+    expect_same_direction(camera_direction(c2, 2 * p, 2 * p), camera_direction(c, p, p), std::to_string(p));
+  // the connection of a light path's vertex: the whole film's pixel, moved by the offset
+  int inside = 0;
+  for (int y = 0; y < 200; y += 3)
+    for (int x = 0; x < 300; x += 3) {
+      const float3 d = camera_direction(f, x + 0.5f, y + 0.5f);
+      RfCameraConnection kf = camera_connect_direction(f, d, f4_xyz(f.pos), 0.5f);
+      RfCameraConnection kc = camera_connect_direction(c, d, f4_xyz(c.pos), 0.5f);
+      ASSERT_TRUE(kf.valid);
+      ASSERT_EQ(kf.px, static_cast<uint>(x));
+      ASSERT_EQ(kf.py, static_cast<uint>(y));
+      const bool in = x >= 30 && x < 150 && y >= 50 && y < 130;
+      ASSERT_EQ(kc.valid != 0, in) << x << "," << y;
+      if (!in) continue;
+      ++inside;
+      EXPECT_EQ(kc.px, static_cast<uint>(x - 30));
+      EXPECT_EQ(kc.py, static_cast<uint>(y - 50));
+      EXPECT_NEAR(kc.we / kf.we, (300.0 * 200.0) / (120.0 * 80.0), 1e-3);
+    }
+  EXPECT_EQ(inside, 40 * 27);
+}
+
+// Mitsuba's principal_point_offset_x/y (Blender's camera shift) moves the principal point in
+// fractions of the film: film position (x, y) looks where (x + 0.1 W, y - 0.2 H) does without it.
+TEST(SceneFiles, PrincipalPointOffsetShiftsTheImageByFractionsOfTheFilm) {
+  Scene plain = camera_scene("ppo_plain", "", "");
+  Scene shifted = camera_scene("ppo_shifted",
+                               "<float name=\"principal_point_offset_x\" value=\"0.1\"/><float "
+                               "name=\"principal_point_offset_y\" value=\"-0.2\"/>",
+                               "");
+  const RfCamera p = make_camera(plain.camera, 300, 200, plain.filter);
+  const RfCamera s = make_camera(shifted.camera, 300, 200, shifted.filter);
+  for (float y = 0; y <= 200; y += 12.5f)
+    for (float x = 0; x <= 300; x += 12.5f)
+      expect_same_direction(camera_direction(s, x, y), camera_direction(p, x + 30, y - 40),
+                            std::to_string(x) + "," + std::to_string(y));
+  // the view axis meets the image at the principal point, not at its centre
+  expect_same_direction(camera_direction(s, 120, 140), f4_xyz(s.w), "principal point");
 }
 
 // <rotate> builds Rodrigues' matrix from the axis as given (Mitsuba's, drjit's rotate): a

@@ -20,7 +20,8 @@ static_assert(sizeof(RfLight) == 144 && offsetof(RfLight, tri) == 112 && offseto
 static_assert(sizeof(RfTexture) == 96 && offsetof(RfTexture, type) == 64 && offsetof(RfTexture, bilinear) == 84);
 static_assert(sizeof(RfTriUV) == 32);
 static_assert(sizeof(RfCamera) == 128 && offsetof(RfCamera, tan_x) == 64 && offsetof(RfCamera, height) == 76 &&
-              offsetof(RfCamera, filter) == 96 && offsetof(RfCamera, sample_border) == 112);
+              offsetof(RfCamera, filter) == 96 && offsetof(RfCamera, sample_border) == 112 &&
+              offsetof(RfCamera, shift_x) == 116);
 static_assert(sizeof(RfBatchParams) == 64 && offsetof(RfBatchParams, bounce) == 52 && offsetof(RfBatchParams, count) == 8 &&
               offsetof(RfBatchParams, scene_epsilon) == 36);
 static_assert(sizeof(RfChainParams) == 312 && offsetof(RfChainParams, chains) == 16 &&

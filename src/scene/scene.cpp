@@ -471,19 +471,34 @@ RfCamera make_camera(const CameraDesc& desc, int width, int height, const Filter
   c.u = f3_to_f4(u, 0.0f);
   c.v = f3_to_f4(v, 0.0f);
   c.w = f3_to_f4(w, 0.0f);
-  // Resolve Mitsuba's fov_axis for this image size: tan_x / tan_y = width / height.
-  const float t = std::tan(desc.fov_degrees * 0.5f * RF_PI / 180.0f);
-  const float w_ = static_cast<float>(width), h_ = static_cast<float>(height);
+  // The whole film in pixels of this image, and the image's place in it: the image is the
+  // whole film unless the scene gives a crop window, which keeps its share of the film at any
+  // image size (docs/estimators.md, "Camera window").
+  double film_w = width, film_h = height, off_x = 0, off_y = 0;
+  if (desc.crop_width > 0 && desc.crop_height > 0) {
+    const double sx = static_cast<double>(width) / desc.crop_width, sy = static_cast<double>(height) / desc.crop_height;
+    film_w = desc.film_width * sx;
+    film_h = desc.film_height * sy;
+    off_x = desc.crop_x * sx;
+    off_y = desc.crop_y * sy;
+  }
+  // Resolve Mitsuba's fov_axis for the whole film: T_x / T_y = film_w / film_h.
+  const double t = std::tan(desc.fov_degrees * 0.5 * M_PI / 180.0);
   std::string axis = desc.fov_axis;
-  if (axis == "smaller") axis = width <= height ? "x" : "y";
-  if (axis == "larger") axis = width >= height ? "x" : "y";
+  if (axis == "smaller") axis = film_w <= film_h ? "x" : "y";
+  if (axis == "larger") axis = film_w >= film_h ? "x" : "y";
+  double tx;
   if (axis == "y")
-    c.tan_x = t * w_ / h_;
+    tx = t * film_w / film_h;
   else if (axis == "diagonal")
-    c.tan_x = t * w_ / std::sqrt(w_ * w_ + h_ * h_);
+    tx = t * film_w / std::sqrt(film_w * film_w + film_h * film_h);
   else
-    c.tan_x = t;
-  c.tan_y = c.tan_x * h_ / w_;
+    tx = t;
+  const double ty = tx * film_h / film_w;
+  c.tan_x = static_cast<float>(tx * width / film_w);
+  c.tan_y = static_cast<float>(ty * height / film_h);
+  c.shift_x = static_cast<float>(tx * (2.0 * (off_x + 0.5 * width) / film_w - 1.0 + 2.0 * desc.principal_x));
+  c.shift_y = static_cast<float>(ty * (1.0 - 2.0 * (off_y + 0.5 * height) / film_h - 2.0 * desc.principal_y));
   if (desc.mirror) c.u = f3_to_f4(-u, 0.0f);
   c.lens_radius = desc.lens_radius;
   c.focus_distance = desc.focus_distance;

@@ -105,6 +105,13 @@ struct CameraDesc {
   float focus_distance = 1.0f;  // thin lens: distance of the plane in focus
   float near_clip = 1e-2f;      // camera rays see only what lies between the clip planes
   float far_clip = 1e4f;        // (depth along the view axis; Mitsuba's defaults)
+  // Mitsuba's crop window: the image is the window crop_width x crop_height at (crop_x, crop_y)
+  // of a film_width x film_height film (0: no window, the image is the whole film).
+  int film_width = 0, film_height = 0;
+  int crop_x = 0, crop_y = 0, crop_width = 0, crop_height = 0;
+  // Mitsuba's principal_point_offset_x/y: the principal point's offset from the film's centre,
+  // in fractions of the film (docs/estimators.md, "Camera window").
+  float principal_x = 0.0f, principal_y = 0.0f;
 };
 
 // The reconstruction filter of the film (Mitsuba's rfilter): pixel p's value is the

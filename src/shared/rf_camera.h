@@ -2,8 +2,10 @@
  * light paths need (docs/estimators.md, "Camera importance"), with the clip planes and the
  * film's reconstruction filter (rf_filter.h).
  *
- * The image plane sits at distance 1 along w and spans A = 4 tan_x tan_y. Importance is
- * normalized over the whole image: We(w) = 1 / (A cos^4 theta) inside the frustum, so that
+ * The image plane sits at distance 1 along w and spans A = 4 tan_x tan_y, centred at
+ * (shift_x, shift_y): off the axis for a crop window or a principal point offset (docs/
+ * estimators.md, "Camera window"). Importance is normalized over the whole image:
+ * We(w) = 1 / (A cos^4 theta) inside the frustum, so that
  * the integral of We cos over the image's directions is 1 and a record weighted by We lands in
  * the film with the same W H / N factor as a camera path's radiance.
  */
@@ -16,8 +18,8 @@
 
 /* Primary ray direction (unit) through film position (px, py) in pixels, y down. */
 RF_FN float3 camera_direction(RfCamera c, float px, float py) {
-  float sx = (2.0f * px / (float)c.width - 1.0f) * c.tan_x;
-  float sy = (1.0f - 2.0f * py / (float)c.height) * c.tan_y;
+  float sx = (2.0f * px / (float)c.width - 1.0f) * c.tan_x + c.shift_x;
+  float sy = (1.0f - 2.0f * py / (float)c.height) * c.tan_y + c.shift_y;
   return f3_normalize(f4_xyz(c.w) + f4_xyz(c.u) * sx + f4_xyz(c.v) * sy);
 }
 
@@ -85,8 +87,8 @@ RF_FN RfCameraConnection camera_connect_direction(RfCamera c, float3 d, float3 l
   if (c.lens_radius > 0.0f) q = lens + d * (c.focus_distance / k.cos_cam) - f4_xyz(c.pos);
   float qz = dot(q, f4_xyz(c.w));
   if (!(qz > 0.0f)) return k;
-  float sx = dot(q, f4_xyz(c.u)) / qz / c.tan_x; /* in [-1, 1] inside the image */
-  float sy = dot(q, f4_xyz(c.v)) / qz / c.tan_y;
+  float sx = (dot(q, f4_xyz(c.u)) / qz - c.shift_x) / c.tan_x; /* in [-1, 1] inside the image */
+  float sy = (dot(q, f4_xyz(c.v)) / qz - c.shift_y) / c.tan_y;
   float fx = (sx + 1.0f) * 0.5f * (float)c.width;
   float fy = (1.0f - sy) * 0.5f * (float)c.height;
   /* with sample_border, film positions up to the filter's reach past the edge count too */

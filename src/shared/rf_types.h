@@ -163,7 +163,8 @@ typedef struct {
 
 /* Pinhole or thin-lens camera, with its clip planes and the film's reconstruction filter
    (rf_filter.h). A film position (x, y) in pixels maps to the pinhole direction
-   w + (2x/W - 1) * tan_x * u + (1 - 2y/H) * tan_y * v. */
+   w + ((2x/W - 1) * tan_x + shift_x) * u + ((1 - 2y/H) * tan_y + shift_y) * v: the image is the
+   window of half-sides tan_x, tan_y centred at (shift_x, shift_y) on the plane at distance 1. */
 #define RF_FILTER_BOX 0
 #define RF_FILTER_TENT 1
 #define RF_FILTER_GAUSSIAN 2
@@ -185,7 +186,9 @@ typedef struct {
   float filter_alpha;  /* gaussian: -1 / (2 stddev^2) */
   float filter_bias;   /* gaussian: exp(alpha radius^2), subtracted so that it ends at zero */
   int sample_border;   /* 1: film positions within the filter's reach beyond the edge are sampled */
-  int pad0, pad1, pad2;
+  float shift_x;       /* the image's centre on the plane at distance 1, along u and v: nonzero for a */
+  float shift_y;       /* crop window or a principal point offset (docs/estimators.md, "Camera window") */
+  int pad0;
 } RfCamera;
 
 /* The light pass raises flag (bounce % RF_ALIVE_SLOTS) of a small buffer while any of its

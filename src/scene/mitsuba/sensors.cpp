@@ -7,9 +7,17 @@
 
 #include "scene/mitsuba/builder.h"
 #include "shared/rf_math.h"
+#include "shared/rf_record.h"
 
 namespace rf::mitsuba {
 namespace {
+
+// A crop window's film may be larger than an image (RF_MAX_IMAGE_DIM, the record format's
+// 16-bit coordinates): only the window is rendered.
+constexpr int kMaxCroppedFilm = 1 << 24;
+// A principal point this far off the film (in film widths) leaves the image nearly parallel
+// to the view plane; beyond it, float precision of the camera's window is gone.
+constexpr float kMaxPrincipalOffset = 100.0f;
 
 // Mitsuba's parse_fov(): `fov` along `fov_axis`, or a 35 mm camera of `focal_length`
 // (default 50mm) measured on the diagonal.
@@ -40,13 +48,30 @@ void parse_film(Builder& b, Object& f) {
   f.check_children({"rfilter"});
   Scene& sc = b.scene();
   int w = f.get_int("width", 768), h = f.get_int("height", 576);
-  if (w < 1 || h < 1 || w > 65535 || h > 65535) f.fail("width and height must be between 1 and 65535");
-  sc.default_width = w;
-  sc.default_height = h;
   if (f.has("crop_offset_x") || f.has("crop_offset_y") || f.has("crop_width") || f.has("crop_height")) {
+    // A crop window: the image is that part of the film (docs/estimators.md, "Camera window").
+    if (w < 1 || h < 1 || w > kMaxCroppedFilm || h > kMaxCroppedFilm)
+      f.fail("width and height must be between 1 and " + std::to_string(kMaxCroppedFilm));
     int ox = f.get_int("crop_offset_x", 0), oy = f.get_int("crop_offset_y", 0);
-    int cw = f.get_int("crop_width", w), ch = f.get_int("crop_height", h);
-    if (ox != 0 || oy != 0 || cw != w || ch != h) f.fail("crop windows are not supported");
+    int cw = f.get_int("crop_width", w), ch = f.get_int("crop_height", h);  // Mitsuba's defaults
+    if (ox < 0 || oy < 0 || cw < 1 || ch < 1 || ox > w - cw || oy > h - ch)
+      f.fail("the crop window " + std::to_string(cw) + "x" + std::to_string(ch) + " at (" + std::to_string(ox) + ", " +
+             std::to_string(oy) + ") does not lie inside the " + std::to_string(w) + "x" + std::to_string(h) + " film");
+    if (cw > RF_MAX_IMAGE_DIM || ch > RF_MAX_IMAGE_DIM)
+      f.fail("crop_width and crop_height must be at most " + std::to_string(RF_MAX_IMAGE_DIM));
+    CameraDesc& c = sc.camera;
+    c.film_width = w;
+    c.film_height = h;
+    c.crop_x = ox;
+    c.crop_y = oy;
+    c.crop_width = cw;
+    c.crop_height = ch;
+    sc.default_width = cw;
+    sc.default_height = ch;
+  } else {
+    if (w < 1 || h < 1 || w > 65535 || h > 65535) f.fail("width and height must be between 1 and 65535");
+    sc.default_width = w;
+    sc.default_height = h;
   }
   static const std::set<std::string> formats = {"rgb", "rgba", "luminance", "luminance_alpha", "xyz", "xyza"};
   std::string pf = f.get_string("pixel_format", "rgb");
@@ -122,8 +147,13 @@ void Builder::sensor(Object& s) {
   c.far_clip = s.get_float("far_clip", 1e4f);
   if (!(c.near_clip > 0.0f && c.far_clip > c.near_clip)) s.fail("need 0 < near_clip < far_clip");
   if (s.has("principal_point_offset_x") || s.has("principal_point_offset_y")) {
-    if (s.get_float("principal_point_offset_x", 0.0f) != 0.0f || s.get_float("principal_point_offset_y", 0.0f) != 0.0f)
-      s.fail("a principal point offset is not supported");
+    // Blender's exporter writes a camera's shift here, in fractions of the film.
+    c.principal_x = s.get_float("principal_point_offset_x", 0.0f);
+    c.principal_y = s.get_float("principal_point_offset_y", 0.0f);
+    if (!(std::fabs(c.principal_x) <= kMaxPrincipalOffset && std::fabs(c.principal_y) <= kMaxPrincipalOffset))
+      s.fail("principal_point_offset_x and _y must be within -100 and 100 (fractions of the film)");
+    if (s.type == "thinlens" && (c.principal_x != 0.0f || c.principal_y != 0.0f))
+      s.fail("a thinlens sensor has no principal point offset (Mitsuba's perspective sensor has)");
   }
   // A still camera: the shutter interval matters only for motion, which rayfilm has not.
   s.accept({"shutter_open", "shutter_close"});
