@@ -283,6 +283,17 @@ TEST(SceneFiles, MalformedScenesGiveOneErrorWithFileAndLine) {
        "<sensor type=\"perspective\"><film type=\"hdrfilm\"> <!--X-->\n<integer name=\"crop_height\" "
        "value=\"0\"/>\n</film></sensor>",
        "does not lie inside"},
+      {"crop_film_too_large",
+       "<sensor type=\"perspective\"><film type=\"hdrfilm\"> <!--X-->\n<integer name=\"width\" "
+       "value=\"20000000\"/>\n<integer name=\"crop_width\" value=\"4\"/>\n</film></sensor>",
+       "width and height must be between 1 and 16777216"},
+      {"crop_window_too_large",
+       "<sensor type=\"perspective\"><film type=\"hdrfilm\"> <!--X-->\n<integer name=\"width\" "
+       "value=\"70000\"/>\n<integer name=\"crop_width\" value=\"66000\"/>\n</film></sensor>",
+       "crop_width and crop_height must be at most 65535"},
+      {"principal_point_far_off",
+       "<sensor type=\"perspective\"> <!--X-->\n<float name=\"principal_point_offset_y\" value=\"1e9\"/>\n</sensor>",
+       "principal_point_offset_x and _y must be within -100 and 100"},
       {"thinlens_principal_point",
        "<sensor type=\"thinlens\"> <!--X-->\n<float name=\"aperture_radius\" value=\"0.1\"/>\n<float "
        "name=\"principal_point_offset_x\" value=\"0.1\"/>\n</sensor>",
