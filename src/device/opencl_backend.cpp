@@ -350,12 +350,15 @@ class OpenCLBackend final : public Backend {
     }
     events.clear();
   }
-  // `local` 0: the implementation's choice of work-group size.
+  // `local` 0: groups of kGroupItems (enqueue_items); else groups of `local`, which divides n.
   void enqueue(cl_kernel k, uint32_t n, StageEvents& events, const char* stage, uint32_t local = 0) {
-    size_t global = n, group = local;
     Event e;
-    RF_CL_CHECK(
-        clEnqueueNDRangeKernel(m_ctx.compute(), k, 1, nullptr, &global, local ? &group : nullptr, 0, nullptr, e.out()));
+    if (local == 0) {
+      enqueue_items(m_ctx.compute(), k, n, e.out());
+    } else {
+      size_t global = n, group = local;
+      RF_CL_CHECK(clEnqueueNDRangeKernel(m_ctx.compute(), k, 1, nullptr, &global, &group, 0, nullptr, e.out()));
+    }
     events.push_back({std::move(e), stage});
   }
   // After a slot's last kernel: start moving its records to the host (copy or map), or add

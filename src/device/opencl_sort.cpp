@@ -39,7 +39,7 @@ MortonSorter::MortonSorter(DeviceContext& ctx, cl_program prog, uint32_t capacit
 
 void MortonSorter::enqueue(cl_kernel k, size_t n, StageEvents& events) {
   Event e;
-  RF_CL_CHECK(clEnqueueNDRangeKernel(m_ctx.compute(), k, 1, nullptr, &n, nullptr, 0, nullptr, e.out()));
+  enqueue_items(m_ctx.compute(), k, n, e.out());
   events.push_back({std::move(e), "morton sort"});
 }
 

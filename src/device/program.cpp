@@ -192,6 +192,15 @@ Program build_program(const DeviceContext& ctx, const std::string& name, const s
   return p;
 }
 
+void enqueue_items(cl_command_queue q, cl_kernel k, size_t n, cl_event* done) {
+  size_t allowed = 0;
+  RF_CL_CHECK(clGetKernelWorkGroupInfo(k, nullptr, CL_KERNEL_WORK_GROUP_SIZE, sizeof(allowed), &allowed, nullptr));
+  size_t group = 1;
+  while (group * 2 <= std::min(kGroupItems, allowed)) group *= 2;
+  const size_t global = (n + group - 1) / group * group;
+  RF_CL_CHECK(clEnqueueNDRangeKernel(q, k, 1, nullptr, &global, &group, 0, nullptr, done));
+}
+
 Kernel create_kernel(cl_program p, const char* name) {
   cl_int err = CL_SUCCESS;
   Kernel k(clCreateKernel(p, name, &err));

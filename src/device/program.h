@@ -31,6 +31,18 @@ Program build_program(const DeviceContext& ctx, const std::string& name, const s
 
 Kernel create_kernel(cl_program p, const char* name);
 
+// Work-items per work-group of enqueue_items' launches. A fixed size, rather than the
+// implementation's choice (which follows the item count), keeps one compiled variant per
+// kernel: PoCL compiles a kernel again for every work-group size it meets, 1.4 s per kernel
+// on a 2-core machine, so every new image size or sample count paid that (docs/devices.md,
+// "Work-group size").
+constexpr size_t kGroupItems = 64;
+
+// Enqueues the 1-D kernel `k` on `q` over `n` work-items in groups of kGroupItems (fewer if
+// the kernel allows fewer), the last group padded: `k` must return at once for ids >= n.
+// `done` receives the launch's event.
+void enqueue_items(cl_command_queue q, cl_kernel k, size_t n, cl_event* done);
+
 // Sets kernel arguments in order: set_args(k, a, b, c) sets args 0, 1, 2.
 template <typename... Args>
 void set_args(cl_kernel k, const Args&... args) {
