@@ -22,6 +22,10 @@ add_executable(rayfilm_tests
 target_link_libraries(rayfilm_tests PRIVATE rayfilm_core GTest::gtest_main OpenEXR::OpenEXR)
 target_include_directories(rayfilm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rayfilm_tests PRIVATE RF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+if(RAYFILM_SANITIZE)
+  # The sanitizer pass renders its converging images at fewer samples (test_util.h, kSanitizedSppDivisor).
+  target_compile_definitions(rayfilm_tests PRIVATE RF_TEST_SANITIZED=1)
+endif()
 # Label `quick` what runs in seconds (`make test-quick` while working) and `slow` the renders
 # that converge images (parity with Mitsuba, integrator agreement, filter profiles); `make test`
 # runs both.

@@ -176,7 +176,7 @@ TEST_P(NativeAgreement, MatchesOpenCL) {
   const Scene scene = scene_named(c.scene);
   const bool builtin = std::string(c.scene).rfind("cornell", 0) == 0;
   const int w = builtin ? 64 : scene.default_width, h = builtin ? 64 : scene.default_height;
-  const int kBlock = 8, kSeeds = 4, kSpp = 64;
+  const int kBlock = 8, kSeeds = 4, kSpp = 64 / test::kSanitizedSppDivisor;
   for (const char* integ : c.integrators) {
     SCOPED_TRACE(integ);
     RenderSettings rs;

@@ -517,10 +517,10 @@ struct ParityCase {
 void PrintTo(const ParityCase& c, std::ostream* os) { *os << c.scene; }
 class Parity : public ::testing::TestWithParam<ParityCase> {};
 
-// The parity scene rendered with 4 seeds at c.spp (256) on device `on` against Mitsuba's
-// reference. The block variance is the spread of the 4 independent renders, so it holds for
-// Markov chains too (their pixels are correlated within a render, not between seeds).
-void check_parity(const ParityCase& c, test::On on) {
+// The parity scene rendered with 4 seeds at c.spp (256) / spp_divisor on device `on` against
+// Mitsuba's reference. The block variance is the spread of the 4 independent renders, so it
+// holds for Markov chains too (their pixels are correlated within a render, not between seeds).
+void check_parity(const ParityCase& c, test::On on, int spp_divisor = 1) {
   const std::string dir = std::string(RF_SOURCE_DIR) + "/tests/";
   const int kParityBlock = c.block;
   {
@@ -544,7 +544,7 @@ void check_parity(const ParityCase& c, test::On on) {
       return (p[0] + p[1] + p[2]) / 3.0;
     });
     for (const char* integ : c.integrators) {
-      const int seeds = 4, spp = c.spp;
+      const int seeds = 4, spp = std::max(1, c.spp / spp_divisor);
       std::vector<std::vector<double>> runs;
       for (int s = 0; s < seeds; ++s) {
         RenderSettings rs;
@@ -576,8 +576,8 @@ void check_parity(const ParityCase& c, test::On on) {
   }
 }
 
-TEST_P(Parity, MatchesMitsuba) { check_parity(GetParam(), test::On::OpenCL); }
-TEST_P(Parity, MatchesMitsubaOnNative) { check_parity(GetParam(), test::On::Native); }
+TEST_P(Parity, MatchesMitsuba) { check_parity(GetParam(), test::On::OpenCL, test::kSanitizedSppDivisor); }
+TEST_P(Parity, MatchesMitsubaOnNative) { check_parity(GetParam(), test::On::Native, test::kSanitizedSppDivisor); }
 
 INSTANTIATE_TEST_SUITE_P(
     SceneFiles, Parity,

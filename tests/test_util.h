@@ -58,6 +58,19 @@ inline CompiledScene compile_with_one_triangle(Scene s) {
   return cs;
 }
 
+// Under the sanitizers (make test-sanitize; tests/CMakeLists.txt defines RF_TEST_SANITIZED)
+// the renders that converge images against a reference or another device (the Mitsuba parity
+// scenes, native against OpenCL) take a quarter of the samples: there they run for the memory
+// and undefined-behaviour checks of every scene's code path, which need no converged image; at
+// full size they took 2280 of the sanitizer pass's 2980 test-seconds (CI, 2026-12-22). Their
+// statistics stay valid at any sample count (the variances come from the renders' own spread);
+// the release pass runs the full count.
+#ifdef RF_TEST_SANITIZED
+constexpr int kSanitizedSppDivisor = 4;
+#else
+constexpr int kSanitizedSppDivisor = 1;
+#endif
+
 inline void run_kernel(cl_kernel k, size_t n) {
   RF_CL_CHECK(clEnqueueNDRangeKernel(device().compute(), k, 1, nullptr, &n, nullptr, 0, nullptr, nullptr));
   RF_CL_CHECK(clFinish(device().compute()));
