@@ -401,15 +401,18 @@ double relative_mse(const MemoryFilm& f, const test::Reference& ref) {
 // and passed a 4 cm gap) against Mitsuba's path traced reference (262144 spp), at equal cost on
 // the native device. The cost is set in PT samples, not seconds, so that the test asks the same
 // of any machine: each integrator's rate relative to PT's is measured by short renders (the
-// fastest of three interleaved rounds), and each gets the samples that take PT's budget
-// of 256 spp. Six seeds each. Asserted: every integrator agrees with the reference (the parity
-// tests' chi-square over 8x8 blocks, the variance from the spread of the seeds and the
-// reference's spp, a 1 % floor; bound twice the 0.001 quantile: with the variance from 6 runs
-// each term is F(1, 5), mean 1.7), and PSSMLT's mean relative MSE is below both PT's and IBPT's.
-// MMLT's is recorded with the others and the ratios: on this machine (2026-12-17) at 256 PT spp
-// PT 1.61, IBPT 1.53-1.54, PSSMLT 1.13-1.16, MMLT 1.48 and 1.19 in two runs; at 512 PT 0.82,
-// IBPT 0.88, PSSMLT 0.61, MMLT 0.71. MMLT's spread over seeds (0.99 to 2.38 at 800K mutations)
-// is too wide for six seeds to assert its mean.
+// fastest of three interleaved rounds), and each gets the samples that take PT's budget of
+// 1024 spp. Six seeds each. What remains of the rates' noise is taken out by each render's own
+// time: an integrator's error at PT's time is its mean relative MSE times its mean render time
+// over PT's (the error of an estimator falls as 1 / time; the probes keep the correction small).
+// Asserted: every integrator agrees with the reference (the parity tests' chi-square over 8x8
+// blocks, the variance from the spread of the seeds and the reference's spp, a 1 % floor; bound
+// twice the 0.001 quantile: with the variance from 6 runs each term is F(1, 5), mean 1.7), and
+// PSSMLT's and MMLT's errors at PT's time are below PT's and IBPT's. Measured on this machine
+// (2026-12-22, `rayfilm render tests/scenes/door.xml --time 3.6`, about PT's 1024 spp, 16 seeds):
+// PT 0.391 (0.368-0.448), IBPT 0.384 (0.359-0.419), PSSMLT 0.284 (0.259-0.310, 8 seeds), MMLT
+// 0.305 (0.249-0.367). At 256 PT spp MMLT's spread over seeds (0.64 to 1.70, stop 24) was too
+// wide for six seeds: its chains had about 6700 steps each.
 TEST(Integrators, DoorSceneAtEqualTime) {
   const std::string dir = std::string(RF_SOURCE_DIR) + "/tests/";
   const Scene scene = load_mitsuba_xml(dir + "scenes/door.xml");
@@ -425,7 +428,7 @@ TEST(Integrators, DoorSceneAtEqualTime) {
       const float* p = &ref.rgb[3 * (static_cast<size_t>(y) * ref.w + x)];
       ref_blocks[(y / kBlock) * bx + x / kBlock] += (p[0] + p[1] + p[2]) / (3.0 * kBlock * kBlock);
     }
-  constexpr uint64_t kBudgetSpp = 256;  // PT samples per pixel: the cost every integrator gets
+  constexpr uint64_t kBudgetSpp = 1024;  // PT samples per pixel: the cost every integrator gets
   const uint64_t pixels = static_cast<uint64_t>(ref.w) * ref.h;
   // samples (mutations) per second: the fastest of three interleaved rounds, the one least
   // disturbed by whatever else the machine runs (the first round also pays any start-up)
@@ -441,51 +444,57 @@ TEST(Integrators, DoorSceneAtEqualTime) {
       const auto probe = render_scene(scene, ref.w, ref.h, s, test::On::Native);
       rate[in] = std::max(rate[in], static_cast<double>(s.samples) / std::max(probe.stats.seconds, 1e-3));
     }
-  std::map<std::string, double> err;
-  for (const char* in : {"pt", "ibpt", "pssmlt", "mmlt"}) {
-    SCOPED_TRACE(in);
-    RenderSettings s;
-    s.integrator = in;
-    s.max_depth = scene.hints.max_depth;
-    s.rr_depth = scene.hints.rr_depth;
-    s.samples = static_cast<uint64_t>(static_cast<double>(pixels * kBudgetSpp) * rate[in] / rate["pt"]);
-    double e = 0;
-    std::vector<std::vector<double>> runs;
-    for (int seed = 0; seed < kSeeds; ++seed) {
+  // the renders interleaved, seed by seed, so that a slow moment of the machine falls on all four
+  std::map<std::string, double> err, seconds;
+  std::map<std::string, std::vector<std::vector<double>>> runs;
+  std::map<std::string, uint64_t> samples;
+  for (const char* in : {"pt", "ibpt", "pssmlt", "mmlt"})
+    samples[in] = static_cast<uint64_t>(static_cast<double>(pixels * kBudgetSpp) * rate[in] / rate["pt"]);
+  for (int seed = 0; seed < kSeeds; ++seed)
+    for (const char* in : {"pt", "ibpt", "pssmlt", "mmlt"}) {
+      RenderSettings s;
+      s.integrator = in;
+      s.max_depth = scene.hints.max_depth;
+      s.rr_depth = scene.hints.rr_depth;
+      s.samples = samples[in];
       s.seed = 20 + seed;
       const auto r = render_scene(scene, ref.w, ref.h, s, test::On::Native);
-      e += relative_mse(*r.film, ref) / kSeeds;
-      runs.push_back(std::vector<double>(nb, 0.0));
+      err[in] += relative_mse(*r.film, ref) / kSeeds;
+      seconds[in] += r.stats.seconds / kSeeds;
+      runs[in].push_back(std::vector<double>(nb, 0.0));
       for (int y = 0; y < by * kBlock; ++y)
         for (int x = 0; x < bx * kBlock; ++x) {
           const float3 v = r.film->value(x, y);
-          runs.back()[(y / kBlock) * bx + x / kBlock] += (v.x + v.y + v.z) / (3.0 * kBlock * kBlock);
+          runs[in].back()[(y / kBlock) * bx + x / kBlock] += (v.x + v.y + v.z) / (3.0 * kBlock * kBlock);
         }
     }
+  for (const char* in : {"pt", "ibpt", "pssmlt", "mmlt"}) {
+    SCOPED_TRACE(in);
     double stat = 0;
     for (int k = 0; k < nb; ++k) {
       double mean = 0, var = 0;
-      for (auto& r : runs) mean += r[k] / kSeeds;
-      for (auto& r : runs) var += (r[k] - mean) * (r[k] - mean) / (kSeeds - 1);
-      const double spp = static_cast<double>(s.samples) / static_cast<double>(pixels);
+      for (auto& r : runs[in]) mean += r[k] / kSeeds;
+      for (auto& r : runs[in]) var += (r[k] - mean) * (r[k] - mean) / (kSeeds - 1);
+      const double spp = static_cast<double>(samples[in]) / static_cast<double>(pixels);
       const double d = mean - ref_blocks[k];
       stat += d * d / (var / kSeeds + var * spp / kReferenceSpp + 1e-4 * ref_blocks[k] * ref_blocks[k] + 1e-12);
     }
     EXPECT_LT(stat, 2.0 * test::chi2_quantile(0.001, nb));
-    err[in] = e;
-    RecordProperty(std::string("door_relmse_") + in, std::to_string(e));
+    RecordProperty(std::string("door_relmse_") + in, std::to_string(err[in]));
     std::printf(
-        "door %s: relative MSE %.4g at the cost of %llu PT spp (%.3g M samples, %.2fx PT's rate), chi2 %.1f "
-        "over %d blocks\n",
-        in, e, static_cast<unsigned long long>(kBudgetSpp), s.samples * 1e-6, rate[in] / rate["pt"], stat, nb);
+        "door %s: relative MSE %.4g at the cost of %llu PT spp (%.3g M samples, %.2fx PT's rate, %.2f s), chi2 "
+        "%.1f over %d blocks\n",
+        in, err[in], static_cast<unsigned long long>(kBudgetSpp), samples[in] * 1e-6, rate[in] / rate["pt"],
+        seconds[in], stat, nb);
   }
+  // the error each would have in PT's time
+  std::map<std::string, double> at_pt_time;
+  for (const auto& [in, e] : err) at_pt_time[in] = e * seconds[in] / seconds["pt"];
   for (const char* mlt : {"pssmlt", "mmlt"})
     for (const char* other : {"pt", "ibpt"}) {
-      RecordProperty(std::string("door_") + other + "_over_" + mlt, std::to_string(err[other] / err[mlt]));
-      // MMLT's error varies from seed to seed by about 40 % here (a chain at one path length
-      // that finds a bright path stays on it), so its mean over six seeds is not asserted
-      if (std::string(mlt) == "pssmlt") {
-        EXPECT_LT(err[mlt], err[other]) << mlt << " against " << other;
-      }
+      const double factor = at_pt_time[other] / at_pt_time[mlt];
+      RecordProperty(std::string("door_") + other + "_over_" + mlt, std::to_string(factor));
+      std::printf("door: %s's error at equal time is %.3gx %s's\n", other, factor, mlt);
+      EXPECT_LT(at_pt_time[mlt], at_pt_time[other]) << mlt << " against " << other;
     }
 }
