@@ -161,11 +161,11 @@ TEST_P(BsdfCase, SamplerFitsItsPdf) {
     std::uniform_real_distribution<float> U(0.0f, 1.0f);
     auto res = rf::test::chi2_test(
         [&](float u1, float u2, float3& d) {
-          RfBsdfSample s = bsdf_sample(c.m, c.data.data(), wo, U(lobe_rng), u1, u2, RF_RADIANCE);
+          RfBsdfSample s = bsdf_sample(&c.m, c.data.data(), wo, U(lobe_rng), u1, u2, RF_RADIANCE);
           d = s.wi;
           return s.pdf > 0.0f && !s.is_delta;
         },
-        [&](float3 d) { return bsdf_pdf(c.m, c.data.data(), wo, d); }, 400000, 16, 32);
+        [&](float3 d) { return bsdf_pdf(&c.m, c.data.data(), wo, d); }, 400000, 16, 32);
     EXPECT_TRUE(res.passed) << GetParam().name << " wo.z " << wo.z << ": " << res.message;
   }
 }
@@ -184,20 +184,20 @@ TEST_P(BsdfCase, WeightIsEvalOverPdfAndAdjointIsReciprocal) {
     if (!GetParam().transmits) a.z = std::fabs(a.z);
     if (std::fabs(a.z) < 1e-2f) continue;
     for (int mode : {RF_RADIANCE, RF_IMPORTANCE}) {
-      RfBsdfSample s = bsdf_sample(c.m, data, a, U(rng), U(rng), U(rng), mode);
+      RfBsdfSample s = bsdf_sample(&c.m, data, a, U(rng), U(rng), U(rng), mode);
       if (s.pdf < 1e-3f || s.is_delta || std::fabs(s.wi.z) < 1e-2f) continue;
-      float3 f = bsdf_eval(c.m, data, a, s.wi, mode);
-      float p = bsdf_pdf(c.m, data, a, s.wi);
+      float3 f = bsdf_eval(&c.m, data, a, s.wi, mode);
+      float p = bsdf_pdf(&c.m, data, a, s.wi);
       ASSERT_NEAR(p, s.pdf, 2e-3f * std::max(1.0f, s.pdf)) << GetParam().name;
       ASSERT_NEAR(s.weight.y, f.y / s.pdf, 2e-3f * std::max(1.0f, s.weight.y)) << GetParam().name;
       if (mode == RF_RADIANCE) {
-        float3 fr = bsdf_eval(c.m, data, s.wi, a, RF_IMPORTANCE);
+        float3 fr = bsdf_eval(&c.m, data, s.wi, a, RF_IMPORTANCE);
         float l = f.x / std::fabs(s.wi.z), r = fr.x / std::fabs(a.z);
         ++checked;
         if (!GetParam().reciprocal) {
           // Mitsuba's facet masks may close one direction of a transmission (T.2): counted;
           // importance mode is the adjoint all the same (asserted below)
-          const float back = bsdf_eval(c.m, data, s.wi, a, RF_RADIANCE).x / std::fabs(a.z);
+          const float back = bsdf_eval(&c.m, data, s.wi, a, RF_RADIANCE).x / std::fabs(a.z);
           masked += std::fabs(l - back) > 2e-3f * std::max(1.0f, l);
         }
         ASSERT_NEAR(l, r, 2e-3f * std::max(1.0f, l)) << GetParam().name << " a.z " << a.z << " b.z " << s.wi.z;
@@ -220,7 +220,7 @@ TEST_P(BsdfCase, AlbedoIsAtMostOne) {
     const int n = 100000;
     double acc = 0, acc2 = 0;
     for (int i = 0; i < n; ++i) {
-      RfBsdfSample s = bsdf_sample(c.m, c.data.data(), wo, U(rng), U(rng), U(rng), RF_IMPORTANCE);
+      RfBsdfSample s = bsdf_sample(&c.m, c.data.data(), wo, U(rng), U(rng), U(rng), RF_IMPORTANCE);
       double w = s.pdf > 0.0f ? s.weight.y : 0.0;  // the channel with reflectance <= 1
       acc += w;
       acc2 += w * w;
@@ -249,11 +249,11 @@ TEST(Bsdf, ChiSquareRejectsAWrongPdf) {
   float3 wo = dir_from(0.5f, 0.2f);
   auto res2 = rf::test::chi2_test(
       [&](float u1, float u2, float3& d) {
-        RfBsdfSample s = bsdf_sample(a.m, a.data.data(), wo, 0.5f, u1, u2, RF_RADIANCE);
+        RfBsdfSample s = bsdf_sample(&a.m, a.data.data(), wo, 0.5f, u1, u2, RF_RADIANCE);
         d = s.wi;
         return s.pdf > 0.0f;
       },
-      [&](float3 d) { return bsdf_pdf(b.m, b.data.data(), wo, d); }, 400000, 16, 32);
+      [&](float3 d) { return bsdf_pdf(&b.m, b.data.data(), wo, d); }, 400000, 16, 32);
   EXPECT_FALSE(res2.passed) << res2.message;
 }
 
@@ -268,10 +268,10 @@ TEST(Bsdf, DiffuseAlbedoIsTheReflectance) {
   for (int i = 0; i < n; ++i) {
     float z = U(rng), phi = 2.0f * RF_PI * U(rng), r = std::sqrt(1 - z * z);
     float3 wi = make_float3(r * std::cos(phi), r * std::sin(phi), z);
-    acc += bsdf_eval(c.m, nullptr, wo, wi, RF_RADIANCE).x * 2.0f * RF_PI;
+    acc += bsdf_eval(&c.m, nullptr, wo, wi, RF_RADIANCE).x * 2.0f * RF_PI;
   }
   EXPECT_NEAR(acc / n, 0.8, 5 * 2 * 0.8 / std::sqrt(n));
-  EXPECT_TRUE(f3_is_zero(bsdf_eval(c.m, nullptr, make_float3(0, 0, -1), make_float3(0, 0, 1), RF_RADIANCE)));
+  EXPECT_TRUE(f3_is_zero(bsdf_eval(&c.m, nullptr, make_float3(0, 0, -1), make_float3(0, 0, 1), RF_RADIANCE)));
 }
 
 TEST(Bsdf, SmoothConductorReflectsWithItsFresnel) {
@@ -279,12 +279,12 @@ TEST(Bsdf, SmoothConductorReflectsWithItsFresnel) {
   md.albedo = {0.9f, 0.9f, 0.9f};
   Compiled c = compile(md);
   float3 wo = f3_normalize(make_float3(0.3f, -0.4f, 0.8f));
-  RfBsdfSample s = bsdf_sample(c.m, nullptr, wo, 0.3f, 0.1f, 0.7f, RF_RADIANCE);
+  RfBsdfSample s = bsdf_sample(&c.m, nullptr, wo, 0.3f, 0.1f, 0.7f, RF_RADIANCE);
   EXPECT_TRUE(s.is_delta);
   EXPECT_FLOAT_EQ(s.wi.x, -wo.x);
   EXPECT_FLOAT_EQ(s.wi.z, wo.z);
   EXPECT_NEAR(s.weight.x, 0.9f * fresnel_conductor(wo.z, 0.2f, 3.0f), 1e-6f);
-  EXPECT_EQ(bsdf_pdf(c.m, nullptr, wo, s.wi), 0.0f);
+  EXPECT_EQ(bsdf_pdf(&c.m, nullptr, wo, s.wi), 0.0f);
   // eta 0, k 1 (Mitsuba's material "none"): a perfect mirror at every angle.
   for (float c0 : {1.0f, 0.5f, 0.05f}) EXPECT_NEAR(fresnel_conductor(c0, 0.0f, 1.0f), 1.0f, 1e-6f);
   // Normal incidence: ((eta-1)^2 + k^2) / ((eta+1)^2 + k^2); a dielectric's 4 %.
@@ -304,10 +304,10 @@ TEST(Bsdf, GlassObeysSnellAndConservesEnergy) {
       float F = fresnel_dielectric(wo.z, 1.5f, &cos_t);
       ASSERT_GE(F, 0.0f);
       ASSERT_LE(F, 1.0f);
-      RfBsdfSample r = bsdf_sample(c.m, nullptr, wo, 0.0f, 0.5f, 0.5f, RF_RADIANCE);  // u_lobe 0: reflection
+      RfBsdfSample r = bsdf_sample(&c.m, nullptr, wo, 0.0f, 0.5f, 0.5f, RF_RADIANCE);  // u_lobe 0: reflection
       EXPECT_NEAR(r.pdf, F, 1e-6f);
       if (F < 1.0f) {
-        RfBsdfSample t = bsdf_sample(c.m, nullptr, wo, 0.9999999f, 0.5f, 0.5f, RF_RADIANCE);
+        RfBsdfSample t = bsdf_sample(&c.m, nullptr, wo, 0.9999999f, 0.5f, 0.5f, RF_RADIANCE);
         ASSERT_TRUE(t.transmitted);
         EXPECT_NEAR(t.pdf, 1.0f - F, 1e-6f);
         EXPECT_NEAR(dot(t.wi, t.wi), 1.0f, 1e-5f);
@@ -318,9 +318,9 @@ TEST(Bsdf, GlassObeysSnellAndConservesEnergy) {
         EXPECT_NEAR(eta_o * sin_o, eta_i * sin_i, 1e-5f);
         // radiance scaling (eta_o / eta_i)^2 across the interface; none for importance
         EXPECT_NEAR(t.weight.x, (eta_o / eta_i) * (eta_o / eta_i), 1e-5f);
-        EXPECT_NEAR(bsdf_sample(c.m, nullptr, wo, 0.9999999f, 0.5f, 0.5f, RF_IMPORTANCE).weight.x, 1.0f, 1e-6f);
-        EXPECT_NEAR(bsdf_delta_lobe_prob(c.m, nullptr, wo, t.wi, 0), 1.0f - F, 1e-6f);
-        EXPECT_NEAR(bsdf_delta_lobe_prob(c.m, nullptr, t.wi, wo, 0), 1.0f - F, 1e-4f);
+        EXPECT_NEAR(bsdf_sample(&c.m, nullptr, wo, 0.9999999f, 0.5f, 0.5f, RF_IMPORTANCE).weight.x, 1.0f, 1e-6f);
+        EXPECT_NEAR(bsdf_delta_lobe_prob(&c.m, nullptr, wo, t.wi, 0), 1.0f - F, 1e-6f);
+        EXPECT_NEAR(bsdf_delta_lobe_prob(&c.m, nullptr, t.wi, wo, 0), 1.0f - F, 1e-4f);
       }
     }
   }
@@ -338,13 +338,13 @@ TEST(Bsdf, ThinDielectricPassesStraightThroughAndConservesEnergy) {
     float R = thin_reflectance(wo.z, 1.5f);
     // a slab reflects more than one interface: R = r + t^2 r / (1 - r^2) >= r
     EXPECT_GE(R, fresnel_r(wo.z, 1.5f));
-    RfBsdfSample t = bsdf_sample(c.m, nullptr, wo, 0.9999f, 0.5f, 0.5f, RF_RADIANCE);
+    RfBsdfSample t = bsdf_sample(&c.m, nullptr, wo, 0.9999f, 0.5f, 0.5f, RF_RADIANCE);
     ASSERT_TRUE(t.transmitted);
     EXPECT_FLOAT_EQ(t.wi.x, -wo.x);
     EXPECT_FLOAT_EQ(t.wi.z, -wo.z);
     EXPECT_NEAR(t.pdf, 1.0f - R, 1e-6f);
     EXPECT_NEAR(t.weight.x, 1.0f, 1e-6f);
-    RfBsdfSample r = bsdf_sample(c.m, nullptr, wo, 0.0f, 0.5f, 0.5f, RF_RADIANCE);
+    RfBsdfSample r = bsdf_sample(&c.m, nullptr, wo, 0.0f, 0.5f, 0.5f, RF_RADIANCE);
     EXPECT_NEAR(r.pdf, R, 1e-6f);
   }
   // Normal incidence: r = 0.04, R = 2r / (1 + r) = 0.0769.
@@ -363,7 +363,7 @@ TEST(Bsdf, RoughDielectricApproachesFresnelAsRoughnessVanishes) {
     int reflected = 0;
     double energy = 0;
     for (int i = 0; i < n; ++i) {
-      RfBsdfSample s = bsdf_sample(c.m, nullptr, wo, U(rng), U(rng), U(rng), RF_IMPORTANCE);
+      RfBsdfSample s = bsdf_sample(&c.m, nullptr, wo, U(rng), U(rng), U(rng), RF_IMPORTANCE);
       if (s.pdf <= 0.0f) continue;
       reflected += !s.transmitted;
       energy += s.weight.x;
@@ -393,7 +393,7 @@ TEST(Bsdf, PlasticAlbedoMatchesItsClosedForm) {
   double F = fresnel_r(1.0f, 1.5f);
   double expect = F + (1 - F) * base / (1.5 * 1.5) / (1 - c.m.fdr_int);
   double acc = 0;
-  for (int i = 0; i < n; ++i) acc += bsdf_sample(c.m, nullptr, wo, U(rng), U(rng), U(rng), RF_RADIANCE).weight.x;
+  for (int i = 0; i < n; ++i) acc += bsdf_sample(&c.m, nullptr, wo, U(rng), U(rng), U(rng), RF_RADIANCE).weight.x;
   EXPECT_NEAR(acc / n, expect, 0.01);
   // Fdr of the inside of an ior-1.5 interface (d'Eon and Irving's fit gives 0.596).
   EXPECT_NEAR(c.m.fdr_int, 0.596f, 0.005f);
@@ -461,7 +461,7 @@ TEST(Bsdf, PrincipledEvalEqualsMitsuba) {
     const float3 wo = make_float3(static_cast<float>(v[14]), static_cast<float>(v[15]), static_cast<float>(v[16]));
     const float3 wi = make_float3(static_cast<float>(v[17]), static_cast<float>(v[18]), static_cast<float>(v[19]));
     const int mode = v[20] == 0 ? RF_RADIANCE : RF_IMPORTANCE;
-    const float3 f = bsdf_eval(c.m, c.data.data(), wo, wi, mode);
+    const float3 f = bsdf_eval(&c.m, c.data.data(), wo, wi, mode);
     const double expect[3] = {v[21], v[22], v[23]}, got[3] = {f.x, f.y, f.z};
     for (int k = 0; k < 3; ++k)
       ASSERT_NEAR(got[k], expect[k], 1e-4 * std::max(1.0, std::fabs(expect[k])))
@@ -497,7 +497,7 @@ TEST(Bsdf, PrincipledThinEvalEqualsMitsuba) {
     const float3 wo = make_float3(static_cast<float>(v[12]), static_cast<float>(v[13]), static_cast<float>(v[14]));
     const float3 wi = make_float3(static_cast<float>(v[15]), static_cast<float>(v[16]), static_cast<float>(v[17]));
     // Mitsuba's value is the same in both modes; rayfilm's importance mode is its adjoint (T.2)
-    const float3 f = bsdf_eval(c.m, c.data.data(), wo, wi, RF_RADIANCE);
+    const float3 f = bsdf_eval(&c.m, c.data.data(), wo, wi, RF_RADIANCE);
     const double expect[3] = {v[18], v[19], v[20]}, got[3] = {f.x, f.y, f.z};
     for (int k = 0; k < 3; ++k)
       ASSERT_NEAR(got[k], expect[k], 1e-4 * std::max(1.0, std::fabs(expect[k]))) << "channel " << k << " of: " << line;
@@ -545,16 +545,16 @@ TEST(Bsdf, MapsEvalEqualMitsuba) {
     RfShading sh{};
     // the back of a one-sided BSDF absorbs (material_facing, rf_pt.h)
     if (!back || (m.flags & RF_BSDF_TWO_SIDED)) {
-      sh = map_shading(cs.textures.data(), cs.data.data(), m, uv, u, dpdu, dpdv, ng, back,
+      sh = map_shading(cs.textures.data(), cs.data.data(), &m, uv, u, dpdu, dpdv, ng, back,
                        (m.flags & RF_BSDF_ORIENTED) != 0u, wo);
       const float3 wol = frame_to_local(sh.f, wo), wil = frame_to_local(sh.f, wi);
-      f = bsdf_eval(m, cs.data.data(), wol, wil, RF_RADIANCE) * shading_factor(sh, wi);
+      f = bsdf_eval(&m, cs.data.data(), wol, wil, RF_RADIANCE) * shading_factor(sh, wi);
       // the sample through the same frame: its weight is its eval over its pdf
       for (int k = 0; k < 4; ++k) {
-        RfBsdfSample bs = bsdf_sample(m, cs.data.data(), wol, U(rng), U(rng), U(rng), RF_RADIANCE);
+        RfBsdfSample bs = bsdf_sample(&m, cs.data.data(), wol, U(rng), U(rng), U(rng), RF_RADIANCE);
         if (bs.pdf <= 0.0f || bs.is_delta || f3_is_zero(bs.weight)) continue;
-        const float3 e = bsdf_eval(m, cs.data.data(), wol, bs.wi, RF_RADIANCE);
-        const float p = bsdf_pdf(m, cs.data.data(), wol, bs.wi);
+        const float3 e = bsdf_eval(&m, cs.data.data(), wol, bs.wi, RF_RADIANCE);
+        const float p = bsdf_pdf(&m, cs.data.data(), wol, bs.wi);
         ASSERT_NEAR(bs.weight.x, e.x / p, 1e-3f * std::max(1.0f, e.x / p)) << line;
         ++sampled;
       }
@@ -612,7 +612,7 @@ TEST(Bsdf, MapSamplersAreUnbiased) {
       float3 w;  // the fixed direction, on the side of both normals
       do w = rand_dir();
       while (!(dot(w, ng) * side > 0.05f && dot(w, ns) * side > 0.05f));
-      const RfMap mp = map_at(tex, data, m, uv, u, dpdu, dpdv, ng, side < 0, oriented);
+      const RfMap mp = map_at(tex, data, &m, uv, u, dpdu, dpdv, ng, side < 0, oriented);
       bool form_changes = false;  // some direction with a value has a frame other than w's
       // camera side: w = wo; light side: w = wl
       for (int mode : {RF_RADIANCE, RF_IMPORTANCE}) {
@@ -621,10 +621,10 @@ TEST(Bsdf, MapSamplersAreUnbiased) {
         for (int k = 0; k < kSamples; ++k) {
           RfBsdfSample bs;
           if (mode == RF_RADIANCE) {
-            bs = bsdf_sample(m, data, frame_to_local(sh_w.f, w), U(rng), U(rng), U(rng), RF_RADIANCE);
+            bs = bsdf_sample(&m, data, frame_to_local(sh_w.f, w), U(rng), U(rng), U(rng), RF_RADIANCE);
             bs.weight = bs.weight * shading_factor(sh_w, frame_to_world(sh_w.f, bs.wi));
           } else {
-            bs = map_light_sample(m, data, mp, w, U(rng), U(rng), U(rng)).bs;
+            bs = map_light_sample(&m, data, mp, w, U(rng), U(rng), U(rng)).bs;
           }
           const bool ok = bs.pdf > 0.0f && !bs.is_delta;
           smp.add(ok ? bs.weight.x + bs.weight.y + bs.weight.z : 0.0);
@@ -634,10 +634,10 @@ TEST(Bsdf, MapSamplersAreUnbiased) {
           const RfShading sh = mode == RF_RADIANCE ? sh_w : map_shading_for(mp, v);
           const float3 wl = mode == RF_RADIANCE ? v : w;  // the light-side direction
           const float3 f =
-              bsdf_eval(m, data, frame_to_local(sh.f, w), frame_to_local(sh.f, v), mode) * shading_factor(sh, wl);
+              bsdf_eval(&m, data, frame_to_local(sh.f, w), frame_to_local(sh.f, v), mode) * shading_factor(sh, wl);
           uni.add((f.x + f.y + f.z) * 4.0 * M_PI);
           if (sh.state != sh_w.state && !f3_is_zero(f)) form_changes = true;
-          if (mode == RF_IMPORTANCE) pdf_int.add(map_light_pdf(m, data, mp, w, v) * 4.0 * M_PI);
+          if (mode == RF_IMPORTANCE) pdf_int.add(map_light_pdf(&m, data, mp, w, v) * 4.0 * M_PI);
         }
         const double tol = 5.0 * std::hypot(smp.se(), uni.se()) + 2e-3;
         EXPECT_NEAR(smp.mean(), uni.mean(), tol)
@@ -718,7 +718,7 @@ TEST(Bsdf, MapSidesAgreeWithDeltaLobes) {
       auto map_from = [&](float3 w, RfMap* mp) {
         const int back = dot(w, ng) < 0.0f;
         if (back && !two_sided) return false;
-        *mp = map_at(tex, data, m, uv, u, dpdu, dpdv, ng, back, oriented);
+        *mp = map_at(tex, data, &m, uv, u, dpdu, dpdv, ng, back, oriented);
         return true;
       };
       // the integrators' rule: a sample crosses the geometric surface only through transmission
@@ -730,7 +730,7 @@ TEST(Bsdf, MapSidesAgreeWithDeltaLobes) {
         RfMap mp;
         if (map_from(wc, &mp)) {
           const RfShading sh = map_shading_for(mp, wc);
-          RfBsdfSample bs = bsdf_sample(m, data, frame_to_local(sh.f, wc), U(rng), U(rng), U(rng), RF_RADIANCE);
+          RfBsdfSample bs = bsdf_sample(&m, data, frame_to_local(sh.f, wc), U(rng), U(rng), U(rng), RF_RADIANCE);
           const float3 wl = frame_to_world(sh.f, bs.wi);
           if (bs.pdf > 0.0f && crosses(wc, wl) == (bs.transmitted != 0)) {
             const float3 wt = bs.weight * shading_factor(sh, wl);
@@ -741,7 +741,7 @@ TEST(Bsdf, MapSidesAgreeWithDeltaLobes) {
         x = 0;
         const float3 wl = rand_dir();
         if (map_from(wl, &mp)) {
-          const RfMapSample ms = map_light_sample(m, data, mp, wl, U(rng), U(rng), U(rng));
+          const RfMapSample ms = map_light_sample(&m, data, mp, wl, U(rng), U(rng), U(rng));
           if (ms.bs.pdf > 0.0f && crosses(wl, ms.bs.wi) == (ms.bs.transmitted != 0)) {
             const float3 wc2 = ms.bs.wi, n = ms.at.f.n;
             const double corr = std::fabs(dot(wl, n)) / std::max(1e-8f, std::fabs(dot(wc2, n)));
@@ -800,8 +800,8 @@ TEST(Bsdf, BlendChoosesEachPartByItsWeight) {
   float3 f_expect = f3_splat(0.0f);
   float pdf_expect = 0.0f;
   for (int k = 0; k < 3; ++k) {
-    f_expect += bsdf_eval(cs.materials[k], sc.data, wo, wi, RF_RADIANCE) * probs[k];
-    pdf_expect += bsdf_pdf(cs.materials[k], sc.data, wo, wi) * probs[k];
+    f_expect += bsdf_eval(&cs.materials[k], sc.data, wo, wi, RF_RADIANCE) * probs[k];
+    pdf_expect += bsdf_pdf(&cs.materials[k], sc.data, wo, wi) * probs[k];
   }
   const int N = 1 << 14;
   int chosen[3] = {0, 0, 0};
@@ -817,8 +817,8 @@ TEST(Bsdf, BlendChoosesEachPartByItsWeight) {
     const int k = m.type == RF_MAT_DIFFUSE ? 0 : m.type == RF_MAT_ROUGH_CONDUCTOR ? 1 : 2;
     ++chosen[k];
     rest[k].push_back(u);
-    f_mean += bsdf_eval(m, sc.data, wo, wi, RF_RADIANCE) * (1.0f / N);
-    pdf_mean += bsdf_pdf(m, sc.data, wo, wi) / N;
+    f_mean += bsdf_eval(&m, sc.data, wo, wi, RF_RADIANCE) * (1.0f / N);
+    pdf_mean += bsdf_pdf(&m, sc.data, wo, wi) / N;
   }
   for (int k = 0; k < 3; ++k) {
     EXPECT_NEAR(chosen[k], probs[k] * N, 1.5) << "part " << k;

@@ -164,7 +164,7 @@ TEST(Device, BsdfSamplingMatchesHost) {
       test::run_kernel(k.get(), n);
       auto out = download<float4>(c, 3 * n);
       for (size_t i = 0; i < n; ++i) {
-        RfBsdfSample s = bsdf_sample(m, cs.data.data(), f4_xyz(wo[i]), u[i].x, u[i].y, u[i].z, RF_RADIANCE);
+        RfBsdfSample s = bsdf_sample(&m, cs.data.data(), f4_xyz(wo[i]), u[i].x, u[i].y, u[i].z, RF_RADIANCE);
         // Device math may differ in the last bits (sqrt, exp, sin/cos, FMA contraction).
         ASSERT_NEAR(out[3 * i].x, s.wi.x, 1e-3f) << "type " << type << " dist " << dist << " item " << i;
         ASSERT_NEAR(out[3 * i].z, s.wi.z, 1e-3f);
@@ -215,11 +215,11 @@ TEST(Device, MapsMatchHost) {
       u.s = f3_normalize(f4_xyz(v[2]) - u.n * dot(u.n, f4_xyz(v[2])));
       u.t = cross(u.n, u.s);
       const float2 uv = make_float2(v[1].w, v[2].w);
-      const RfMap mp = map_at(cs.textures.data(), cs.data.data(), m, uv, u, f4_xyz(v[2]), f4_xyz(v[3]), f4_xyz(v[0]),
+      const RfMap mp = map_at(cs.textures.data(), cs.data.data(), &m, uv, u, f4_xyz(v[2]), f4_xyz(v[3]), f4_xyz(v[0]),
                               v[0].w != 0.0f, (m.flags & RF_BSDF_ORIENTED) != 0u);
       const float3 w = f4_xyz(v[4]);
       const RfShading sh = map_shading_for(mp, w);
-      const RfMapSample ms = map_light_sample(m, cs.data.data(), mp, w, v[5].x, v[5].y, v[5].z);
+      const RfMapSample ms = map_light_sample(&m, cs.data.data(), mp, w, v[5].x, v[5].y, v[5].z);
       const float2 g = m.map == RF_MAP_BUMP ? texture_grad1(cs.textures.data(), cs.data.data(), m.map_texture, uv)
                                             : make_float2(0.0f, 0.0f);
       const float4* r = &out[4 * i];
@@ -234,7 +234,7 @@ TEST(Device, MapsMatchHost) {
         ASSERT_NEAR(r[1].z, ms.bs.wi.z, 2e-3f) << "item " << i;
         ASSERT_NEAR(r[1].w, ms.bs.pdf, 5e-3f * std::max(1.0f, ms.bs.pdf)) << "item " << i;
         ASSERT_NEAR(r[2].y, ms.bs.weight.y, 5e-3f * std::max(1.0f, ms.bs.weight.y)) << "item " << i;
-        const float lp = map_light_pdf(m, cs.data.data(), mp, w, ms.bs.wi);
+        const float lp = map_light_pdf(&m, cs.data.data(), mp, w, ms.bs.wi);
         ASSERT_NEAR(r[2].w, lp, 5e-3f * std::max(1.0f, lp)) << "item " << i;
         ++light_samples;
       }

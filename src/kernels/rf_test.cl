@@ -75,11 +75,11 @@ __kernel void bsdf_probe(RfMaterial m, __global const float* data, __global cons
                          __global float4* out) {
   uint j = get_global_id(0);
   float3 w = (float3)(wo[j].x, wo[j].y, wo[j].z);
-  RfBsdfSample s = bsdf_sample(m, data, w, u[j].x, u[j].y, u[j].z, RF_RADIANCE);
-  float3 e = bsdf_eval(m, data, w, s.wi, RF_RADIANCE);
+  RfBsdfSample s = bsdf_sample(&m, data, w, u[j].x, u[j].y, u[j].z, RF_RADIANCE);
+  float3 e = bsdf_eval(&m, data, w, s.wi, RF_RADIANCE);
   out[3 * j + 0] = (float4)(s.wi.x, s.wi.y, s.wi.z, s.pdf);
   out[3 * j + 1] = (float4)(s.weight.x, s.weight.y, s.weight.z, (float)s.is_delta);
-  out[3 * j + 2] = (float4)(e.x, e.y, e.z, bsdf_pdf(m, data, w, s.wi));
+  out[3 * j + 2] = (float4)(e.x, e.y, e.z, bsdf_pdf(&m, data, w, s.wi));
 }
 
 /* textures and the environment: in = uv.xy (texture) or direction.xyz (environment) */
@@ -108,13 +108,13 @@ __kernel void map_probe(RfMaterial m, __global const RfTexture* texs, __global c
   u.n = ns;
   u.s = normalize(dpdu - ns * dot(ns, dpdu));
   u.t = cross(ns, u.s);
-  RfMap mp = map_at(texs, data, m, uv, u, dpdu, dpdv, ng, a[0].w != 0.0f, (m.flags & RF_BSDF_ORIENTED) != 0u);
+  RfMap mp = map_at(texs, data, &m, uv, u, dpdu, dpdv, ng, a[0].w != 0.0f, (m.flags & RF_BSDF_ORIENTED) != 0u);
   RfShading sh = map_shading_for(mp, w);
-  RfMapSample ms = map_light_sample(m, data, mp, w, a[5].x, a[5].y, a[5].z);
+  RfMapSample ms = map_light_sample(&m, data, mp, w, a[5].x, a[5].y, a[5].z);
   float2 g = m.map == RF_MAP_BUMP ? texture_grad1(texs, data, m.map_texture, uv) : (float2)(0.0f, 0.0f);
   out[4 * j + 0] = (float4)(sh.f.n, shading_factor(sh, ns));
   out[4 * j + 1] = (float4)(ms.bs.wi, ms.bs.pdf);
-  out[4 * j + 2] = (float4)(ms.bs.weight, map_light_pdf(m, data, mp, w, ms.bs.wi));
+  out[4 * j + 2] = (float4)(ms.bs.weight, map_light_pdf(&m, data, mp, w, ms.bs.wi));
   out[4 * j + 3] = (float4)(g.x, g.y, (float)ms.at.state, 0.0f);
 }
 

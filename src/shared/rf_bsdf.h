@@ -78,126 +78,133 @@ RF_FN uint bsdf_flags(RfMaterial m) {
 /* No lobe but delta ones (and the null lobe): no next-event estimation, no connection. */
 RF_FN int bsdf_is_delta(RfMaterial m) { return (m.flags & RF_BSDF_SMOOTH) == 0u; }
 
-RF_FN float3 bsdf_eval_nested(RfMaterial m, RF_GLOBAL const float* data, float3 wo, float3 wi, int mode) {
-  switch (m.type) {
+/* The dispatchers below (and the map and shading functions of rf_bump.h and rf_pt.h) take the
+   material by pointer (private memory on an OpenCL device): by value, the host compiler copied
+   its 224 bytes into every call it did not inline, 4 % of the native device's pt time in memcpy
+   (perf, cornell.xml); by pointer, pt ran 8 %, lt 6 % and ibpt 9 % faster there (2026-12-22,
+   medians of 5 interleaved rounds), PoCL the same. The per-BSDF functions they call stay by
+   value: those are inlined into them. */
+RF_FN float3 bsdf_eval_nested(const RfMaterial* m, RF_GLOBAL const float* data, float3 wo, float3 wi, int mode) {
+  switch (m->type) {
     case RF_MAT_DIFFUSE:
-      return diffuse_eval(m, wo, wi);
+      return diffuse_eval(*m, wo, wi);
     case RF_MAT_ROUGH_CONDUCTOR:
-      return rough_conductor_eval(m, wo, wi);
+      return rough_conductor_eval(*m, wo, wi);
     case RF_MAT_ROUGH_DIELECTRIC:
-      return rough_dielectric_eval(m, wo, wi, mode);
+      return rough_dielectric_eval(*m, wo, wi, mode);
     case RF_MAT_PLASTIC:
     case RF_MAT_ROUGH_PLASTIC:
-      return plastic_eval(m, data, wo, wi);
+      return plastic_eval(*m, data, wo, wi);
     case RF_MAT_PRINCIPLED:
-      return principled_eval(m, wo, wi, mode);
+      return principled_eval(*m, wo, wi, mode);
     case RF_MAT_PRINCIPLED_THIN:
-      return principled_thin_eval(m, wo, wi, mode);
+      return principled_thin_eval(*m, wo, wi, mode);
     default: /* delta only, or none */
       return f3_splat(0.0f);
   }
 }
 
-RF_FN float bsdf_pdf_nested(RfMaterial m, RF_GLOBAL const float* data, float3 wo, float3 wi) {
-  switch (m.type) {
+RF_FN float bsdf_pdf_nested(const RfMaterial* m, RF_GLOBAL const float* data, float3 wo, float3 wi) {
+  switch (m->type) {
     case RF_MAT_DIFFUSE:
       return diffuse_pdf(wo, wi);
     case RF_MAT_ROUGH_CONDUCTOR:
-      return rough_conductor_pdf(m, wo, wi);
+      return rough_conductor_pdf(*m, wo, wi);
     case RF_MAT_ROUGH_DIELECTRIC:
-      return rough_dielectric_pdf(m, wo, wi);
+      return rough_dielectric_pdf(*m, wo, wi);
     case RF_MAT_PLASTIC:
     case RF_MAT_ROUGH_PLASTIC:
-      return plastic_pdf(m, data, wo, wi);
+      return plastic_pdf(*m, data, wo, wi);
     case RF_MAT_PRINCIPLED:
-      return principled_pdf(m, wo, wi);
+      return principled_pdf(*m, wo, wi);
     case RF_MAT_PRINCIPLED_THIN:
-      return principled_thin_pdf(m, wo, wi);
+      return principled_thin_pdf(*m, wo, wi);
     default:
       return 0.0f;
   }
 }
 
-RF_FN RfBsdfSample bsdf_sample_nested(RfMaterial m, RF_GLOBAL const float* data, float3 wo, float u_lobe, float u1,
-                                      float u2, int mode) {
-  switch (m.type) {
+RF_FN RfBsdfSample bsdf_sample_nested(const RfMaterial* m, RF_GLOBAL const float* data, float3 wo, float u_lobe,
+                                      float u1, float u2, int mode) {
+  switch (m->type) {
     case RF_MAT_DIFFUSE:
-      return diffuse_sample(m, wo, u1, u2);
+      return diffuse_sample(*m, wo, u1, u2);
     case RF_MAT_MIRROR:
-      return conductor_sample(m, wo);
+      return conductor_sample(*m, wo);
     case RF_MAT_ROUGH_CONDUCTOR:
-      return rough_conductor_sample(m, wo, u1, u2);
+      return rough_conductor_sample(*m, wo, u1, u2);
     case RF_MAT_GLASS:
-      return dielectric_sample(m, wo, u_lobe, mode);
+      return dielectric_sample(*m, wo, u_lobe, mode);
     case RF_MAT_THIN_DIELECTRIC:
-      return thin_dielectric_sample(m, wo, u_lobe);
+      return thin_dielectric_sample(*m, wo, u_lobe);
     case RF_MAT_ROUGH_DIELECTRIC:
-      return rough_dielectric_sample(m, wo, u_lobe, u1, u2, mode);
+      return rough_dielectric_sample(*m, wo, u_lobe, u1, u2, mode);
     case RF_MAT_PLASTIC:
     case RF_MAT_ROUGH_PLASTIC:
-      return plastic_sample(m, data, wo, u_lobe, u1, u2);
+      return plastic_sample(*m, data, wo, u_lobe, u1, u2);
     case RF_MAT_PRINCIPLED:
-      return principled_sample(m, wo, u_lobe, u1, u2, mode);
+      return principled_sample(*m, wo, u_lobe, u1, u2, mode);
     case RF_MAT_PRINCIPLED_THIN:
-      return principled_thin_sample(m, wo, u_lobe, u1, u2, mode);
+      return principled_thin_sample(*m, wo, u_lobe, u1, u2, mode);
     default:
       return bsdf_sample_none();
   }
 }
 
 /* The probability of the delta lobe from wo to wi (1 for single-lobe deltas). */
-RF_FN float bsdf_delta_lobe_prob_nested(RfMaterial m, RF_GLOBAL const float* data, float3 wo, float3 wi) {
-  switch (m.type) {
+RF_FN float bsdf_delta_lobe_prob_nested(const RfMaterial* m, RF_GLOBAL const float* data, float3 wo, float3 wi) {
+  switch (m->type) {
     case RF_MAT_GLASS:
-      return dielectric_delta_lobe_prob(m, wo, wi);
+      return dielectric_delta_lobe_prob(*m, wo, wi);
     case RF_MAT_THIN_DIELECTRIC:
-      return thin_dielectric_delta_lobe_prob(m, wo, wi);
+      return thin_dielectric_delta_lobe_prob(*m, wo, wi);
     case RF_MAT_PLASTIC:
-      return plastic_delta_lobe_prob(m, data, wo);
+      return plastic_delta_lobe_prob(*m, data, wo);
     default:
       return 1.0f;
   }
 }
 
 /* f * |cos wi| of the non-delta lobes (the mask's opacity included). */
-RF_FN float3 bsdf_eval(RfMaterial m, RF_GLOBAL const float* data, float3 wo, float3 wi, int mode) {
-  return bsdf_eval_nested(m, data, wo, wi, mode) * m.opacity;
+RF_FN float3 bsdf_eval(const RfMaterial* m, RF_GLOBAL const float* data, float3 wo, float3 wi, int mode) {
+  return bsdf_eval_nested(m, data, wo, wi, mode) * m->opacity;
 }
 
 /* Solid-angle density of bsdf_sample() choosing wi through a non-delta lobe. */
-RF_FN float bsdf_pdf(RfMaterial m, RF_GLOBAL const float* data, float3 wo, float3 wi) {
-  return bsdf_pdf_nested(m, data, wo, wi) * m.opacity;
+RF_FN float bsdf_pdf(const RfMaterial* m, RF_GLOBAL const float* data, float3 wo, float3 wi) {
+  return bsdf_pdf_nested(m, data, wo, wi) * m->opacity;
 }
 
 /* u_lobe chooses among lobes (null or not, reflection or transmission, coat or base); (u1,
    u2) the direction. For a delta sample, pdf is the probability of its lobe, which MIS uses
    in place of a density (both directions of a delta vertex share it: the Fresnel terms are
    symmetric, see bsdf_delta_lobe_prob). */
-RF_FN RfBsdfSample bsdf_sample(RfMaterial m, RF_GLOBAL const float* data, float3 wo, float u_lobe, float u1, float u2,
-                               int mode) {
-  if ((m.flags & RF_BSDF_NULL) != 0u) {
-    if (u_lobe >= m.opacity) {
+RF_FN RfBsdfSample bsdf_sample(const RfMaterial* m, RF_GLOBAL const float* data, float3 wo, float u_lobe, float u1,
+                               float u2, int mode) {
+  if ((m->flags & RF_BSDF_NULL) != 0u) {
+    if (u_lobe >= m->opacity) {
       RfBsdfSample s = bsdf_sample_none();
       s.wi = -wo;
-      s.pdf = 1.0f - m.opacity;
+      s.pdf = 1.0f - m->opacity;
       s.weight = f3_splat(1.0f);
       s.is_delta = 1;
       s.transmitted = 1;
       s.null_lobe = 1;
       return s;
     }
-    u_lobe = u_lobe / m.opacity;
+    u_lobe = u_lobe / m->opacity;
   }
   RfBsdfSample s = bsdf_sample_nested(m, data, wo, u_lobe, u1, u2, mode);
-  s.pdf *= m.opacity;
+  s.pdf *= m->opacity;
   return s;
 }
 
 /* The probability of the delta lobe a sample from wo to wi followed: the null lobe's, or the
    wrapped BSDF's lobe times the opacity. Callers pass the sample's null_lobe. */
-RF_FN float bsdf_delta_lobe_prob(RfMaterial m, RF_GLOBAL const float* data, float3 wo, float3 wi, int null_lobe) {
-  if (null_lobe) return 1.0f - m.opacity;
-  return bsdf_delta_lobe_prob_nested(m, data, wo, wi) * m.opacity;
+RF_FN float bsdf_delta_lobe_prob(const RfMaterial* m, RF_GLOBAL const float* data, float3 wo, float3 wi,
+                                 int null_lobe) {
+  if (null_lobe) return 1.0f - m->opacity;
+  return bsdf_delta_lobe_prob_nested(m, data, wo, wi) * m->opacity;
 }
 
 #endif

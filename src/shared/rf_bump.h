@@ -89,19 +89,19 @@ RF_FN float shading_factor(RfShading sh, float3 w) {
  *   ng             the geometric normal on the front side;
  *   back           1: the hit is on the back of the surface;
  *   oriented       1: the BSDF knows inside from outside (RF_BSDF_ORIENTED). */
-RF_FN RfMap map_at(RF_GLOBAL const RfTexture* tex, RF_GLOBAL const float* data, RfMaterial m, float2 uv, RfFrame u,
-                   float3 dpdu, float3 dpdv, float3 ng, int back, int oriented) {
+RF_FN RfMap map_at(RF_GLOBAL const RfTexture* tex, RF_GLOBAL const float* data, const RfMaterial* m, float2 uv,
+                   RfFrame u, float3 dpdu, float3 dpdv, float3 ng, int back, int oriented) {
   RfMap mp;
   mp.b = u;
-  if ((m.map_flags & RF_MAPF_MIRRORED) != 0u && back) mp.b.n = -u.n;
+  if ((m->map_flags & RF_MAPF_MIRRORED) != 0u && back) mp.b.n = -u.n;
   float3 n;
-  if (m.map == RF_MAP_NORMAL) {
-    n = texture_eval(tex, data, m.map_texture, uv) * 2.0f - f3_splat(1.0f); /* (M.2) */
+  if (m->map == RF_MAP_NORMAL) {
+    n = texture_eval(tex, data, m->map_texture, uv) * 2.0f - f3_splat(1.0f); /* (M.2) */
   } else {
     /* (M.3) the displaced surface's derivatives and normal (world), then in u's coordinates */
-    float2 g = texture_grad1(tex, data, m.map_texture, uv);
-    float3 du = dpdu + u.n * (g.x * m.map_scale - dot(u.n, dpdu));
-    float3 dv = dpdv + u.n * (g.y * m.map_scale - dot(u.n, dpdv));
+    float2 g = texture_grad1(tex, data, m->map_texture, uv);
+    float3 du = dpdu + u.n * (g.x * m->map_scale - dot(u.n, dpdu));
+    float3 dv = dpdv + u.n * (g.y * m->map_scale - dot(u.n, dpdv));
     float3 nw = cross(du, dv);
     float l2 = dot(nw, nw);
     nw = l2 > 0.0f ? nw * (1.0f / sqrt(l2)) : u.n;
@@ -111,8 +111,8 @@ RF_FN RfMap map_at(RF_GLOBAL const RfTexture* tex, RF_GLOBAL const float* data, 
   float nl2 = dot(n, n);
   mp.n = nl2 > 0.0f ? n * (1.0f / sqrt(nl2)) : make_float3(0.0f, 0.0f, 1.0f);
   mp.dpdu = dpdu;
-  mp.kind = (uint)m.map;
-  mp.flags = m.map_flags;
+  mp.kind = (uint)m->map;
+  mp.flags = m->map_flags;
   mp.oriented = oriented;
   return mp;
 }
@@ -158,7 +158,7 @@ RF_FN RfShading map_shading_for(RfMap mp, float3 w) {
   return (!mp.oriented && dot(sh.f.n, w) < 0.0f) ? map_shading_in(mp, flipped, 1) : sh;
 }
 
-RF_FN RfShading map_shading(RF_GLOBAL const RfTexture* tex, RF_GLOBAL const float* data, RfMaterial m, float2 uv,
+RF_FN RfShading map_shading(RF_GLOBAL const RfTexture* tex, RF_GLOBAL const float* data, const RfMaterial* m, float2 uv,
                             RfFrame u, float3 dpdu, float3 dpdv, float3 ng, int back, int oriented, float3 wo) {
   return map_shading_for(map_at(tex, data, m, uv, u, dpdu, dpdv, ng, back, oriented), wo);
 }
@@ -181,7 +181,7 @@ RF_FN RfShading map_light_form(RfMap mp, int k, float3 wl) {
 
 /* The density with which a light path arriving from wl samples the non-delta lobes toward wc
    (both world). */
-RF_FN float map_light_pdf(RfMaterial m, RF_GLOBAL const float* data, RfMap mp, float3 wl, float3 wc) {
+RF_FN float map_light_pdf(const RfMaterial* m, RF_GLOBAL const float* data, RfMap mp, float3 wl, float3 wc) {
   int forms = map_light_forms(mp);
   float p = 0.0f;
   for (int k = 0; k < forms; ++k) {
@@ -193,7 +193,7 @@ RF_FN float map_light_pdf(RfMaterial m, RF_GLOBAL const float* data, RfMap mp, f
 
 /* The probability with which a light path arriving from wl chooses the delta lobe toward wc,
    wc's form being sh (map_shading_for(wc)). */
-RF_FN float map_light_delta_prob(RfMaterial m, RF_GLOBAL const float* data, RfShading sh, float3 wl, float3 wc,
+RF_FN float map_light_delta_prob(const RfMaterial* m, RF_GLOBAL const float* data, RfShading sh, float3 wl, float3 wc,
                                  int null_lobe) {
   float p = bsdf_delta_lobe_prob(m, data, frame_to_local(sh.f, wl), frame_to_local(sh.f, wc), null_lobe);
   return null_lobe ? p : p / (float)map_light_forms(sh.map);
@@ -207,7 +207,7 @@ typedef struct {
   RfShading at;
 } RfMapSample;
 
-RF_FN RfMapSample map_light_sample(RfMaterial m, RF_GLOBAL const float* data, RfMap mp, float3 wl, float u_lobe,
+RF_FN RfMapSample map_light_sample(const RfMaterial* m, RF_GLOBAL const float* data, RfMap mp, float3 wl, float u_lobe,
                                    float u1, float u2) {
   RfMapSample r;
   int forms = map_light_forms(mp);

@@ -163,7 +163,7 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
   float3 wl_w = -d;
   /* a mapped material's frame depends on the camera-side direction: this is the one wl_w
      would give it, a starting point for map_shading_for and map_light_sample */
-  RfShading sh = bsdf_shading(sc, m, surf, wl_w);
+  RfShading sh = bsdf_shading(sc, &m, surf, wl_w);
   RfFrame fr = sh.f;
   float3 wl = frame_to_local(fr, wl_w);
 
@@ -183,7 +183,7 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
     int ok = cos_c < 0.0f ? ((m.flags & RF_BSDF_TRANSMISSION) != 0u && wc.z * wl_c.z < 0.0f) : wc.z * wl_c.z > 0.0f;
     if (cc.valid && ok) {
       float3 f =
-          bsdf_eval(m, sc->data, wl_c, wc, RF_IMPORTANCE) *
+          bsdf_eval(&m, sc->data, wl_c, wc, RF_IMPORTANCE) *
           (shading_correction(wl_w, cc.dir, surf.ng, sh.mapped ? sh_c.f.n : surf.ns) * shading_factor(sh_c, wl_w));
       if (!f3_is_zero(f)) {
         float3 org = offset_origin(surf.p, surf.ng, cc.dir, sc->epsilon);
@@ -193,7 +193,7 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
           float3 c = beta * f * (cc.we * cc.cos_cam / (cc.dist * cc.dist));
           if (mis) {
             float p_cam = camera_pdf_dir(cam, cc.cos_cam) * fabs(cos_c) / (cc.dist * cc.dist);
-            float r_conn = bsdf_pdf(m, sc->data, wc, wl_c) * g_prev;
+            float r_conn = bsdf_pdf(&m, sc->data, wc, wl_c) * g_prev;
             float pa, pb;
             if (n == 1) {
               pb = p_cam * A;
@@ -220,7 +220,7 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
   float3 wi_w, ns_at = surf.ns;
   if (sh.mapped) {
     /* sampled in the forms the camera-side direction may give the frame (rf_bump.h, M.6) */
-    RfMapSample ms = map_light_sample(m, sc->data, sh.map, wl_w, lobe_number(&smp, dim, u_lobe),
+    RfMapSample ms = map_light_sample(&m, sc->data, sh.map, wl_w, lobe_number(&smp, dim, u_lobe),
                                       sampler_get(&smp, dim + 1u), sampler_get(&smp, dim + 2u));
     bs = ms.bs;
     wi_w = bs.wi;
@@ -229,7 +229,7 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
     bs.wi = frame_to_local(fr, wi_w);
     if (!bs.null_lobe) ns_at = fr.n;
   } else {
-    bs = bsdf_sample(m, sc->data, wl, lobe_number(&smp, dim, u_lobe), sampler_get(&smp, dim + 1u),
+    bs = bsdf_sample(&m, sc->data, wl, lobe_number(&smp, dim, u_lobe), sampler_get(&smp, dim + 1u),
                      sampler_get(&smp, dim + 2u), RF_IMPORTANCE);
     wi_w = frame_to_world(fr, bs.wi);
   }
@@ -242,9 +242,9 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
   float pdf_w = bs.pdf; /* for a delta lobe, its probability */
   if (mis) {
     /* r(y_n): the camera side's pdf of sampling toward y_(n-1), arriving from y_(n+1) */
-    float r_here =
-        (bs.is_delta ? bsdf_delta_lobe_prob(m, sc->data, bs.wi, wl, bs.null_lobe) : bsdf_pdf(m, sc->data, bs.wi, wl)) *
-        g_prev;
+    float r_here = (bs.is_delta ? bsdf_delta_lobe_prob(&m, sc->data, bs.wi, wl, bs.null_lobe)
+                                : bsdf_pdf(&m, sc->data, bs.wi, wl)) *
+                   g_prev;
     if (n == 1) {
       r1 = r_here;
       spec1 = bs.is_delta;

@@ -186,15 +186,15 @@ RF_FN int material_facing(RfMaterial* m, RfSurface s) {
 /* The normal of the shading frame a material is evaluated in. Diffuse and mirror surfaces are
    two-sided: the frame faces the arriving ray. A dielectric must know which side is inside:
    its frame keeps the mesh's front (outward) side, so wo.z < 0 means the ray is in the glass. */
-RF_FN float3 bsdf_frame_normal(RfMaterial m, RfSurface s) {
-  return (m.flags & RF_BSDF_ORIENTED) != 0u ? s.ns_front : s.ns;
+RF_FN float3 bsdf_frame_normal(const RfMaterial* m, RfSurface s) {
+  return (m->flags & RF_BSDF_ORIENTED) != 0u ? s.ns_front : s.ns;
 }
 
 /* The shading frame. Anisotropic roughness needs the tangent: along dp/du (surface_dp_duv:
    the triangle's first edge on a mesh without texture coordinates, as in Mitsuba), else the
    frame of the front normal; seen from the back the normal flips and the tangents stay. */
-RF_FN RfFrame bsdf_frame(const RfSceneView* sc, RfMaterial m, RfSurface s) {
-  if (m.alpha_u == m.alpha_v) return frame_from_normal(bsdf_frame_normal(m, s));
+RF_FN RfFrame bsdf_frame(const RfSceneView* sc, const RfMaterial* m, RfSurface s) {
+  if (m->alpha_u == m->alpha_v) return frame_from_normal(bsdf_frame_normal(m, s));
   float3 n = s.ns_front;
   RfFrame f = frame_from_normal(n);
   float3 dpdu, dpdv;
@@ -212,8 +212,8 @@ RF_FN RfFrame bsdf_frame(const RfSceneView* sc, RfMaterial m, RfSurface s) {
 /* The shading of a material at a surface point seen from direction wo (world, pointing away):
    bsdf_frame(), or for a bump- or normal-mapped material the perturbed frame (rf_bump.h) from
    Mitsuba's unperturbed one (M.1). */
-RF_FN RfShading bsdf_shading(const RfSceneView* sc, RfMaterial m, RfSurface s, float3 wo) {
-  if ((m.flags & RF_BSDF_MAPPED) == 0u) return shading_unmapped(bsdf_frame(sc, m, s));
+RF_FN RfShading bsdf_shading(const RfSceneView* sc, const RfMaterial* m, RfSurface s, float3 wo) {
+  if ((m->flags & RF_BSDF_MAPPED) == 0u) return shading_unmapped(bsdf_frame(sc, m, s));
   float3 dpdu, dpdv;
   surface_dp_duv(sc, s, &dpdu, &dpdv);
   RfFrame u;
@@ -224,7 +224,7 @@ RF_FN RfShading bsdf_shading(const RfSceneView* sc, RfMaterial m, RfSurface s, f
   u.t = cross(u.n, u.s);
   float3 ng_front = s.front ? s.ng : -s.ng;
   return map_shading(sc->textures, sc->data, m, surface_uv(sc, s), u, dpdu, dpdv, ng_front, !s.front,
-                     (m.flags & RF_BSDF_ORIENTED) != 0u, wo);
+                     (m->flags & RF_BSDF_ORIENTED) != 0u, wo);
 }
 
 /* Offsets a ray origin off the surface, to the side of direction d. */
@@ -314,7 +314,7 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
 
     /* S_j for this vertex; a specular first vertex cannot be connected to the camera */
     if (with_lt) S = depth == 0 ? (delta ? 0.0f : 1.0f / r_area) : T_prev / r_area;
-    RfShading sh = bsdf_shading(sc, m, surf, -d);
+    RfShading sh = bsdf_shading(sc, &m, surf, -d);
     RfFrame fr = sh.f;
     float3 wo = frame_to_local(fr, -d);
 
@@ -338,7 +338,7 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
       int ok = behind ? ((m.flags & RF_BSDF_TRANSMISSION) != 0u && wi.z * wo.z < 0.0f) : wi.z * wo.z > 0.0f;
       cos_x = fabs(cos_x);
       if (cos_l > 0.0f && ok) {
-        float3 f = bsdf_eval(m, sc->data, wo, wi, RF_RADIANCE) * shading_factor(sh, wi_w);
+        float3 f = bsdf_eval(&m, sc->data, wo, wi, RF_RADIANCE) * shading_factor(sh, wi_w);
         if (!f3_is_zero(f)) {
           float pdf_l = pdf_area_to_solid_angle(ls.pdf_area, dist2, cos_l);
           float3 org = offset_origin(surf.p, surf.ng, wi_w, sc->epsilon);
@@ -351,13 +351,13 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
             sdir = seg * (1.0f / seg_len);
           }
           if (!scene_occluded(sc, org, sdir, seg_len)) {
-            float pa_pb = ls.delta ? 0.0f : bsdf_pdf(m, sc->data, wo, wi) / pdf_l; /* no ray hits a point */
+            float pa_pb = ls.delta ? 0.0f : bsdf_pdf(&m, sc->data, wo, wi) / pdf_l; /* no ray hits a point */
             float pc_pb = 0.0f;
             if (with_lt) {
               /* the light side's density toward wo (a mapped one: rf_bump.h, M.6) */
               float q = depth == 0 ? 1.0f
-                                   : (sh.mapped ? map_light_pdf(m, sc->data, sh.map, wi_w, -d)
-                                                : bsdf_pdf(m, sc->data, wi, wo)) *
+                                   : (sh.mapped ? map_light_pdf(&m, sc->data, sh.map, wi_w, -d)
+                                                : bsdf_pdf(&m, sc->data, wi, wo)) *
                                          cos_prev_out / t2;
               pc_pb = light_emission_pdf(ls, cos_l) * cos_x / dist2 * S * q;
             }
@@ -369,7 +369,7 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
     }
 
     /* Continue the path by sampling the BSDF. */
-    RfBsdfSample bs = bsdf_sample(m, sc->data, wo, lobe_number(smp, dim + 3u, u_lobe), sampler_get(smp, dim + 4u),
+    RfBsdfSample bs = bsdf_sample(&m, sc->data, wo, lobe_number(smp, dim + 3u, u_lobe), sampler_get(smp, dim + 4u),
                                   sampler_get(smp, dim + 5u), RF_RADIANCE);
     if (bs.pdf <= 0.0f || f3_is_zero(bs.weight)) break;
     float3 wi_w = frame_to_world(fr, bs.wi);
@@ -387,12 +387,12 @@ RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d
       if (depth == 0)
         q = bs.is_delta ? 0.0f : 1.0f;
       else if (sh.mapped)
-        q = (bs.is_delta ? map_light_delta_prob(m, sc->data, sh, wi_w, -d, bs.null_lobe)
-                         : map_light_pdf(m, sc->data, sh.map, wi_w, -d)) *
+        q = (bs.is_delta ? map_light_delta_prob(&m, sc->data, sh, wi_w, -d, bs.null_lobe)
+                         : map_light_pdf(&m, sc->data, sh.map, wi_w, -d)) *
             cos_prev_out / t2;
       else
-        q = (bs.is_delta ? bsdf_delta_lobe_prob(m, sc->data, bs.wi, wo, bs.null_lobe)
-                         : bsdf_pdf(m, sc->data, bs.wi, wo)) *
+        q = (bs.is_delta ? bsdf_delta_lobe_prob(&m, sc->data, bs.wi, wo, bs.null_lobe)
+                         : bsdf_pdf(&m, sc->data, bs.wi, wo)) *
             cos_prev_out / t2;
       T_prev = S * q;
     }
