@@ -45,7 +45,7 @@ float fresnel_diffuse_reflectance(float eta) {
 // F(wo.m) G1(reflected, m) and (1 - F(wo.m)) G1(refracted, m), by stratified samples of the
 // distribution's own sampler reweighted to the visible normals where it samples D cos.
 void rough_interface_albedo(const RfMaterial& m, float mu, float& R, float& T) {
-  RfMicrofacet md = material_microfacet(m);
+  RfMicrofacet md = material_microfacet(&m);
   mu = std::max(mu, 1e-4f);  // below, the grazing direction loses float precision
   float3 wo = make_float3(std::sqrt(std::max(0.0f, 1.0f - mu * mu)), 0.0f, mu);
   const int g = 128;

@@ -60,10 +60,10 @@ RF_FN uint bsdf_flags(RfMaterial m) {
       f = plastic_flags(1);
       break;
     case RF_MAT_PRINCIPLED:
-      f = principled_flags(m);
+      f = principled_flags(&m);
       break;
     case RF_MAT_PRINCIPLED_THIN:
-      f = principled_thin_flags(m);
+      f = principled_thin_flags(&m);
       break;
     default: /* RF_MAT_NONE: absorbs; blends and two-faced materials: their parts have the flags */
       break;
@@ -78,27 +78,28 @@ RF_FN uint bsdf_flags(RfMaterial m) {
 /* No lobe but delta ones (and the null lobe): no next-event estimation, no connection. */
 RF_FN int bsdf_is_delta(RfMaterial m) { return (m.flags & RF_BSDF_SMOOTH) == 0u; }
 
-/* The dispatchers below (and the map and shading functions of rf_bump.h and rf_pt.h) take the
-   material by pointer (private memory on an OpenCL device): by value, the host compiler copied
-   its 224 bytes into every call it did not inline, 4 % of the native device's pt time in memcpy
-   (perf, cornell.xml); by pointer, pt ran 8 %, lt 6 % and ibpt 9 % faster there (2026-12-22,
-   medians of 5 interleaved rounds), PoCL the same. The per-BSDF functions they call stay by
-   value: those are inlined into them. */
+/* Every BSDF function (these dispatchers, the per-BSDF ones, the map and shading functions of
+   rf_bump.h and rf_pt.h) takes the material by pointer (private memory on an OpenCL device):
+   by value, the host compiler copied its 224 bytes into every call it did not inline, 4 % of
+   the native device's pt time in memcpy (perf, cornell.xml). By pointer, on this 2-core AMD
+   EPYC (2026-12-22, medians of interleaved rounds, M samples/s): cornell.xml pt 1.262 -> 1.388,
+   lt 1.056 -> 1.136, ibpt 0.537 -> 0.587; PoCL the same. principled_at alone takes a copy: it
+   returns the material with its textured alphas. */
 RF_FN float3 bsdf_eval_nested(const RfMaterial* m, RF_GLOBAL const float* data, float3 wo, float3 wi, int mode) {
   switch (m->type) {
     case RF_MAT_DIFFUSE:
-      return diffuse_eval(*m, wo, wi);
+      return diffuse_eval(m, wo, wi);
     case RF_MAT_ROUGH_CONDUCTOR:
-      return rough_conductor_eval(*m, wo, wi);
+      return rough_conductor_eval(m, wo, wi);
     case RF_MAT_ROUGH_DIELECTRIC:
-      return rough_dielectric_eval(*m, wo, wi, mode);
+      return rough_dielectric_eval(m, wo, wi, mode);
     case RF_MAT_PLASTIC:
     case RF_MAT_ROUGH_PLASTIC:
-      return plastic_eval(*m, data, wo, wi);
+      return plastic_eval(m, data, wo, wi);
     case RF_MAT_PRINCIPLED:
-      return principled_eval(*m, wo, wi, mode);
+      return principled_eval(m, wo, wi, mode);
     case RF_MAT_PRINCIPLED_THIN:
-      return principled_thin_eval(*m, wo, wi, mode);
+      return principled_thin_eval(m, wo, wi, mode);
     default: /* delta only, or none */
       return f3_splat(0.0f);
   }
@@ -109,16 +110,16 @@ RF_FN float bsdf_pdf_nested(const RfMaterial* m, RF_GLOBAL const float* data, fl
     case RF_MAT_DIFFUSE:
       return diffuse_pdf(wo, wi);
     case RF_MAT_ROUGH_CONDUCTOR:
-      return rough_conductor_pdf(*m, wo, wi);
+      return rough_conductor_pdf(m, wo, wi);
     case RF_MAT_ROUGH_DIELECTRIC:
-      return rough_dielectric_pdf(*m, wo, wi);
+      return rough_dielectric_pdf(m, wo, wi);
     case RF_MAT_PLASTIC:
     case RF_MAT_ROUGH_PLASTIC:
-      return plastic_pdf(*m, data, wo, wi);
+      return plastic_pdf(m, data, wo, wi);
     case RF_MAT_PRINCIPLED:
-      return principled_pdf(*m, wo, wi);
+      return principled_pdf(m, wo, wi);
     case RF_MAT_PRINCIPLED_THIN:
-      return principled_thin_pdf(*m, wo, wi);
+      return principled_thin_pdf(m, wo, wi);
     default:
       return 0.0f;
   }
@@ -128,24 +129,24 @@ RF_FN RfBsdfSample bsdf_sample_nested(const RfMaterial* m, RF_GLOBAL const float
                                       float u1, float u2, int mode) {
   switch (m->type) {
     case RF_MAT_DIFFUSE:
-      return diffuse_sample(*m, wo, u1, u2);
+      return diffuse_sample(m, wo, u1, u2);
     case RF_MAT_MIRROR:
-      return conductor_sample(*m, wo);
+      return conductor_sample(m, wo);
     case RF_MAT_ROUGH_CONDUCTOR:
-      return rough_conductor_sample(*m, wo, u1, u2);
+      return rough_conductor_sample(m, wo, u1, u2);
     case RF_MAT_GLASS:
-      return dielectric_sample(*m, wo, u_lobe, mode);
+      return dielectric_sample(m, wo, u_lobe, mode);
     case RF_MAT_THIN_DIELECTRIC:
-      return thin_dielectric_sample(*m, wo, u_lobe);
+      return thin_dielectric_sample(m, wo, u_lobe);
     case RF_MAT_ROUGH_DIELECTRIC:
-      return rough_dielectric_sample(*m, wo, u_lobe, u1, u2, mode);
+      return rough_dielectric_sample(m, wo, u_lobe, u1, u2, mode);
     case RF_MAT_PLASTIC:
     case RF_MAT_ROUGH_PLASTIC:
-      return plastic_sample(*m, data, wo, u_lobe, u1, u2);
+      return plastic_sample(m, data, wo, u_lobe, u1, u2);
     case RF_MAT_PRINCIPLED:
-      return principled_sample(*m, wo, u_lobe, u1, u2, mode);
+      return principled_sample(m, wo, u_lobe, u1, u2, mode);
     case RF_MAT_PRINCIPLED_THIN:
-      return principled_thin_sample(*m, wo, u_lobe, u1, u2, mode);
+      return principled_thin_sample(m, wo, u_lobe, u1, u2, mode);
     default:
       return bsdf_sample_none();
   }
@@ -155,11 +156,11 @@ RF_FN RfBsdfSample bsdf_sample_nested(const RfMaterial* m, RF_GLOBAL const float
 RF_FN float bsdf_delta_lobe_prob_nested(const RfMaterial* m, RF_GLOBAL const float* data, float3 wo, float3 wi) {
   switch (m->type) {
     case RF_MAT_GLASS:
-      return dielectric_delta_lobe_prob(*m, wo, wi);
+      return dielectric_delta_lobe_prob(m, wo, wi);
     case RF_MAT_THIN_DIELECTRIC:
-      return thin_dielectric_delta_lobe_prob(*m, wo, wi);
+      return thin_dielectric_delta_lobe_prob(m, wo, wi);
     case RF_MAT_PLASTIC:
-      return plastic_delta_lobe_prob(*m, data, wo);
+      return plastic_delta_lobe_prob(m, data, wo);
     default:
       return 1.0f;
   }

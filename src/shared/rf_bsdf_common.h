@@ -70,7 +70,9 @@ RF_FN float3 refract_facet(float3 wo, float3 h, float ci, float cos_t, float ior
 
 RF_FN float3 reflect_z(float3 w) { return make_float3(-w.x, -w.y, w.z); }
 
-RF_FN RfMicrofacet material_microfacet(RfMaterial m) { return microfacet_make(m.distribution, m.alpha_u, m.alpha_v); }
+RF_FN RfMicrofacet material_microfacet(const RfMaterial* m) {
+  return microfacet_make(m->distribution, m->alpha_u, m->alpha_v);
+}
 
 /* Reflection off one microfacet lobe: D G / (4 cos_o) (rough conductor and rough plastic). */
 RF_FN float microfacet_reflection(RfMicrofacet md, float3 wo, float3 wi, float3* h_out) {

@@ -15,12 +15,12 @@
 #define RF_BSDF_PRINCIPLED_H
 #include "rf_bsdf_common.h"
 
-RF_FN uint principled_flags(RfMaterial m) {
+RF_FN uint principled_flags(const RfMaterial* m) {
   uint f = RF_BSDF_SMOOTH;
-  if (m.lobes.y > 0.0f || m.lobe_textures[1] >= 0)
+  if (m->lobes.y > 0.0f || m->lobe_textures[1] >= 0)
     f |= RF_BSDF_TRANSMISSION | RF_BSDF_TWO_SIDED | RF_BSDF_ORIENTED; /* spec_trans */
-  int textured = m.roughness_texture >= 0 || m.anisotropic_texture >= 0;
-  for (int i = 0; i < 8; ++i) textured = textured || m.lobe_textures[i] >= 0;
+  int textured = m->roughness_texture >= 0 || m->anisotropic_texture >= 0;
+  for (int i = 0; i < 8; ++i) textured = textured || m->lobe_textures[i] >= 0;
   return textured ? f | RF_BSDF_NEEDS_UV : f;
 }
 
@@ -64,18 +64,18 @@ RF_FN float3 principled_schlick(float3 r0, float cos_i, float eta) {
 /* (P.4) The main specular lobe's Fresnel: the dielectric F_d, less the metallic and tinted
    shares, which follow Schlick; from the back only the dielectric, weighted by the
    transmission lobe's share (bsdf). */
-RF_FN float3 principled_fresnel(RfMaterial m, float F_d, float cos_i, int front, float bsdf) {
-  float metallic = m.lobes.x, spec_tint = m.lobes.z;
+RF_FN float3 principled_fresnel(const RfMaterial* m, float F_d, float cos_i, int front, float bsdf) {
+  float metallic = m->lobes.x, spec_tint = m->lobes.z;
   if (!front) return f3_splat(bsdf * F_d);
-  float3 base = f4_xyz(m.albedo);
+  float3 base = f4_xyz(m->albedo);
   float3 fs = f3_splat(0.0f);
-  if (metallic > 0.0f) fs = principled_schlick(base, cos_i, m.ior) * metallic;
+  if (metallic > 0.0f) fs = principled_schlick(base, cos_i, m->ior) * metallic;
   if (spec_tint > 0.0f) {
     float lum = luminance(base);
     float3 tint = lum > 0.0f ? base * (1.0f / lum) : f3_splat(1.0f);
-    float eta_it = cos_i >= 0.0f ? m.ior : 1.0f / m.ior;
+    float eta_it = cos_i >= 0.0f ? m->ior : 1.0f / m->ior;
     float r0 = sqr((eta_it - 1.0f) / (eta_it + 1.0f));
-    fs = fs + principled_schlick(tint * r0, cos_i, m.ior) * ((1.0f - metallic) * spec_tint);
+    fs = fs + principled_schlick(tint * r0, cos_i, m->ior) * ((1.0f - metallic) * spec_tint);
   }
   return f3_splat((1.0f - metallic) * (1.0f - spec_tint) * F_d) + fs;
 }
@@ -101,7 +101,7 @@ RF_FN float principled_smith_g1(float3 v, float3 h, float a) {
   float c2 = v.z * v.z;
   return 2.0f / (1.0f + sqrt(1.0f + a * a * (1.0f - c2) / c2));
 }
-RF_FN float principled_clearcoat_alpha(RfMaterial m) { return 0.1f + (0.001f - 0.1f) * m.lobes2.z; }
+RF_FN float principled_clearcoat_alpha(const RfMaterial* m) { return 0.1f + (0.001f - 0.1f) * m->lobes2.z; }
 
 /* Whether facet h (upper hemisphere) faces both directions as reflection (or refraction)
    from the side of wo needs (Mitsuba's mac_mic_compatibility). */
@@ -117,7 +117,9 @@ RF_FN float3 principled_half(float3 wo, float3 wi, float eta_path) {
   return h.z < 0.0f ? -h : h;
 }
 
-RF_FN RfMicrofacet principled_microfacet(RfMaterial m) { return microfacet_make(RF_DIST_GGX, m.alpha_u, m.alpha_v); }
+RF_FN RfMicrofacet principled_microfacet(const RfMaterial* m) {
+  return microfacet_make(RF_DIST_GGX, m->alpha_u, m->alpha_v);
+}
 
 /* (P.6) The lobe probabilities: diffuse, clearcoat, then the specular lobes split by the
    facet's Fresnel F. The diffuse and clearcoat shares do not depend on F (it cancels in the
@@ -125,15 +127,15 @@ RF_FN RfMicrofacet principled_microfacet(RfMaterial m) { return microfacet_make(
 typedef struct {
   float diffuse, clearcoat, reflect, transmit;
 } RfPrincipledLobes;
-RF_FN RfPrincipledLobes principled_lobes(RfMaterial m, int front, float F) {
-  float metallic = m.lobes.x, st = m.lobes.y, clearcoat = m.lobes2.y;
+RF_FN RfPrincipledLobes principled_lobes(const RfMaterial* m, int front, float F) {
+  float metallic = m->lobes.x, st = m->lobes.y, clearcoat = m->lobes2.y;
   float brdf = (1.0f - metallic) * (1.0f - st), bsdf = (1.0f - metallic) * st;
   RfPrincipledLobes p;
   if (front) {
-    p.diffuse = brdf * m.spec.x;
-    p.clearcoat = clearcoat > 0.0f ? 0.25f * clearcoat * m.spec.z : 0.0f;
-    p.reflect = m.spec.y * (1.0f - bsdf * (1.0f - F));
-    p.transmit = st > 0.0f ? m.spec.y * bsdf * (1.0f - F) : 0.0f;
+    p.diffuse = brdf * m->spec.x;
+    p.clearcoat = clearcoat > 0.0f ? 0.25f * clearcoat * m->spec.z : 0.0f;
+    p.reflect = m->spec.y * (1.0f - bsdf * (1.0f - F));
+    p.transmit = st > 0.0f ? m->spec.y * bsdf * (1.0f - F) : 0.0f;
   } else {
     p.diffuse = p.clearcoat = 0.0f;
     p.reflect = F;
@@ -146,18 +148,18 @@ RF_FN RfPrincipledLobes principled_lobes(RfMaterial m, int front, float F) {
 }
 
 /* (P.5) f * |cos wi|: the lobes' sum, each active where Mitsuba's masks allow it. */
-RF_FN float3 principled_eval(RfMaterial m, float3 wo, float3 wi, int mode) {
+RF_FN float3 principled_eval(const RfMaterial* m, float3 wo, float3 wi, int mode) {
   float ci = wo.z, co = wi.z;
   if (ci == 0.0f || co == 0.0f) return f3_splat(0.0f);
-  float metallic = m.lobes.x, st = m.lobes.y, sheen = m.lobes.w;
-  float sheen_tint = m.lobes2.x, clearcoat = m.lobes2.y, flatness = m.lobes2.w;
+  float metallic = m->lobes.x, st = m->lobes.y, sheen = m->lobes.w;
+  float sheen_tint = m->lobes2.x, clearcoat = m->lobes2.y, flatness = m->lobes2.w;
   float brdf = (1.0f - metallic) * (1.0f - st), bsdf = (1.0f - metallic) * st;
-  float3 base = f4_xyz(m.albedo);
+  float3 base = f4_xyz(m->albedo);
   int reflect = ci * co > 0.0f, front = ci > 0.0f;
-  float eta_path = front ? m.ior : 1.0f / m.ior;
+  float eta_path = front ? m->ior : 1.0f / m->ior;
   float3 h = principled_half(wo, wi, eta_path);
   float cos_t;
-  float F = fresnel_dielectric(dot(wo, h), m.ior, &cos_t);
+  float F = fresnel_dielectric(dot(wo, h), m->ior, &cos_t);
   RfMicrofacet md = principled_microfacet(m);
   float D = microfacet_d(md, h), G = microfacet_g(md, wo, wi, h);
   float3 v = f3_splat(0.0f);
@@ -172,7 +174,7 @@ RF_FN float3 principled_eval(RfMaterial m, float3 wo, float3 wi, int mode) {
   }
   if (reflect && front && clearcoat > 0.0f && principled_facet_ok(h, wo, wi, 1)) {
     /* as Mitsuba: no 1 / (4 cos cos) (docs/materials.md, P.5) */
-    float Fcc = principled_schlick(f3_splat(0.04f), dot(wo, h), m.ior).x;
+    float Fcc = principled_schlick(f3_splat(0.04f), dot(wo, h), m->ior).x;
     float Dcc = principled_gtr1_d(principled_clearcoat_alpha(m), h);
     float Gcc = principled_smith_g1(wo, h, 0.25f) * principled_smith_g1(wi, h, 0.25f);
     v = v + f3_splat(0.25f * clearcoat * Fcc * Dcc * Gcc * fabs(co));
@@ -181,7 +183,7 @@ RF_FN float3 principled_eval(RfMaterial m, float3 wo, float3 wi, int mode) {
     float Fo = principled_schlick_weight(fabs(co)), Fi = principled_schlick_weight(fabs(ci));
     float cd = dot(h, wi);
     {
-      float Rr = 2.0f * m.spec.w * cd * cd; /* spec.w: roughness */
+      float Rr = 2.0f * m->spec.w * cd * cd; /* spec.w: roughness */
       float f = (1.0f - 0.5f * Fi) * (1.0f - 0.5f * Fo) + Rr * (Fo + Fi + Fo * Fi * (Rr - 1.0f));
       if (flatness > 0.0f) {
         float fss90 = 0.5f * Rr;
@@ -205,14 +207,14 @@ RF_FN float3 principled_eval(RfMaterial m, float3 wo, float3 wi, int mode) {
 }
 
 /* (P.7) The density of principled_sample() choosing wi: the lobes' mixture. */
-RF_FN float principled_pdf(RfMaterial m, float3 wo, float3 wi) {
+RF_FN float principled_pdf(const RfMaterial* m, float3 wo, float3 wi) {
   float ci = wo.z, co = wi.z;
   if (ci == 0.0f || co == 0.0f) return 0.0f;
   int reflect = ci * co > 0.0f, front = ci > 0.0f;
-  float st = m.lobes.y;
-  float eta_path = front ? m.ior : 1.0f / m.ior;
+  float st = m->lobes.y;
+  float eta_path = front ? m->ior : 1.0f / m->ior;
   float3 h = principled_half(wo, wi, eta_path);
-  RfPrincipledLobes p = principled_lobes(m, front, fresnel_r(dot(wo, h), m.ior));
+  RfPrincipledLobes p = principled_lobes(m, front, fresnel_r(dot(wo, h), m->ior));
   float dwo = dot(wo, h), dwi = dot(wi, h);
   /* |dh / dwi| */
   float jac = reflect ? fabs(1.0f / (4.0f * dwi)) : fabs(eta_path * eta_path * dwi / sqr(dwo + eta_path * dwi));
@@ -228,12 +230,12 @@ RF_FN float principled_pdf(RfMaterial m, float3 wo, float3 wi) {
   return pdf;
 }
 
-RF_FN RfBsdfSample principled_sample(RfMaterial m, float3 wo, float u_lobe, float u1, float u2, int mode) {
+RF_FN RfBsdfSample principled_sample(const RfMaterial* m, float3 wo, float u_lobe, float u1, float u2, int mode) {
   RfBsdfSample s = bsdf_sample_none();
   float ci = wo.z;
   int front = ci > 0.0f;
-  float st = m.lobes.y;
-  if (ci == 0.0f || (!front && !(st > 0.0f && m.lobes.x < 1.0f))) return s;
+  float st = m->lobes.y;
+  if (ci == 0.0f || (!front && !(st > 0.0f && m->lobes.x < 1.0f))) return s;
   RfPrincipledLobes p = principled_lobes(m, front, 0.0f); /* the diffuse and clearcoat shares */
   if (u_lobe < p.diffuse) {
     s.wi = sample_cosine_hemisphere(u1, u2);
@@ -245,14 +247,14 @@ RF_FN RfBsdfSample principled_sample(RfMaterial m, float3 wo, float u_lobe, floa
     /* a facet for the main specular lobes, then reflection or refraction by its Fresnel */
     float3 h = microfacet_sample(principled_microfacet(m), front ? wo : -wo, u1, u2);
     float c = dot(wo, h), cos_t;
-    float F = fresnel_dielectric(c, m.ior, &cos_t);
+    float F = fresnel_dielectric(c, m->ior, &cos_t);
     RfPrincipledLobes q = principled_lobes(m, front, F);
     float u = (u_lobe - p.diffuse - p.clearcoat) / maxf(1e-12f, 1.0f - p.diffuse - p.clearcoat);
     if (u * (q.reflect + q.transmit) < q.reflect) {
       s.wi = h * (2.0f * c) - wo;
       if (!principled_facet_ok(h, wo, s.wi, 1) || s.wi.z * ci <= 0.0f) return s;
     } else {
-      s.wi = refract_facet(wo, h, c, cos_t, m.ior);
+      s.wi = refract_facet(wo, h, c, cos_t, m->ior);
       if (!principled_facet_ok(h, wo, s.wi, 0) || s.wi.z * ci >= 0.0f) return s;
       s.transmitted = 1;
     }

@@ -17,19 +17,19 @@
 #define RF_BSDF_PRINCIPLED_THIN_H
 #include "rf_bsdf_principled.h"
 
-RF_FN uint principled_thin_flags(RfMaterial m) {
+RF_FN uint principled_thin_flags(const RfMaterial* m) {
   uint f = RF_BSDF_SMOOTH | RF_BSDF_TWO_SIDED;
-  if (m.lobes.x > 0.0f || m.lobes.y > 0.0f || m.lobe_textures[0] >= 0 || m.lobe_textures[1] >= 0)
+  if (m->lobes.x > 0.0f || m->lobes.y > 0.0f || m->lobe_textures[0] >= 0 || m->lobe_textures[1] >= 0)
     f |= RF_BSDF_TRANSMISSION; /* diff_trans, spec_trans */
-  int textured = m.roughness_texture >= 0 || m.anisotropic_texture >= 0;
-  for (int i = 0; i < 8; ++i) textured = textured || m.lobe_textures[i] >= 0;
+  int textured = m->roughness_texture >= 0 || m->anisotropic_texture >= 0;
+  for (int i = 0; i < 8; ++i) textured = textured || m->lobe_textures[i] >= 0;
   return textured ? f | RF_BSDF_NEEDS_UV : f;
 }
 
 /* (T.1) The transmission lobe's GGX: the roughness scaled by 0.65 eta - 0.35 (Burley 2015,
    figure 15), the anisotropic mapping of (P.1). */
-RF_FN RfMicrofacet principled_thin_transmission(RfMaterial m) {
-  float2 a = principled_alphas((0.65f * m.ior - 0.35f) * m.spec.w, m.k.x);
+RF_FN RfMicrofacet principled_thin_transmission(const RfMaterial* m) {
+  float2 a = principled_alphas((0.65f * m->ior - 0.35f) * m->spec.w, m->k.x);
   return microfacet_make(RF_DIST_GGX, a.x, a.y);
 }
 
@@ -38,13 +38,13 @@ RF_FN RfMicrofacet principled_thin_transmission(RfMaterial m) {
 typedef struct {
   float spec_reflect, spec_trans, diff_reflect, diff_trans;
 } RfThinLobes;
-RF_FN RfThinLobes principled_thin_lobes(RfMaterial m) {
-  float dt = 0.5f * m.lobes.x, st = m.lobes.y;
+RF_FN RfThinLobes principled_thin_lobes(const RfMaterial* m) {
+  float dt = 0.5f * m->lobes.x, st = m->lobes.y;
   RfThinLobes p;
-  p.spec_reflect = st * m.spec.y * 0.5f;
-  p.spec_trans = st * m.spec.z * 0.5f;
-  p.diff_reflect = m.spec.x * (1.0f - st) * (1.0f - dt);
-  p.diff_trans = m.k.y * (1.0f - st) * dt;
+  p.spec_reflect = st * m->spec.y * 0.5f;
+  p.spec_trans = st * m->spec.z * 0.5f;
+  p.diff_reflect = m->spec.x * (1.0f - st) * (1.0f - dt);
+  p.diff_trans = m->k.y * (1.0f - st) * dt;
   float total = p.spec_reflect + p.spec_trans + p.diff_reflect + p.diff_trans;
   float k = total > 0.0f ? 1.0f / total : 0.0f;
   p.spec_reflect *= k, p.spec_trans *= k, p.diff_reflect *= k, p.diff_trans *= k;
@@ -59,25 +59,25 @@ RF_FN float3 principled_thin_half(float3 wo, float3 wi) {
 
 /* (T.2) f * |cos wi| as Mitsuba evaluates it (wo the camera side's), both directions first
    turned so that wo is on the front. */
-RF_FN float3 principled_thin_eval_radiance(RfMaterial m, float3 wo, float3 wi) {
+RF_FN float3 principled_thin_eval_radiance(const RfMaterial* m, float3 wo, float3 wi) {
   if (wo.z == 0.0f) return f3_splat(0.0f);
   if (wo.z < 0.0f) wo = -wo, wi = -wi;
   float ci = wo.z, co = wi.z;
-  float dt = 0.5f * m.lobes.x, st = m.lobes.y, spec_tint = m.lobes.z, sheen = m.lobes.w;
-  float sheen_tint = m.lobes2.x, flatness = m.lobes2.w;
-  float3 base = f4_xyz(m.albedo);
+  float dt = 0.5f * m->lobes.x, st = m->lobes.y, spec_tint = m->lobes.z, sheen = m->lobes.w;
+  float sheen_tint = m->lobes2.x, flatness = m->lobes2.w;
+  float3 base = f4_xyz(m->albedo);
   int reflect = co > 0.0f, refract = co < 0.0f;
   float3 h = principled_thin_half(wo, wi);
   float3 v = f3_splat(0.0f);
   if (st > 0.0f) {
-    float F = fresnel_r(dot(wo, h), m.ior);
+    float F = fresnel_r(dot(wo, h), m->ior);
     if (reflect && principled_facet_ok(h, wo, wi, 1)) {
       float3 Fthin = f3_splat(F);
       if (spec_tint > 0.0f) {
         float lum = luminance(base);
         float3 tint = lum > 0.0f ? base * (1.0f / lum) : f3_splat(1.0f);
-        float r0 = sqr((m.ior - 1.0f) / (m.ior + 1.0f));
-        Fthin = Fthin + (principled_schlick(tint * r0, dot(wo, h), m.ior) - Fthin) * spec_tint;
+        float r0 = sqr((m->ior - 1.0f) / (m->ior + 1.0f));
+        Fthin = Fthin + (principled_schlick(tint * r0, dot(wo, h), m->ior) - Fthin) * spec_tint;
       }
       RfMicrofacet md = principled_microfacet(m);
       v = v + Fthin * (st * microfacet_d(md, h) * microfacet_g(md, wo, wi, h) / (4.0f * ci));
@@ -90,7 +90,7 @@ RF_FN float3 principled_thin_eval_radiance(RfMaterial m, float3 wo, float3 wi) {
   if (reflect && st < 1.0f && dt < 1.0f) {
     float Fo = principled_schlick_weight(co), Fi = principled_schlick_weight(ci);
     float cd = dot(h, wi);
-    float Rr = 2.0f * m.spec.w * cd * cd; /* spec.w: roughness */
+    float Rr = 2.0f * m->spec.w * cd * cd; /* spec.w: roughness */
     float f = (1.0f - 0.5f * Fi) * (1.0f - 0.5f * Fo) + Rr * (Fo + Fi + Fo * Fi * (Rr - 1.0f));
     if (flatness > 0.0f) {
       float fss90 = 0.5f * Rr;
@@ -116,21 +116,21 @@ RF_FN float3 principled_thin_eval_radiance(RfMaterial m, float3 wo, float3 wi) {
 /* The value in either transport mode. Mitsuba's facet masks make the transmission lobe not
    quite reciprocal (T.2), so light paths (wo the light side's) take the adjoint, f(wi, wo)
    |cos wi|: the BSDF as the camera side sees it, whose integral the path tracer estimates. */
-RF_FN float3 principled_thin_eval(RfMaterial m, float3 wo, float3 wi, int mode) {
+RF_FN float3 principled_thin_eval(const RfMaterial* m, float3 wo, float3 wi, int mode) {
   if (mode == RF_RADIANCE) return principled_thin_eval_radiance(m, wo, wi);
   if (wo.z == 0.0f) return f3_splat(0.0f);
   return principled_thin_eval_radiance(m, wi, wo) * (fabs(wi.z) / fabs(wo.z));
 }
 
 /* (T.4) The density of principled_thin_sample() choosing wi: the lobes' mixture. */
-RF_FN float principled_thin_pdf(RfMaterial m, float3 wo, float3 wi) {
+RF_FN float principled_thin_pdf(const RfMaterial* m, float3 wo, float3 wi) {
   if (wo.z == 0.0f) return 0.0f;
   if (wo.z < 0.0f) wo = -wo, wi = -wi;
   float co = wi.z;
   int reflect = co > 0.0f, refract = co < 0.0f;
   RfThinLobes p = principled_thin_lobes(m);
   float pdf = 0.0f;
-  if (m.lobes.y > 0.0f) {
+  if (m->lobes.y > 0.0f) {
     float3 h = principled_thin_half(wo, wi);
     float jac = fabs(1.0f / (4.0f * dot(make_float3(wi.x, wi.y, fabs(wi.z)), h))); /* |dh / dwi| */
     if (reflect && principled_facet_ok(h, wo, wi, 1))
@@ -143,7 +143,7 @@ RF_FN float principled_thin_pdf(RfMaterial m, float3 wo, float3 wi) {
   return pdf;
 }
 
-RF_FN RfBsdfSample principled_thin_sample(RfMaterial m, float3 wo, float u_lobe, float u1, float u2, int mode) {
+RF_FN RfBsdfSample principled_thin_sample(const RfMaterial* m, float3 wo, float u_lobe, float u1, float u2, int mode) {
   RfBsdfSample s = bsdf_sample_none();
   if (wo.z == 0.0f) return s;
   float side = wo.z > 0.0f ? 1.0f : -1.0f;

@@ -12,36 +12,36 @@ RF_FN uint rough_dielectric_flags(void) {
 }
 
 /* The half vector of (wo, wi), in the upper hemisphere; eta_out the relative ior. */
-RF_FN float3 rough_dielectric_half(RfMaterial m, float3 wo, float3 wi, float* eta_out) {
+RF_FN float3 rough_dielectric_half(const RfMaterial* m, float3 wo, float3 wi, float* eta_out) {
   int reflect = wo.z * wi.z > 0.0f;
-  float eta = wo.z > 0.0f ? m.ior : 1.0f / m.ior;
+  float eta = wo.z > 0.0f ? m->ior : 1.0f / m->ior;
   *eta_out = eta;
   float3 h = f3_normalize(reflect ? wo + wi : wo + wi * eta);
   return h.z < 0.0f ? -h : h;
 }
 
-RF_FN float3 rough_dielectric_eval(RfMaterial m, float3 wo, float3 wi, int mode) {
+RF_FN float3 rough_dielectric_eval(const RfMaterial* m, float3 wo, float3 wi, int mode) {
   if (wo.z == 0.0f || wi.z == 0.0f) return f3_splat(0.0f);
   RfMicrofacet md = material_microfacet(m);
   float eta;
   float3 h = rough_dielectric_half(m, wo, wi, &eta);
   float D = microfacet_d(md, h);
   float G = microfacet_g(md, wo, wi, h);
-  float F = fresnel_r(dot(wo, h), m.ior);
-  if (wo.z * wi.z > 0.0f) return f4_xyz(m.albedo) * (F * D * G / (4.0f * fabs(wo.z)));
+  float F = fresnel_r(dot(wo, h), m->ior);
+  if (wo.z * wi.z > 0.0f) return f4_xyz(m->albedo) * (F * D * G / (4.0f * fabs(wo.z)));
   float dwo = dot(wo, h), dwi = dot(wi, h);
   float den = dwo + eta * dwi;
   float scale = mode == RF_RADIANCE ? 1.0f / (eta * eta) : 1.0f;
   float v = fabs((1.0f - F) * D * G * eta * eta * dwo * dwi / (wo.z * den * den)) * scale;
-  return f4_xyz(m.spec) * v;
+  return f4_xyz(m->spec) * v;
 }
 
-RF_FN float rough_dielectric_pdf(RfMaterial m, float3 wo, float3 wi) {
+RF_FN float rough_dielectric_pdf(const RfMaterial* m, float3 wo, float3 wi) {
   if (wo.z == 0.0f || wi.z == 0.0f) return 0.0f;
   RfMicrofacet md = material_microfacet(m);
   float eta;
   float3 h = rough_dielectric_half(m, wo, wi, &eta);
-  float F = fresnel_r(dot(wo, h), m.ior);
+  float F = fresnel_r(dot(wo, h), m->ior);
   float3 v = wo.z > 0.0f ? wo : -wo;
   /* the facet must face both directions as the lobe requires */
   if (dot(v, h) <= 0.0f) return 0.0f;
@@ -56,19 +56,19 @@ RF_FN float rough_dielectric_pdf(RfMaterial m, float3 wo, float3 wi) {
   return pm * (1.0f - F) * eta * eta * fabs(dwi) / (den * den);
 }
 
-RF_FN RfBsdfSample rough_dielectric_sample(RfMaterial m, float3 wo, float u_lobe, float u1, float u2, int mode) {
+RF_FN RfBsdfSample rough_dielectric_sample(const RfMaterial* m, float3 wo, float u_lobe, float u1, float u2, int mode) {
   RfBsdfSample s = bsdf_sample_none();
   if (wo.z == 0.0f) return s;
   float3 v = wo.z > 0.0f ? wo : -wo;
   float3 h = microfacet_sample(material_microfacet(m), v, u1, u2);
   float ci = dot(wo, h);
   float cos_t;
-  float F = fresnel_dielectric(ci, m.ior, &cos_t);
+  float F = fresnel_dielectric(ci, m->ior, &cos_t);
   if (u_lobe < F) {
     s.wi = h * (2.0f * ci) - wo;
     if (s.wi.z * wo.z <= 0.0f) return s;
   } else {
-    s.wi = refract_facet(wo, h, ci, cos_t, m.ior);
+    s.wi = refract_facet(wo, h, ci, cos_t, m->ior);
     if (s.wi.z * wo.z >= 0.0f) return s;
     s.transmitted = 1;
   }
