@@ -402,12 +402,14 @@ double relative_mse(const MemoryFilm& f, const test::Reference& ref) {
 // the native device. The cost is set in PT samples, not seconds, so that the test asks the same
 // of any machine: each integrator's rate relative to PT's is measured by short renders (the
 // fastest of three interleaved rounds), and each gets the samples that take PT's budget of
-// 1024 spp. Six seeds each. What remains of the rates' noise is taken out by each render's own
-// time: an integrator's error at PT's time is its mean relative MSE times its mean render time
-// over PT's (the error of an estimator falls as 1 / time; the probes keep the correction small).
+// 1024 spp. Ten seeds each (six left IBPT's error only 1.12-1.22x MMLT's in three runs: their
+// MMLT mean was 0.335 against 0.305 over 16 other seeds). What remains of the rates' noise is
+// taken out by each render's own time: an integrator's error at PT's time is its mean relative
+// MSE times its mean render time over PT's (the error of an estimator falls as 1 / time; the
+// probes keep the correction small).
 // Asserted: every integrator agrees with the reference (the parity tests' chi-square over 8x8
 // blocks, the variance from the spread of the seeds and the reference's spp, a 1 % floor; bound
-// twice the 0.001 quantile: with the variance from 6 runs each term is F(1, 5), mean 1.7), and
+// twice the 0.001 quantile: with the variance from 10 runs each term is F(1, 9), mean 1.3), and
 // PSSMLT's and MMLT's errors at PT's time are below PT's and IBPT's. Measured on this machine
 // (2026-12-22, `rayfilm render tests/scenes/door.xml --time 3.6`, about PT's 1024 spp, 16 seeds):
 // PT 0.391 (0.368-0.448), IBPT 0.384 (0.359-0.419), PSSMLT 0.284 (0.259-0.310, 8 seeds), MMLT
@@ -419,7 +421,7 @@ TEST(Integrators, DoorSceneAtEqualTime) {
   const test::Reference ref = test::read_exr(dir + "data/mitsuba/door.exr");
   ASSERT_EQ(scene.default_width, ref.w);
   ASSERT_EQ(scene.default_height, ref.h);
-  constexpr int kBlock = 8, kSeeds = 6;
+  constexpr int kBlock = 8, kSeeds = 10;
   constexpr double kReferenceSpp = 262144;  // scripts/render_mitsuba_refs.py, refs.json
   const int bx = ref.w / kBlock, by = ref.h / kBlock, nb = bx * by;
   std::vector<double> ref_blocks(nb, 0.0);
