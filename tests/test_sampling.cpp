@@ -35,6 +35,43 @@ TEST(Sobol, HostByteTablesEqualTheBitLoop) {
     for (uint i : idx) ASSERT_EQ(sobol_bits_reversed(i, dim), sobol_bits_reversed_loop(i, dim)) << "dim " << dim << " i " << i;
 }
 
+// The host sampler's blocks of dimensions (sobol_block, 8 lanes at a time) give the values the
+// OpenCL devices compute one at a time (bit loop, hashed scramble seed), bit for bit: for the
+// two prepared seeds and one that is not, indices past 2^32 (no prepared seeds there), blocks
+// that run to the table's end and dimensions past it, read in the order a path reads them and
+// out of order (a blend reads a bounce's lobe number before its light sample).
+TEST(Sobol, HostSamplerBlocksEqualTheDevicesValues) {
+  const uint seed = 1234u, light_seed = seed ^ 0x4c54u;
+  rf_sobol_prepare_seeds(seed, light_seed);
+  auto device_value = [](rf_u64 index, uint dim, uint s) {
+    const uint lo = static_cast<uint>(index), hi = static_cast<uint>(index >> 32);
+    if (dim >= RF_SOBOL_DIMS) return u32_to_unit_float(hash_combine(hash_combine(hash_combine(s, dim), lo), hi));
+    return u32_to_unit_float(owen_scramble_reversed(sobol_bits_reversed_loop(lo, dim), sobol_seed(s, dim, hi)));
+  };
+  std::vector<rf_u64> idx = {0u, 1u, 255u, 256u, 0xFFFFFFFFu, (rf_u64(1) << 32) + 5u, (rf_u64(7) << 40) + 123456u};
+  uint x = 99u;
+  for (int k = 0; k < 300; ++k) idx.push_back(x = x * 1664525u + 1013904223u);
+  // dimension orders: ascending from 2 (a camera path), from 0 (a light path), a bounce's
+  // lobe number first, and a run across the table's end
+  std::vector<std::vector<uint>> orders = {{}, {}, {}, {}};
+  for (uint d = 2; d < 60; ++d) orders[0].push_back(d);
+  for (uint d = 0; d < 60; ++d) orders[1].push_back(d);
+  for (uint b = 0; b < 8; ++b)
+    for (uint d : {3u, 0u, 1u, 2u, 3u, 4u, 5u, 6u}) orders[2].push_back(4u + 7u * b + d);
+  for (uint d = RF_SOBOL_DIMS - 12; d < RF_SOBOL_DIMS + 4; ++d) orders[3].push_back(d);
+  int checked = 0;
+  for (uint s : {seed, light_seed, 77u})
+    for (rf_u64 i : idx)
+      for (const auto& order : orders) {
+        RfSampler smp = sampler_make(i, s, 0u);
+        for (uint d : order) {
+          ASSERT_EQ(sampler_get(&smp, d), device_value(i, d, s)) << "seed " << s << " index " << i << " dim " << d;
+          ++checked;
+        }
+      }
+  EXPECT_GT(checked, 100000);
+}
+
 // Every Sobol dimension is a (0,1)-sequence: the first 2^m points put exactly one point in
 // each interval [k/2^m, (k+1)/2^m). Owen scrambling preserves it.
 TEST(Sobol, EachDimensionIsStratifiedBeforeAndAfterScrambling) {

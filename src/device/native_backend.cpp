@@ -114,7 +114,8 @@ class NativeBackend final : public Backend {
     m_image.clear();
     m_rejected = 0;
     m_setup = setup;
-    rf_sobol_prepare_seeds(setup.seed);  // no pass of this device runs now (wait_all above)
+    rf_sobol_prepare_seeds(setup.seed,
+                           setup.seed ^ RF_LT_SEED_SALT);  // no pass of this device runs now (wait_all above)
     m_camera = camera;
     m_embree = std::make_unique<EmbreeScene>(scene);
     m_stats.build_seconds = m_embree->build_seconds();

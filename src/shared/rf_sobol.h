@@ -25,11 +25,14 @@ RF_FN uint sobol_bits_reversed(uint i, uint dim) { return sobol_bits_reversed_lo
 #else
 /* Host: the same XOR from byte tables, four lookups instead of a loop over up to 32 bits
    (rf_sobol_host.cpp builds them at start-up; the loop was a quarter of the native device's
-   time, docs/devices.md). Entry [dim][b][v] is the XOR of the columns 8b..8b+7 selected by v. */
-extern uint rf_sobol_bytes[RF_SOBOL_DIMS * 4 * 256];
+   time, docs/devices.md). Entry [b][v][dim] is the XOR of the columns 8b..8b+7 of dimension
+   dim selected by v: the dimensions of one byte value lie side by side, so that sobol_block()
+   reads those of consecutive dimensions with one vector load. */
+extern uint rf_sobol_bytes[4 * 256 * RF_SOBOL_DIMS];
 RF_FN uint sobol_bits_reversed(uint i, uint dim) {
-  const uint* t = rf_sobol_bytes + dim * 1024u;
-  return t[i & 255u] ^ t[256u + ((i >> 8) & 255u)] ^ t[512u + ((i >> 16) & 255u)] ^ t[768u + (i >> 24)];
+  const uint* t = rf_sobol_bytes + dim;
+  return t[(i & 255u) * RF_SOBOL_DIMS] ^ t[(256u + ((i >> 8) & 255u)) * RF_SOBOL_DIMS] ^
+         t[(512u + ((i >> 16) & 255u)) * RF_SOBOL_DIMS] ^ t[(768u + (i >> 24)) * RF_SOBOL_DIMS];
 }
 #endif
 
@@ -64,17 +67,26 @@ RF_FN uint sobol_bits(uint i, uint dim) { return reverse_bits_u32(sobol_bits_rev
 
 RF_FN uint sobol_seed(uint seed, uint dim, uint index_hi) { return hash_combine(hash_combine(seed, dim), index_hi); }
 #if !RF_DEVICE
-/* Host: the scramble seeds of every table dimension for one render seed and the first block
-   of 2^32 indices, computed once per render (rf_sobol_prepare_seeds, called by the native
-   device before its passes, never while they run) instead of twice per sample value. A
-   query for another seed or index block computes its seed as the devices do. */
+/* Host: the scramble seeds of every table dimension for the first block of 2^32 indices and
+   two render seeds (a render's camera paths and light paths salt it differently, rf_lt.h),
+   computed once per render (rf_sobol_prepare_seeds, called by the native device before its
+   passes, never while they run) instead of twice per sample value. A query for another seed
+   or index block computes its seed as the devices do. */
+#define RF_SOBOL_PREPARED_SEEDS 2
 typedef struct {
-  uint seed;
+  uint seed[RF_SOBOL_PREPARED_SEEDS];
   int valid;
-  uint dims[RF_SOBOL_DIMS];
+  uint dims[RF_SOBOL_PREPARED_SEEDS][RF_SOBOL_DIMS];
 } RfSobolSeeds;
 extern RfSobolSeeds rf_sobol_seeds;
-void rf_sobol_prepare_seeds(uint seed);
+void rf_sobol_prepare_seeds(uint camera_seed, uint light_seed);
+/* The prepared seeds of `seed` for index block `hi`, or 0 where there are none. */
+RF_FN const uint* sobol_prepared_seeds(uint seed, uint hi) {
+  if (!rf_sobol_seeds.valid || hi != 0u) return 0;
+  for (int k = 0; k < RF_SOBOL_PREPARED_SEEDS; ++k)
+    if (rf_sobol_seeds.seed[k] == seed) return rf_sobol_seeds.dims[k];
+  return 0;
+}
 #endif
 
 /* The sample of index `index` in dimension `dim`, in [0,1). */
@@ -85,21 +97,67 @@ RF_FN_HOT float sobol_sample(rf_u64 index, uint dim, uint seed) {
 #if RF_DEVICE
     const uint scramble = sobol_seed(seed, dim, hi);
 #else
-    const uint scramble = rf_sobol_seeds.valid && seed == rf_sobol_seeds.seed && hi == 0u ? rf_sobol_seeds.dims[dim]
-                                                                                          : sobol_seed(seed, dim, hi);
+    const uint* prepared = sobol_prepared_seeds(seed, hi);
+    const uint scramble = prepared ? prepared[dim] : sobol_seed(seed, dim, hi);
 #endif
     return u32_to_unit_float(owen_scramble_reversed(sobol_bits_reversed(lo, dim), scramble));
   }
   return u32_to_unit_float(hash_combine(hash_combine(hash_combine(seed, dim), lo), hi));
 }
 
+#if !RF_DEVICE
+/* Host: RF_SOBOL_BLOCK consecutive dimensions [dim, dim + RF_SOBOL_BLOCK) of index `lo` at
+   once, bit for bit the values of sobol_sample() (the same integer steps on 8 lanes; the
+   conversion to float is exact), given the dimensions' prepared scramble seeds. One path's
+   bounce reads 7 dimensions; one at a time, their table lookups and scrambles were 14 % of
+   the native device's path tracing (docs/devices.md, "Where the time goes"). Written with
+   the compiler's vector types: the native device's file is compiled for the host's vector
+   instructions (AVX2: one instruction per step), any other for baseline x86-64. */
+#define RF_SOBOL_BLOCK 8u
+typedef uint rf_u32x8 __attribute__((vector_size(32)));
+typedef int rf_i32x8 __attribute__((vector_size(32)));
+typedef float rf_f32x8 __attribute__((vector_size(32)));
+RF_FN void sobol_block(uint lo, uint dim, const uint* scramble, float* out) {
+  rf_u32x8 x, s, t;
+  const uint* tab = rf_sobol_bytes + dim;
+  __builtin_memcpy(&x, tab + (lo & 255u) * RF_SOBOL_DIMS, sizeof x);
+  __builtin_memcpy(&t, tab + (256u + ((lo >> 8) & 255u)) * RF_SOBOL_DIMS, sizeof t);
+  x ^= t;
+  __builtin_memcpy(&t, tab + (512u + ((lo >> 16) & 255u)) * RF_SOBOL_DIMS, sizeof t);
+  x ^= t;
+  __builtin_memcpy(&t, tab + (768u + (lo >> 24)) * RF_SOBOL_DIMS, sizeof t);
+  x ^= t;
+  __builtin_memcpy(&s, scramble + dim, sizeof s);
+  /* laine_karras_permutation, then reverse_bits_u32 */
+  x += s;
+  x ^= x * 0x6c50b47cu;
+  x ^= x * 0xb82f1e52u;
+  x ^= x * 0xc7afe638u;
+  x ^= x * 0x8d22f6e6u;
+  x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+  x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+  x = ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
+  x = ((x >> 8) & 0x00FF00FFu) | ((x & 0x00FF00FFu) << 8);
+  x = (x >> 16) | (x << 16);
+  /* u32_to_unit_float: the top 24 bits, below 2^24, so the signed conversion is exact */
+  rf_f32x8 f = __builtin_convertvector((rf_i32x8)(x >> 8), rf_f32x8) * (1.0f / 16777216.0f);
+  __builtin_memcpy(out, &f, sizeof f);
+}
+#define RF_SAMPLER_NO_BLOCK 0x80000000u /* dim - RF_SAMPLER_NO_BLOCK is never below the block */
+#endif
+
 /* A sampler is a sample index plus the next dimension to consume, or (pss != 0) a vector of
-   primary samples that a Markov chain owns (rf_mlt.h): the same path code reads either. */
+   primary samples that a Markov chain owns (rf_mlt.h): the same path code reads either. On the
+   host it keeps the last block of dimensions it computed (sobol_block). */
 typedef struct {
   rf_u64 index;
   uint dim;
   uint seed;
   RF_GLOBAL const float* pss;
+#if !RF_DEVICE
+  uint block_dim; /* the first dimension in block[], or RF_SAMPLER_NO_BLOCK */
+  float block[RF_SOBOL_BLOCK];
+#endif
 } RfSampler;
 
 RF_FN RfSampler sampler_make(rf_u64 index, uint seed, uint first_dim) {
@@ -108,6 +166,9 @@ RF_FN RfSampler sampler_make(rf_u64 index, uint seed, uint first_dim) {
   s.dim = first_dim;
   s.seed = seed;
   s.pss = 0;
+#if !RF_DEVICE
+  s.block_dim = RF_SAMPLER_NO_BLOCK;
+#endif
   return s;
 }
 /* A sampler over a primary-sample vector: dimension d reads pss[d]. */
@@ -118,6 +179,20 @@ RF_FN RfSampler sampler_make_pss(RF_GLOBAL const float* pss, uint first_dim) {
 }
 RF_FN_HOT float sampler_get(RfSampler* s, uint dim) {
   if (s->pss) return s->pss[dim];
+#if !RF_DEVICE
+  /* a dimension in the block, or the block starting at it where the table and the prepared
+     seeds cover it; else one value as the devices compute it */
+  const uint k = dim - s->block_dim;
+  if (k < RF_SOBOL_BLOCK) return s->block[k];
+  if (dim + RF_SOBOL_BLOCK <= RF_SOBOL_DIMS) {
+    const uint* prepared = sobol_prepared_seeds(s->seed, (uint)(s->index >> 32));
+    if (prepared) {
+      sobol_block((uint)s->index, dim, prepared, s->block);
+      s->block_dim = dim;
+      return s->block[0];
+    }
+  }
+#endif
   return sobol_sample(s->index, dim, s->seed);
 }
 RF_FN_HOT float sampler_next(RfSampler* s) {

@@ -5,13 +5,16 @@
 
 static_assert(RF_SOBOL_BITS == 32, "four byte tables cover 32 index bits");
 
-uint rf_sobol_bytes[RF_SOBOL_DIMS * 4 * 256];
+uint rf_sobol_bytes[4 * 256 * RF_SOBOL_DIMS];
 RfSobolSeeds rf_sobol_seeds;
 
-void rf_sobol_prepare_seeds(uint seed) {
+void rf_sobol_prepare_seeds(uint camera_seed, uint light_seed) {
   rf_sobol_seeds.valid = 0;
-  for (uint dim = 0; dim < RF_SOBOL_DIMS; ++dim) rf_sobol_seeds.dims[dim] = sobol_seed(seed, dim, 0u);
-  rf_sobol_seeds.seed = seed;
+  const uint seeds[RF_SOBOL_PREPARED_SEEDS] = {camera_seed, light_seed};
+  for (int k = 0; k < RF_SOBOL_PREPARED_SEEDS; ++k) {
+    for (uint dim = 0; dim < RF_SOBOL_DIMS; ++dim) rf_sobol_seeds.dims[k][dim] = sobol_seed(seeds[k], dim, 0u);
+    rf_sobol_seeds.seed[k] = seeds[k];
+  }
   rf_sobol_seeds.valid = 1;
 }
 
@@ -21,11 +24,11 @@ struct BuildTables {
   BuildTables() {
     for (uint dim = 0; dim < RF_SOBOL_DIMS; ++dim)
       for (uint b = 0; b < 4; ++b) {
-        uint* t = rf_sobol_bytes + dim * 1024u + b * 256u;
+        uint* t = rf_sobol_bytes + b * 256u * RF_SOBOL_DIMS + dim;  // t[v * RF_SOBOL_DIMS]: entry v
         const uint* col = rf_sobol_matrix_rev + dim * RF_SOBOL_BITS + 8u * b;
         t[0] = 0u;
         // v with its lowest set bit k cleared is already in the table: add column k
-        for (uint v = 1; v < 256; ++v) t[v] = t[v & (v - 1u)] ^ col[__builtin_ctz(v)];
+        for (uint v = 1; v < 256; ++v) t[v * RF_SOBOL_DIMS] = t[(v & (v - 1u)) * RF_SOBOL_DIMS] ^ col[__builtin_ctz(v)];
       }
   }
 } build_tables;
