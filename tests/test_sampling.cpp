@@ -52,19 +52,28 @@ TEST(Sobol, HostSamplerBlocksEqualTheDevicesValues) {
   uint x = 99u;
   for (int k = 0; k < 300; ++k) idx.push_back(x = x * 1664525u + 1013904223u);
   // dimension orders: ascending from 2 (a camera path), from 0 (a light path), a bounce's
-  // lobe number first, and a run across the table's end
-  std::vector<std::vector<uint>> orders = {{}, {}, {}, {}};
+  // lobe number first, a light path's bounces announced by sampler_expect (kExpect: the next
+  // 7 dimensions from that one) and read from their lens point on, and a run across the
+  // table's end
+  const uint kExpect = 1u << 16;
+  std::vector<std::vector<uint>> orders = {{}, {}, {}, {}, {}};
   for (uint d = 2; d < 60; ++d) orders[0].push_back(d);
   for (uint d = 0; d < 60; ++d) orders[1].push_back(d);
   for (uint b = 0; b < 8; ++b)
     for (uint d : {3u, 0u, 1u, 2u, 3u, 4u, 5u, 6u}) orders[2].push_back(4u + 7u * b + d);
-  for (uint d = RF_SOBOL_DIMS - 12; d < RF_SOBOL_DIMS + 4; ++d) orders[3].push_back(d);
+  for (uint b = 0; b < 16; ++b)
+    for (uint d : {kExpect, 4u, 5u, 0u, 1u, 2u, 3u}) orders[3].push_back(8u + 7u * b + (d == kExpect ? kExpect : d));
+  for (uint d = RF_SOBOL_DIMS - 12; d < RF_SOBOL_DIMS + 4; ++d) orders[4].push_back(d);
   int checked = 0;
   for (uint s : {seed, light_seed, 77u})
     for (rf_u64 i : idx)
       for (const auto& order : orders) {
         RfSampler smp = sampler_make(i, s, 0u);
         for (uint d : order) {
+          if (d & kExpect) {
+            sampler_expect(&smp, d & ~kExpect, 7u);
+            continue;
+          }
           ASSERT_EQ(sampler_get(&smp, d), device_value(i, d, s)) << "seed " << s << " index " << i << " dim " << d;
           ++checked;
         }

@@ -153,6 +153,7 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
   float g_prev = (n == 1 && st->mis.w == 3.0f) ? 1.0f : cos_prev / dist2;
 
   uint dim = RF_LT_FIRST_BOUNCE_DIM + RF_LT_DIMS_PER_BOUNCE * (uint)(n - 1);
+  sampler_expect(&smp, dim, RF_LT_DIMS_PER_BOUNCE); /* read from dim + 4 on first */
   float u_lobe;
   RfMaterial m = material_at_vertex(sc, surf, &smp, dim, &u_lobe);
   if (!material_facing(&m, surf)) {

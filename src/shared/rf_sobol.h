@@ -177,23 +177,40 @@ RF_FN RfSampler sampler_make_pss(RF_GLOBAL const float* pss, uint first_dim) {
   s.pss = pss;
   return s;
 }
+#if !RF_DEVICE
+/* Host: computes the sampler's block from dimension dim where the table and the prepared seeds
+   cover it; 0 where they do not (the values are then computed one at a time). */
+RF_FN int sampler_fill_block(RfSampler* s, uint dim) {
+  if (dim + RF_SOBOL_BLOCK > RF_SOBOL_DIMS) return 0;
+  const uint* prepared = sobol_prepared_seeds(s->seed, (uint)(s->index >> 32));
+  if (!prepared) return 0;
+  sobol_block((uint)s->index, dim, prepared, s->block);
+  s->block_dim = dim;
+  return 1;
+}
+#endif
 RF_FN_HOT float sampler_get(RfSampler* s, uint dim) {
   if (s->pss) return s->pss[dim];
 #if !RF_DEVICE
-  /* a dimension in the block, or the block starting at it where the table and the prepared
-     seeds cover it; else one value as the devices compute it */
+  /* a dimension in the block, or the block starting at it; else one value as the devices
+     compute it */
   const uint k = dim - s->block_dim;
   if (k < RF_SOBOL_BLOCK) return s->block[k];
-  if (dim + RF_SOBOL_BLOCK <= RF_SOBOL_DIMS) {
-    const uint* prepared = sobol_prepared_seeds(s->seed, (uint)(s->index >> 32));
-    if (prepared) {
-      sobol_block((uint)s->index, dim, prepared, s->block);
-      s->block_dim = dim;
-      return s->block[0];
-    }
-  }
+  if (sampler_fill_block(s, dim)) return s->block[0];
 #endif
   return sobol_sample(s->index, dim, s->seed);
+}
+/* A path vertex is about to read dimensions [dim, dim + count), in an order of its own: the
+   host computes their block now, unless it holds them already (the block that a first read
+   past dim would start would miss dim itself). The devices read each value when asked. */
+RF_FN void sampler_expect(RfSampler* s, uint dim, uint count) {
+#if !RF_DEVICE
+  const uint k = dim - s->block_dim;
+  if (s->pss || (k < RF_SOBOL_BLOCK && k + count <= RF_SOBOL_BLOCK)) return;
+  sampler_fill_block(s, dim);
+#else
+  (void)s, (void)dim, (void)count;
+#endif
 }
 RF_FN_HOT float sampler_next(RfSampler* s) {
   float v = sampler_get(s, s->dim);
