@@ -76,7 +76,9 @@ RF_FN RfLightSample light_sample(const RfSceneView* sc, float u_select, float u1
   RfTriangle t = sc->tris[tri];
   float2 b = sample_triangle_barycentrics(u1, u2);
   ls.p = f4_xyz(t.v0) + f4_xyz(t.e1) * b.x + f4_xyz(t.e2) * b.y;
-  ls.n = tri_geometric_normal(t);
+  /* the unit normal from the emitter's area (|e1 x e2| / 2): a division for normalize()'s
+     square root and division */
+  ls.n = cross(f4_xyz(t.e1), f4_xyz(t.e2)) * (0.5f / lp->area);
   ls.pdf_area = lp->pdf_select / lp->area;
   ls.delta = 0;
   int tex = lp->texture;

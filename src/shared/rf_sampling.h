@@ -3,23 +3,32 @@
 #define RF_SAMPLING_H
 #include "rf_math.h"
 
+/* sin and cos of |x| <= pi/4 by their Taylor polynomials to x^9 and x^8: errors below 2e-9
+   and 3e-8 there (the next terms at pi/4), within a float's rounding. The disk mapping's
+   angles lie in that range; inline, without libm's range reduction (sincosf was 2 % of native
+   path tracing, docs/devices.md). */
+RF_FN float sin_quarter(float x) {
+  float x2 = x * x;
+  return x * (1.0f + x2 * (-1.0f / 6.0f + x2 * (1.0f / 120.0f + x2 * (-1.0f / 5040.0f + x2 * (1.0f / 362880.0f)))));
+}
+RF_FN float cos_quarter(float x) {
+  float x2 = x * x;
+  return 1.0f + x2 * (-0.5f + x2 * (1.0f / 24.0f + x2 * (-1.0f / 720.0f + x2 * (1.0f / 40320.0f))));
+}
+
 /* Cosine-weighted hemisphere around +z via Shirley-Chiu concentric disk mapping;
-   pdf = cos(theta) / pi. */
+   pdf = cos(theta) / pi. The angle is pi/4 b/a, or pi/2 - pi/4 a/b, whose cosine and sine
+   are the sine and cosine of pi/4 a/b. */
 RF_FN float2 sample_concentric_disk(float u1, float u2) {
   float a = 2.0f * u1 - 1.0f;
   float b = 2.0f * u2 - 1.0f;
   if (a == 0.0f && b == 0.0f) return make_float2(0.0f, 0.0f);
-  float r, phi;
   if (a * a > b * b) {
-    r = a;
-    phi = (RF_PI / 4.0f) * (b / a);
-  } else {
-    r = b;
-    phi = (RF_PI / 2.0f) - (RF_PI / 4.0f) * (a / b);
+    float x = (RF_PI / 4.0f) * (b / a);
+    return make_float2(a * cos_quarter(x), a * sin_quarter(x));
   }
-  float c;
-  float sn = sincos_f(phi, &c);
-  return make_float2(r * c, r * sn);
+  float x = (RF_PI / 4.0f) * (a / b);
+  return make_float2(b * sin_quarter(x), b * cos_quarter(x));
 }
 RF_FN float3 sample_cosine_hemisphere(float u1, float u2) {
   float2 d = sample_concentric_disk(u1, u2);
@@ -51,16 +60,16 @@ RF_FN float mis_power(float pdf_a, float pdf_b) {
   return a + b > 0.0f ? a / (a + b) : 0.0f;
 }
 
-/* Index of the first entry of an inclusive CDF that exceeds u (binary search). */
+/* Index of the first entry of an inclusive CDF that exceeds u (binary search). The halving
+   is written as selects: which half u falls in is a coin flip the branch predictor loses. */
 RF_FN int sample_cdf(RF_GLOBAL const float* cdf_base, int stride_floats, int n, float u) {
   int lo = 0;
   int hi = n - 1;
   while (lo < hi) {
     int mid = (lo + hi) >> 1;
-    if (cdf_base[mid * stride_floats] > u)
-      hi = mid;
-    else
-      lo = mid + 1;
+    int right = cdf_base[mid * stride_floats] <= u;
+    lo = right ? mid + 1 : lo;
+    hi = right ? hi : mid;
   }
   return lo;
 }

@@ -218,19 +218,27 @@ RF_FN_HOT float sampler_next(RfSampler* s) {
   return v;
 }
 
-/* Image-plane position of a sample over the whole image (DESIGN M1, M2), in pixels.
-   random != 0 selects the pseudo-random baseline (--image-sampler random). */
-RF_FN float2 image_position(rf_u64 index, uint seed, int random, int width, int height) {
+/* Image-plane position of the sample `smp` (its index and seed) over the whole image (DESIGN
+   M1, M2), in pixels: dimensions 0-1. random != 0 selects the pseudo-random baseline
+   (--image-sampler random). A camera path reads them through its own sampler (on the host,
+   the block that holds its first dimensions). */
+RF_FN float2 image_position_of(RfSampler* smp, int random, int width, int height) {
   float u, v;
   if (random) {
-    uint h = hash_combine(hash_combine(hash_u32(seed ^ 0x5bd1e995u), (uint)(index & 0xFFFFFFFFu)), (uint)(index >> 32));
+    const rf_u64 index = smp->index;
+    uint h =
+        hash_combine(hash_combine(hash_u32(smp->seed ^ 0x5bd1e995u), (uint)(index & 0xFFFFFFFFu)), (uint)(index >> 32));
     u = u32_to_unit_float(h);
     v = u32_to_unit_float(hash_u32(h ^ 0x68e31da4u));
   } else {
-    u = sobol_sample(index, 0u, seed);
-    v = sobol_sample(index, 1u, seed);
+    u = sampler_get(smp, 0u);
+    v = sampler_get(smp, 1u);
   }
   return make_float2(u * (float)width, v * (float)height);
+}
+RF_FN float2 image_position(rf_u64 index, uint seed, int random, int width, int height) {
+  RfSampler smp = sampler_make(index, seed, 0u);
+  return image_position_of(&smp, random, width, height);
 }
 
 /* The pixel a film position lands in. Float rounding of u * width can reach width itself for
