@@ -1,13 +1,16 @@
 // ray_bench: what Embree's packet queries would buy the native device (docs/devices.md,
 // "Where the time goes"). The same rays traced one at a time through rf_engine_query (what the
-// native device does) and as 8-wide packets (rtcIntersect8 / rtcOccluded8), for three kinds of
+// native device does) and as 8-wide packets (rtcIntersect8 / rtcOccluded8), for five kinds of
 // rays of a path tracer in Morton order: camera rays, shadow rays from the first hits to the
-// light, and diffuse bounce rays from the first hits.
+// light, uniformly random bounce rays from the first hits, and from those rays' hits (second
+// vertices, spread over the scene) shadow rays and random bounce rays again. RAY_BENCH_SCENE
+// names a scene file to use instead of the built-in teapot Cornell box.
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <random>
 #include <string>
@@ -16,6 +19,7 @@
 #include "device/embree_scene.h"
 #include "scene/builtin.h"
 #include "scene/scene.h"
+#include "scene/scene_file.h"
 #include "shared/rf_bvh.h"
 #include "shared/rf_camera.h"
 #include "shared/rf_morton.h"
@@ -31,13 +35,14 @@ struct Setup {
   rf::CompiledScene cs;
   std::unique_ptr<rf::EmbreeScene> embree;
   RfSceneView view{};
-  Rays camera, shadow, bounce;
+  Rays camera, shadow, bounce, shadow2, bounce2;
 };
 
 Setup& setup() {
   static Setup s = [] {
     Setup st;
-    rf::Scene scene = rf::builtin_scene("cornell-teapot");
+    const char* file = std::getenv("RAY_BENCH_SCENE");
+    rf::Scene scene = file && *file ? rf::load_scene_file(file, {}) : rf::builtin_scene("cornell-teapot");
     st.cs = rf::compile_scene(scene, false);
     st.embree = std::make_unique<rf::EmbreeScene>(st.cs);
     st.view = rf::host_view(st.cs);
@@ -69,9 +74,19 @@ Setup& setup() {
       float3 to = light - p;
       float len = std::sqrt(dot(to, to));
       st.shadow.o.push_back(p), st.shadow.d.push_back(to * (1.0f / len)), st.shadow.tmax.push_back(0.999f * len);
-      float z = 1 - 2 * u(rng), phi = 6.2831853f * u(rng), r = std::sqrt(std::max(0.0f, 1 - z * z));
-      st.bounce.o.push_back(p), st.bounce.d.push_back({r * std::cos(phi), r * std::sin(phi), z});
-      st.bounce.tmax.push_back(RF_INF);
+      auto random_dir = [&] {
+        float z = 1 - 2 * u(rng), phi = 6.2831853f * u(rng), r = std::sqrt(std::max(0.0f, 1 - z * z));
+        return float3{r * std::cos(phi), r * std::sin(phi), z};
+      };
+      const float3 bd = random_dir();
+      st.bounce.o.push_back(p), st.bounce.d.push_back(bd), st.bounce.tmax.push_back(RF_INF);
+      RfHit h2 = bvh_traverse(&st.view, p, bd, 0.0f, RF_INF, 0, 0);
+      if (h2.tri < 0) continue;
+      float3 p2 = p + bd * (0.999f * h2.t);
+      float3 to2 = light - p2;
+      float len2 = std::sqrt(dot(to2, to2));
+      st.shadow2.o.push_back(p2), st.shadow2.d.push_back(to2 * (1.0f / len2)), st.shadow2.tmax.push_back(0.999f * len2);
+      st.bounce2.o.push_back(p2), st.bounce2.d.push_back(random_dir()), st.bounce2.tmax.push_back(RF_INF);
     }
     return st;
   }();
@@ -80,15 +95,20 @@ Setup& setup() {
 
 const Rays& rays_of(int kind) {
   Setup& s = setup();
-  return kind == 0 ? s.camera : kind == 1 ? s.shadow : s.bounce;
+  const Rays* all[] = {&s.camera, &s.shadow, &s.bounce, &s.shadow2, &s.bounce2};
+  return *all[kind];
 }
-const char* kind_name(int kind) { return kind == 0 ? "camera" : kind == 1 ? "shadow" : "bounce"; }
+const char* kind_name(int kind) {
+  const char* names[] = {"camera", "shadow", "bounce", "shadow, second vertices", "bounce, second vertices"};
+  return names[kind];
+}
+bool is_shadow(int kind) { return kind == 1 || kind == 3; }
 
 void BM_Single(benchmark::State& state) {
   const int kind = static_cast<int>(state.range(0));
   const Rays& r = rays_of(kind);
   const RfSceneView& v = setup().view;
-  const int any = kind == 1;
+  const int any = is_shadow(kind);
   for (auto _ : state) {
     int hits = 0;
     for (size_t i = 0; i < r.o.size(); ++i) hits += bvh_traverse(&v, r.o[i], r.d[i], 0.0f, r.tmax[i], any, 0).tri >= 0;
@@ -118,7 +138,7 @@ void BM_Packet8(benchmark::State& state) {
       }
       RTCIntersectContext ctx;
       rtcInitIntersectContext(&ctx);
-      if (kind == 1) {
+      if (is_shadow(kind)) {
         rtcOccluded8(valid, scene, &ctx, &rh.ray);
         for (int k = 0; k < 8; ++k) hits += valid[k] && rh.ray.tfar[k] < 0.0f;
       } else {
@@ -134,6 +154,6 @@ void BM_Packet8(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_Single)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Packet8)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Single)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Packet8)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
