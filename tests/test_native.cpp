@@ -3,9 +3,11 @@
 // same images.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "chi2.h"
 #include "device/embree_scene.h"
@@ -23,6 +25,15 @@ Scene scene_named(const std::string& name) {
   return load_mitsuba_xml(kScenes + name + ".xml");
 }
 
+// The box around a compiled scene's vertices.
+void scene_bounds(const CompiledScene& cs, float lo[3], float hi[3]) {
+  for (int k = 0; k < 3; ++k) lo[k] = INFINITY, hi[k] = -INFINITY;
+  for (size_t i = 0; i < cs.positions.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], cs.positions[i]);
+    hi[i % 3] = std::max(hi[i % 3], cs.positions[i]);
+  }
+}
+
 // Random rays through the scene's bounds (origins in the box grown by a fifth, directions
 // uniform on the sphere): Embree's closest hits name rayfilm's triangle at rayfilm's distance,
 // its occlusion answers agree on both sides of the hit, and hidden emitters are passed through
@@ -38,11 +49,8 @@ TEST(Native, EmbreeHitsMatchTheBvh) {
     ASSERT_EQ(own.engine, nullptr);
     fast.engine = embree.engine();
 
-    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (size_t i = 0; i < cs.positions.size(); ++i) {
-      lo[i % 3] = std::min(lo[i % 3], cs.positions[i]);
-      hi[i % 3] = std::max(hi[i % 3], cs.positions[i]);
-    }
+    float lo[3], hi[3];
+    scene_bounds(cs, lo, hi);
     std::mt19937 rng(20261216);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
     const int kRays = 20000;
@@ -102,6 +110,57 @@ TEST(Native, EmbreeHitsMatchTheBvh) {
     if (std::string(name).rfind("cornell", 0) == 0) {
       EXPECT_GT(emitter_hits, 0) << "the light must be hit sometimes";
     }
+  }
+}
+
+// EmbreeScene::query, the packets of the native device's camera-path wavefront, answers as
+// the one-ray queries do, ray by ray: the same triangle at the same distance (Embree's packet
+// and single-ray kernels run the same test, so exactly), for closest hits and occlusion,
+// emitters hidden or not, segments clipped at both ends, and a count that leaves a partial
+// packet (idle lanes must not write).
+TEST(Native, PacketQueriesMatchSingleRays) {
+  for (const char* name : {"cornell-box", "cornell-glass", "real/studio", "envlit"}) {
+    SCOPED_TRACE(name);
+    const CompiledScene cs = compile_scene(scene_named(name));
+    EmbreeScene embree(cs);
+    RfSceneView fast = host_view(cs);
+    fast.engine = embree.engine();
+    float lo[3], hi[3];
+    scene_bounds(cs, lo, hi);
+    std::mt19937 rng(20261224);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    const size_t kRays = 1003;
+    std::vector<float3> o(kRays), d(kRays);
+    std::vector<float> tmin(kRays), tmax(kRays);
+    const float extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+    for (size_t r = 0; r < kRays; ++r) {
+      float* oc = &o[r].x;
+      for (int k = 0; k < 3; ++k) oc[k] = lo[k] + (hi[k] - lo[k]) * (1.2f * u(rng) - 0.1f);
+      const float z = 1 - 2 * u(rng), phi = 6.2831853f * u(rng), s = std::sqrt(std::max(0.0f, 1 - z * z));
+      d[r] = {s * std::cos(phi), s * std::sin(phi), z};
+      tmin[r] = r % 3 == 0 ? 0.1f * extent * u(rng) : 0.0f;
+      tmax[r] = r % 2 == 0 ? extent * u(rng) : RF_INF;
+    }
+    int hits = 0;
+    for (int any = 0; any < 2; ++any)
+      for (int skip = 0; skip < 2; ++skip) {
+        std::vector<RfHit> packed(kRays + 1);
+        packed[kRays].tri = -7;  // past the count: must stay untouched
+        embree.query(kRays, o.data(), d.data(), tmin.data(), tmax.data(), any != 0, skip != 0, packed.data());
+        EXPECT_EQ(packed[kRays].tri, -7) << "a query wrote past its count";
+        for (size_t r = 0; r < kRays; ++r) {
+          const RfHit one = bvh_traverse(&fast, o[r], d[r], tmin[r], tmax[r], any, skip);
+          ASSERT_EQ(packed[r].tri >= 0, one.tri >= 0) << "ray " << r << " any " << any << " skip " << skip;
+          if (one.tri < 0 || any) continue;
+          ++hits;
+          ASSERT_EQ(packed[r].tri, one.tri) << "ray " << r;
+          ASSERT_EQ(packed[r].t, one.t) << "ray " << r;
+          ASSERT_EQ(packed[r].b1, one.b1) << "ray " << r;
+          ASSERT_EQ(packed[r].b2, one.b2) << "ray " << r;
+        }
+      }
+    EXPECT_GT(hits, static_cast<int>(kRays / 10))
+        << "the rays must mostly meet the scene for the test to mean anything";
   }
 }
 

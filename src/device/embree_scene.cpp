@@ -2,6 +2,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -106,6 +107,50 @@ RfHit rf_engine_query(const RfRayEngine* engine, float3 o, float3 d, float tmin,
 }
 
 namespace rf {
+
+void EmbreeScene::query(size_t n, const float3* o, const float3* d, const float* tmin, const float* tmax, bool any_hit,
+                        bool skip_emitters, RfHit* hits) const {
+  constexpr size_t kLanes = 8;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  if (skip_emitters) ctx.filter = skip_emitters_filter;
+  for (size_t i = 0; i < n; i += kLanes) {
+    const size_t lanes = std::min(kLanes, n - i);
+    alignas(32) int valid[kLanes];
+    alignas(32) RTCRayHit8 rh;
+    for (size_t k = 0; k < kLanes; ++k) {
+      const size_t j = i + std::min(k, lanes - 1);  // the tail's idle lanes repeat the last ray
+      valid[k] = k < lanes ? -1 : 0;
+      rh.ray.org_x[k] = o[j].x, rh.ray.org_y[k] = o[j].y, rh.ray.org_z[k] = o[j].z;
+      rh.ray.dir_x[k] = d[j].x, rh.ray.dir_y[k] = d[j].y, rh.ray.dir_z[k] = d[j].z;
+      rh.ray.tnear[k] = tmin[j], rh.ray.tfar[k] = tmax[j], rh.ray.time[k] = 0.0f;
+      rh.ray.mask[k] = 0xFFFFFFFFu, rh.ray.id[k] = 0, rh.ray.flags[k] = 0;
+      rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    if (any_hit)
+      rtcOccluded8(valid, m_engine->scene, &ctx, &rh.ray);
+    else
+      rtcIntersect8(valid, m_engine->scene, &ctx, &rh);
+    for (size_t k = 0; k < lanes; ++k) {
+      RfHit& h = hits[i + k];
+      h.t = tmax[i + k];
+      h.tri = -1;
+      h.b1 = 0.0f;
+      h.b2 = 0.0f;
+      if (any_hit) {
+        if (rh.ray.tfar[k] < 0.0f) h.tri = 0;  // occluded: any triangle will do (callers test tri >= 0)
+        continue;
+      }
+      const unsigned g = rh.hit.geomID[k];
+      if (g == RTC_INVALID_GEOMETRY_ID) continue;
+      h.t = rh.ray.tfar[k];
+      h.tri = m_engine->tri_of[g][rh.hit.primID[k]];
+      h.b1 = rh.hit.u[k];
+      h.b2 = rh.hit.v[k];
+    }
+  }
+}
 
 EmbreeScene::EmbreeScene(const CompiledScene& cs) {
   auto t0 = std::chrono::steady_clock::now();

@@ -6,6 +6,7 @@
 #include <cstddef>
 
 #include "scene/scene.h"
+#include "shared/rf_bvh.h"
 
 struct RTCSceneTy;  // Embree's scene handle (RTCScene)
 
@@ -24,6 +25,13 @@ class EmbreeScene {
   // The Embree scene itself (benchmarks of Embree's packet queries); geometry 1 holds the
   // emitters.
   ::RTCSceneTy* rtc_scene() const;
+  // n queries at once, as Embree's 8-wide packets (rtcIntersect8 / rtcOccluded8) of
+  // consecutive rays, with the contract of rf_engine_query for each: segments (tmin[i],
+  // tmax[i]) along d[i] from o[i]; any_hit: hits[i].tri >= 0 when the segment is blocked;
+  // skip_emitters: emitters are passed through. The native device's wavefront of camera paths
+  // traces each stage's rays this way (docs/devices.md, "Packets").
+  void query(size_t n, const float3* o, const float3* d, const float* tmin, const float* tmax, bool any_hit,
+             bool skip_emitters, RfHit* hits) const;
   double build_seconds() const { return m_build_seconds; }
   // Host memory of the vertex and index buffers and of the triangle maps (Embree's own BVH
   // memory is not reported by its API).

@@ -29,6 +29,8 @@ namespace {
 // Items per chunk a thread takes: small enough to balance the threads' load at the end of a
 // pass, large enough that taking one costs nothing against tracing it.
 constexpr uint32_t kGrain = 256;
+// Camera paths per wavefront (trace_camera_paths): its state fits a core's L2 cache.
+constexpr uint32_t kWave = 256;
 
 std::string cpu_model() {
   std::ifstream f("/proc/cpuinfo");
@@ -178,11 +180,7 @@ class NativeBackend final : public Backend {
     }
     const char* stage = bp.mis ? "ibpt camera paths" : "pt paths";
     s.ticket = submit(bp.count, stage, [this, bp, sorted, &s](uint32_t b, uint32_t e, int) {
-      for (uint32_t j = b; j < e; ++j) {
-        const uint32_t local = sorted ? m_order[j] : j;
-        s.records[j] = pt_sample(&m_view, m_camera, bp.index_base + local, bp.seed, bp.random_image, bp.max_depth,
-                                 bp.rr_depth, bp.mis, bp.hide_emitters);
-      }
+      for (uint32_t w = b; w < e; w += kWave) trace_camera_paths(bp, sorted, s, w, std::min(e, w + kWave));
       consume(s, b, e);
     });
   }
@@ -320,6 +318,60 @@ class NativeBackend final : public Backend {
              counters.size() * sizeof(uint32_t);
     }
   };
+
+  // The camera paths of batch items [b, e) (at most kWave) as a wavefront: rf_pt.h's stages
+  // over all of them, each stage's rays (closest hits, then the light samples' shadow rays)
+  // traced together as Embree packets. The paths move in step (every live path has traced as
+  // many segments), so one stage's queries share their kind. Records as pt_sample's.
+  void trace_camera_paths(const RfBatchParams& bp, bool sorted, Slot& s, uint32_t b, uint32_t e) {
+    struct Wave {
+      RfPtPath path[kWave];
+      RfSampler smp[kWave];
+      RfCameraRay ray[kWave];
+      uint32_t live[kWave];  // the paths still tracing, then those with a shadow ray
+      float3 o[kWave], d[kWave];
+      float tmin[kWave], tmax[kWave];
+      RfHit hit[kWave];
+    };
+    thread_local Wave wv;
+    const uint32_t n = e - b;
+    uint32_t live = 0;
+    for (uint32_t k = 0; k < n; ++k) {
+      const uint32_t local = sorted ? m_order[b + k] : b + k;
+      wv.smp[k] = sampler_make(bp.index_base + local, bp.seed, RF_PT_FIRST_DIM);
+      const float2 pos = image_position_of(&wv.smp[k], bp.random_image, m_camera.width, m_camera.height);
+      wv.ray[k] = pt_camera_ray(m_camera, pos, &wv.smp[k]);
+      wv.path[k] = pt_path_begin(wv.ray[k].o, wv.ray[k].d);
+      if (bp.max_depth > 0) wv.live[live++] = k;
+    }
+    while (live > 0) {
+      const bool skip = pt_path_skips_emitters(&wv.path[wv.live[0]], bp.hide_emitters);
+      for (uint32_t i = 0; i < live; ++i) {
+        const RfPtPath& p = wv.path[wv.live[i]];
+        const float2 seg = pt_path_segment(m_camera, &p);
+        wv.o[i] = p.o, wv.d[i] = p.d, wv.tmin[i] = seg.x, wv.tmax[i] = seg.y;
+      }
+      m_embree->query(live, wv.o, wv.d, wv.tmin, wv.tmax, false, skip, wv.hit);
+      uint32_t shadows = 0;
+      for (uint32_t i = 0; i < live; ++i) {
+        RfPtPath& p = wv.path[wv.live[i]];
+        pt_path_vertex(&m_view, m_camera, wv.hit[i], &p, &wv.smp[wv.live[i]], bp.max_depth, bp.rr_depth, bp.mis,
+                       bp.hide_emitters, 0);
+        if (p.shadow) {
+          wv.o[shadows] = p.shadow_o, wv.d[shadows] = p.shadow_d, wv.tmin[shadows] = 0.0f;
+          wv.tmax[shadows] = p.shadow_len;
+          wv.live[shadows++] = wv.live[i];  // i >= shadows: the entry is read before it is overwritten
+        }
+      }
+      // the live list now begins with the paths that have a shadow ray; rebuild it after
+      m_embree->query(shadows, wv.o, wv.d, wv.tmin, wv.tmax, true, false, wv.hit);
+      for (uint32_t i = 0; i < shadows; ++i) pt_path_shadow(&wv.path[wv.live[i]], wv.hit[i].tri >= 0);
+      live = 0;
+      for (uint32_t k = 0; k < n; ++k)
+        if (wv.path[k].alive) wv.live[live++] = k;
+    }
+    for (uint32_t k = 0; k < n; ++k) s.records[b + k] = pt_record(wv.path[k].L, wv.ray[k]);
+  }
 
   // Queues a job and times its chunks by stage; returns its ticket.
   template <typename F>

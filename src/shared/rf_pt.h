@@ -233,199 +233,275 @@ RF_FN float3 offset_origin(float3 p, float3 ng, float3 d, float eps) {
   return p + ng * (dot(d, ng) > 0.0f ? scale : -scale);
 }
 
-/* Radiance arriving at the camera along (o, d) for the sample `smp` (o on the lens).
- *
- * with_lt = 0: path tracing, BSDF sampling and NEE combined by the power heuristic.
- * with_lt = 1: the camera pass of IBPT: the same two strategies, each weighted also against
- * the light path that would connect the path's first vertex to the camera (the third
- * strategy, traced by rf_lt.h). The running ratios S and T are those of docs/estimators.md,
- * section "IBPT"; `cam` is only read for them. */
-RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d, RfSampler* smp, int max_depth,
-                         int rr_depth, int with_lt, int hide_emitters, int only) {
-  float3 L = f3_splat(0.0f);
-  float3 beta = f3_splat(1.0f);
-  int prev_delta = 1;        /* the camera vertex counts as specular: no NEE from the pinhole */
-  float prev_pdf = 0.0f;     /* solid-angle pdf (delta: lobe probability) of the last direction sampled */
-  float T_prev = 0.0f;       /* IBPT: T_j of the vertex the ray left */
-  float cos_prev_out = 1.0f; /* |cos| of the last sampled direction at its vertex's geometric normal */
-  float S = 0.0f;            /* IBPT: S_j of the current vertex */
-  float3 dir_cam = d;
-  for (int depth = 0; depth < max_depth; ++depth) {
-    RfHit h;
-    if (depth == 0) {
-      /* the camera sees what lies between its clip planes, through hidden emitters */
-      float2 clip = camera_clip(cam, d);
-      h = camera_intersect(sc, o, d, clip.x, clip.y, hide_emitters);
-      if (h.tri < 0 && hide_emitters) break;
-    } else {
-      h = scene_intersect(sc, o, d);
-    }
-    if (h.tri < 0) {
-      /* The environment, found by BSDF sampling (or seen directly): weighted against NEE and,
-         in IBPT, against the light path from the environment's disk (docs/estimators.md). */
-      float pl;
-      float3 Le = env_emission(sc, d, &pl);
-      if (!f3_is_zero(Le) && strategy_kept(only, depth + 1, RF_STRATEGY_EMISSION)) {
-        float w = 1.0f;
-        if (depth == 0) {
-          if (with_lt) w = mis_power(camera_pdf_dir(cam, dot(dir_cam, f4_xyz(cam.w))), pl);
-        } else {
-          float pb_pa = prev_delta ? 0.0f : pl / prev_pdf;
-          float pc_pa =
-              with_lt ? pl * (cos_prev_out / (RF_PI * sqr(sc->lights[sc->env_light].spot_axis.w))) * T_prev / prev_pdf
-                      : 0.0f;
-          w = 1.0f / (1.0f + pb_pa * pb_pa + pc_pa * pc_pa);
-        }
-        L += beta * Le * w;
-      }
-      break;
-    }
-    RfSurface surf = surface_at(sc, h, o, d);
-    uint dim = RF_PT_FIRST_DIM + RF_PT_DIMS_PER_BOUNCE * (uint)depth;
-    float u_lobe;
-    RfMaterial m = material_at_vertex(sc, surf, smp, dim + 3u, &u_lobe);
-    float t2 = h.t * h.t;
-    /* the back of a one-sided surface neither emits nor scatters (but for an opacity mask) */
-    if (!material_facing(&m, surf)) break;
-    int delta = bsdf_is_delta(m);
-    float cos_in = fabs(dot(d, surf.ng));
-    /* area pdf with which the camera side reached this vertex (x_(depth+1)) */
-    float r_area = depth == 0 ? camera_pdf_dir(cam, dot(dir_cam, f4_xyz(cam.w))) * cos_in / t2 : prev_pdf * cos_in / t2;
+/* A camera path between its ray queries: the stages of pt_radiance(), which the native device
+   runs over a batch of paths at a time, with the batch's queries between them as Embree packets
+   (device/native_backend.cpp). The running ratios S and T are those of docs/estimators.md,
+   section "IBPT". */
+typedef struct {
+  float3 L, beta;
+  float3 o, d;        /* the ray to trace next */
+  float3 dir_cam;     /* the camera ray's direction */
+  int depth;          /* segments traced so far */
+  int alive;          /* 0: the path is over and L final */
+  int prev_delta;     /* the camera vertex counts as specular: no NEE from the pinhole */
+  float prev_pdf;     /* solid-angle pdf (delta: lobe probability) of the last direction sampled */
+  float T_prev;       /* IBPT: T_j of the vertex the ray left */
+  float cos_prev_out; /* |cos| of the last sampled direction at its vertex's geometric normal */
+  float S;            /* IBPT: S_j of the current vertex */
+  int shadow;         /* 1: a light sample waits for its shadow ray (pt_path_shadow) */
+  float3 shadow_o, shadow_d;
+  float shadow_len;
+  float3 shadow_L; /* what the light sample adds to L when the shadow ray is unblocked */
+} RfPtPath;
 
-    /* Emission found by BSDF sampling (or seen directly), weighted against NEE (and LT). */
-    if (surf.light >= 0 && surf.front && strategy_kept(only, depth + 1, RF_STRATEGY_EMISSION)) {
-      float3 Le = light_emitted(sc, surf.light, surf.tri, surf.b1, surf.b2);
-      float pl = light_pdf_area(sc, surf.light);
-      float w = 1.0f;
-      if (depth == 0) {
-        if (with_lt) w = mis_power(r_area, pl);
-      } else {
-        float pb_pa = prev_delta ? 0.0f : pl / r_area;
-        float pc_pa = 0.0f;
-        if (with_lt) {
-          float p_dir_l = dot(surf.ng, -d) * RF_INV_PI * cos_prev_out / t2;
-          pc_pa = pl * p_dir_l * T_prev / r_area;
-        }
-        w = 1.0f / (1.0f + pb_pa * pb_pa + pc_pa * pc_pa);
-      }
-      L += beta * Le * w;
-    }
-    if (depth + 1 >= max_depth) break;
-
-    /* S_j for this vertex; a specular first vertex cannot be connected to the camera */
-    if (with_lt) S = depth == 0 ? (delta ? 0.0f : 1.0f / r_area) : T_prev / r_area;
-    RfShading sh = bsdf_shading(sc, &m, surf, -d);
-    RfFrame fr = sh.f;
-    float3 wo = frame_to_local(fr, -d);
-
-    /* Next-event estimation: one point on one emitter. */
-    if (!delta && sc->num_lights > 0 && strategy_kept(only, depth + 2, RF_STRATEGY_NEE)) {
-      RfLightSample ls =
-          light_sample(sc, sampler_get(smp, dim + 0u), sampler_get(smp, dim + 1u), sampler_get(smp, dim + 2u));
-      float3 to = ls.p - surf.p;
-      float dist2 = dot(to, to);
-      float3 wi_w = to * (1.0f / sqrt(dist2));
-      if (ls.directional) {
-        wi_w = -ls.n;
-        dist2 = 1.0f; /* irradiance does not fall off with distance */
-      }
-      float cos_l = light_cos(ls, -wi_w);
-      float cos_x = dot(wi_w, surf.ng);
-      float3 wi = frame_to_local(fr, wi_w);
-      /* behind the surface only through a transmitting lobe, on the same side for the geometric
-         and the shading normal (no leaks through shading normals) */
-      int behind = cos_x < 0.0f;
-      int ok = behind ? ((m.flags & RF_BSDF_TRANSMISSION) != 0u && wi.z * wo.z < 0.0f) : wi.z * wo.z > 0.0f;
-      cos_x = fabs(cos_x);
-      if (cos_l > 0.0f && ok) {
-        float3 f = bsdf_eval(&m, sc->data, wo, wi, RF_RADIANCE) * shading_factor(sh, wi_w);
-        if (!f3_is_zero(f)) {
-          float pdf_l = pdf_area_to_solid_angle(ls.pdf_area, dist2, cos_l);
-          float3 org = offset_origin(surf.p, surf.ng, wi_w, sc->epsilon);
-          float3 sdir = wi_w;
-          float seg_len = RF_INF; /* a directional light: unblocked to infinity */
-          if (!ls.directional) {
-            float3 tgt = ls.delta ? ls.p : offset_origin(ls.p, ls.n, -wi_w, sc->epsilon);
-            float3 seg = tgt - org;
-            seg_len = sqrt(dot(seg, seg));
-            sdir = seg * (1.0f / seg_len);
-          }
-          if (!scene_occluded(sc, org, sdir, seg_len)) {
-            float pa_pb = ls.delta ? 0.0f : bsdf_pdf(&m, sc->data, wo, wi) / pdf_l; /* no ray hits a point */
-            float pc_pb = 0.0f;
-            if (with_lt) {
-              /* the light side's density toward wo (a mapped one: rf_bump.h, M.6) */
-              float q = depth == 0 ? 1.0f
-                                   : (sh.mapped ? map_light_pdf(&m, sc->data, sh.map, wi_w, -d)
-                                                : bsdf_pdf(&m, sc->data, wi, wo)) *
-                                         cos_prev_out / t2;
-              pc_pb = light_emission_pdf(ls, cos_l) * cos_x / dist2 * S * q;
-            }
-            float w = 1.0f / (1.0f + pa_pb * pa_pb + pc_pb * pc_pb);
-            L += beta * f * ls.radiance * (w / pdf_l);
-          }
-        }
-      }
-    }
-
-    /* Continue the path by sampling the BSDF. */
-    RfBsdfSample bs = bsdf_sample(&m, sc->data, wo, lobe_number(smp, dim + 3u, u_lobe), sampler_get(smp, dim + 4u),
-                                  sampler_get(smp, dim + 5u), RF_RADIANCE);
-    if (bs.pdf <= 0.0f || f3_is_zero(bs.weight)) break;
-    float3 wi_w = frame_to_world(fr, bs.wi);
-    /* reject samples that cross the geometric surface on the wrong side (shading normals) */
-    int below = dot(wi_w, surf.ng) < 0.0f;
-    if (below != bs.transmitted) break;
-    if (sh.mapped && !bs.null_lobe) { /* a mask outside the map passes light unweighted */
-      bs.weight = bs.weight * shading_factor(sh, wi_w);
-      if (f3_is_zero(bs.weight)) break;
-    }
-    if (with_lt) {
-      /* T_j = S_j q_j: q_j is the light side's pdf at this vertex toward the previous one. A
-         first vertex that followed a delta lobe cannot be connected to the camera. */
-      float q = 0.0f;
-      if (depth == 0)
-        q = bs.is_delta ? 0.0f : 1.0f;
-      else if (sh.mapped)
-        q = (bs.is_delta ? map_light_delta_prob(&m, sc->data, sh, wi_w, -d, bs.null_lobe)
-                         : map_light_pdf(&m, sc->data, sh.map, wi_w, -d)) *
-            cos_prev_out / t2;
-      else
-        q = (bs.is_delta ? bsdf_delta_lobe_prob(&m, sc->data, bs.wi, wo, bs.null_lobe)
-                         : bsdf_pdf(&m, sc->data, bs.wi, wo)) *
-            cos_prev_out / t2;
-      T_prev = S * q;
-    }
-    beta *= bs.weight;
-    prev_delta = bs.is_delta;
-    prev_pdf = bs.pdf; /* for a delta lobe, its probability */
-    cos_prev_out = fabs(dot(wi_w, surf.ng));
-    o = offset_origin(surf.p, surf.ng, wi_w, sc->epsilon);
-    d = wi_w;
-
-    /* Russian roulette, survival probability from the throughput (pbrt-v4 14.1.4). */
-    if (depth + 1 >= rr_depth) {
-      float q = fmax(0.0f, 1.0f - f3_max_component(beta));
-      if (sampler_get(smp, dim + 6u) < q) break;
-      beta = beta * (1.0f / (1.0f - q));
-    }
-  }
-  return L;
+/* A path whose first ray leaves the lens at o in direction d. */
+RF_FN RfPtPath pt_path_begin(float3 o, float3 d) {
+  RfPtPath p;
+  p.L = f3_splat(0.0f);
+  p.beta = f3_splat(1.0f);
+  p.o = o;
+  p.d = d;
+  p.dir_cam = d;
+  p.depth = 0;
+  p.alive = 1;
+  p.prev_delta = 1;
+  p.prev_pdf = 0.0f;
+  p.T_prev = 0.0f;
+  p.cos_prev_out = 1.0f;
+  p.S = 0.0f;
+  p.shadow = 0;
+  return p;
 }
 
-/* The camera path through film position `pos` (pixels) to its record: the position's pixel,
-   the pixel's filter kernel the film position (rf_filter.h), dimensions 2-3 the lens point.
+/* The segment of the query for the path's next ray: the camera sees what lies between its
+   clip planes (through hidden emitters, pt_path_skips_emitters); later rays see everything. */
+RF_FN float2 pt_path_segment(RfCamera cam, const RfPtPath* p) {
+  return p->depth == 0 ? camera_clip(cam, p->d) : make_float2(0.0f, RF_INF);
+}
+RF_FN int pt_path_skips_emitters(const RfPtPath* p, int hide_emitters) { return p->depth == 0 && hide_emitters; }
+
+/* The stage at the hit h of the path's ray: emission found there, a light sample (left for its
+   shadow ray in p->shadow) and the next ray by BSDF sampling, or the path's end.
+   with_lt = 0: path tracing, BSDF sampling and NEE combined by the power heuristic.
+   with_lt = 1: the camera pass of IBPT: the same two strategies, each weighted also against
+   the light path that would connect the path's first vertex to the camera (the third
+   strategy, traced by rf_lt.h); `cam` is only read for them. */
+RF_FN void pt_path_vertex(const RfSceneView* sc, RfCamera cam, RfHit h, RfPtPath* p, RfSampler* smp, int max_depth,
+                          int rr_depth, int with_lt, int hide_emitters, int only) {
+  const int depth = p->depth;
+  const float3 d = p->d;
+  p->alive = 0; /* until the path continues below */
+  p->shadow = 0;
+  if (h.tri < 0 && depth == 0 && hide_emitters) return;
+  if (h.tri < 0) {
+    /* The environment, found by BSDF sampling (or seen directly): weighted against NEE and,
+       in IBPT, against the light path from the environment's disk (docs/estimators.md). */
+    float pl;
+    float3 Le = env_emission(sc, d, &pl);
+    if (!f3_is_zero(Le) && strategy_kept(only, depth + 1, RF_STRATEGY_EMISSION)) {
+      float w = 1.0f;
+      if (depth == 0) {
+        if (with_lt) w = mis_power(camera_pdf_dir(cam, dot(p->dir_cam, f4_xyz(cam.w))), pl);
+      } else {
+        float pb_pa = p->prev_delta ? 0.0f : pl / p->prev_pdf;
+        float pc_pa = with_lt ? pl * (p->cos_prev_out / (RF_PI * sqr(sc->lights[sc->env_light].spot_axis.w))) *
+                                    p->T_prev / p->prev_pdf
+                              : 0.0f;
+        w = 1.0f / (1.0f + pb_pa * pb_pa + pc_pa * pc_pa);
+      }
+      p->L += p->beta * Le * w;
+    }
+    return;
+  }
+  RfSurface surf = surface_at(sc, h, p->o, d);
+  uint dim = RF_PT_FIRST_DIM + RF_PT_DIMS_PER_BOUNCE * (uint)depth;
+  float u_lobe;
+  RfMaterial m = material_at_vertex(sc, surf, smp, dim + 3u, &u_lobe);
+  float t2 = h.t * h.t;
+  /* the back of a one-sided surface neither emits nor scatters (but for an opacity mask) */
+  if (!material_facing(&m, surf)) return;
+  int delta = bsdf_is_delta(m);
+  float cos_in = fabs(dot(d, surf.ng));
+  /* area pdf with which the camera side reached this vertex (x_(depth+1)) */
+  float r_area =
+      depth == 0 ? camera_pdf_dir(cam, dot(p->dir_cam, f4_xyz(cam.w))) * cos_in / t2 : p->prev_pdf * cos_in / t2;
+
+  /* Emission found by BSDF sampling (or seen directly), weighted against NEE (and LT). */
+  if (surf.light >= 0 && surf.front && strategy_kept(only, depth + 1, RF_STRATEGY_EMISSION)) {
+    float3 Le = light_emitted(sc, surf.light, surf.tri, surf.b1, surf.b2);
+    float pl = light_pdf_area(sc, surf.light);
+    float w = 1.0f;
+    if (depth == 0) {
+      if (with_lt) w = mis_power(r_area, pl);
+    } else {
+      float pb_pa = p->prev_delta ? 0.0f : pl / r_area;
+      float pc_pa = 0.0f;
+      if (with_lt) {
+        float p_dir_l = dot(surf.ng, -d) * RF_INV_PI * p->cos_prev_out / t2;
+        pc_pa = pl * p_dir_l * p->T_prev / r_area;
+      }
+      w = 1.0f / (1.0f + pb_pa * pb_pa + pc_pa * pc_pa);
+    }
+    p->L += p->beta * Le * w;
+  }
+  if (depth + 1 >= max_depth) return;
+
+  /* S_j for this vertex; a specular first vertex cannot be connected to the camera */
+  if (with_lt) p->S = depth == 0 ? (delta ? 0.0f : 1.0f / r_area) : p->T_prev / r_area;
+  RfShading sh = bsdf_shading(sc, &m, surf, -d);
+  RfFrame fr = sh.f;
+  float3 wo = frame_to_local(fr, -d);
+
+  /* Next-event estimation: one point on one emitter; its contribution waits for the shadow
+     ray (pt_path_shadow). */
+  if (!delta && sc->num_lights > 0 && strategy_kept(only, depth + 2, RF_STRATEGY_NEE)) {
+    RfLightSample ls =
+        light_sample(sc, sampler_get(smp, dim + 0u), sampler_get(smp, dim + 1u), sampler_get(smp, dim + 2u));
+    float3 to = ls.p - surf.p;
+    float dist2 = dot(to, to);
+    float3 wi_w = to * (1.0f / sqrt(dist2));
+    if (ls.directional) {
+      wi_w = -ls.n;
+      dist2 = 1.0f; /* irradiance does not fall off with distance */
+    }
+    float cos_l = light_cos(ls, -wi_w);
+    float cos_x = dot(wi_w, surf.ng);
+    float3 wi = frame_to_local(fr, wi_w);
+    /* behind the surface only through a transmitting lobe, on the same side for the geometric
+       and the shading normal (no leaks through shading normals) */
+    int behind = cos_x < 0.0f;
+    int ok = behind ? ((m.flags & RF_BSDF_TRANSMISSION) != 0u && wi.z * wo.z < 0.0f) : wi.z * wo.z > 0.0f;
+    cos_x = fabs(cos_x);
+    if (cos_l > 0.0f && ok) {
+      float3 f = bsdf_eval(&m, sc->data, wo, wi, RF_RADIANCE) * shading_factor(sh, wi_w);
+      if (!f3_is_zero(f)) {
+        float pdf_l = pdf_area_to_solid_angle(ls.pdf_area, dist2, cos_l);
+        float3 org = offset_origin(surf.p, surf.ng, wi_w, sc->epsilon);
+        float3 sdir = wi_w;
+        float seg_len = RF_INF; /* a directional light: unblocked to infinity */
+        if (!ls.directional) {
+          float3 tgt = ls.delta ? ls.p : offset_origin(ls.p, ls.n, -wi_w, sc->epsilon);
+          float3 seg = tgt - org;
+          seg_len = sqrt(dot(seg, seg));
+          sdir = seg * (1.0f / seg_len);
+        }
+        float pa_pb = ls.delta ? 0.0f : bsdf_pdf(&m, sc->data, wo, wi) / pdf_l; /* no ray hits a point */
+        float pc_pb = 0.0f;
+        if (with_lt) {
+          /* the light side's density toward wo (a mapped one: rf_bump.h, M.6) */
+          float q = depth == 0
+                        ? 1.0f
+                        : (sh.mapped ? map_light_pdf(&m, sc->data, sh.map, wi_w, -d) : bsdf_pdf(&m, sc->data, wi, wo)) *
+                              p->cos_prev_out / t2;
+          pc_pb = light_emission_pdf(ls, cos_l) * cos_x / dist2 * p->S * q;
+        }
+        float w = 1.0f / (1.0f + pa_pb * pa_pb + pc_pb * pc_pb);
+        p->shadow = 1;
+        p->shadow_o = org;
+        p->shadow_d = sdir;
+        p->shadow_len = seg_len;
+        p->shadow_L = p->beta * f * ls.radiance * (w / pdf_l);
+      }
+    }
+  }
+
+  /* Continue the path by sampling the BSDF. */
+  RfBsdfSample bs = bsdf_sample(&m, sc->data, wo, lobe_number(smp, dim + 3u, u_lobe), sampler_get(smp, dim + 4u),
+                                sampler_get(smp, dim + 5u), RF_RADIANCE);
+  if (bs.pdf <= 0.0f || f3_is_zero(bs.weight)) return;
+  float3 wi_w = frame_to_world(fr, bs.wi);
+  /* reject samples that cross the geometric surface on the wrong side (shading normals) */
+  int below = dot(wi_w, surf.ng) < 0.0f;
+  if (below != bs.transmitted) return;
+  if (sh.mapped && !bs.null_lobe) { /* a mask outside the map passes light unweighted */
+    bs.weight = bs.weight * shading_factor(sh, wi_w);
+    if (f3_is_zero(bs.weight)) return;
+  }
+  if (with_lt) {
+    /* T_j = S_j q_j: q_j is the light side's pdf at this vertex toward the previous one. A
+       first vertex that followed a delta lobe cannot be connected to the camera. */
+    float q = 0.0f;
+    if (depth == 0)
+      q = bs.is_delta ? 0.0f : 1.0f;
+    else if (sh.mapped)
+      q = (bs.is_delta ? map_light_delta_prob(&m, sc->data, sh, wi_w, -d, bs.null_lobe)
+                       : map_light_pdf(&m, sc->data, sh.map, wi_w, -d)) *
+          p->cos_prev_out / t2;
+    else
+      q = (bs.is_delta ? bsdf_delta_lobe_prob(&m, sc->data, bs.wi, wo, bs.null_lobe)
+                       : bsdf_pdf(&m, sc->data, bs.wi, wo)) *
+          p->cos_prev_out / t2;
+    p->T_prev = p->S * q;
+  }
+  float3 beta = p->beta * bs.weight;
+  p->prev_delta = bs.is_delta;
+  p->prev_pdf = bs.pdf; /* for a delta lobe, its probability */
+  p->cos_prev_out = fabs(dot(wi_w, surf.ng));
+  p->o = offset_origin(surf.p, surf.ng, wi_w, sc->epsilon);
+  p->d = wi_w;
+
+  /* Russian roulette, survival probability from the throughput (pbrt-v4 14.1.4). */
+  if (depth + 1 >= rr_depth) {
+    float q = fmax(0.0f, 1.0f - f3_max_component(beta));
+    if (sampler_get(smp, dim + 6u) < q) return;
+    beta = beta * (1.0f / (1.0f - q));
+  }
+  p->beta = beta;
+  p->depth = depth + 1;
+  p->alive = 1;
+}
+
+/* The light sample's shadow ray came back: blocked, or its contribution is added. */
+RF_FN void pt_path_shadow(RfPtPath* p, int occluded) {
+  if (p->shadow && !occluded) p->L += p->shadow_L;
+  p->shadow = 0;
+}
+
+/* Radiance arriving at the camera along (o, d) for the sample `smp` (o on the lens): the stages
+   above one after the other, each query at once. */
+RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d, RfSampler* smp, int max_depth,
+                         int rr_depth, int with_lt, int hide_emitters, int only) {
+  RfPtPath p = pt_path_begin(o, d);
+  if (max_depth <= 0) return p.L;
+  while (p.alive) {
+    float2 seg = pt_path_segment(cam, &p);
+    RfHit h =
+        p.depth == 0 ? camera_intersect(sc, p.o, p.d, seg.x, seg.y, hide_emitters) : scene_intersect(sc, p.o, p.d);
+    pt_path_vertex(sc, cam, h, &p, smp, max_depth, rr_depth, with_lt, hide_emitters, only);
+    if (p.shadow) pt_path_shadow(&p, scene_occluded(sc, p.shadow_o, p.shadow_d, p.shadow_len));
+  }
+  return p.L;
+}
+
+/* The camera ray through film position `pos` (pixels) and the pixel its record lands in: the
+   position's pixel, the pixel's filter kernel the film position (rf_filter.h), dimensions 2-3
+   the lens point. */
+typedef struct {
+  float3 o, d;
+  uint px, py;
+} RfCameraRay;
+RF_FN RfCameraRay pt_camera_ray(RfCamera cam, float2 pos, RfSampler* smp) {
+  RfCameraRay r;
+  r.px = image_pixel(pos.x, cam.width);
+  r.py = image_pixel(pos.y, cam.height);
+  float fx = filter_camera_position(cam, pos.x, r.px, cam.width),
+        fy = filter_camera_position(cam, pos.y, r.py, cam.height);
+  r.o = camera_lens_point(cam, sampler_get(smp, 2u), sampler_get(smp, 3u));
+  r.d = camera_ray_direction(cam, fx, fy, r.o);
+  return r;
+}
+/* A camera path's record: its radiance in the ray's pixel, or empty. */
+RF_FN float4 pt_record(float3 L, RfCameraRay r) { return f3_is_zero(L) ? record_empty() : record_make(L, r.px, r.py); }
+
+/* The camera path through film position `pos` (pixels) to its record.
    Inlined into its callers so that the host compiler still specializes pt_radiance for the
    path tracer's constant `only` = 0 (as one shared call, pt was 9-13 % slower on the native
    device; with pt_radiance inlined too, its helpers were no longer inlined: 9 %). */
 RF_FN_HOT float4 pt_path_at(const RfSceneView* sc, RfCamera cam, float2 pos, RfSampler* smp, int max_depth,
                             int rr_depth, int with_lt, int hide_emitters, int only) {
-  uint px = image_pixel(pos.x, cam.width), py = image_pixel(pos.y, cam.height);
-  float fx = filter_camera_position(cam, pos.x, px, cam.width), fy = filter_camera_position(cam, pos.y, py, cam.height);
-  float3 lens = camera_lens_point(cam, sampler_get(smp, 2u), sampler_get(smp, 3u));
-  float3 d = camera_ray_direction(cam, fx, fy, lens);
-  float3 L = pt_radiance(sc, cam, lens, d, smp, max_depth, rr_depth, with_lt, hide_emitters, only);
-  return f3_is_zero(L) ? record_empty() : record_make(L, px, py);
+  RfCameraRay r = pt_camera_ray(cam, pos, smp);
+  float3 L = pt_radiance(sc, cam, r.o, r.d, smp, max_depth, rr_depth, with_lt, hide_emitters, only);
+  return pt_record(L, r);
 }
 
 /* One camera sample from its index to its record (the body of kernels/rf_pt.cl, which tests
