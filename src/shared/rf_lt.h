@@ -123,18 +123,26 @@ RF_FN float4 lt_start_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, i
   return rec;
 }
 
-/* Traces the path's next segment to vertex y_(n+1), connects it to the camera, and samples
-   the direction onward, from the samples of `smp`. Returns that vertex's record (or the empty
-   one). */
-RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, int mis, int max_depth, int rr_depth,
-                            int hide_emitters, int only, RfLightPath* st) {
-  float4 rec = record_empty();
-  if (!st->alive) return rec;
+/* A vertex's connection to the camera, waiting for its visibility ray: the segment (0, tmax)
+   along d from o, and the record it gives when nothing blocks it (lt_connection_record). */
+typedef struct {
+  int pending;
+  float3 o, d;
+  float tmax;
+  float4 rec;
+} RfLtConnection;
+
+/* The stage at vertex y_(n+1), the hit h of the path's ray (a live path): its connection to
+   the camera (in *conn) and the direction onward, from the samples of `smp`. The native device
+   runs it over a batch of paths, their rays and connections traced as Embree packets. */
+RF_FN void lt_vertex(const RfSceneView* sc, RfCamera cam, RfSampler* smp_in, int mis, int max_depth, int rr_depth,
+                     int hide_emitters, int only, RfLightPath* st, RfHit h, RfLtConnection* conn) {
+  conn->pending = 0;
+  RfSampler smp = *smp_in;
   float3 o = f4_xyz(st->o), d = f4_xyz(st->d);
-  RfHit h = scene_intersect(sc, o, d);
   if (h.tri < 0) {
     st->alive = 0;
-    return rec;
+    return;
   }
   RfSurface surf = surface_at(sc, h, o, d);
   int n = st->depth + 1;
@@ -158,7 +166,7 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
   RfMaterial m = material_at_vertex(sc, surf, &smp, dim, &u_lobe);
   if (!material_facing(&m, surf)) {
     st->alive = 0; /* the back of a one-sided surface absorbs */
-    return rec;
+    return;
   }
   int delta = bsdf_is_delta(m);
   float3 wl_w = -d;
@@ -190,24 +198,26 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
         float3 org = offset_origin(surf.p, surf.ng, cc.dir, sc->epsilon);
         float3 seg = lens - org;
         float len = f3_length(seg);
-        if (!camera_occluded(sc, org, seg * (1.0f / len), 0.0f, len - (cc.dist - cc.seen), hide_emitters)) {
-          float3 c = beta * f * (cc.we * cc.cos_cam / (cc.dist * cc.dist));
-          if (mis) {
-            float p_cam = camera_pdf_dir(cam, cc.cos_cam) * fabs(cos_c) / (cc.dist * cc.dist);
-            float r_conn = bsdf_pdf(&m, sc->data, wc, wl_c) * g_prev;
-            float pa, pb;
-            if (n == 1) {
-              pb = p_cam * A;
-              pa = point_light ? 0.0f : pb * r_conn / p_l0;
-            } else {
-              float x = p_cam * r_conn * A;
-              pb = spec1 ? 0.0f : x;
-              pa = point_light ? 0.0f : x * r1 / p_l0;
-            }
-            c = c * (1.0f / (1.0f + pa * pa + pb * pb));
+        float3 c = beta * f * (cc.we * cc.cos_cam / (cc.dist * cc.dist));
+        if (mis) {
+          float p_cam = camera_pdf_dir(cam, cc.cos_cam) * fabs(cos_c) / (cc.dist * cc.dist);
+          float r_conn = bsdf_pdf(&m, sc->data, wc, wl_c) * g_prev;
+          float pa, pb;
+          if (n == 1) {
+            pb = p_cam * A;
+            pa = point_light ? 0.0f : pb * r_conn / p_l0;
+          } else {
+            float x = p_cam * r_conn * A;
+            pb = spec1 ? 0.0f : x;
+            pa = point_light ? 0.0f : x * r1 / p_l0;
           }
-          rec = record_make(c, cc.px, cc.py);
+          c = c * (1.0f / (1.0f + pa * pa + pb * pb));
         }
+        conn->pending = 1;
+        conn->o = org;
+        conn->d = seg * (1.0f / len);
+        conn->tmax = len - (cc.dist - cc.seen);
+        conn->rec = record_make(c, cc.px, cc.py);
       }
     }
   }
@@ -215,7 +225,7 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
   /* Continue only if a vertex further on can still connect within max_depth segments. */
   if (n + 2 > max_depth) {
     st->alive = 0;
-    return rec;
+    return;
   }
   RfBsdfSample bs;
   float3 wi_w, ns_at = surf.ns;
@@ -237,7 +247,7 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
   int below = dot(wi_w, surf.ng) < 0.0f;
   if (bs.pdf <= 0.0f || f3_is_zero(bs.weight) || below != bs.transmitted) {
     st->alive = 0;
-    return rec;
+    return;
   }
   beta = beta * bs.weight * shading_correction(wl_w, wi_w, surf.ng, ns_at);
   float pdf_w = bs.pdf; /* for a delta lobe, its probability */
@@ -257,7 +267,7 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
     float q = fmax(0.0f, 1.0f - f3_max_component(beta));
     if (sampler_get(&smp, dim + 3u) < q) {
       st->alive = 0;
-      return rec;
+      return;
     }
     beta = beta * (1.0f / (1.0f - q));
   }
@@ -266,7 +276,25 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
   st->beta = f3_to_f4(beta, A);
   st->mis = make_float4(r1, p_l0, spec1 ? 1.0f : 0.0f, st->mis.w);
   st->depth = n;
-  return rec;
+}
+
+/* The record of a connection whose visibility ray came back: blocked or not (emitters hidden
+   from the camera do not block it). */
+RF_FN float4 lt_connection_record(const RfLtConnection* conn, int occluded) {
+  return conn->pending && !occluded ? conn->rec : record_empty();
+}
+
+/* Traces the path's next segment to vertex y_(n+1), connects it to the camera, and samples
+   the direction onward, from the samples of `smp`: the stage above with its queries at once.
+   Returns that vertex's record (or the empty one). */
+RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, int mis, int max_depth, int rr_depth,
+                            int hide_emitters, int only, RfLightPath* st) {
+  if (!st->alive) return record_empty();
+  RfHit h = scene_intersect(sc, f4_xyz(st->o), f4_xyz(st->d));
+  RfLtConnection conn;
+  lt_vertex(sc, cam, &smp, mis, max_depth, rr_depth, hide_emitters, only, st, h, &conn);
+  return lt_connection_record(&conn,
+                              conn.pending && camera_occluded(sc, conn.o, conn.d, 0.0f, conn.tmax, hide_emitters));
 }
 
 /* Light path `index` of the Sobol sequence (light tracing, IBPT's light pass). */
