@@ -196,17 +196,8 @@ class NativeBackend final : public Backend {
     s.ticket = submit(bp.count, start ? "light path start" : "light path bounces",
                       [this, bp, start, flag, ticket, &s](uint32_t b, uint32_t e, int) {
                         bool alive = false;
-                        if (start) {
-                          for (uint32_t j = b; j < e; ++j) {
-                            RfLightPath& st = m_paths[j];
-                            s.records[j] = lt_start(&m_view, m_camera, bp.index_base + j, bp.seed, bp.mis, bp.max_depth,
-                                                    bp.hide_emitters, &st);
-                            alive = alive || st.alive;
-                          }
-                        } else {
-                          for (uint32_t w = b; w < e; w += kWave)
-                            alive = bounce_light_paths(bp, s, w, std::min(e, w + kWave)) || alive;
-                        }
+                        for (uint32_t w = b; w < e; w += kWave)
+                          alive = light_path_stage(bp, start, s, w, std::min(e, w + kWave)) || alive;
                         if (alive) m_alive[flag].store(ticket, std::memory_order_relaxed);
                         consume(s, b, e);
                       });
@@ -376,10 +367,10 @@ class NativeBackend final : public Backend {
     for (uint32_t k = 0; k < n; ++k) s.records[b + k] = pt_record(wv.path[k].L, wv.ray[k]);
   }
 
-  // One bounce of light paths [b, e) (at most kWave): their rays as Embree packets, rf_lt.h's
-  // vertex stage for each, then the camera connections' visibility as packets. Records as
-  // lt_bounce's; returns whether a path is still alive.
-  bool bounce_light_paths(const RfBatchParams& bp, Slot& s, uint32_t b, uint32_t e) {
+  // The start (bounce 0) or one bounce of light paths [b, e) (at most kWave): a bounce's rays
+  // as Embree packets, rf_lt.h's stage for each path, then the camera connections' visibility
+  // as packets. Records as lt_start's and lt_bounce's; returns whether a path is still alive.
+  bool light_path_stage(const RfBatchParams& bp, bool start, Slot& s, uint32_t b, uint32_t e) {
     struct Wave {
       uint32_t live[kWave];
       RfLtConnection conn[kWave];
@@ -392,22 +383,27 @@ class NativeBackend final : public Backend {
     for (uint32_t j = b; j < e; ++j) {
       s.records[j] = record_empty();
       const RfLightPath& st = m_paths[j];
-      if (!st.alive) continue;
-      wv.o[live] = f4_xyz(st.o), wv.d[live] = f4_xyz(st.d), wv.tmin[live] = 0.0f, wv.tmax[live] = RF_INF;
+      if (!start && !st.alive) continue;
+      if (!start) wv.o[live] = f4_xyz(st.o), wv.d[live] = f4_xyz(st.d), wv.tmin[live] = 0.0f, wv.tmax[live] = RF_INF;
       wv.live[live++] = j;
     }
-    m_embree->query(live, wv.o, wv.d, wv.tmin, wv.tmax, false, false, wv.hit);
+    if (!start) m_embree->query(live, wv.o, wv.d, wv.tmin, wv.tmax, false, false, wv.hit);
     uint32_t conns = 0;
     bool alive = false;
     for (uint32_t i = 0; i < live; ++i) {
       const uint32_t j = wv.live[i];
       RfLightPath& st = m_paths[j];
-      RfSampler smp = lt_sampler(st.index, bp.seed);
       RfLtConnection& c = wv.conn[conns];
-      lt_vertex(&m_view, m_camera, &smp, bp.mis, bp.max_depth, bp.rr_depth, bp.hide_emitters, 0, &st, wv.hit[i], &c);
+      if (start) {
+        RfSampler smp = lt_sampler(bp.index_base + j, bp.seed);
+        lt_start_vertex(&m_view, m_camera, &smp, bp.mis, bp.max_depth, bp.hide_emitters, 0, &st, &c);
+      } else {
+        RfSampler smp = lt_sampler(st.index, bp.seed);
+        lt_vertex(&m_view, m_camera, &smp, bp.mis, bp.max_depth, bp.rr_depth, bp.hide_emitters, 0, &st, wv.hit[i], &c);
+      }
       alive = alive || st.alive;
       if (!c.pending) continue;
-      wv.o[conns] = c.o, wv.d[conns] = c.d, wv.tmin[conns] = 0.0f, wv.tmax[conns] = c.tmax;
+      wv.o[conns] = c.o, wv.d[conns] = c.d, wv.tmin[conns] = c.tmin, wv.tmax[conns] = c.tmax;
       wv.live[conns++] = j;  // conns <= i: entry i is read before it is overwritten
     }
     m_embree->query(conns, wv.o, wv.d, wv.tmin, wv.tmax, true, bp.hide_emitters != 0, wv.hit);

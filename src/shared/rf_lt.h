@@ -40,10 +40,51 @@ RF_FN float shading_correction(float3 wl, float3 wout, float3 ng, float3 ns) {
 /* The sampler of light path `index`. */
 RF_FN RfSampler lt_sampler(rf_u64 index, uint seed) { return sampler_make(index, seed ^ RF_LT_SEED_SALT, 0u); }
 
-/* Starts a light path from the samples of `smp`; returns the record of the emitter point seen
-   by the camera. `only` keeps one strategy of one length (rf_pt.h, RF_ONLY). */
-RF_FN float4 lt_start_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, int mis, int max_depth,
-                           int hide_emitters, int only, RfLightPath* st) {
+/* A vertex's connection to the camera, waiting for its visibility ray: the segment (tmin,
+   tmax) along d from o, and the record it gives when nothing blocks it
+   (lt_connection_record). Emitters hidden from the camera do not block it. */
+typedef struct {
+  int pending;
+  float3 o, d;
+  float tmin, tmax;
+  float4 rec;
+} RfLtConnection;
+
+/* A pending connection, and none (pending 0, its fields all set, none of them read). */
+RF_FN RfLtConnection lt_connection(float3 o, float3 d, float tmin, float tmax, float4 rec) {
+  RfLtConnection c;
+  c.pending = 1;
+  c.o = o;
+  c.d = d;
+  c.tmin = tmin;
+  c.tmax = tmax;
+  c.rec = rec;
+  return c;
+}
+RF_FN RfLtConnection lt_connection_none(void) {
+  RfLtConnection c = lt_connection(f3_splat(0.0f), f3_splat(0.0f), 0.0f, 0.0f, record_empty());
+  c.pending = 0;
+  return c;
+}
+
+/* The record of a connection whose visibility ray came back: blocked or not. */
+RF_FN float4 lt_connection_record(const RfLtConnection* conn, int occluded) {
+  return conn->pending && !occluded ? conn->rec : record_empty();
+}
+/* The same, its visibility ray traced at once. */
+RF_FN float4 lt_connection_traced(const RfSceneView* sc, const RfLtConnection* conn, int hide_emitters) {
+  return lt_connection_record(
+      conn, conn->pending && camera_occluded(sc, conn->o, conn->d, conn->tmin, conn->tmax, hide_emitters));
+}
+
+/* Starts a light path from the samples of `smp`, its emitter point's connection to the camera
+   left in *conn (the native device traces a batch's connections as packets). `only` keeps one
+   strategy of one length (rf_pt.h, RF_ONLY). Both connections happen only where emitters are
+   not hidden, so the connection's query passes through them exactly when it should. */
+RF_FN void lt_start_vertex(const RfSceneView* sc, RfCamera cam, RfSampler* smp_in, int mis, int max_depth,
+                           int hide_emitters, int only, RfLightPath* st, RfLtConnection* conn) {
+  RfSampler smp = *smp_in;
+  *conn = lt_connection_none();
   st->index = smp.index;
   st->depth = 0;
   st->alive = 0;
@@ -51,8 +92,7 @@ RF_FN float4 lt_start_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, i
   st->d = st->o;
   st->beta = st->o;
   st->mis = st->o;
-  float4 rec = record_empty();
-  if (sc->num_lights <= 0) return rec;
+  if (sc->num_lights <= 0) return;
   RfLightSample ls = light_sample(sc, sampler_get(&smp, 0u), sampler_get(&smp, 1u), sampler_get(&smp, 2u));
 
   /* The emitter point itself, connected to the camera: a path of one segment. */
@@ -67,10 +107,10 @@ RF_FN float4 lt_start_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, i
     float3 w = -ls.n;
     RfCameraConnection ce = camera_connect_direction(cam, w, lens0, u_filter);
     float2 clip = camera_clip(cam, w);
-    if (ce.valid && !f3_is_zero(ls.radiance) && !camera_occluded(sc, lens0, w, clip.x, clip.y, 0)) {
+    if (ce.valid && !f3_is_zero(ls.radiance)) {
       float3 c = ls.radiance * (ce.we * ce.cos_cam / ls.pdf_area);
       if (mis) c = c * mis_power(ls.pdf_area, camera_pdf_dir(cam, ce.cos_cam));
-      rec = record_make(c, ce.px, ce.py);
+      *conn = lt_connection(lens0, w, clip.x, clip.y, record_make(c, ce.px, ce.py));
     }
   }
   RfCameraConnection cc = camera_connect(cam, ls.p, lens0, u_filter);
@@ -79,17 +119,15 @@ RF_FN float4 lt_start_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, i
     float3 org = ls.delta ? ls.p : offset_origin(ls.p, ls.n, cc.dir, sc->epsilon);
     float3 seg = lens0 - org;
     float len = f3_length(seg);
-    if (!scene_occluded(sc, org, seg * (1.0f / len), len - (cc.dist - cc.seen))) {
-      float g = cos_l * cc.cos_cam / (cc.dist * cc.dist);
-      float3 c = ls.radiance * (g * cc.we / ls.pdf_area);
-      if (mis) {
-        /* the only other strategy: the camera ray hits the emitter */
-        float p_cam = camera_pdf_dir(cam, cc.cos_cam) * cos_l / (cc.dist * cc.dist);
-        float ratio = p_cam / ls.pdf_area;
-        c = c * (1.0f / (1.0f + ratio * ratio));
-      }
-      rec = record_make(c, cc.px, cc.py);
+    float g = cos_l * cc.cos_cam / (cc.dist * cc.dist);
+    float3 c = ls.radiance * (g * cc.we / ls.pdf_area);
+    if (mis) {
+      /* the only other strategy: the camera ray hits the emitter */
+      float p_cam = camera_pdf_dir(cam, cc.cos_cam) * cos_l / (cc.dist * cc.dist);
+      float ratio = p_cam / ls.pdf_area;
+      c = c * (1.0f / (1.0f + ratio * ratio));
     }
+    *conn = lt_connection(org, seg * (1.0f / len), 0.0f, len - (cc.dist - cc.seen), record_make(c, cc.px, cc.py));
   }
 
   /* Emission: cosine-weighted about a triangle's normal, uniform from a point light. */
@@ -106,38 +144,37 @@ RF_FN float4 lt_start_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, i
   } else if (ls.delta) {
     dir = light_sample_cone(ls, sampler_get(&smp, 3u), sampler_get(&smp, 4u));
     cos_out = light_cos(ls, dir);
-    if (!(cos_out > 0.0f)) return rec;
+    if (!(cos_out > 0.0f)) return;
   } else {
     float3 dl = sample_cosine_hemisphere(sampler_get(&smp, 3u), sampler_get(&smp, 4u));
     dir = frame_to_world(frame_from_normal(ls.n), dl);
     cos_out = dl.z;
   }
   pdf_dir = light_emission_pdf(ls, cos_out);
-  if (!(pdf_dir > 0.0f) || max_depth < 2) return rec;
+  if (!(pdf_dir > 0.0f) || max_depth < 2) return;
   float3 beta = ls.radiance * (cos_out / (ls.pdf_area * pdf_dir));
   st->o = f3_to_f4(ls.delta ? ls.p : offset_origin(ls.p, ls.n, dir, sc->epsilon), pdf_dir);
   st->d = f3_to_f4(dir, cos_out);
   st->beta = f3_to_f4(beta, 1.0f);
   st->mis = make_float4(0.0f, ls.pdf_area, 0.0f, ls.env ? 3.0f : (ls.directional ? 2.0f : (ls.delta ? 1.0f : 0.0f)));
   st->alive = 1;
-  return rec;
 }
 
-/* A vertex's connection to the camera, waiting for its visibility ray: the segment (0, tmax)
-   along d from o, and the record it gives when nothing blocks it (lt_connection_record). */
-typedef struct {
-  int pending;
-  float3 o, d;
-  float tmax;
-  float4 rec;
-} RfLtConnection;
+/* Starts a light path from the samples of `smp`; returns the record of the emitter point seen
+   by the camera. */
+RF_FN float4 lt_start_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, int mis, int max_depth,
+                           int hide_emitters, int only, RfLightPath* st) {
+  RfLtConnection conn;
+  lt_start_vertex(sc, cam, &smp, mis, max_depth, hide_emitters, only, st, &conn);
+  return lt_connection_traced(sc, &conn, hide_emitters);
+}
 
 /* The stage at vertex y_(n+1), the hit h of the path's ray (a live path): its connection to
    the camera (in *conn) and the direction onward, from the samples of `smp`. The native device
    runs it over a batch of paths, their rays and connections traced as Embree packets. */
 RF_FN void lt_vertex(const RfSceneView* sc, RfCamera cam, RfSampler* smp_in, int mis, int max_depth, int rr_depth,
                      int hide_emitters, int only, RfLightPath* st, RfHit h, RfLtConnection* conn) {
-  conn->pending = 0;
+  *conn = lt_connection_none();
   RfSampler smp = *smp_in;
   float3 o = f4_xyz(st->o), d = f4_xyz(st->d);
   if (h.tri < 0) {
@@ -213,11 +250,7 @@ RF_FN void lt_vertex(const RfSceneView* sc, RfCamera cam, RfSampler* smp_in, int
           }
           c = c * (1.0f / (1.0f + pa * pa + pb * pb));
         }
-        conn->pending = 1;
-        conn->o = org;
-        conn->d = seg * (1.0f / len);
-        conn->tmax = len - (cc.dist - cc.seen);
-        conn->rec = record_make(c, cc.px, cc.py);
+        *conn = lt_connection(org, seg * (1.0f / len), 0.0f, len - (cc.dist - cc.seen), record_make(c, cc.px, cc.py));
       }
     }
   }
@@ -278,12 +311,6 @@ RF_FN void lt_vertex(const RfSceneView* sc, RfCamera cam, RfSampler* smp_in, int
   st->depth = n;
 }
 
-/* The record of a connection whose visibility ray came back: blocked or not (emitters hidden
-   from the camera do not block it). */
-RF_FN float4 lt_connection_record(const RfLtConnection* conn, int occluded) {
-  return conn->pending && !occluded ? conn->rec : record_empty();
-}
-
 /* Traces the path's next segment to vertex y_(n+1), connects it to the camera, and samples
    the direction onward, from the samples of `smp`: the stage above with its queries at once.
    Returns that vertex's record (or the empty one). */
@@ -293,8 +320,7 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
   RfHit h = scene_intersect(sc, f4_xyz(st->o), f4_xyz(st->d));
   RfLtConnection conn;
   lt_vertex(sc, cam, &smp, mis, max_depth, rr_depth, hide_emitters, only, st, h, &conn);
-  return lt_connection_record(&conn,
-                              conn.pending && camera_occluded(sc, conn.o, conn.d, 0.0f, conn.tmax, hide_emitters));
+  return lt_connection_traced(sc, &conn, hide_emitters);
 }
 
 /* Light path `index` of the Sobol sequence (light tracing, IBPT's light pass). */
