@@ -18,17 +18,17 @@ RF_FN float cos_quarter(float x) {
 
 /* Cosine-weighted hemisphere around +z via Shirley-Chiu concentric disk mapping;
    pdf = cos(theta) / pi. The angle is pi/4 b/a, or pi/2 - pi/4 a/b, whose cosine and sine
-   are the sine and cosine of pi/4 a/b. */
+   are the sine and cosine of pi/4 a/b. Which of the two applies is a coin flip: selects,
+   not branches (the mispredicted branch was most of this function's time, native perf). */
 RF_FN float2 sample_concentric_disk(float u1, float u2) {
   float a = 2.0f * u1 - 1.0f;
   float b = 2.0f * u2 - 1.0f;
   if (a == 0.0f && b == 0.0f) return make_float2(0.0f, 0.0f);
-  if (a * a > b * b) {
-    float x = (RF_PI / 4.0f) * (b / a);
-    return make_float2(a * cos_quarter(x), a * sin_quarter(x));
-  }
-  float x = (RF_PI / 4.0f) * (a / b);
-  return make_float2(b * sin_quarter(x), b * cos_quarter(x));
+  const int first = a * a > b * b;
+  const float r = first ? a : b;
+  const float x = (RF_PI / 4.0f) * ((first ? b : a) / r);
+  const float c = r * cos_quarter(x), s = r * sin_quarter(x);
+  return make_float2(first ? c : s, first ? s : c);
 }
 RF_FN float3 sample_cosine_hemisphere(float u1, float u2) {
   float2 d = sample_concentric_disk(u1, u2);
