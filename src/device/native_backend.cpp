@@ -346,6 +346,7 @@ class NativeBackend final : public Backend {
         wv.o[i] = p.o, wv.d[i] = p.d, wv.tmin[i] = seg.x, wv.tmax[i] = seg.y;
       }
       m_embree->query(live, wv.o, wv.d, wv.tmin, wv.tmax, false, skip, wv.hit);
+      for (uint32_t i = 0; i < live; ++i) pt_path_expect(&wv.path[wv.live[i]], &wv.smp[wv.live[i]]);
       uint32_t shadows = 0;
       for (uint32_t i = 0; i < live; ++i) {
         RfPtPath& p = wv.path[wv.live[i]];
@@ -373,6 +374,7 @@ class NativeBackend final : public Backend {
   bool light_path_stage(const RfBatchParams& bp, bool start, Slot& s, uint32_t b, uint32_t e) {
     struct Wave {
       uint32_t live[kWave];
+      RfSampler smp[kWave];
       RfLtConnection conn[kWave];
       float3 o[kWave], d[kWave];
       float tmin[kWave], tmax[kWave];
@@ -388,19 +390,27 @@ class NativeBackend final : public Backend {
       wv.live[live++] = j;
     }
     if (!start) m_embree->query(live, wv.o, wv.d, wv.tmin, wv.tmax, false, false, wv.hit);
+    for (uint32_t i = 0; i < live; ++i) {
+      const uint32_t j = wv.live[i];
+      if (start) {
+        wv.smp[i] = lt_sampler(bp.index_base + j, bp.seed);
+        lt_start_expect(&wv.smp[i]);
+      } else {
+        wv.smp[i] = lt_sampler(m_paths[j].index, bp.seed);
+        lt_vertex_expect(&m_paths[j], &wv.smp[i]);
+      }
+    }
     uint32_t conns = 0;
     bool alive = false;
     for (uint32_t i = 0; i < live; ++i) {
       const uint32_t j = wv.live[i];
       RfLightPath& st = m_paths[j];
       RfLtConnection& c = wv.conn[conns];
-      if (start) {
-        RfSampler smp = lt_sampler(bp.index_base + j, bp.seed);
-        lt_start_vertex(&m_view, m_camera, &smp, bp.mis, bp.max_depth, bp.hide_emitters, 0, &st, &c);
-      } else {
-        RfSampler smp = lt_sampler(st.index, bp.seed);
-        lt_vertex(&m_view, m_camera, &smp, bp.mis, bp.max_depth, bp.rr_depth, bp.hide_emitters, 0, &st, wv.hit[i], &c);
-      }
+      if (start)
+        lt_start_vertex(&m_view, m_camera, &wv.smp[i], bp.mis, bp.max_depth, bp.hide_emitters, 0, &st, &c);
+      else
+        lt_vertex(&m_view, m_camera, &wv.smp[i], bp.mis, bp.max_depth, bp.rr_depth, bp.hide_emitters, 0, &st, wv.hit[i],
+                  &c);
       alive = alive || st.alive;
       if (!c.pending) continue;
       wv.o[conns] = c.o, wv.d[conns] = c.d, wv.tmin[conns] = c.tmin, wv.tmax[conns] = c.tmax;

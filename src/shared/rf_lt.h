@@ -40,6 +40,14 @@ RF_FN float shading_correction(float3 wl, float3 wout, float3 ng, float3 ns) {
 /* The sampler of light path `index`. */
 RF_FN RfSampler lt_sampler(rf_u64 index, uint seed) { return sampler_make(index, seed ^ RF_LT_SEED_SALT, 0u); }
 
+/* A light path's start, or its next vertex, is about to read its dimensions, in an order of
+   its own: on the host, the block that holds them is computed now (sampler_expect; a batch of
+   paths computes its blocks in one loop, where their latencies overlap). */
+RF_FN void lt_start_expect(RfSampler* smp) { sampler_expect(smp, 0u, RF_LT_FIRST_BOUNCE_DIM); }
+RF_FN void lt_vertex_expect(const RfLightPath* st, RfSampler* smp) {
+  sampler_expect(smp, RF_LT_FIRST_BOUNCE_DIM + RF_LT_DIMS_PER_BOUNCE * (uint)st->depth, RF_LT_DIMS_PER_BOUNCE);
+}
+
 /* A vertex's connection to the camera, waiting for its visibility ray: the segment (tmin,
    tmax) along d from o, and the record it gives when nothing blocks it
    (lt_connection_record). Emitters hidden from the camera do not block it. */
@@ -198,7 +206,7 @@ RF_FN void lt_vertex(const RfSceneView* sc, RfCamera cam, RfSampler* smp_in, int
   float g_prev = (n == 1 && st->mis.w == 3.0f) ? 1.0f : cos_prev / dist2;
 
   uint dim = RF_LT_FIRST_BOUNCE_DIM + RF_LT_DIMS_PER_BOUNCE * (uint)(n - 1);
-  sampler_expect(&smp, dim, RF_LT_DIMS_PER_BOUNCE); /* read from dim + 4 on first */
+  lt_vertex_expect(st, &smp); /* read from dim + 4 on first */
   float u_lobe;
   RfMaterial m = material_at_vertex(sc, surf, &smp, dim, &u_lobe);
   if (!material_facing(&m, surf)) {

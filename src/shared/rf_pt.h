@@ -451,6 +451,13 @@ RF_FN void pt_path_vertex(const RfSceneView* sc, RfCamera cam, RfHit h, RfPtPath
   p->alive = 1;
 }
 
+/* The path's next vertex is about to read its dimensions (all but the roulette's): on the
+   host, a batch of paths computes their blocks in one loop before the vertex stage, where the
+   blocks' latencies overlap (sampler_expect). */
+RF_FN void pt_path_expect(const RfPtPath* p, RfSampler* smp) {
+  sampler_expect(smp, RF_PT_FIRST_DIM + RF_PT_DIMS_PER_BOUNCE * (uint)p->depth, RF_PT_DIMS_PER_BOUNCE - 1u);
+}
+
 /* The light sample's shadow ray came back: blocked, or its contribution is added. */
 RF_FN void pt_path_shadow(RfPtPath* p, int occluded) {
   if (p->shadow && !occluded) p->L += p->shadow_L;
