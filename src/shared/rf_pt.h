@@ -500,10 +500,12 @@ RF_FN RfCameraRay pt_camera_ray(RfCamera cam, float2 pos, RfSampler* smp) {
 /* A camera path's record: its radiance in the ray's pixel, or empty. */
 RF_FN float4 pt_record(float3 L, RfCameraRay r) { return f3_is_zero(L) ? record_empty() : record_make(L, r.px, r.py); }
 
-/* The camera path through film position `pos` (pixels) to its record.
-   Inlined into its callers so that the host compiler still specializes pt_radiance for the
-   path tracer's constant `only` = 0 (as one shared call, pt was 9-13 % slower on the native
-   device; with pt_radiance inlined too, its helpers were no longer inlined: 9 %). */
+/* The camera path through film position `pos` (pixels) to its record, one path at a time (the
+   OpenCL kernels, Metropolis, the host reference; the native device runs the stages over a
+   wavefront). Inlined into its callers so that the host compiler specializes pt_radiance for
+   the path tracer's constant `only` = 0 (measured when the native device ran it: as one shared
+   call pt was 9-13 % slower; with pt_radiance inlined too, its helpers were no longer inlined:
+   9 %). */
 RF_FN_HOT float4 pt_path_at(const RfSceneView* sc, RfCamera cam, float2 pos, RfSampler* smp, int max_depth,
                             int rr_depth, int with_lt, int hide_emitters, int only) {
   RfCameraRay r = pt_camera_ray(cam, pos, smp);
