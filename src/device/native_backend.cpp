@@ -29,7 +29,8 @@ namespace {
 // Items per chunk a thread takes: small enough to balance the threads' load at the end of a
 // pass, large enough that taking one costs nothing against tracing it.
 constexpr uint32_t kGrain = 256;
-// Camera paths per wavefront (trace_camera_paths): its state fits a core's L2 cache.
+// Paths per wavefront (trace_camera_paths, light_path_stage): a wave's state, about 70 KB for
+// camera paths, stays in a core's L2 cache; 128 and 512 measured the same (docs/devices.md).
 constexpr uint32_t kWave = 256;
 
 std::string cpu_model() {
@@ -116,8 +117,8 @@ class NativeBackend final : public Backend {
     m_image.clear();
     m_rejected = 0;
     m_setup = setup;
-    rf_sobol_prepare_seeds(setup.seed,
-                           setup.seed ^ RF_LT_SEED_SALT);  // no pass of this device runs now (wait_all above)
+    // camera and light paths' scramble seeds; no pass of this device runs now (wait_all above)
+    rf_sobol_prepare_seeds(setup.seed, setup.seed ^ RF_LT_SEED_SALT);
     m_camera = camera;
     m_embree = std::make_unique<EmbreeScene>(scene);
     m_stats.build_seconds = m_embree->build_seconds();
