@@ -399,10 +399,15 @@ double relative_mse(const MemoryFilm& f, const test::Reference& ref) {
 
 // Veach's door (tests/scenes/door.xml: a room lit only by light that bounced in the next room
 // and passed a 4 cm gap) against Mitsuba's path traced reference (262144 spp), at equal cost on
-// the native device. The cost is set in PT samples, not seconds, so that the test asks the same
-// of any machine: each integrator's rate relative to PT's is measured by short renders (the
-// fastest of three interleaved rounds), and each gets the samples that take PT's budget of
-// 1024 spp. Ten seeds each (six left IBPT's error only 1.12-1.22x MMLT's in three runs: their
+// the OpenCL device (PoCL in CI). There all four integrators run per-path kernels of one shape,
+// so equal time compares the estimators. On the native device PT and IBPT now run as wavefronts
+// with Embree packets and the Markov chains do not yet, so there the test would measure that
+// difference (2026-12-24, a CI run of the wavefront commit on the native device: PT's error at
+// equal time 1.00x PSSMLT's and 0.94x MMLT's, PSSMLT at 0.23x PT's rate against 0.43x on PoCL;
+// on PoCL right after: 2.09x and 1.88x). The cost is set in PT samples, not seconds, so that
+// the test asks the same of any machine: each integrator's rate relative to PT's is measured by
+// short renders (the fastest of three interleaved rounds), and each gets the samples that take
+// PT's budget of 1024 spp. Ten seeds each (six left IBPT's error only 1.12-1.22x MMLT's in three runs: their
 // MMLT mean was 0.335 against 0.305 over 16 other seeds). What remains of the rates' noise is
 // taken out by each render's own time: an integrator's error at PT's time is its mean relative
 // MSE times its mean render time over PT's (the error of an estimator falls as 1 / time; the
@@ -443,7 +448,7 @@ TEST(Integrators, DoorSceneAtEqualTime) {
       s.rr_depth = scene.hints.rr_depth;
       s.samples = pixels * 32;
       s.seed = 1;
-      const auto probe = render_scene(scene, ref.w, ref.h, s, test::On::Native);
+      const auto probe = render_scene(scene, ref.w, ref.h, s, test::On::OpenCL);
       rate[in] = std::max(rate[in], static_cast<double>(s.samples) / std::max(probe.stats.seconds, 1e-3));
     }
   // the renders interleaved, seed by seed, so that a slow moment of the machine falls on all four
@@ -460,7 +465,7 @@ TEST(Integrators, DoorSceneAtEqualTime) {
       s.rr_depth = scene.hints.rr_depth;
       s.samples = samples[in];
       s.seed = 20 + seed;
-      const auto r = render_scene(scene, ref.w, ref.h, s, test::On::Native);
+      const auto r = render_scene(scene, ref.w, ref.h, s, test::On::OpenCL);
       err[in] += relative_mse(*r.film, ref) / kSeeds;
       seconds[in] += r.stats.seconds / kSeeds;
       runs[in].push_back(std::vector<double>(nb, 0.0));
