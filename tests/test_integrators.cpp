@@ -407,8 +407,8 @@ double relative_mse(const MemoryFilm& f, const test::Reference& ref) {
 // on PoCL right after: 2.09x and 1.88x). The cost is set in PT samples, not seconds, so that
 // the test asks the same of any machine: each integrator's rate relative to PT's is measured by
 // short renders (the fastest of three interleaved rounds), and each gets the samples that take
-// PT's budget of 1024 spp. Ten seeds each (six left IBPT's error only 1.12-1.22x MMLT's in three runs: their
-// MMLT mean was 0.335 against 0.305 over 16 other seeds). What remains of the rates' noise is
+// PT's budget of 1024 spp. Ten seeds each (six left IBPT's error only 1.12-1.22x MMLT's in
+// three runs: their MMLT mean was 0.335 against 0.305 over 16 other seeds). What remains of the rates' noise is
 // taken out by each render's own time: an integrator's error at PT's time is its mean relative
 // MSE times its mean render time over PT's (the error of an estimator falls as 1 / time; the
 // probes keep the correction small).
