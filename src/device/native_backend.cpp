@@ -82,7 +82,9 @@ void radix_sort(std::vector<uint32_t>& keys, std::vector<uint32_t>& vals, uint32
 
 class NativeBackend final : public Backend {
  public:
-  NativeBackend(const DeviceDesc& desc, int threads) : m_desc(desc), m_queue(threads) {}
+  NativeBackend(const DeviceDesc& desc, int threads) : m_desc(desc), m_queue(threads) {
+    for (int t = 0; t < m_queue.threads(); ++t) m_waves.push_back(std::make_unique<Waves>());
+  }
   ~NativeBackend() override {
     try {
       m_queue.wait_all();
@@ -180,8 +182,8 @@ class NativeBackend final : public Backend {
       });
     }
     const char* stage = bp.mis ? "ibpt camera paths" : "pt paths";
-    s.ticket = submit(bp.count, stage, [this, bp, sorted, &s](uint32_t b, uint32_t e, int) {
-      for (uint32_t w = b; w < e; w += kWave) trace_camera_paths(bp, sorted, s, w, std::min(e, w + kWave));
+    s.ticket = submit(bp.count, stage, [this, bp, sorted, &s](uint32_t b, uint32_t e, int thread) {
+      for (uint32_t w = b; w < e; w += kWave) trace_camera_paths(bp, sorted, s, w, std::min(e, w + kWave), thread);
       consume(s, b, e);
     });
   }
@@ -195,10 +197,10 @@ class NativeBackend final : public Backend {
     const uint64_t ticket = m_last_ticket + 1;  // the ticket this pass's job gets
     m_job_of_flag[flag] = ticket;
     s.ticket = submit(bp.count, start ? "light path start" : "light path bounces",
-                      [this, bp, start, flag, ticket, &s](uint32_t b, uint32_t e, int) {
+                      [this, bp, start, flag, ticket, &s](uint32_t b, uint32_t e, int thread) {
                         bool alive = false;
                         for (uint32_t w = b; w < e; w += kWave)
-                          alive = light_path_stage(bp, start, s, w, std::min(e, w + kWave)) || alive;
+                          alive = light_path_stage(bp, start, s, w, std::min(e, w + kWave), thread) || alive;
                         if (alive) m_alive[flag].store(ticket, std::memory_order_relaxed);
                         consume(s, b, e);
                       });
@@ -300,6 +302,29 @@ class NativeBackend final : public Backend {
     std::vector<float4> records;
     uint64_t ticket = 0;
   };
+  // A worker's wavefront state (trace_camera_paths, light_path_stage), on the heap: as
+  // thread_local it made LeakSanitizer's tracer crash at exit in the sanitizer build.
+  struct CameraWave {
+    RfPtPath path[kWave];
+    RfSampler smp[kWave];
+    RfCameraRay ray[kWave];
+    uint32_t live[kWave];  // the paths still tracing, then those with a shadow ray
+    float3 o[kWave], d[kWave];
+    float tmin[kWave], tmax[kWave];
+    RfHit hit[kWave];
+  };
+  struct LightWave {
+    uint32_t live[kWave];
+    RfSampler smp[kWave];
+    RfLtConnection conn[kWave];
+    float3 o[kWave], d[kWave];
+    float tmin[kWave], tmax[kWave];
+    RfHit hit[kWave];
+  };
+  struct Waves {
+    CameraWave camera;
+    LightWave light;
+  };
   // The chains' state (rf_mlt.h): primary samples and records of the current and the proposed
   // state, the current contribution, the path length (MMLT), four acceptance counters.
   struct ChainState {
@@ -318,17 +343,8 @@ class NativeBackend final : public Backend {
   // over all of them, each stage's rays (closest hits, then the light samples' shadow rays)
   // traced together as Embree packets. The paths move in step (every live path has traced as
   // many segments), so one stage's queries share their kind. Records as pt_sample's.
-  void trace_camera_paths(const RfBatchParams& bp, bool sorted, Slot& s, uint32_t b, uint32_t e) {
-    struct Wave {
-      RfPtPath path[kWave];
-      RfSampler smp[kWave];
-      RfCameraRay ray[kWave];
-      uint32_t live[kWave];  // the paths still tracing, then those with a shadow ray
-      float3 o[kWave], d[kWave];
-      float tmin[kWave], tmax[kWave];
-      RfHit hit[kWave];
-    };
-    thread_local Wave wv;
+  void trace_camera_paths(const RfBatchParams& bp, bool sorted, Slot& s, uint32_t b, uint32_t e, int thread) {
+    CameraWave& wv = m_waves[static_cast<size_t>(thread)]->camera;
     const uint32_t n = e - b;
     uint32_t live = 0;
     for (uint32_t k = 0; k < n; ++k) {
@@ -372,16 +388,8 @@ class NativeBackend final : public Backend {
   // The start (bounce 0) or one bounce of light paths [b, e) (at most kWave): a bounce's rays
   // as Embree packets, rf_lt.h's stage for each path, then the camera connections' visibility
   // as packets. Records as lt_start's and lt_bounce's; returns whether a path is still alive.
-  bool light_path_stage(const RfBatchParams& bp, bool start, Slot& s, uint32_t b, uint32_t e) {
-    struct Wave {
-      uint32_t live[kWave];
-      RfSampler smp[kWave];
-      RfLtConnection conn[kWave];
-      float3 o[kWave], d[kWave];
-      float tmin[kWave], tmax[kWave];
-      RfHit hit[kWave];
-    };
-    thread_local Wave wv;
+  bool light_path_stage(const RfBatchParams& bp, bool start, Slot& s, uint32_t b, uint32_t e, int thread) {
+    LightWave& wv = m_waves[static_cast<size_t>(thread)]->light;
     uint32_t live = 0;
     for (uint32_t j = b; j < e; ++j) {
       s.records[j] = record_empty();
@@ -477,6 +485,7 @@ class NativeBackend final : public Backend {
   std::vector<uint32_t> m_keys, m_order, m_tmp_keys, m_tmp_vals;
   int m_key_bits = 2;
   std::vector<RfLightPath> m_paths;
+  std::vector<std::unique_ptr<Waves>> m_waves;  // one per worker thread
   ChainState m_chain;
   std::atomic<uint64_t> m_alive[RF_ALIVE_SLOTS] = {};
   uint64_t m_job_of_flag[RF_ALIVE_SLOTS] = {};
