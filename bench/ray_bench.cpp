@@ -71,9 +71,12 @@ Setup& setup() {
       RfHit hit = bvh_traverse(&st.view, lens, d, 0.0f, RF_INF, 0, 0);
       if (hit.tri < 0) continue;
       float3 p = lens + d * (0.999f * hit.t);
-      float3 to = light - p;
-      float len = std::sqrt(dot(to, to));
-      st.shadow.o.push_back(p), st.shadow.d.push_back(to * (1.0f / len)), st.shadow.tmax.push_back(0.999f * len);
+      auto add_shadow_ray = [&light](Rays& r, float3 from) {  // from `from` to just short of the light
+        float3 to = light - from;
+        float len = std::sqrt(dot(to, to));
+        r.o.push_back(from), r.d.push_back(to * (1.0f / len)), r.tmax.push_back(0.999f * len);
+      };
+      add_shadow_ray(st.shadow, p);
       auto random_dir = [&] {
         float z = 1 - 2 * u(rng), phi = 6.2831853f * u(rng), r = std::sqrt(std::max(0.0f, 1 - z * z));
         return float3{r * std::cos(phi), r * std::sin(phi), z};
@@ -83,9 +86,7 @@ Setup& setup() {
       RfHit h2 = bvh_traverse(&st.view, p, bd, 0.0f, RF_INF, 0, 0);
       if (h2.tri < 0) continue;
       float3 p2 = p + bd * (0.999f * h2.t);
-      float3 to2 = light - p2;
-      float len2 = std::sqrt(dot(to2, to2));
-      st.shadow2.o.push_back(p2), st.shadow2.d.push_back(to2 * (1.0f / len2)), st.shadow2.tmax.push_back(0.999f * len2);
+      add_shadow_ray(st.shadow2, p2);
       st.bounce2.o.push_back(p2), st.bounce2.d.push_back(random_dir()), st.bounce2.tmax.push_back(RF_INF);
     }
     return st;
