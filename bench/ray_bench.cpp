@@ -65,8 +65,8 @@ Setup& setup() {
     light = light * (1.0f / std::max(nl, 1));
     for (auto [key, i] : px) {
       const float fx = (i % w + u(rng)) / w, fy = (i / w + u(rng)) / h;
-      float3 lens = camera_lens_point(cam, 0.5f, 0.5f);
-      float3 d = camera_ray_direction(cam, fx * w, fy * h, lens);
+      float3 lens = camera_lens_point(&cam, 0.5f, 0.5f);
+      float3 d = camera_ray_direction(&cam, fx * w, fy * h, lens);
       st.camera.o.push_back(lens), st.camera.d.push_back(d), st.camera.tmax.push_back(RF_INF);
       RfHit hit = bvh_traverse(&st.view, lens, d, 0.0f, RF_INF, 0, 0);
       if (hit.tri < 0) continue;

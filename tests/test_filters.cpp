@@ -53,13 +53,13 @@ TEST(Filters, CdfIsTheIntegralOfTheFilter) {
     double acc = 0;
     for (int i = 0; i < n; ++i) {
       double x = -r + (i + 0.5) * 2.0 * r / n;
-      acc += filter_eval(c, static_cast<float>(x)) * 2.0 * r / n;
+      acc += filter_eval(&c, static_cast<float>(x)) * 2.0 * r / n;
       if ((i + 1) % 2000 == 0) {
         float xe = static_cast<float>(-r + (i + 1) * 2.0 * r / n);
-        EXPECT_NEAR(filter_cdf(c, xe), acc, 2e-4 * r) << fc.name << " at " << xe;
+        EXPECT_NEAR(filter_cdf(&c, xe), acc, 2e-4 * r) << fc.name << " at " << xe;
       }
     }
-    EXPECT_EQ(filter_cdf(c, -r), 0.0f) << fc.name;
+    EXPECT_EQ(filter_cdf(&c, -r), 0.0f) << fc.name;
   }
 }
 
@@ -78,15 +78,15 @@ TEST(Filters, CameraOffsetsFollowTheKernel) {
       std::uniform_real_distribution<float> U(0.0f, 1.0f);
       std::vector<double> obs(bins, 0.0), expect(bins, 0.0), uniform(bins, 0.0);
       for (int i = 0; i < n; ++i) {
-        float x = filter_sample(c, U(rng), lo, hi);
+        float x = filter_sample(&c, U(rng), lo, hi);
         ASSERT_GE(x, lo) << fc.name;
         ASSERT_LE(x, hi) << fc.name;
         obs[std::min(bins - 1, static_cast<int>((x - lo) / (hi - lo) * bins))] += 1;
       }
-      const double Z = filter_cdf(c, hi) - filter_cdf(c, lo);
+      const double Z = filter_cdf(&c, hi) - filter_cdf(&c, lo);
       for (int b = 0; b < bins; ++b) {
         float a = lo + (hi - lo) * b / bins, e = lo + (hi - lo) * (b + 1) / bins;
-        expect[b] = n * (filter_cdf(c, e) - filter_cdf(c, a)) / Z;
+        expect[b] = n * (filter_cdf(&c, e) - filter_cdf(&c, a)) / Z;
         uniform[b] = static_cast<double>(n) / bins;
       }
       test::Chi2Result res = test::chi2_counts(obs, expect);
@@ -110,9 +110,9 @@ TEST(Filters, LightRecordsChoosePixelsByTheKernels) {
         std::vector<double> g(width, 0.0);
         double S = 0;
         for (int q = 0; q < width; ++q) {
-          float2 rg = filter_range(c, q, width);
-          double Z = filter_cdf(c, rg.y) - filter_cdf(c, rg.x);
-          g[q] = Z > 0 ? filter_eval(c, f - (q + 0.5f)) / Z : 0.0;
+          float2 rg = filter_range(&c, q, width);
+          double Z = filter_cdf(&c, rg.y) - filter_cdf(&c, rg.x);
+          g[q] = Z > 0 ? filter_eval(&c, f - (q + 0.5f)) / Z : 0.0;
           S += g[q];
         }
         std::mt19937 rng(3);
@@ -121,7 +121,7 @@ TEST(Filters, LightRecordsChoosePixelsByTheKernels) {
         float weight = 1.0f;
         for (int i = 0; i < n; ++i) {
           float u = U(rng), wgt = 1.0f;
-          int q = filter_choose_pixel(c, f, width, &u, &wgt);
+          int q = filter_choose_pixel(&c, f, width, &u, &wgt);
           ASSERT_GE(q, 0) << fc.name << " f " << f;
           ASSERT_GE(u, 0.0f);
           ASSERT_LT(u, 1.0f);  // rescaled for the other axis
@@ -141,12 +141,12 @@ TEST(Filters, LightRecordsChoosePixelsByTheKernels) {
       }
       // The kernel of pixel q, w(x - c_q) / Z_q, integrates to one over the positions sampled.
       for (int q : {0, 1, 7, width - 1}) {
-        float2 rg = filter_range(c, q, width);
-        double Z = filter_cdf(c, rg.y) - filter_cdf(c, rg.x), acc = 0;
+        float2 rg = filter_range(&c, q, width);
+        double Z = filter_cdf(&c, rg.y) - filter_cdf(&c, rg.x), acc = 0;
         const int m = 20000;
         for (int i = 0; i < m; ++i) {
           double x = rg.x + (i + 0.5) * (rg.y - rg.x) / m;
-          acc += filter_eval(c, static_cast<float>(x)) / Z * (rg.y - rg.x) / m;
+          acc += filter_eval(&c, static_cast<float>(x)) / Z * (rg.y - rg.x) / m;
         }
         EXPECT_NEAR(acc, 1.0, 2e-3) << fc.name << " pixel " << q << " border " << border;
       }
@@ -181,10 +181,10 @@ Scene edge_scene(float x_edge, int width, int height, const FilterDesc& f) {
 
 // The expected value of pixel i: the kernel's mass left of the edge.
 double edge_value(const RfCamera& c, int i, int width, float x_edge) {
-  float2 rg = filter_range(c, i, width);
-  double F0 = filter_cdf(c, rg.x), F1 = filter_cdf(c, rg.y);
+  float2 rg = filter_range(&c, i, width);
+  double F0 = filter_cdf(&c, rg.x), F1 = filter_cdf(&c, rg.y);
   float x = std::min(std::max(x_edge - (i + 0.5f), rg.x), rg.y);
-  return (filter_cdf(c, x) - F0) / (F1 - F0);
+  return (filter_cdf(&c, x) - F0) / (F1 - F0);
 }
 
 }  // namespace

@@ -268,10 +268,10 @@ TEST(Integrators, LightTracerDeviceMatchesHost) {
   MemoryFilm host(w, h);
   for (uint64_t i = 0; i < s.samples; ++i) {
     RfLightPath st;
-    float4 rec = lt_start(&sc, cam, i, s.seed, 0, s.max_depth, 0, &st);
+    float4 rec = lt_start(&sc, &cam, i, s.seed, 0, s.max_depth, 0, &st);
     host.contribute(&rec, 1);
     for (int b = 1; b < s.max_depth; ++b) {
-      rec = lt_bounce(&sc, cam, s.seed, 0, s.max_depth, s.rr_depth, 0, &st);
+      rec = lt_bounce(&sc, &cam, s.seed, 0, s.max_depth, s.rr_depth, 0, &st);
       host.contribute(&rec, 1);
     }
   }
@@ -303,7 +303,7 @@ TEST(Integrators, LightTracingMissesOnlySpecularFirstVertices) {
       for (int sy = 0; sy < 4; ++sy)
         for (int sx = 0; sx < 4; ++sx) {
           RfHit h =
-              scene_intersect(&sc, f4_xyz(cam.pos), camera_direction(cam, x + (sx + 0.5f) / 4, y + (sy + 0.5f) / 4));
+              scene_intersect(&sc, f4_xyz(cam.pos), camera_direction(&cam, x + (sx + 0.5f) / 4, y + (sy + 0.5f) / 4));
           if (h.tri >= 0 && cs.materials[tri_material(cs.tris[h.tri])].type == RF_MAT_GLASS) {
             glass_block[(y / kBlock) * (kRes / kBlock) + x / kBlock] = 1;
             glass_pixel[y * kRes + x] = 1;

@@ -228,7 +228,7 @@ TEST(Physics, DeviceMatchesTheHostReferenceIntegrator) {
     RfSceneView sc = host_view(cs);
     MemoryFilm host(w, h);
     for (uint64_t i = 0; i < s.samples; ++i) {
-      float4 rec = pt_sample(&sc, cam, i, s.seed, 0, s.max_depth, s.rr_depth, 0, 0);
+      float4 rec = pt_sample(&sc, &cam, i, s.seed, 0, s.max_depth, s.rr_depth, 0, 0);
       host.contribute(&rec, 1);
     }
     host.add_paths(Estimator::Camera, s.samples);

@@ -691,19 +691,19 @@ TEST(SceneFiles, CropWindowIsThatWindowOfTheFilm) {
   const RfCamera c = make_camera(crop.camera, 120, 80, crop.filter);
   for (float py = 0; py <= 80; py += 7.5f)
     for (float px = 0; px <= 120; px += 9.5f)
-      expect_same_direction(camera_direction(c, px, py), camera_direction(f, px + 30, py + 50),
+      expect_same_direction(camera_direction(&c, px, py), camera_direction(&f, px + 30, py + 50),
                             std::to_string(px) + "," + std::to_string(py));
   // --res 240x160: the window keeps its place, at twice the pixels
   const RfCamera c2 = make_camera(crop.camera, 240, 160, crop.filter);
   for (float p = 0; p <= 80; p += 10)
-    expect_same_direction(camera_direction(c2, 2 * p, 2 * p), camera_direction(c, p, p), std::to_string(p));
+    expect_same_direction(camera_direction(&c2, 2 * p, 2 * p), camera_direction(&c, p, p), std::to_string(p));
   // the connection of a light path's vertex: the whole film's pixel, moved by the offset
   int inside = 0;
   for (int y = 0; y < 200; y += 3)
     for (int x = 0; x < 300; x += 3) {
-      const float3 d = camera_direction(f, x + 0.5f, y + 0.5f);
-      RfCameraConnection kf = camera_connect_direction(f, d, f4_xyz(f.pos), 0.5f);
-      RfCameraConnection kc = camera_connect_direction(c, d, f4_xyz(c.pos), 0.5f);
+      const float3 d = camera_direction(&f, x + 0.5f, y + 0.5f);
+      RfCameraConnection kf = camera_connect_direction(&f, d, f4_xyz(f.pos), 0.5f);
+      RfCameraConnection kc = camera_connect_direction(&c, d, f4_xyz(c.pos), 0.5f);
       ASSERT_TRUE(kf.valid);
       ASSERT_EQ(kf.px, static_cast<uint>(x));
       ASSERT_EQ(kf.py, static_cast<uint>(y));
@@ -730,10 +730,10 @@ TEST(SceneFiles, PrincipalPointOffsetShiftsTheImageByFractionsOfTheFilm) {
   const RfCamera s = make_camera(shifted.camera, 300, 200, shifted.filter);
   for (float y = 0; y <= 200; y += 12.5f)
     for (float x = 0; x <= 300; x += 12.5f)
-      expect_same_direction(camera_direction(s, x, y), camera_direction(p, x + 30, y - 40),
+      expect_same_direction(camera_direction(&s, x, y), camera_direction(&p, x + 30, y - 40),
                             std::to_string(x) + "," + std::to_string(y));
   // the view axis meets the image at the principal point, not at its centre
-  expect_same_direction(camera_direction(s, 120, 140), f4_xyz(s.w), "principal point");
+  expect_same_direction(camera_direction(&s, 120, 140), f4_xyz(s.w), "principal point");
 }
 
 // <rotate> builds Rodrigues' matrix from the axis as given (Mitsuba's, drjit's rotate): a

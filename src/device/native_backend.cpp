@@ -210,7 +210,7 @@ class NativeBackend final : public Backend {
     const RfChainRender r = mlt_chain_render(bp);
     m_queue.wait(submit(cp.count, "mlt bootstrap", [this, bp, cp, r, values](uint32_t b, uint32_t e, int) {
       for (uint32_t j = b; j < e; ++j)
-        values[j] = mlt_bootstrap_item(&m_view, m_camera, r, bp.seed, &cp, bp.index_base + j,
+        values[j] = mlt_bootstrap_item(&m_view, &m_camera, r, bp.seed, &cp, bp.index_base + j,
                                        m_chain.scratch.data() + static_cast<size_t>(j) * cp.records);
     }));
   }
@@ -221,7 +221,7 @@ class NativeBackend final : public Backend {
     std::copy(depth, depth + cp.chains, m_chain.depth.begin());
     m_queue.wait(submit(cp.chains, "mlt chain start", [this, bp, cp, r, start](uint32_t b, uint32_t e, int) {
       for (uint32_t c = b; c < e; ++c)
-        mlt_start_chain(&m_view, m_camera, r, bp.seed, &cp, c, start[c], m_chain.depth[c], m_chain.pss_cur.data(),
+        mlt_start_chain(&m_view, &m_camera, r, bp.seed, &cp, c, start[c], m_chain.depth[c], m_chain.pss_cur.data(),
                         m_chain.recs_cur.data(), m_chain.value.data(), m_chain.counters.data());
     }));
   }
@@ -234,7 +234,7 @@ class NativeBackend final : public Backend {
         cp.chains, cp.mmlt ? "mmlt steps" : "pssmlt steps",
         [this, bp, cp, r, per_chain, &s](uint32_t b, uint32_t e, int) {
           for (uint32_t c = b; c < e; ++c)
-            mlt_run_chain(&m_view, m_camera, r, bp.seed, &cp, c, m_chain.pss_cur.data(), m_chain.pss_prop.data(),
+            mlt_run_chain(&m_view, &m_camera, r, bp.seed, &cp, c, m_chain.pss_cur.data(), m_chain.pss_prop.data(),
                           m_chain.recs_cur.data(), m_chain.recs_prop.data(), m_chain.value.data(), m_chain.depth.data(),
                           m_chain.counters.data(), s.records.data());
           consume(s, b * per_chain, e * per_chain);
@@ -351,7 +351,7 @@ class NativeBackend final : public Backend {
       const uint32_t local = sorted ? m_order[b + k] : b + k;
       wv.smp[k] = sampler_make(bp.index_base + local, bp.seed, RF_PT_FIRST_DIM);
       const float2 pos = image_position_of(&wv.smp[k], bp.random_image, m_camera.width, m_camera.height);
-      wv.ray[k] = pt_camera_ray(m_camera, pos, &wv.smp[k]);
+      wv.ray[k] = pt_camera_ray(&m_camera, pos, &wv.smp[k]);
       wv.path[k] = pt_path_begin(wv.ray[k].o, wv.ray[k].d);
       if (bp.max_depth > 0) wv.live[live++] = k;
     }
@@ -359,7 +359,7 @@ class NativeBackend final : public Backend {
       const bool skip = pt_path_skips_emitters(&wv.path[wv.live[0]], bp.hide_emitters);
       for (uint32_t i = 0; i < live; ++i) {
         const RfPtPath& p = wv.path[wv.live[i]];
-        const float2 seg = pt_path_segment(m_camera, &p);
+        const float2 seg = pt_path_segment(&m_camera, &p);
         wv.o[i] = p.o, wv.d[i] = p.d, wv.tmin[i] = seg.x, wv.tmax[i] = seg.y;
       }
       m_embree->query(live, wv.o, wv.d, wv.tmin, wv.tmax, false, skip, wv.hit);
@@ -367,7 +367,7 @@ class NativeBackend final : public Backend {
       uint32_t shadows = 0;
       for (uint32_t i = 0; i < live; ++i) {
         RfPtPath& p = wv.path[wv.live[i]];
-        pt_path_vertex(&m_view, m_camera, wv.hit[i], &p, &wv.smp[wv.live[i]], bp.max_depth, bp.rr_depth, bp.mis,
+        pt_path_vertex(&m_view, &m_camera, wv.hit[i], &p, &wv.smp[wv.live[i]], bp.max_depth, bp.rr_depth, bp.mis,
                        bp.hide_emitters, 0);
         if (p.shadow) {
           wv.o[shadows] = p.shadow_o, wv.d[shadows] = p.shadow_d, wv.tmin[shadows] = 0.0f;
@@ -416,10 +416,10 @@ class NativeBackend final : public Backend {
       RfLightPath& st = m_paths[j];
       RfLtConnection& c = wv.conn[conns];
       if (start)
-        lt_start_vertex(&m_view, m_camera, &wv.smp[i], bp.mis, bp.max_depth, bp.hide_emitters, 0, &st, &c);
+        lt_start_vertex(&m_view, &m_camera, &wv.smp[i], bp.mis, bp.max_depth, bp.hide_emitters, 0, &st, &c);
       else
-        lt_vertex(&m_view, m_camera, &wv.smp[i], bp.mis, bp.max_depth, bp.rr_depth, bp.hide_emitters, 0, &st, wv.hit[i],
-                  &c);
+        lt_vertex(&m_view, &m_camera, &wv.smp[i], bp.mis, bp.max_depth, bp.rr_depth, bp.hide_emitters, 0, &st,
+                  wv.hit[i], &c);
       alive = alive || st.alive;
       if (!c.pending) continue;
       wv.o[conns] = c.o, wv.d[conns] = c.d, wv.tmin[conns] = c.tmin, wv.tmax[conns] = c.tmax;

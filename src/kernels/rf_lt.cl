@@ -10,7 +10,7 @@ __kernel void lt_start_kernel(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, __g
   if (j >= bp.count) return;
   RF_SCENE_VIEW(sc, bp);
   RfLightPath st;
-  records[j] = lt_start(&sc, cam, bp.index_base + j, bp.seed, bp.mis, bp.max_depth, bp.hide_emitters, &st);
+  records[j] = lt_start(&sc, &cam, bp.index_base + j, bp.seed, bp.mis, bp.max_depth, bp.hide_emitters, &st);
   paths[j] = st;
   /* every writer writes the same value; reading first keeps the cache line shared (on a CPU
      device, stores from every work-item to one line would bounce it between the cores) */
@@ -23,7 +23,7 @@ __kernel void lt_bounce_kernel(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, __
   if (j >= bp.count) return;
   RF_SCENE_VIEW(sc, bp);
   RfLightPath st = paths[j];
-  records[j] = lt_bounce(&sc, cam, bp.seed, bp.mis, bp.max_depth, bp.rr_depth, bp.hide_emitters, &st);
+  records[j] = lt_bounce(&sc, &cam, bp.seed, bp.mis, bp.max_depth, bp.rr_depth, bp.hide_emitters, &st);
   paths[j] = st;
   /* every writer writes the same value; reading first keeps the cache line shared (on a CPU
      device, stores from every work-item to one line would bounce it between the cores) */

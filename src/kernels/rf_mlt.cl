@@ -9,7 +9,7 @@ __kernel void mlt_bootstrap_kernel(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp
   uint j = get_global_id(0);
   if (j >= cp.count) return;
   RF_SCENE_VIEW(sc, bp);
-  value[j] = mlt_bootstrap_item(&sc, cam, mlt_chain_render(bp), bp.seed, &cp, bp.index_base + j,
+  value[j] = mlt_bootstrap_item(&sc, &cam, mlt_chain_render(bp), bp.seed, &cp, bp.index_base + j,
                                 scratch + (ulong)j * cp.records);
 }
 
@@ -19,7 +19,7 @@ __kernel void mlt_start_kernel(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, Rf
   uint c = get_global_id(0);
   if (c >= cp.chains) return;
   RF_SCENE_VIEW(sc, bp);
-  mlt_start_chain(&sc, cam, mlt_chain_render(bp), bp.seed, &cp, c, start[c], depth[c], pss, recs, value, counters);
+  mlt_start_chain(&sc, &cam, mlt_chain_render(bp), bp.seed, &cp, c, start[c], depth[c], pss, recs, value, counters);
 }
 
 __kernel void mlt_step_kernel(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, RfChainParams cp, __global float* pss_cur,
@@ -29,6 +29,6 @@ __kernel void mlt_step_kernel(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, RfC
   uint c = get_global_id(0);
   if (c >= cp.chains) return;
   RF_SCENE_VIEW(sc, bp);
-  mlt_run_chain(&sc, cam, mlt_chain_render(bp), bp.seed, &cp, c, pss_cur, pss_prop, recs_cur, recs_prop, value, depth,
+  mlt_run_chain(&sc, &cam, mlt_chain_render(bp), bp.seed, &cp, c, pss_cur, pss_prop, recs_cur, recs_prop, value, depth,
                 counters, out);
 }

@@ -15,5 +15,5 @@ __kernel void pt_trace(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, __global c
   uint local_index = bp.sorted ? order[j] : j;
   ulong index = bp.index_base + local_index;
   records[j] =
-      pt_sample(&sc, cam, index, bp.seed, bp.random_image, bp.max_depth, bp.rr_depth, bp.mis, bp.hide_emitters);
+      pt_sample(&sc, &cam, index, bp.seed, bp.random_image, bp.max_depth, bp.rr_depth, bp.mis, bp.hide_emitters);
 }

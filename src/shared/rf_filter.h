@@ -19,40 +19,41 @@
 #include "rf_types.h"
 
 /* The filter's value at offset x (Mitsuba's eval()). */
-RF_FN float filter_eval(RfCamera c, float x) {
+RF_FN float filter_eval(const RfCamera* c, float x) {
   float ax = fabs(x);
-  if (ax > c.filter_radius) return 0.0f;
-  if (c.filter == RF_FILTER_TENT) return 1.0f - ax / c.filter_radius;
-  if (c.filter == RF_FILTER_GAUSSIAN) return maxf(0.0f, exp(c.filter_alpha * x * x) - c.filter_bias);
+  if (ax > c->filter_radius) return 0.0f;
+  if (c->filter == RF_FILTER_TENT) return 1.0f - ax / c->filter_radius;
+  if (c->filter == RF_FILTER_GAUSSIAN) return maxf(0.0f, exp(c->filter_alpha * x * x) - c->filter_bias);
   return 1.0f;
 }
 
 /* Its integral from -radius to x (F4). */
-RF_FN float filter_cdf(RfCamera c, float x) {
-  float r = c.filter_radius;
+RF_FN float filter_cdf(const RfCamera* c, float x) {
+  float r = c->filter_radius;
   x = clamp(x, -r, r);
-  if (c.filter == RF_FILTER_TENT) return x < 0.0f ? (x + r) * (x + r) / (2.0f * r) : r - (r - x) * (r - x) / (2.0f * r);
-  if (c.filter == RF_FILTER_GAUSSIAN) {
-    float k = sqrt(-c.filter_alpha); /* 1 / (sqrt(2) stddev) */
-    return 0.886226925f / k * (erf(k * x) + erf(k * r)) - c.filter_bias * (x + r);
+  if (c->filter == RF_FILTER_TENT)
+    return x < 0.0f ? (x + r) * (x + r) / (2.0f * r) : r - (r - x) * (r - x) / (2.0f * r);
+  if (c->filter == RF_FILTER_GAUSSIAN) {
+    float k = sqrt(-c->filter_alpha); /* 1 / (sqrt(2) stddev) */
+    return 0.886226925f / k * (erf(k * x) + erf(k * r)) - c->filter_bias * (x + r);
   }
   return x + r;
 }
 
 /* The film range around pixel `p` (of `size` along the axis) whose positions are sampled:
    the filter's support, cut to the image unless sample_border. */
-RF_FN float2 filter_range(RfCamera c, int p, int size) {
-  float r = c.filter_radius, centre = (float)p + 0.5f;
-  if (c.sample_border) return make_float2(-r, r);
+RF_FN float2 filter_range(const RfCamera* c, int p, int size) {
+  float r = c->filter_radius, centre = (float)p + 0.5f;
+  if (c->sample_border) return make_float2(-r, r);
   return make_float2(maxf(-r, -centre), minf(r, (float)size - centre));
 }
 
 /* An offset in [lo, hi] with density w / (F(hi) - F(lo)), from u uniform (F2, F5). */
-RF_FN float filter_sample(RfCamera c, float u, float lo, float hi) {
-  if (c.filter == RF_FILTER_BOX) return lo + u * (hi - lo);
+RF_FN float filter_sample(const RfCamera* c, float u, float lo, float hi) {
+  if (c->filter == RF_FILTER_BOX) return lo + u * (hi - lo);
   float Fa = filter_cdf(c, lo), Fb = filter_cdf(c, hi);
-  float t = Fa + u * (Fb - Fa), r = c.filter_radius;
-  if (c.filter == RF_FILTER_TENT) {
+  float t = Fa + u * (Fb - Fa), r = c->filter_radius;
+  if (c->filter == RF_FILTER_TENT) {
     float x = t < 0.5f * r ? -r + sqrt(maxf(0.0f, 2.0f * r * t)) : r - sqrt(maxf(0.0f, 2.0f * r * (r - t)));
     return clamp(x, lo, hi);
   }
@@ -75,13 +76,13 @@ RF_FN float filter_sample(RfCamera c, float u, float lo, float hi) {
 
 /* 1 when a light record's pixel is a choice among several (the box filter's is the pixel its
    film position falls in: no random number is drawn for it). */
-RF_FN int filter_needs_choice(RfCamera c) { return c.filter != RF_FILTER_BOX || c.sample_border; }
+RF_FN int filter_needs_choice(const RfCamera* c) { return c->filter != RF_FILTER_BOX || c->sample_border; }
 
 /* A camera sample's film position along one axis: the pixel its Sobol position `pos` falls
    in, then the offset from that pixel's centre drawn by the kernel with the position's
    fraction (the box filter keeps the position itself). */
-RF_FN float filter_camera_position(RfCamera c, float pos, uint pixel, int size) {
-  if (c.filter == RF_FILTER_BOX && !c.sample_border) return pos;
+RF_FN float filter_camera_position(const RfCamera* c, float pos, uint pixel, int size) {
+  if (c->filter == RF_FILTER_BOX && !c->sample_border) return pos;
   float frac = clamp(pos - (float)pixel, 0.0f, 0.99999994f);
   float2 range = filter_range(c, (int)pixel, size);
   return (float)pixel + 0.5f + filter_sample(c, frac, range.x, range.y);
@@ -90,14 +91,14 @@ RF_FN float filter_camera_position(RfCamera c, float pos, uint pixel, int size) 
 /* A light-path record's pixel along one axis for film coordinate f (pixels from the image's
    edge): returns the pixel and multiplies *weight by S (F3). `u` chooses and is rescaled for
    reuse on the next axis. -1 when no pixel's kernel reaches f. */
-RF_NOINLINE int filter_choose_pixel(RfCamera c, float f, int size, float* u, float* weight) {
-  float r = c.filter_radius;
+RF_NOINLINE int filter_choose_pixel(const RfCamera* c, float f, int size, float* u, float* weight) {
+  float r = c->filter_radius;
   int first = (int)ceil(f - 0.5f - r), last = (int)floor(f - 0.5f + r);
-  if (c.filter == RF_FILTER_BOX) first = last = (int)floor(f);
+  if (c->filter == RF_FILTER_BOX) first = last = (int)floor(f);
   if (first < 0) first = 0;
   if (last > size - 1) last = size - 1;
   if (first > last) return -1;
-  if (c.filter == RF_FILTER_BOX && !c.sample_border) return first;
+  if (c->filter == RF_FILTER_BOX && !c->sample_border) return first;
   float S = 0.0f;
   for (int q = first; q <= last; ++q) {
     float2 range = filter_range(c, q, size);

@@ -89,7 +89,7 @@ RF_FN float4 lt_connection_traced(const RfSceneView* sc, const RfLtConnection* c
    left in *conn (the native device traces a batch's connections as packets). `only` keeps one
    strategy of one length (rf_pt.h, RF_ONLY). Both connections happen only where emitters are
    not hidden, so the connection's query passes through them exactly when it should. */
-RF_FN void lt_start_vertex(const RfSceneView* sc, RfCamera cam, RfSampler* smp_in, int mis, int max_depth,
+RF_FN void lt_start_vertex(const RfSceneView* sc, const RfCamera* cam, RfSampler* smp_in, int mis, int max_depth,
                            int hide_emitters, int only, RfLightPath* st, RfLtConnection* conn) {
   RfSampler smp = *smp_in;
   *conn = lt_connection_none();
@@ -170,7 +170,7 @@ RF_FN void lt_start_vertex(const RfSceneView* sc, RfCamera cam, RfSampler* smp_i
 
 /* Starts a light path from the samples of `smp`; returns the record of the emitter point seen
    by the camera. */
-RF_FN float4 lt_start_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, int mis, int max_depth,
+RF_FN float4 lt_start_with(const RfSceneView* sc, const RfCamera* cam, RfSampler smp, int mis, int max_depth,
                            int hide_emitters, int only, RfLightPath* st) {
   RfLtConnection conn;
   lt_start_vertex(sc, cam, &smp, mis, max_depth, hide_emitters, only, st, &conn);
@@ -180,8 +180,8 @@ RF_FN float4 lt_start_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, i
 /* The stage at vertex y_(n+1), the hit h of the path's ray (a live path): its connection to
    the camera (in *conn) and the direction onward, from the samples of `smp`. The native device
    runs it over a batch of paths, their rays and connections traced as Embree packets. */
-RF_FN void lt_vertex(const RfSceneView* sc, RfCamera cam, RfSampler* smp_in, int mis, int max_depth, int rr_depth,
-                     int hide_emitters, int only, RfLightPath* st, RfHit h, RfLtConnection* conn) {
+RF_FN void lt_vertex(const RfSceneView* sc, const RfCamera* cam, RfSampler* smp_in, int mis, int max_depth,
+                     int rr_depth, int hide_emitters, int only, RfLightPath* st, RfHit h, RfLtConnection* conn) {
   *conn = lt_connection_none();
   RfSampler smp = *smp_in;
   float3 o = f4_xyz(st->o), d = f4_xyz(st->d);
@@ -322,8 +322,8 @@ RF_FN void lt_vertex(const RfSceneView* sc, RfCamera cam, RfSampler* smp_in, int
 /* Traces the path's next segment to vertex y_(n+1), connects it to the camera, and samples
    the direction onward, from the samples of `smp`: the stage above with its queries at once.
    Returns that vertex's record (or the empty one). */
-RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, int mis, int max_depth, int rr_depth,
-                            int hide_emitters, int only, RfLightPath* st) {
+RF_FN float4 lt_bounce_with(const RfSceneView* sc, const RfCamera* cam, RfSampler smp, int mis, int max_depth,
+                            int rr_depth, int hide_emitters, int only, RfLightPath* st) {
   if (!st->alive) return record_empty();
   RfHit h = scene_intersect(sc, f4_xyz(st->o), f4_xyz(st->d));
   RfLtConnection conn;
@@ -332,11 +332,11 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, RfCamera cam, RfSampler smp, 
 }
 
 /* Light path `index` of the Sobol sequence (light tracing, IBPT's light pass). */
-RF_FN float4 lt_start(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint seed, int mis, int max_depth,
+RF_FN float4 lt_start(const RfSceneView* sc, const RfCamera* cam, rf_u64 index, uint seed, int mis, int max_depth,
                       int hide_emitters, RfLightPath* st) {
   return lt_start_with(sc, cam, lt_sampler(index, seed), mis, max_depth, hide_emitters, 0, st);
 }
-RF_FN float4 lt_bounce(const RfSceneView* sc, RfCamera cam, uint seed, int mis, int max_depth, int rr_depth,
+RF_FN float4 lt_bounce(const RfSceneView* sc, const RfCamera* cam, uint seed, int mis, int max_depth, int rr_depth,
                        int hide_emitters, RfLightPath* st) {
   return lt_bounce_with(sc, cam, lt_sampler(st->index, seed), mis, max_depth, rr_depth, hide_emitters, 0, st);
 }

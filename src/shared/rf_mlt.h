@@ -109,10 +109,10 @@ RF_FN RfChainRender mlt_chain_render(RfBatchParams bp) {
    contribution I: the luminance of the sum of its records. A state with a non-finite record
    contributes nothing (I = 0, its records empty), so no chain ever rests on one.
    `depth` is the state's path length (MMLT; 0 for PSSMLT). */
-RF_FN float mlt_evaluate(const RfSceneView* sc, RfCamera cam, RfChainRender r, RfSampler cs, RfSampler ls,
+RF_FN float mlt_evaluate(const RfSceneView* sc, const RfCamera* cam, RfChainRender r, RfSampler cs, RfSampler ls,
                          float u_strategy, int mmlt, int depth, RF_GLOBAL float4* recs) {
   uint n = mlt_state_records(mmlt, r.max_depth);
-  float2 pos = make_float2(sampler_get(&cs, 0u) * (float)cam.width, sampler_get(&cs, 1u) * (float)cam.height);
+  float2 pos = make_float2(sampler_get(&cs, 0u) * (float)cam->width, sampler_get(&cs, 1u) * (float)cam->height);
   RfLightPath st;
   if (!mmlt) {
     recs[0] = pt_path_at(sc, cam, pos, &cs, r.max_depth, r.rr_depth, 1, r.hide_emitters, 0);
@@ -142,7 +142,7 @@ RF_FN float mlt_evaluate(const RfSceneView* sc, RfCamera cam, RfChainRender r, R
   for (uint k = 0u; k < n; ++k) {
     float4 q = recs[k];
     if (record_bits(q) == RF_RECORD_EMPTY_BITS) continue;
-    if (!record_addable(q, cam.width, cam.height)) finite = 0;
+    if (!record_addable(q, cam->width, cam->height)) finite = 0;
     sum += make_float3(q.x, q.y, q.z);
   }
   float I = luminance(sum);
@@ -164,8 +164,8 @@ RF_FN float mlt_bootstrap_strategy(uint seed, rf_u64 index) {
   return u32_to_unit_float(hash_combine(
       hash_combine(hash_u32(seed ^ RF_MLT_TECHNIQUE_SALT), (uint)(index & 0xFFFFFFFFu)), (uint)(index >> 32)));
 }
-RF_FN float mlt_bootstrap_item(const RfSceneView* sc, RfCamera cam, RfChainRender r, uint seed, const RfChainParams* cp,
-                               rf_u64 item, RF_GLOBAL float4* scratch) {
+RF_FN float mlt_bootstrap_item(const RfSceneView* sc, const RfCamera* cam, RfChainRender r, uint seed,
+                               const RfChainParams* cp, rf_u64 item, RF_GLOBAL float4* scratch) {
   rf_u64 index = mlt_bootstrap_index(cp, r.max_depth, item);
   RfSampler cs = sampler_make(index, seed, RF_PT_FIRST_DIM);
   RfSampler ls = lt_sampler(index, seed);
@@ -175,9 +175,9 @@ RF_FN float mlt_bootstrap_item(const RfSceneView* sc, RfCamera cam, RfChainRende
 
 /* Starts chain c at bootstrap sample `index`: its primary samples are that sample's Sobol
    values (so its I is the bootstrap's), its acceptance counters zero. */
-RF_FN void mlt_start_chain(const RfSceneView* sc, RfCamera cam, RfChainRender r, uint seed, const RfChainParams* cp,
-                           uint c, rf_u64 index, int depth, RF_GLOBAL float* pss, RF_GLOBAL float4* recs,
-                           RF_GLOBAL float* value, RF_GLOBAL uint* counters) {
+RF_FN void mlt_start_chain(const RfSceneView* sc, const RfCamera* cam, RfChainRender r, uint seed,
+                           const RfChainParams* cp, uint c, rf_u64 index, int depth, RF_GLOBAL float* pss,
+                           RF_GLOBAL float4* recs, RF_GLOBAL float* value, RF_GLOBAL uint* counters) {
   RF_GLOBAL float* u = pss + (rf_u64)c * cp->dims;
   uint nc = mlt_camera_dims(r.max_depth), nl = mlt_light_dims(r.max_depth);
   RfSampler cs = sampler_make(index, seed, RF_PT_FIRST_DIM), ls = lt_sampler(index, seed);
@@ -198,10 +198,11 @@ RF_FN int mlt_dim_read(uint d, uint nc, uint nl, uint uc, uint ul) {
 /* Step `step` of chain c (equations MLT.1-MLT.3): proposes, evaluates, writes the 2 x records
    weighted records of the current and the proposed state to o[0 .. 2 records), accepts or not.
    counters[4c ...]: large steps proposed, accepted, small steps proposed, accepted. */
-RF_FN void mlt_step_chain(const RfSceneView* sc, RfCamera cam, RfChainRender r, uint seed, const RfChainParams* cp,
-                          uint c, rf_u64 step, RF_GLOBAL float* pss_cur, RF_GLOBAL float* pss_prop,
-                          RF_GLOBAL float4* recs_cur, RF_GLOBAL float4* recs_prop, RF_GLOBAL float* value,
-                          RF_GLOBAL const int* depth, RF_GLOBAL uint* counters, RF_GLOBAL float4* o) {
+RF_FN void mlt_step_chain(const RfSceneView* sc, const RfCamera* cam, RfChainRender r, uint seed,
+                          const RfChainParams* cp, uint c, rf_u64 step, RF_GLOBAL float* pss_cur,
+                          RF_GLOBAL float* pss_prop, RF_GLOBAL float4* recs_cur, RF_GLOBAL float4* recs_prop,
+                          RF_GLOBAL float* value, RF_GLOBAL const int* depth, RF_GLOBAL uint* counters,
+                          RF_GLOBAL float4* o) {
   uint dims = cp->dims, n = cp->records;
   RF_GLOBAL float* cur = pss_cur + (rf_u64)c * dims;
   RF_GLOBAL float* prop = pss_prop + (rf_u64)c * dims;
@@ -247,10 +248,10 @@ RF_FN void mlt_step_chain(const RfSceneView* sc, RfCamera cam, RfChainRender r, 
 /* The pass of chain c: steps cp->step .. cp->step + cp->steps - 1, the records of its j-th at
    out[2 records (c steps + j) ...] (a chain's steps side by side: they land near each other in
    the image). The image does not depend on how the steps are split into passes. */
-RF_FN void mlt_run_chain(const RfSceneView* sc, RfCamera cam, RfChainRender r, uint seed, const RfChainParams* cp,
-                         uint c, RF_GLOBAL float* pss_cur, RF_GLOBAL float* pss_prop, RF_GLOBAL float4* recs_cur,
-                         RF_GLOBAL float4* recs_prop, RF_GLOBAL float* value, RF_GLOBAL const int* depth,
-                         RF_GLOBAL uint* counters, RF_GLOBAL float4* out) {
+RF_FN void mlt_run_chain(const RfSceneView* sc, const RfCamera* cam, RfChainRender r, uint seed,
+                         const RfChainParams* cp, uint c, RF_GLOBAL float* pss_cur, RF_GLOBAL float* pss_prop,
+                         RF_GLOBAL float4* recs_cur, RF_GLOBAL float4* recs_prop, RF_GLOBAL float* value,
+                         RF_GLOBAL const int* depth, RF_GLOBAL uint* counters, RF_GLOBAL float4* out) {
   rf_u64 per_step = 2u * (rf_u64)cp->records;
   for (uint j = 0u; j < cp->steps; ++j)
     mlt_step_chain(sc, cam, r, seed, cp, c, cp->step + j, pss_cur, pss_prop, recs_cur, recs_prop, value, depth,

@@ -275,7 +275,7 @@ RF_FN RfPtPath pt_path_begin(float3 o, float3 d) {
 
 /* The segment of the query for the path's next ray: the camera sees what lies between its
    clip planes (through hidden emitters, pt_path_skips_emitters); later rays see everything. */
-RF_FN float2 pt_path_segment(RfCamera cam, const RfPtPath* p) {
+RF_FN float2 pt_path_segment(const RfCamera* cam, const RfPtPath* p) {
   return p->depth == 0 ? camera_clip(cam, p->d) : make_float2(0.0f, RF_INF);
 }
 RF_FN int pt_path_skips_emitters(const RfPtPath* p, int hide_emitters) { return p->depth == 0 && hide_emitters; }
@@ -286,8 +286,8 @@ RF_FN int pt_path_skips_emitters(const RfPtPath* p, int hide_emitters) { return 
    with_lt = 1: the camera pass of IBPT: the same two strategies, each weighted also against
    the light path that would connect the path's first vertex to the camera (the third
    strategy, traced by rf_lt.h); `cam` is only read for them. */
-RF_FN void pt_path_vertex(const RfSceneView* sc, RfCamera cam, RfHit h, RfPtPath* p, RfSampler* smp, int max_depth,
-                          int rr_depth, int with_lt, int hide_emitters, int only) {
+RF_FN void pt_path_vertex(const RfSceneView* sc, const RfCamera* cam, RfHit h, RfPtPath* p, RfSampler* smp,
+                          int max_depth, int rr_depth, int with_lt, int hide_emitters, int only) {
   const int depth = p->depth;
   const float3 d = p->d;
   p->alive = 0; /* until the path continues below */
@@ -301,7 +301,7 @@ RF_FN void pt_path_vertex(const RfSceneView* sc, RfCamera cam, RfHit h, RfPtPath
     if (!f3_is_zero(Le) && strategy_kept(only, depth + 1, RF_STRATEGY_EMISSION)) {
       float w = 1.0f;
       if (depth == 0) {
-        if (with_lt) w = mis_power(camera_pdf_dir(cam, dot(p->dir_cam, f4_xyz(cam.w))), pl);
+        if (with_lt) w = mis_power(camera_pdf_dir(cam, dot(p->dir_cam, f4_xyz(cam->w))), pl);
       } else {
         float pb_pa = p->prev_delta ? 0.0f : pl / p->prev_pdf;
         float pc_pa = with_lt ? pl * (p->cos_prev_out / (RF_PI * sqr(sc->lights[sc->env_light].spot_axis.w))) *
@@ -324,7 +324,7 @@ RF_FN void pt_path_vertex(const RfSceneView* sc, RfCamera cam, RfHit h, RfPtPath
   float cos_in = fabs(dot(d, surf.ng));
   /* area pdf with which the camera side reached this vertex (x_(depth+1)) */
   float r_area =
-      depth == 0 ? camera_pdf_dir(cam, dot(p->dir_cam, f4_xyz(cam.w))) * cos_in / t2 : p->prev_pdf * cos_in / t2;
+      depth == 0 ? camera_pdf_dir(cam, dot(p->dir_cam, f4_xyz(cam->w))) * cos_in / t2 : p->prev_pdf * cos_in / t2;
 
   /* Emission found by BSDF sampling (or seen directly), weighted against NEE (and LT). */
   if (surf.light >= 0 && surf.front && strategy_kept(only, depth + 1, RF_STRATEGY_EMISSION)) {
@@ -466,7 +466,7 @@ RF_FN void pt_path_shadow(RfPtPath* p, int occluded) {
 
 /* Radiance arriving at the camera along (o, d) for the sample `smp` (o on the lens): the stages
    above one after the other, each query at once. */
-RF_FN float3 pt_radiance(const RfSceneView* sc, RfCamera cam, float3 o, float3 d, RfSampler* smp, int max_depth,
+RF_FN float3 pt_radiance(const RfSceneView* sc, const RfCamera* cam, float3 o, float3 d, RfSampler* smp, int max_depth,
                          int rr_depth, int with_lt, int hide_emitters, int only) {
   RfPtPath p = pt_path_begin(o, d);
   if (max_depth <= 0) return p.L;
@@ -487,12 +487,12 @@ typedef struct {
   float3 o, d;
   uint px, py;
 } RfCameraRay;
-RF_FN RfCameraRay pt_camera_ray(RfCamera cam, float2 pos, RfSampler* smp) {
+RF_FN RfCameraRay pt_camera_ray(const RfCamera* cam, float2 pos, RfSampler* smp) {
   RfCameraRay r;
-  r.px = image_pixel(pos.x, cam.width);
-  r.py = image_pixel(pos.y, cam.height);
-  float fx = filter_camera_position(cam, pos.x, r.px, cam.width),
-        fy = filter_camera_position(cam, pos.y, r.py, cam.height);
+  r.px = image_pixel(pos.x, cam->width);
+  r.py = image_pixel(pos.y, cam->height);
+  float fx = filter_camera_position(cam, pos.x, r.px, cam->width),
+        fy = filter_camera_position(cam, pos.y, r.py, cam->height);
   r.o = camera_lens_point(cam, sampler_get(smp, 2u), sampler_get(smp, 3u));
   r.d = camera_ray_direction(cam, fx, fy, r.o);
   return r;
@@ -506,7 +506,7 @@ RF_FN float4 pt_record(float3 L, RfCameraRay r) { return f3_is_zero(L) ? record_
    the path tracer's constant `only` = 0 (measured when the native device ran it: as one shared
    call pt was 9-13 % slower; with pt_radiance inlined too, its helpers were no longer inlined:
    9 %). */
-RF_FN_HOT float4 pt_path_at(const RfSceneView* sc, RfCamera cam, float2 pos, RfSampler* smp, int max_depth,
+RF_FN_HOT float4 pt_path_at(const RfSceneView* sc, const RfCamera* cam, float2 pos, RfSampler* smp, int max_depth,
                             int rr_depth, int with_lt, int hide_emitters, int only) {
   RfCameraRay r = pt_camera_ray(cam, pos, smp);
   float3 L = pt_radiance(sc, cam, r.o, r.d, smp, max_depth, rr_depth, with_lt, hide_emitters, only);
@@ -515,10 +515,10 @@ RF_FN_HOT float4 pt_path_at(const RfSceneView* sc, RfCamera cam, float2 pos, RfS
 
 /* One camera sample from its index to its record (the body of kernels/rf_pt.cl, which tests
    call on the host): the image position is Sobol dimensions 0-1. */
-RF_FN float4 pt_sample(const RfSceneView* sc, RfCamera cam, rf_u64 index, uint seed, int random_image, int max_depth,
-                       int rr_depth, int with_lt, int hide_emitters) {
+RF_FN float4 pt_sample(const RfSceneView* sc, const RfCamera* cam, rf_u64 index, uint seed, int random_image,
+                       int max_depth, int rr_depth, int with_lt, int hide_emitters) {
   RfSampler smp = sampler_make(index, seed, RF_PT_FIRST_DIM);
-  float2 pos = image_position_of(&smp, random_image, cam.width, cam.height);
+  float2 pos = image_position_of(&smp, random_image, cam->width, cam->height);
   return pt_path_at(sc, cam, pos, &smp, max_depth, rr_depth, with_lt, hide_emitters, 0);
 }
 
