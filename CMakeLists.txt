@@ -123,11 +123,12 @@ set_target_properties(rayfilm_images PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE
 target_compile_definitions(rayfilm_core PRIVATE RF_IMAGE_MODULE_PATH="$<TARGET_FILE:rayfilm_images>")
 add_dependencies(rayfilm_core rayfilm_images)
 
-# The native device's passes are compiled for the build machine's vector instructions
-# (RAYFILM_NATIVE_ARCH=OFF: for the baseline x86-64, a binary that runs on any x86-64).
+# The native device's passes and its ray packing are compiled for the build machine's vector
+# instructions (RAYFILM_NATIVE_ARCH=OFF: for the baseline x86-64, a binary that runs on any x86-64).
 option(RAYFILM_NATIVE_ARCH "Compile the native CPU device for this machine's instruction set" ON)
 if(RAYFILM_NATIVE_ARCH)
-  set_source_files_properties(src/device/native_backend.cpp PROPERTIES COMPILE_OPTIONS "-march=native")
+  set_source_files_properties(src/device/native_backend.cpp src/device/embree_scene.cpp PROPERTIES COMPILE_OPTIONS
+                                                                                             "-march=native")
 endif()
 
 # MPI (Open MPI from Debian): `mpirun rayfilm render` splits a render over ranks (src/mpi/world.h).

@@ -114,40 +114,49 @@ void EmbreeScene::query(size_t n, const float3* o, const float3* d, const float*
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   if (skip_emitters) ctx.filter = skip_emitters_filter;
+  // The fields Embree reads and never writes are set once; each packet then moves only its rays.
+  alignas(32) int valid[kLanes];
+  alignas(32) RTCRayHit8 rh;
+  for (size_t k = 0; k < kLanes; ++k) {
+    rh.ray.time[k] = 0.0f;
+    rh.ray.mask[k] = 0xFFFFFFFFu, rh.ray.id[k] = 0, rh.ray.flags[k] = 0;
+  }
   for (size_t i = 0; i < n; i += kLanes) {
     const size_t lanes = std::min(kLanes, n - i);
-    alignas(32) int valid[kLanes];
-    alignas(32) RTCRayHit8 rh;
-    for (size_t k = 0; k < kLanes; ++k) {
-      const size_t j = i + std::min(k, lanes - 1);  // the tail's idle lanes repeat the last ray
-      valid[k] = k < lanes ? -1 : 0;
+    for (size_t k = 0; k < lanes; ++k) {
+      const size_t j = i + k;
       rh.ray.org_x[k] = o[j].x, rh.ray.org_y[k] = o[j].y, rh.ray.org_z[k] = o[j].z;
       rh.ray.dir_x[k] = d[j].x, rh.ray.dir_y[k] = d[j].y, rh.ray.dir_z[k] = d[j].z;
-      rh.ray.tnear[k] = tmin[j], rh.ray.tfar[k] = tmax[j], rh.ray.time[k] = 0.0f;
-      rh.ray.mask[k] = 0xFFFFFFFFu, rh.ray.id[k] = 0, rh.ray.flags[k] = 0;
+      rh.ray.tnear[k] = tmin[j], rh.ray.tfar[k] = tmax[j];
       rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+      valid[k] = -1;
+    }
+    for (size_t k = lanes; k < kLanes; ++k) {  // the tail's idle lanes repeat its last ray
+      rh.ray.org_x[k] = rh.ray.org_x[k - 1], rh.ray.org_y[k] = rh.ray.org_y[k - 1],
+      rh.ray.org_z[k] = rh.ray.org_z[k - 1];
+      rh.ray.dir_x[k] = rh.ray.dir_x[k - 1], rh.ray.dir_y[k] = rh.ray.dir_y[k - 1],
+      rh.ray.dir_z[k] = rh.ray.dir_z[k - 1];
+      rh.ray.tnear[k] = rh.ray.tnear[k - 1], rh.ray.tfar[k] = rh.ray.tfar[k - 1];
+      valid[k] = 0;
     }
     if (any_hit)
       rtcOccluded8(valid, m_engine->scene, &ctx, &rh.ray);
     else
       rtcIntersect8(valid, m_engine->scene, &ctx, &rh);
-    for (size_t k = 0; k < lanes; ++k) {
-      RfHit& h = hits[i + k];
-      h.t = tmax[i + k];
-      h.tri = -1;
-      h.b1 = 0.0f;
-      h.b2 = 0.0f;
-      if (any_hit) {
-        if (rh.ray.tfar[k] < 0.0f) h.tri = 0;  // occluded: any triangle will do (callers test tri >= 0)
-        continue;
+    RfHit* out = hits + i;
+    if (any_hit) {
+      for (size_t k = 0; k < lanes; ++k) {
+        // occluded: any triangle will do (callers test tri >= 0)
+        out[k] = RfHit{tmax[i + k], 0.0f, 0.0f, rh.ray.tfar[k] < 0.0f ? 0 : -1};
       }
+      continue;
+    }
+    for (size_t k = 0; k < lanes; ++k) {
       const unsigned g = rh.hit.geomID[k];
-      if (g == RTC_INVALID_GEOMETRY_ID) continue;
-      h.t = rh.ray.tfar[k];
-      h.tri = m_engine->tri_of[g][rh.hit.primID[k]];
-      h.b1 = rh.hit.u[k];
-      h.b2 = rh.hit.v[k];
+      out[k] = g == RTC_INVALID_GEOMETRY_ID
+                   ? RfHit{tmax[i + k], 0.0f, 0.0f, -1}
+                   : RfHit{rh.ray.tfar[k], rh.hit.u[k], rh.hit.v[k], m_engine->tri_of[g][rh.hit.primID[k]]};
     }
   }
 }
@@ -160,9 +169,10 @@ EmbreeScene::EmbreeScene(const CompiledScene& cs) {
   if (!engine->device) throw DeviceError("Embree: could not create a device: " + embree_error_text(rtcGetDeviceError(nullptr)));
   RTCDevice dev = engine->device;
   engine->scene = rtcNewScene(dev);
-  // Medium quality: 2.7x faster to build than high on a 1M-triangle mesh, rays as fast within
-  // the noise (docs/devices.md).
-  rtcSetSceneBuildQuality(engine->scene, RTC_BUILD_QUALITY_MEDIUM);
+  // High quality, as Mitsuba 3 builds its Embree scenes: on dense.xml (1M triangles) the build
+  // takes 0.72 s instead of medium's 0.39 s, and path tracing executes 5.9 % fewer cycles
+  // (cachegrind's instructions and mispredicted branches, 2026-12-24; docs/devices.md).
+  rtcSetSceneBuildQuality(engine->scene, RTC_BUILD_QUALITY_HIGH);
   rtcSetSceneFlags(engine->scene, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   check(dev, "rtcNewScene");
   const size_t n = cs.tris.size();
