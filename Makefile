@@ -14,8 +14,12 @@ all: build
 deps:
 	@bash scripts/install-deps.sh
 
-$(BUILD)/CMakeCache.txt:
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+# The Release build is compiled by clang where it is installed (scripts/install-deps.sh installs
+# it for the sanitizer build): its code for the native device runs 3-10 % faster than GCC 12's
+# (docs/devices.md, "Compiler"). The order-only deps: clang is there before the compiler is chosen.
+$(BUILD)/CMakeCache.txt: | deps
+	CC=$$(command -v clang || echo cc) CXX=$$(command -v clang++ || echo c++) \
+	  cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
 
 build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
