@@ -12,7 +12,16 @@ rm -rf "$env"
 "${PYTHON:-python3}" -m venv "$env"
 pip=("$env/bin/python" -m pip --disable-pip-version-check -q)
 "${pip[@]}" install numpy pytest
-CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)} \
+# The package is compiled by the compiler that built the command it is compared with bit for
+# bit (the Release build's, clang under `make`): another compiler contracts and orders float
+# operations differently, and the native device's images then differ in their last bits.
+cache_var() { sed -n "s/^$1:[A-Z]*=//p" "$build/CMakeCache.txt"; }
+cc=$(cache_var CMAKE_C_COMPILER)
+cxx=$(cache_var CMAKE_CXX_COMPILER)
+# a package build kept from a run with another compiler starts again (CMake keeps its first)
+kept=$build/python-build/CMakeCache.txt
+if [ -f "$kept" ] && ! grep -qx "CMAKE_CXX_COMPILER:[A-Z]*=${cxx:-${CXX:-c++}}" "$kept"; then rm -rf "$build/python-build"; fi
+CC=${cc:-${CC:-cc}} CXX=${cxx:-${CXX:-c++}} CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)} \
   "${pip[@]}" install --config-settings=build-dir="$build/python-build" "$src"
 cd "$build"  # away from the source tree: the tests import the installed package
 RAYFILM_CLI=$cli "$env/bin/python" -m pytest -q -p no:cacheprovider "$src/tests/python"
