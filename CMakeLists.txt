@@ -127,8 +127,8 @@ add_dependencies(rayfilm_core rayfilm_images)
 # instructions (RAYFILM_NATIVE_ARCH=OFF: for the baseline x86-64, a binary that runs on any x86-64).
 option(RAYFILM_NATIVE_ARCH "Compile the native CPU device for this machine's instruction set" ON)
 if(RAYFILM_NATIVE_ARCH)
-  set_source_files_properties(src/device/native_backend.cpp src/device/embree_scene.cpp PROPERTIES COMPILE_OPTIONS
-                                                                                             "-march=native")
+  set_source_files_properties(src/device/native_backend.cpp src/device/embree_scene.cpp
+                              PROPERTIES COMPILE_OPTIONS "-march=native")
 endif()
 
 # MPI (Open MPI from Debian): `mpirun rayfilm render` splits a render over ranks (src/mpi/world.h).
