@@ -17,11 +17,13 @@ pip=("$env/bin/python" -m pip --disable-pip-version-check -q)
 # operations differently, and the native device's images then differ in their last bits.
 cache_var() { sed -n "s/^$1:[A-Z]*=//p" "$build/CMakeCache.txt"; }
 cc=$(cache_var CMAKE_C_COMPILER)
+cc=${cc:-${CC:-cc}}
 cxx=$(cache_var CMAKE_CXX_COMPILER)
+cxx=${cxx:-${CXX:-c++}}
 # a package build kept from a run with another compiler starts again (CMake keeps its first)
 kept=$build/python-build/CMakeCache.txt
-if [ -f "$kept" ] && ! grep -qx "CMAKE_CXX_COMPILER:[A-Z]*=${cxx:-${CXX:-c++}}" "$kept"; then rm -rf "$build/python-build"; fi
-CC=${cc:-${CC:-cc}} CXX=${cxx:-${CXX:-c++}} CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)} \
+if [ -f "$kept" ] && ! grep -qx "CMAKE_CXX_COMPILER:[A-Z]*=$cxx" "$kept"; then rm -rf "$build/python-build"; fi
+CC=$cc CXX=$cxx CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)} \
   "${pip[@]}" install --config-settings=build-dir="$build/python-build" "$src"
 cd "$build"  # away from the source tree: the tests import the installed package
 RAYFILM_CLI=$cli "$env/bin/python" -m pytest -q -p no:cacheprovider "$src/tests/python"
