@@ -80,6 +80,26 @@ void radix_sort(std::vector<uint32_t>& keys, std::vector<uint32_t>& vals, uint32
   }
 }
 
+// The vertex stages with the integrator's constant arguments folded in: pt's and ibpt's
+// camera vertex (with_lt 0 or 1), lt's and ibpt's light vertex (mis). `flatten` inlines the
+// shared stage into each, so the compiler drops the other integrator's branches; with the
+// stages' hot helpers RF_FN_HOT, cachegrind counted 9 % fewer cycles per pt sample and 7 %
+// per lt path on cornell.xml (docs/devices.md, "Counted, not timed").
+template <int WithLt>
+__attribute__((flatten)) void camera_vertex(const RfSceneView* sc, const RfCamera* cam, RfHit h, RfPtPath* p,
+                                            RfSampler* smp, int max_depth, int rr_depth, int hide_emitters) {
+  pt_path_vertex(sc, cam, h, p, smp, max_depth, rr_depth, WithLt, hide_emitters, 0);
+}
+template <int Mis>
+__attribute__((flatten)) void light_vertex(const RfSceneView* sc, const RfCamera* cam, RfSampler* smp, int max_depth,
+                                           int rr_depth, int hide_emitters, bool start, RfLightPath* st, RfHit h,
+                                           RfLtConnection* c) {
+  if (start)  // h is not read: the start has no ray traced yet
+    lt_start_vertex(sc, cam, smp, Mis, max_depth, hide_emitters, 0, st, c);
+  else
+    lt_vertex(sc, cam, smp, Mis, max_depth, rr_depth, hide_emitters, 0, st, h, c);
+}
+
 class NativeBackend final : public Backend {
  public:
   NativeBackend(const DeviceDesc& desc, int threads) : m_desc(desc), m_queue(threads) {
@@ -343,7 +363,9 @@ class NativeBackend final : public Backend {
   // over all of them, each stage's rays (closest hits, then the light samples' shadow rays)
   // traced together as Embree packets. The paths move in step (every live path has traced as
   // many segments), so one stage's queries share their kind. Records as pt_sample's.
-  void trace_camera_paths(const RfBatchParams& bp, bool sorted, Slot& s, uint32_t b, uint32_t e, int thread) {
+  // flatten: the sampler, camera-ray and record helpers inlined (0.5 % of pt's cycles)
+  __attribute__((flatten)) void trace_camera_paths(const RfBatchParams& bp, bool sorted, Slot& s, uint32_t b,
+                                                   uint32_t e, int thread) {
     CameraWave& wv = m_waves[static_cast<size_t>(thread)]->camera;
     const uint32_t n = e - b;
     uint32_t live = 0;
@@ -367,8 +389,12 @@ class NativeBackend final : public Backend {
       uint32_t shadows = 0;
       for (uint32_t i = 0; i < live; ++i) {
         RfPtPath& p = wv.path[wv.live[i]];
-        pt_path_vertex(&m_view, &m_camera, wv.hit[i], &p, &wv.smp[wv.live[i]], bp.max_depth, bp.rr_depth, bp.mis,
-                       bp.hide_emitters, 0);
+        if (bp.mis)
+          camera_vertex<1>(&m_view, &m_camera, wv.hit[i], &p, &wv.smp[wv.live[i]], bp.max_depth, bp.rr_depth,
+                           bp.hide_emitters);
+        else
+          camera_vertex<0>(&m_view, &m_camera, wv.hit[i], &p, &wv.smp[wv.live[i]], bp.max_depth, bp.rr_depth,
+                           bp.hide_emitters);
         if (p.shadow) {
           wv.o[shadows] = p.shadow_o, wv.d[shadows] = p.shadow_d, wv.tmin[shadows] = 0.0f;
           wv.tmax[shadows] = p.shadow_len;
@@ -388,7 +414,8 @@ class NativeBackend final : public Backend {
   // The start (bounce 0) or one bounce of light paths [b, e) (at most kWave): a bounce's rays
   // as Embree packets, rf_lt.h's stage for each path, then the camera connections' visibility
   // as packets. Records as lt_start's and lt_bounce's; returns whether a path is still alive.
-  bool light_path_stage(const RfBatchParams& bp, bool start, Slot& s, uint32_t b, uint32_t e, int thread) {
+  __attribute__((flatten)) bool light_path_stage(const RfBatchParams& bp, bool start, Slot& s, uint32_t b, uint32_t e,
+                                                 int thread) {
     LightWave& wv = m_waves[static_cast<size_t>(thread)]->light;
     uint32_t live = 0;
     for (uint32_t j = b; j < e; ++j) {
@@ -415,11 +442,12 @@ class NativeBackend final : public Backend {
       const uint32_t j = wv.live[i];
       RfLightPath& st = m_paths[j];
       RfLtConnection& c = wv.conn[conns];
-      if (start)
-        lt_start_vertex(&m_view, &m_camera, &wv.smp[i], bp.mis, bp.max_depth, bp.hide_emitters, 0, &st, &c);
+      if (bp.mis)
+        light_vertex<1>(&m_view, &m_camera, &wv.smp[i], bp.max_depth, bp.rr_depth, bp.hide_emitters, start, &st,
+                        wv.hit[i], &c);
       else
-        lt_vertex(&m_view, &m_camera, &wv.smp[i], bp.mis, bp.max_depth, bp.rr_depth, bp.hide_emitters, 0, &st,
-                  wv.hit[i], &c);
+        light_vertex<0>(&m_view, &m_camera, &wv.smp[i], bp.max_depth, bp.rr_depth, bp.hide_emitters, start, &st,
+                        wv.hit[i], &c);
       alive = alive || st.alive;
       if (!c.pending) continue;
       wv.o[conns] = c.o, wv.d[conns] = c.d, wv.tmin[conns] = c.tmin, wv.tmax[conns] = c.tmax;

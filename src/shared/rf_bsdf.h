@@ -180,8 +180,8 @@ RF_FN float bsdf_pdf(const RfMaterial* m, RF_GLOBAL const float* data, float3 wo
    u2) the direction. For a delta sample, pdf is the probability of its lobe, which MIS uses
    in place of a density (both directions of a delta vertex share it: the Fresnel terms are
    symmetric, see bsdf_delta_lobe_prob). */
-RF_FN RfBsdfSample bsdf_sample(const RfMaterial* m, RF_GLOBAL const float* data, float3 wo, float u_lobe, float u1,
-                               float u2, int mode) {
+RF_FN_HOT RfBsdfSample bsdf_sample(const RfMaterial* m, RF_GLOBAL const float* data, float3 wo, float u_lobe, float u1,
+                                   float u2, int mode) {
   if ((m->flags & RF_BSDF_NULL) != 0u) {
     if (u_lobe >= m->opacity) {
       RfBsdfSample s = bsdf_sample_none();

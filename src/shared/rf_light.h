@@ -33,7 +33,7 @@ RF_FN float3 light_disk_point(float4 sphere, float3 dir, float u1, float u2) {
 
 /* One emitter by power, then a point on it (u1, u2). The environment takes a direction with
    (u1, u2); its start point on the disk is chosen by the light path itself. */
-RF_FN RfLightSample light_sample(const RfSceneView* sc, float u_select, float u1, float u2) {
+RF_FN_HOT RfLightSample light_sample(const RfSceneView* sc, float u_select, float u1, float u2) {
   RfLightSample ls;
   int li = sample_cdf(&sc->lights[0].cdf, (int)(sizeof(RfLight) / sizeof(float)), sc->num_lights, u_select);
   /* fields read one by one: the environment's part of the struct is only read for it */
@@ -119,7 +119,7 @@ RF_FN float spot_falloff(float4 axis, float4 beam, float3 w) {
 
 /* The factor toward direction w (unit, leaving the emitter) that weights emission and the
    geometry term: the front cosine for a triangle, the spot falloff for a point or spot light. */
-RF_FN float light_cos(RfLightSample ls, float3 w) {
+RF_FN_HOT float light_cos(RfLightSample ls, float3 w) {
   if (ls.directional) return 1.0f;
   return ls.delta ? spot_falloff(ls.spot_axis, ls.spot_beam, w) : dot(ls.n, w);
 }

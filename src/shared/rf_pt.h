@@ -163,7 +163,7 @@ RF_FN RfMaterial material_at(const RfSceneView* sc, RfSurface s, float* u_lobe) 
 /* The material at a path vertex whose lobe number is dimension `dim` of `smp`: a blend takes
    that number now (material_at); *u_lobe is then what it leaves, else -1, and lobe_number()
    fetches it only when the vertex samples (one Sobol number fewer on a path's last vertex). */
-RF_FN RfMaterial material_at_vertex(const RfSceneView* sc, RfSurface s, RfSampler* smp, uint dim, float* u_lobe) {
+RF_FN_HOT RfMaterial material_at_vertex(const RfSceneView* sc, RfSurface s, RfSampler* smp, uint dim, float* u_lobe) {
   const int type = sc->materials[s.material].type;
   *u_lobe = type == RF_MAT_BLEND || type == RF_MAT_TWO_FACED ? sampler_get(smp, dim) : -1.0f;
   return material_at(sc, s, u_lobe);
@@ -212,7 +212,7 @@ RF_FN RfFrame bsdf_frame(const RfSceneView* sc, const RfMaterial* m, RfSurface s
 /* The shading of a material at a surface point seen from direction wo (world, pointing away):
    bsdf_frame(), or for a bump- or normal-mapped material the perturbed frame (rf_bump.h) from
    Mitsuba's unperturbed one (M.1). */
-RF_FN RfShading bsdf_shading(const RfSceneView* sc, const RfMaterial* m, RfSurface s, float3 wo) {
+RF_FN_HOT RfShading bsdf_shading(const RfSceneView* sc, const RfMaterial* m, RfSurface s, float3 wo) {
   if ((m->flags & RF_BSDF_MAPPED) == 0u) return shading_unmapped(bsdf_frame(sc, m, s));
   float3 dpdu, dpdv;
   surface_dp_duv(sc, s, &dpdu, &dpdv);
@@ -228,7 +228,7 @@ RF_FN RfShading bsdf_shading(const RfSceneView* sc, const RfMaterial* m, RfSurfa
 }
 
 /* Offsets a ray origin off the surface, to the side of direction d. */
-RF_FN float3 offset_origin(float3 p, float3 ng, float3 d, float eps) {
+RF_FN_HOT float3 offset_origin(float3 p, float3 ng, float3 d, float eps) {
   float scale = eps * (1.0f + maxf(fabs(p.x), maxf(fabs(p.y), fabs(p.z))));
   return p + ng * (dot(d, ng) > 0.0f ? scale : -scale);
 }

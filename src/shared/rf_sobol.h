@@ -222,7 +222,7 @@ RF_FN_HOT float sampler_next(RfSampler* s) {
    M1, M2), in pixels: dimensions 0-1. random != 0 selects the pseudo-random baseline
    (--image-sampler random). A camera path reads them through its own sampler (on the host,
    the block that holds its first dimensions). */
-RF_FN float2 image_position_of(RfSampler* smp, int random, int width, int height) {
+RF_FN_HOT float2 image_position_of(RfSampler* smp, int random, int width, int height) {
   float u, v;
   if (random) {
     const rf_u64 index = smp->index;
