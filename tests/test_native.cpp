@@ -119,49 +119,53 @@ TEST(Native, EmbreeHitsMatchTheBvh) {
 // emitters hidden or not, segments clipped at both ends, and a count that leaves a partial
 // packet (idle lanes must not write).
 TEST(Native, PacketQueriesMatchSingleRays) {
-  for (const char* name : {"cornell-box", "cornell-glass", "real/studio", "envlit"}) {
-    SCOPED_TRACE(name);
-    const CompiledScene cs = compile_scene(scene_named(name));
-    EmbreeScene embree(cs);
-    RfSceneView fast = host_view(cs);
-    fast.engine = embree.engine();
-    float lo[3], hi[3];
-    scene_bounds(cs, lo, hi);
-    std::mt19937 rng(20261224);
-    std::uniform_real_distribution<float> u(0.0f, 1.0f);
-    const size_t kRays = 1003;
-    std::vector<float3> o(kRays), d(kRays);
-    std::vector<float> tmin(kRays), tmax(kRays);
-    const float extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
-    for (size_t r = 0; r < kRays; ++r) {
-      float* oc = &o[r].x;
-      for (int k = 0; k < 3; ++k) oc[k] = lo[k] + (hi[k] - lo[k]) * (1.2f * u(rng) - 0.1f);
-      const float z = 1 - 2 * u(rng), phi = 6.2831853f * u(rng), s = std::sqrt(std::max(0.0f, 1 - z * z));
-      d[r] = {s * std::cos(phi), s * std::sin(phi), z};
-      tmin[r] = r % 3 == 0 ? 0.1f * extent * u(rng) : 0.0f;
-      tmax[r] = r % 2 == 0 ? extent * u(rng) : RF_INF;
-    }
-    int hits = 0;
-    for (int any = 0; any < 2; ++any)
-      for (int skip = 0; skip < 2; ++skip) {
-        std::vector<RfHit> packed(kRays + 1);
-        packed[kRays].tri = -7;  // past the count: must stay untouched
-        embree.query(kRays, o.data(), d.data(), tmin.data(), tmax.data(), any != 0, skip != 0, packed.data());
-        EXPECT_EQ(packed[kRays].tri, -7) << "a query wrote past its count";
-        for (size_t r = 0; r < kRays; ++r) {
-          const RfHit one = bvh_traverse(&fast, o[r], d[r], tmin[r], tmax[r], any, skip);
-          ASSERT_EQ(packed[r].tri >= 0, one.tri >= 0) << "ray " << r << " any " << any << " skip " << skip;
-          if (one.tri < 0 || any) continue;
-          ++hits;
-          ASSERT_EQ(packed[r].tri, one.tri) << "ray " << r;
-          ASSERT_EQ(packed[r].t, one.t) << "ray " << r;
-          ASSERT_EQ(packed[r].b1, one.b1) << "ray " << r;
-          ASSERT_EQ(packed[r].b2, one.b2) << "ray " << r;
-        }
+  for (int by_masks = 0; by_masks < 2; ++by_masks)
+    for (const char* name : {"cornell-box", "cornell-glass", "real/studio", "envlit"}) {
+      SCOPED_TRACE(std::string(name) + (by_masks ? ", emitters skipped by ray masks" : ", by the context filter"));
+      const CompiledScene cs = compile_scene(scene_named(name));
+      EmbreeScene embree(cs, by_masks != 0);
+      if (by_masks) ASSERT_TRUE(embree.skips_by_masks()) << "Debian's Embree 3.13 has ray masks; this one has not";
+      ASSERT_EQ(embree.skips_by_masks(), by_masks != 0);
+      RfSceneView fast = host_view(cs);
+      fast.engine = embree.engine();
+      float lo[3], hi[3];
+      scene_bounds(cs, lo, hi);
+      std::mt19937 rng(20261224);
+      std::uniform_real_distribution<float> u(0.0f, 1.0f);
+      const size_t kRays = 1003;
+      std::vector<float3> o(kRays), d(kRays);
+      std::vector<float> tmin(kRays), tmax(kRays);
+      const float extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+      for (size_t r = 0; r < kRays; ++r) {
+        float* oc = &o[r].x;
+        for (int k = 0; k < 3; ++k) oc[k] = lo[k] + (hi[k] - lo[k]) * (1.2f * u(rng) - 0.1f);
+        const float z = 1 - 2 * u(rng), phi = 6.2831853f * u(rng), s = std::sqrt(std::max(0.0f, 1 - z * z));
+        d[r] = {s * std::cos(phi), s * std::sin(phi), z};
+        tmin[r] = r % 3 == 0 ? 0.1f * extent * u(rng) : 0.0f;
+        tmax[r] = r % 2 == 0 ? extent * u(rng) : RF_INF;
       }
-    EXPECT_GT(hits, static_cast<int>(kRays / 10))
-        << "the rays must mostly meet the scene for the test to mean anything";
-  }
+      int hits = 0;
+      for (int any = 0; any < 2; ++any)
+        for (int skip = 0; skip < 2; ++skip) {
+          std::vector<RfHit> packed(kRays + 1);
+          packed[kRays].tri = -7;  // past the count: must stay untouched
+          embree.query(kRays, o.data(), d.data(), tmin.data(), tmax.data(), any != 0, skip != 0, packed.data());
+          EXPECT_EQ(packed[kRays].tri, -7) << "a query wrote past its count";
+          for (size_t r = 0; r < kRays; ++r) {
+            const RfHit one = bvh_traverse(&fast, o[r], d[r], tmin[r], tmax[r], any, skip);
+            ASSERT_EQ(packed[r].tri >= 0, one.tri >= 0) << "ray " << r << " any " << any << " skip " << skip;
+            if (one.tri < 0 || any) continue;
+            if (skip) ASSERT_LT(tri_light(cs.tris[static_cast<size_t>(one.tri)]), 0) << "a hidden emitter was hit";
+            ++hits;
+            ASSERT_EQ(packed[r].tri, one.tri) << "ray " << r;
+            ASSERT_EQ(packed[r].t, one.t) << "ray " << r;
+            ASSERT_EQ(packed[r].b1, one.b1) << "ray " << r;
+            ASSERT_EQ(packed[r].b2, one.b2) << "ray " << r;
+          }
+        }
+      EXPECT_GT(hits, static_cast<int>(kRays / 10))
+          << "the rays must mostly meet the scene for the test to mean anything";
+    }
 }
 
 // compile_scene(own_bvh = false), what the CLI compiles for the native device: one leaf over

@@ -15,11 +15,14 @@
 
 // The engine behind RfSceneView.engine: two Embree geometries, the triangles that emit (id 1)
 // and the rest (id 0). A query that skips emitters (Mitsuba's hide_emitters lets camera rays
-// pass through them) carries a context filter that rejects geometry 1; every other query has
-// no filter and pays nothing for it.
+// pass through them) leaves geometry 1 out by its ray mask. An Embree built without ray masks
+// ignores them: there such a query carries a context filter that rejects geometry 1 instead,
+// and the scene is built to call filters (a flag that costs every query 1.8 % of pt's cycles,
+// so it is set only there).
 struct RfRayEngine {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
+  bool masks = false;          // emitters skipped by ray masks, else by the context filter
   std::vector<int> tri_of[2];  // geometry id, primitive id -> index into CompiledScene::tris
   ~RfRayEngine() {
     if (scene) rtcReleaseScene(scene);
@@ -30,10 +33,19 @@ struct RfRayEngine {
 namespace {
 
 constexpr unsigned kEmitterGeometry = 1;
+// Geometry masks: a ray sees the geometries whose mask shares a bit with its own.
+constexpr unsigned kSurfaceMask = 1u, kEmitterMask = 2u, kAllMask = 0xFFFFFFFFu;
 
 void skip_emitters_filter(const RTCFilterFunctionNArguments* args) {
   for (unsigned i = 0; i < args->N; ++i)
     if (RTCHitN_geomID(args->hit, args->N, i) == kEmitterGeometry) args->valid[i] = 0;
+}
+
+unsigned ray_mask(bool skip_emitters) { return skip_emitters ? kSurfaceMask : kAllMask; }
+// The context of a query: the filter only where masks cannot skip the emitters.
+void init_context(const RfRayEngine* engine, bool skip_emitters, RTCIntersectContext* ctx) {
+  rtcInitIntersectContext(ctx);
+  if (skip_emitters && !engine->masks) ctx->filter = skip_emitters_filter;
 }
 
 std::string embree_error_text(RTCError e) {
@@ -65,8 +77,8 @@ void check(RTCDevice dev, const char* what) {
 RfHit rf_engine_query(const RfRayEngine* engine, float3 o, float3 d, float tmin, float tmax, int any_hit,
                       int skip_emitters) {
   RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  if (skip_emitters) ctx.filter = skip_emitters_filter;
+  init_context(engine, skip_emitters != 0, &ctx);
+  const unsigned mask = ray_mask(skip_emitters != 0);
   RfHit hit;
   hit.t = tmax;
   hit.tri = -1;
@@ -79,7 +91,7 @@ RfHit rf_engine_query(const RfRayEngine* engine, float3 o, float3 d, float tmin,
     ray.tnear = tmin;
     ray.tfar = tmax;
     ray.time = 0.0f;
-    ray.mask = 0xFFFFFFFFu;
+    ray.mask = mask;
     ray.id = 0;
     ray.flags = 0;
     rtcOccluded1(engine->scene, &ctx, &ray);
@@ -92,7 +104,7 @@ RfHit rf_engine_query(const RfRayEngine* engine, float3 o, float3 d, float tmin,
   rh.ray.tnear = tmin;
   rh.ray.tfar = tmax;
   rh.ray.time = 0.0f;
-  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.mask = mask;
   rh.ray.id = 0;
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
@@ -112,14 +124,14 @@ void EmbreeScene::query(size_t n, const float3* o, const float3* d, const float*
                         bool skip_emitters, RfHit* hits) const {
   constexpr size_t kLanes = 8;
   RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  if (skip_emitters) ctx.filter = skip_emitters_filter;
+  init_context(m_engine, skip_emitters, &ctx);
+  const unsigned mask = ray_mask(skip_emitters);
   // The fields Embree reads and never writes are set once; each packet then moves only its rays.
   alignas(32) int valid[kLanes];
   alignas(32) RTCRayHit8 rh;
   for (size_t k = 0; k < kLanes; ++k) {
     rh.ray.time[k] = 0.0f;
-    rh.ray.mask[k] = 0xFFFFFFFFu, rh.ray.id[k] = 0, rh.ray.flags[k] = 0;
+    rh.ray.mask[k] = mask, rh.ray.id[k] = 0, rh.ray.flags[k] = 0;
   }
   for (size_t i = 0; i < n; i += kLanes) {
     const size_t lanes = std::min(kLanes, n - i);
@@ -161,7 +173,7 @@ void EmbreeScene::query(size_t n, const float3* o, const float3* d, const float*
   }
 }
 
-EmbreeScene::EmbreeScene(const CompiledScene& cs) {
+EmbreeScene::EmbreeScene(const CompiledScene& cs, bool skip_by_masks) {
   auto t0 = std::chrono::steady_clock::now();
   auto engine = std::make_unique<RfRayEngine>();
   // RAYFILM_EMBREE_CONFIG: Embree's own configuration string (e.g. "verbose=1", "isa=avx2")
@@ -173,7 +185,8 @@ EmbreeScene::EmbreeScene(const CompiledScene& cs) {
   // takes 0.72 s instead of medium's 0.39 s, and path tracing executes 5.9 % fewer cycles
   // (cachegrind's instructions and mispredicted branches, 2026-12-24; docs/devices.md).
   rtcSetSceneBuildQuality(engine->scene, RTC_BUILD_QUALITY_HIGH);
-  rtcSetSceneFlags(engine->scene, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
+  engine->masks = skip_by_masks && rtcGetDeviceProperty(dev, RTC_DEVICE_PROPERTY_RAY_MASK_SUPPORTED) != 0;
+  if (!engine->masks) rtcSetSceneFlags(engine->scene, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   check(dev, "rtcNewScene");
   const size_t n = cs.tris.size();
   for (int emitting = 0; emitting < 2; ++emitting) {
@@ -199,6 +212,7 @@ EmbreeScene::EmbreeScene(const CompiledScene& cs) {
       idx[3 * k + 2] = static_cast<unsigned>(3 * k + 2);
     }
     v[9 * m] = v[9 * m + 1] = v[9 * m + 2] = 0.0f;
+    rtcSetGeometryMask(g, emitting ? kEmitterMask : kSurfaceMask);
     rtcCommitGeometry(g);
     rtcAttachGeometryByID(engine->scene, g, emitting ? kEmitterGeometry : 0u);
     rtcReleaseGeometry(g);
@@ -214,5 +228,7 @@ EmbreeScene::EmbreeScene(const CompiledScene& cs) {
 EmbreeScene::~EmbreeScene() { delete m_engine; }
 
 RTCScene EmbreeScene::rtc_scene() const { return m_engine->scene; }
+
+bool EmbreeScene::skips_by_masks() const { return m_engine->masks; }
 
 }  // namespace rf

@@ -14,8 +14,12 @@ namespace rf {
 
 class EmbreeScene {
  public:
-  // Builds the acceleration structure. Throws DeviceError when Embree fails.
-  explicit EmbreeScene(const CompiledScene& cs);
+  // Builds the acceleration structure. Throws DeviceError when Embree fails. Queries skip
+  // emitters by ray masks where this Embree has them; skip_by_masks = false takes the context
+  // filter that an Embree without them needs (so that tests cover that path too).
+  explicit EmbreeScene(const CompiledScene& cs, bool skip_by_masks = true);
+  // Whether queries skip emitters by ray masks.
+  bool skips_by_masks() const;
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
