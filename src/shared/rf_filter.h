@@ -81,7 +81,7 @@ RF_FN int filter_needs_choice(const RfCamera* c) { return c->filter != RF_FILTER
 /* A camera sample's film position along one axis: the pixel its Sobol position `pos` falls
    in, then the offset from that pixel's centre drawn by the kernel with the position's
    fraction (the box filter keeps the position itself). */
-RF_FN float filter_camera_position(const RfCamera* c, float pos, uint pixel, int size) {
+RF_FN_HOT float filter_camera_position(const RfCamera* c, float pos, uint pixel, int size) {
   if (c->filter == RF_FILTER_BOX && !c->sample_border) return pos;
   float frac = clamp(pos - (float)pixel, 0.0f, 0.99999994f);
   float2 range = filter_range(c, (int)pixel, size);

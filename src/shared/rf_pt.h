@@ -168,7 +168,7 @@ RF_FN_HOT RfMaterial material_at_vertex(const RfSceneView* sc, RfSurface s, RfSa
   *u_lobe = type == RF_MAT_BLEND || type == RF_MAT_TWO_FACED ? sampler_get(smp, dim) : -1.0f;
   return material_at(sc, s, u_lobe);
 }
-RF_FN float lobe_number(RfSampler* smp, uint dim, float u_lobe) {
+RF_FN_HOT float lobe_number(RfSampler* smp, uint dim, float u_lobe) {
   return u_lobe >= 0.0f ? u_lobe : sampler_get(smp, dim);
 }
 
