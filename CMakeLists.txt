@@ -66,6 +66,7 @@ add_library(rayfilm_core STATIC
   src/device/native_backend.cpp
   src/device/embree_scene.cpp
   src/util/work_queue.cpp
+  src/util/parallel_radix.cpp
   src/shared/rf_sobol_host.cpp
   src/scene/scene.cpp
   src/scene/bvh.cpp

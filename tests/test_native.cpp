@@ -14,6 +14,8 @@
 #include "scene/mitsuba_xml.h"
 #include "shared/rf_bvh.h"
 #include "test_util.h"
+#include "util/parallel_radix.h"
+#include "util/work_queue.h"
 
 namespace rf {
 namespace {
@@ -300,6 +302,54 @@ INSTANTIATE_TEST_SUITE_P(
         if (ch == '/' || ch == '-') ch = '_';
       return n;
     });
+
+// The native device's Morton sort over its workers: the pairs in the order std::stable_sort
+// gives them (sorted by the low key_bits bits, equal keys in input order), for counts that
+// leave empty and partial parts, keys with many and with no duplicates, every digit split
+// (key bits below, at and above the 8-bit top digit, up to 32), run step by step and through
+// a WorkQueue of three threads.
+TEST(Native, ParallelRadixSortIsTheStableSort) {
+  std::mt19937 rng(20261224);
+  WorkQueue queue(3);
+  ParallelRadixSort sorter;
+  for (uint32_t n : {0u, 1u, 5u, 17u, 1000u, 65536u, 100003u})
+    for (int key_bits : {1, 2, 7, 8, 9, 14, 17, 18, 24, 25, 32})
+      for (int dup = 0; dup < 2; ++dup)
+        for (int queued = 0; queued < 2; ++queued) {
+          SCOPED_TRACE("n " + std::to_string(n) + ", key bits " + std::to_string(key_bits) +
+                       (dup ? ", few distinct keys" : "") + (queued ? ", queued" : ", step by step"));
+          const uint32_t mask = key_bits == 32 ? 0xFFFFFFFFu : (1u << key_bits) - 1u;
+          std::vector<uint32_t> keys(n), vals(n);
+          for (uint32_t i = 0; i < n; ++i) {
+            keys[i] = dup ? (rng() % 7u) * (mask / 7u + 1u) & mask : rng() & mask;
+            vals[i] = i * 2654435761u;  // values unrelated to their order
+          }
+          sorter.reserve(n + 3);  // more room than pairs
+          std::copy(keys.begin(), keys.end(), sorter.keys());
+          std::copy(vals.begin(), vals.end(), sorter.vals());
+          const uint32_t* sorted = nullptr;
+          if (queued) {
+            uint64_t last = 0;
+            sorted = sorter.sort(n, key_bits, [&](uint32_t count, uint32_t grain, auto body) {
+              last = queue.submit(count, grain, [body](uint32_t b, uint32_t e, int) { body(b, e); });
+            });
+            if (n > 0) queue.wait(last);
+          } else {
+            sorter.prepare(n, key_bits);
+            for (uint32_t p = 0; p < sorter.parts(); ++p) sorter.count_part(p);
+            for (uint32_t p = sorter.parts(); p-- > 0;) sorter.scatter_part(p);  // any order
+            for (uint32_t q = 0; q < ParallelRadixSort::kBuckets; ++q) sorter.sort_bucket(q);
+            sorted = sorter.sorted_vals();
+          }
+          std::vector<uint32_t> order(n);
+          for (uint32_t i = 0; i < n; ++i) order[i] = i;
+          std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return keys[a] < keys[b]; });
+          for (uint32_t i = 0; i < n; ++i) {
+            ASSERT_EQ(sorted[i], vals[order[i]]) << "position " << i;
+            ASSERT_EQ(sorter.sorted_keys()[i], keys[order[i]]) << "position " << i;
+          }
+        }
+}
 
 }  // namespace
 }  // namespace rf

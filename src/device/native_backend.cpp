@@ -20,8 +20,9 @@
 #include "shared/rf_mlt.h"
 #include "shared/rf_morton.h"
 #include "shared/rf_pt.h"
-#include "util/work_queue.h"
 #include "util/cpus.h"
+#include "util/parallel_radix.h"
+#include "util/work_queue.h"
 
 namespace rf {
 namespace {
@@ -59,26 +60,6 @@ std::string instruction_set() {
 }
 
 int hardware_threads() { return usable_cpus(); }
-
-// LSD radix sort of (key, value) pairs on 8-bit digits, over the low `key_bits` bits.
-void radix_sort(std::vector<uint32_t>& keys, std::vector<uint32_t>& vals, uint32_t n, int key_bits,
-                std::vector<uint32_t>& tmp_keys, std::vector<uint32_t>& tmp_vals) {
-  tmp_keys.resize(keys.size());
-  tmp_vals.resize(vals.size());
-  for (int shift = 0; shift < key_bits; shift += 8) {
-    uint32_t count[257] = {};
-    for (uint32_t i = 0; i < n; ++i) count[((keys[i] >> shift) & 0xFFu) + 1] += 1;
-    for (int b = 0; b < 256; ++b) count[b + 1] += count[b];
-    for (uint32_t i = 0; i < n; ++i) {
-      uint32_t d = (keys[i] >> shift) & 0xFFu;
-      uint32_t to = count[d]++;
-      tmp_keys[to] = keys[i];
-      tmp_vals[to] = vals[i];
-    }
-    keys.swap(tmp_keys);
-    vals.swap(tmp_vals);
-  }
-}
 
 // The vertex stages with the integrator's constant arguments folded in: pt's and ibpt's
 // camera vertex (with_lt 0 or 1), lt's and ibpt's light vertex (mis). `flatten` inlines the
@@ -133,8 +114,8 @@ class NativeBackend final : public Backend {
     m_stats = DeviceStats{};
     m_thread_seconds.clear();
     m_slots.clear();
-    m_keys.clear();
-    m_order.clear();
+    m_sort = ParallelRadixSort{};
+    m_morton = setup.camera_paths && setup.morton;
     m_paths.clear();
     m_image.clear();
     m_rejected = 0;
@@ -153,10 +134,9 @@ class NativeBackend final : public Backend {
       s.records.resize(setup.batch);
       m_stats.staging_bytes += static_cast<size_t>(setup.batch) * sizeof(float4);
     }
-    if (setup.camera_paths && setup.morton) {
-      m_keys.resize(setup.batch);
-      m_order.resize(setup.batch);
-      m_stats.sampling_bytes += 4 * static_cast<size_t>(setup.batch) * sizeof(uint32_t);  // with the sort's scratch
+    if (m_morton) {
+      m_sort.reserve(setup.batch);
+      m_stats.sampling_bytes += m_sort.bytes();
       int bits = 0;
       while ((1 << bits) < std::max(camera.width, camera.height)) ++bits;
       m_key_bits = std::max(2, 2 * bits);
@@ -186,24 +166,28 @@ class NativeBackend final : public Backend {
 
   void camera_pass(int slot, const RfBatchParams& bp) override {
     Slot& s = m_slots[static_cast<size_t>(slot)];
-    const bool sorted = bp.sorted != 0 && !m_order.empty();
-    if (sorted) {
+    const uint32_t* order = nullptr;
+    if (bp.sorted != 0 && m_morton) {
       // the sample order of the batch: Morton codes of the samples' pixels, sorted (DESIGN M7)
       submit(bp.count, "morton sort", [this, bp](uint32_t b, uint32_t e, int) {
+        uint32_t *keys = m_sort.keys(), *vals = m_sort.vals();
         for (uint32_t j = b; j < e; ++j) {
           float2 pos =
               image_position(bp.index_base + j, m_setup.seed, bp.random_image, m_camera.width, m_camera.height);
-          m_keys[j] = morton_encode(image_pixel(pos.x, m_camera.width), image_pixel(pos.y, m_camera.height));
-          m_order[j] = j;
+          keys[j] = morton_encode(image_pixel(pos.x, m_camera.width), image_pixel(pos.y, m_camera.height));
+          vals[j] = j;
         }
       });
-      submit(1, "morton sort", [this, bp](uint32_t, uint32_t, int) {
-        radix_sort(m_keys, m_order, bp.count, m_key_bits, m_tmp_keys, m_tmp_vals);
+      // the sort's jobs come after the keys' and before the paths' (the queue's order); the
+      // next batch's keys overwrite the pairs only after this batch's paths have read them
+      order = m_sort.sort(bp.count, m_key_bits, [this](uint32_t count, uint32_t grain, auto body) {
+        submit(
+            count, "morton sort", [body](uint32_t b, uint32_t e, int) { body(b, e); }, grain);
       });
     }
     const char* stage = bp.mis ? "ibpt camera paths" : "pt paths";
-    s.ticket = submit(bp.count, stage, [this, bp, sorted, &s](uint32_t b, uint32_t e, int thread) {
-      for (uint32_t w = b; w < e; w += kWave) trace_camera_paths(bp, sorted, s, w, std::min(e, w + kWave), thread);
+    s.ticket = submit(bp.count, stage, [this, bp, order, &s](uint32_t b, uint32_t e, int thread) {
+      for (uint32_t w = b; w < e; w += kWave) trace_camera_paths(bp, order, s, w, std::min(e, w + kWave), thread);
       consume(s, b, e);
     });
   }
@@ -364,13 +348,13 @@ class NativeBackend final : public Backend {
   // traced together as Embree packets. The paths move in step (every live path has traced as
   // many segments), so one stage's queries share their kind. Records as pt_sample's.
   // flatten: the sampler, camera-ray and record helpers inlined (0.5 % of pt's cycles)
-  __attribute__((flatten)) void trace_camera_paths(const RfBatchParams& bp, bool sorted, Slot& s, uint32_t b,
+  __attribute__((flatten)) void trace_camera_paths(const RfBatchParams& bp, const uint32_t* order, Slot& s, uint32_t b,
                                                    uint32_t e, int thread) {
     CameraWave& wv = m_waves[static_cast<size_t>(thread)]->camera;
     const uint32_t n = e - b;
     uint32_t live = 0;
     for (uint32_t k = 0; k < n; ++k) {
-      const uint32_t local = sorted ? m_order[b + k] : b + k;
+      const uint32_t local = order ? order[b + k] : b + k;
       wv.smp[k] = sampler_make(bp.index_base + local, bp.seed, RF_PT_FIRST_DIM);
       const float2 pos = image_position_of(&wv.smp[k], bp.random_image, m_camera.width, m_camera.height);
       wv.ray[k] = pt_camera_ray(&m_camera, pos, &wv.smp[k]);
@@ -510,7 +494,8 @@ class NativeBackend final : public Backend {
   std::unique_ptr<EmbreeScene> m_embree;
   RfSceneView m_view{};
   std::vector<Slot> m_slots;
-  std::vector<uint32_t> m_keys, m_order, m_tmp_keys, m_tmp_vals;
+  bool m_morton = false;     // camera paths in the Morton order of their pixels
+  ParallelRadixSort m_sort;  // that order, a batch at a time
   int m_key_bits = 2;
   std::vector<RfLightPath> m_paths;
   std::vector<std::unique_ptr<Waves>> m_waves;  // one per worker thread
