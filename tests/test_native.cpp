@@ -327,28 +327,60 @@ TEST(Native, ParallelRadixSortIsTheStableSort) {
           sorter.reserve(n + 3);  // more room than pairs
           std::copy(keys.begin(), keys.end(), sorter.keys());
           std::copy(vals.begin(), vals.end(), sorter.vals());
+          const ParallelRadixSort::Plan plan = ParallelRadixSort::plan(n, key_bits);
           const uint32_t* sorted = nullptr;
           if (queued) {
-            uint64_t last = 0;
             sorted = sorter.sort(n, key_bits, [&](uint32_t count, uint32_t grain, auto body) {
-              last = queue.submit(count, grain, [body](uint32_t b, uint32_t e, int) { body(b, e); });
+              queue.submit(count, grain, [body](uint32_t b, uint32_t e, int) { body(b, e); });
             });
-            if (n > 0) queue.wait(last);
+            queue.wait_all();
           } else {
-            sorter.prepare(n, key_bits);
-            for (uint32_t p = 0; p < sorter.parts(); ++p) sorter.count_part(p);
-            for (uint32_t p = sorter.parts(); p-- > 0;) sorter.scatter_part(p);  // any order
-            for (uint32_t q = 0; q < ParallelRadixSort::kBuckets; ++q) sorter.sort_bucket(q);
-            sorted = sorter.sorted_vals();
+            for (uint32_t p = 0; p < plan.parts; ++p) sorter.count_part(plan, p);
+            for (uint32_t p = plan.parts; p-- > 0;) sorter.scatter_part(plan, p);  // any order
+            if (plan.passes > 0)
+              for (uint32_t q = 0; q < ParallelRadixSort::kBuckets; ++q) sorter.sort_bucket(plan, q);
+            sorted = sorter.sorted_vals(plan);
           }
           std::vector<uint32_t> order(n);
           for (uint32_t i = 0; i < n; ++i) order[i] = i;
           std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return keys[a] < keys[b]; });
           for (uint32_t i = 0; i < n; ++i) {
             ASSERT_EQ(sorted[i], vals[order[i]]) << "position " << i;
-            ASSERT_EQ(sorter.sorted_keys()[i], keys[order[i]]) << "position " << i;
+            ASSERT_EQ(sorter.sorted_keys(plan)[i], keys[order[i]]) << "position " << i;
           }
         }
+}
+
+// As the native device queues them: batch after batch of (keys, sort, read) jobs, each batch's
+// jobs queued before the one before it has run, the last batch shorter. Each batch reads its
+// own order (a sort queued later must not change what an earlier one's jobs do).
+TEST(Native, ParallelRadixSortsQueuedAheadKeepTheirOwnBatch) {
+  WorkQueue queue(2);
+  ParallelRadixSort sorter;
+  const uint32_t kBatch = 40000;
+  const int kKeyBits = 18;
+  sorter.reserve(kBatch);
+  const std::vector<uint32_t> sizes = {kBatch, kBatch, kBatch, 12345, 7};
+  std::vector<std::vector<uint32_t>> got(sizes.size());
+  auto key_of = [](size_t batch, uint32_t j) { return (static_cast<uint32_t>(batch) * 7919u + j * 2654435761u) >> 14; };
+  for (size_t k = 0; k < sizes.size(); ++k) {
+    const uint32_t n = sizes[k];
+    queue.submit(n, 256, [&sorter, &key_of, k](uint32_t b, uint32_t e, int) {
+      for (uint32_t j = b; j < e; ++j) sorter.keys()[j] = key_of(k, j), sorter.vals()[j] = j;
+    });
+    const uint32_t* order = sorter.sort(n, kKeyBits, [&](uint32_t count, uint32_t grain, auto body) {
+      queue.submit(count, grain, [body](uint32_t b, uint32_t e, int) { body(b, e); });
+    });
+    queue.submit(1, 1, [&got, order, n, k](uint32_t, uint32_t, int) { got[k].assign(order, order + n); });
+  }
+  queue.wait_all();
+  for (size_t k = 0; k < sizes.size(); ++k) {
+    SCOPED_TRACE("batch " + std::to_string(k));
+    std::vector<uint32_t> want(sizes[k]);
+    for (uint32_t j = 0; j < sizes[k]; ++j) want[j] = j;
+    std::stable_sort(want.begin(), want.end(), [&](uint32_t a, uint32_t b) { return key_of(k, a) < key_of(k, b); });
+    ASSERT_EQ(got[k], want);
+  }
 }
 
 }  // namespace

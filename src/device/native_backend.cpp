@@ -179,7 +179,8 @@ class NativeBackend final : public Backend {
         }
       });
       // the sort's jobs come after the keys' and before the paths' (the queue's order); the
-      // next batch's keys overwrite the pairs only after this batch's paths have read them
+      // next batch's keys and sort, queued perhaps before these ran, overwrite the pairs only
+      // after this batch's paths have read them
       order = m_sort.sort(bp.count, m_key_bits, [this](uint32_t count, uint32_t grain, auto body) {
         submit(
             count, "morton sort", [body](uint32_t b, uint32_t e, int) { body(b, e); }, grain);

@@ -12,6 +12,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 namespace rf {
@@ -21,38 +22,43 @@ class ParallelRadixSort {
   // 16 parts balance two to eight threads; the top digit is 8 bits.
   static constexpr uint32_t kParts = 16, kBuckets = 256;
 
+  // How n pairs with key_bits (1-32) key bits are split and sorted: a value the jobs carry, so
+  // that queueing the next sort never changes what a running one reads.
+  struct Plan {
+    uint32_t n = 0, part = 1, parts = 0;
+    int shift = 0;   // the bits below the top digit, sorted inside each bucket
+    int passes = 0;  // the LSD passes over them, each of `width` bits (the last may be narrower)
+    int width = 0;
+    uint32_t top_mask = 0;  // the top digit's bits, once shifted down
+    int result = 1;         // the buffer the sorted pairs end in
+  };
+  static Plan plan(uint32_t n, int key_bits);
+
   // Room for n pairs.
   void reserve(uint32_t n);
-  // The caller writes its pairs here before sort().
+  // The caller writes its pairs here before the sort's first job runs.
   uint32_t* keys() { return m_keys[0].data(); }
   uint32_t* vals() { return m_vals[0].data(); }
 
-  // Sorts the first n pairs (n within reserve()) by the low key_bits (1-32) bits of their keys.
+  // Sorts the first n pairs (n within reserve()) by the low key_bits bits of their keys.
   // `job(count, grain, body)` queues one job of the sort: body(begin, end) over items [0, count)
   // in chunks of `grain`, run after the jobs queued before it (rf::WorkQueue's order). Returns
-  // at once with where the sorted values will be when the jobs have run.
+  // at once with where the sorted values will be when the jobs have run. A later sort may be
+  // queued before these jobs run; it overwrites the pairs only when its own jobs run.
   template <typename Job>
   const uint32_t* sort(uint32_t n, int key_bits, Job job);
 
-  // The steps sort() queues, each over its own items (public for tests).
-  void prepare(uint32_t n, int key_bits);
-  void count_part(uint32_t part);
-  void scatter_part(uint32_t part);
-  void sort_bucket(uint32_t bucket);
-  const uint32_t* sorted_vals() const { return m_vals[m_result].data(); }
-  const uint32_t* sorted_keys() const { return m_keys[m_result].data(); }
-  uint32_t parts() const { return m_parts; }
+  // The steps sort() queues, each over its own items, in this order (public for tests).
+  void count_part(const Plan& p, uint32_t part);
+  void scatter_part(const Plan& p, uint32_t part);
+  void sort_bucket(const Plan& p, uint32_t bucket);
+  const uint32_t* sorted_vals(const Plan& p) const { return m_vals[p.result].data(); }
+  const uint32_t* sorted_keys(const Plan& p) const { return m_keys[p.result].data(); }
 
   // Host memory: both buffers of pairs and the parts' digit counts.
   size_t bytes() const;
 
  private:
-  uint32_t m_n = 0, m_part = 1, m_parts = 0;
-  int m_shift = 0;       // the bits below the top digit, sorted inside each bucket
-  int m_passes = 0;      // LSD passes over them, each of m_width bits
-  int m_width = 0;
-  int m_result = 1;      // the buffer the sorted pairs end in
-  uint32_t m_top_mask = 0;  // the top digit's bits, once shifted down
   std::vector<uint32_t> m_keys[2], m_vals[2];
   std::vector<uint32_t> m_count;  // [part * kBuckets + digit]: how many of the part's keys have it
   std::vector<uint32_t> m_start;  // [digit]: where the digit's bucket begins (kBuckets + 1 entries)
@@ -60,19 +66,20 @@ class ParallelRadixSort {
 
 template <typename Job>
 const uint32_t* ParallelRadixSort::sort(uint32_t n, int key_bits, Job job) {
-  prepare(n, key_bits);
-  if (n == 0) return sorted_vals();
-  job(m_parts, 1, [this](uint32_t b, uint32_t e) {
-    for (uint32_t p = b; p < e; ++p) count_part(p);
+  const Plan p = plan(n, key_bits);
+  if (n > m_keys[0].size()) throw std::logic_error("ParallelRadixSort: more pairs than reserved");
+  if (n == 0) return sorted_vals(p);
+  job(p.parts, 1, [this, p](uint32_t b, uint32_t e) {
+    for (uint32_t k = b; k < e; ++k) count_part(p, k);
   });
-  job(m_parts, 1, [this](uint32_t b, uint32_t e) {
-    for (uint32_t p = b; p < e; ++p) scatter_part(p);
+  job(p.parts, 1, [this, p](uint32_t b, uint32_t e) {
+    for (uint32_t k = b; k < e; ++k) scatter_part(p, k);
   });
-  if (m_passes > 0)
-    job(kBuckets, 8, [this](uint32_t b, uint32_t e) {
-      for (uint32_t q = b; q < e; ++q) sort_bucket(q);
+  if (p.passes > 0)
+    job(kBuckets, 8, [this, p](uint32_t b, uint32_t e) {
+      for (uint32_t q = b; q < e; ++q) sort_bucket(p, q);
     });
-  return sorted_vals();
+  return sorted_vals(p);
 }
 
 }  // namespace rf
