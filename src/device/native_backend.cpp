@@ -61,20 +61,29 @@ std::string instruction_set() {
 
 int hardware_threads() { return usable_cpus(); }
 
+// `flatten` inlines the calls in a function's body into it (clang 14: one level deep), which
+// the stage wrappers below need. GCC inlines recursively: this file then took 55 s and 920 MB
+// to compile instead of 8 s, for a 4x larger object, so GCC builds go without it. (clang 19
+// counted 1.5 % fewer cycles with it than without, both above clang 14's: docs/devices.md.)
+#if defined(__clang__)
+#define RF_FLATTEN __attribute__((flatten))
+#else
+#define RF_FLATTEN
+#endif
+
 // The vertex stages with the integrator's constant arguments folded in: pt's and ibpt's
 // camera vertex (with_lt 0 or 1), lt's and ibpt's light vertex (mis). `flatten` inlines the
 // shared stage into each, so the compiler drops the other integrator's branches; with the
 // stages' hot helpers RF_FN_HOT, cachegrind counted 9 % fewer cycles per pt sample and 7 %
 // per lt path on cornell.xml (docs/devices.md, "Counted, not timed").
 template <int WithLt>
-__attribute__((flatten)) void camera_vertex(const RfSceneView* sc, const RfCamera* cam, RfHit h, RfPtPath* p,
-                                            RfSampler* smp, int max_depth, int rr_depth, int hide_emitters) {
+RF_FLATTEN void camera_vertex(const RfSceneView* sc, const RfCamera* cam, RfHit h, RfPtPath* p, RfSampler* smp,
+                              int max_depth, int rr_depth, int hide_emitters) {
   pt_path_vertex(sc, cam, h, p, smp, max_depth, rr_depth, WithLt, hide_emitters, 0);
 }
 template <int Mis>
-__attribute__((flatten)) void light_vertex(const RfSceneView* sc, const RfCamera* cam, RfSampler* smp, int max_depth,
-                                           int rr_depth, int hide_emitters, bool start, RfLightPath* st, RfHit h,
-                                           RfLtConnection* c) {
+RF_FLATTEN void light_vertex(const RfSceneView* sc, const RfCamera* cam, RfSampler* smp, int max_depth, int rr_depth,
+                             int hide_emitters, bool start, RfLightPath* st, RfHit h, RfLtConnection* c) {
   if (start)  // h is not read: the start has no ray traced yet
     lt_start_vertex(sc, cam, smp, Mis, max_depth, hide_emitters, 0, st, c);
   else
@@ -349,8 +358,8 @@ class NativeBackend final : public Backend {
   // traced together as Embree packets. The paths move in step (every live path has traced as
   // many segments), so one stage's queries share their kind. Records as pt_sample's.
   // flatten: the sampler, camera-ray and record helpers inlined (0.5 % of pt's cycles)
-  __attribute__((flatten)) void trace_camera_paths(const RfBatchParams& bp, const uint32_t* order, Slot& s, uint32_t b,
-                                                   uint32_t e, int thread) {
+  RF_FLATTEN void trace_camera_paths(const RfBatchParams& bp, const uint32_t* order, Slot& s, uint32_t b, uint32_t e,
+                                     int thread) {
     CameraWave& wv = m_waves[static_cast<size_t>(thread)]->camera;
     const uint32_t n = e - b;
     uint32_t live = 0;
@@ -399,8 +408,7 @@ class NativeBackend final : public Backend {
   // The start (bounce 0) or one bounce of light paths [b, e) (at most kWave): a bounce's rays
   // as Embree packets, rf_lt.h's stage for each path, then the camera connections' visibility
   // as packets. Records as lt_start's and lt_bounce's; returns whether a path is still alive.
-  __attribute__((flatten)) bool light_path_stage(const RfBatchParams& bp, bool start, Slot& s, uint32_t b, uint32_t e,
-                                                 int thread) {
+  RF_FLATTEN bool light_path_stage(const RfBatchParams& bp, bool start, Slot& s, uint32_t b, uint32_t e, int thread) {
     LightWave& wv = m_waves[static_cast<size_t>(thread)]->light;
     uint32_t live = 0;
     for (uint32_t j = b; j < e; ++j) {
