@@ -118,8 +118,9 @@ TEST(Native, EmbreeHitsMatchTheBvh) {
 // EmbreeScene::query, the packets of the native device's camera-path wavefront, answers as
 // the one-ray queries do, ray by ray: the same triangle at the same distance (Embree's packet
 // and single-ray kernels run the same test, so exactly), for closest hits and occlusion,
-// emitters hidden or not, segments clipped at both ends, and a count that leaves a partial
-// packet (idle lanes must not write).
+// emitters hidden or not (by ray masks, and by the context filter an Embree without masks
+// needs), segments clipped at both ends, and a count that leaves a partial packet (idle lanes
+// must not write).
 TEST(Native, PacketQueriesMatchSingleRays) {
   for (int by_masks = 0; by_masks < 2; ++by_masks)
     for (const char* name : {"cornell-box", "cornell-glass", "real/studio", "envlit"}) {

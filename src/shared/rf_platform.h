@@ -46,8 +46,10 @@ RF_FN float4 f3_to_f4(float3 v, float w) { return (float4)(v.x, v.y, v.z, w); }
 
 #define RF_DEVICE 0
 #define RF_FN static inline
-/* A small function on a hot path that the host compiler must inline (so that its latency
-   chain overlaps the caller's work); OpenCL compilers inline everything anyway. */
+/* A function on a hot path that the host compiler must inline: a small one so that its latency
+   chain overlaps the caller's work, a stage's helper (bsdf_sample, light_sample) so that the
+   native device's specialized stages fold their constants into it (docs/devices.md, "The native
+   device"); OpenCL compilers inline everything anyway. */
 #define RF_FN_HOT static inline __attribute__((always_inline))
 #define RF_NOINLINE static inline
 #define RF_GLOBAL
