@@ -120,7 +120,7 @@ int bench_film(const FilmBenchOptions& opt) {
       throw std::invalid_argument("--sizes " + s + ": expected N or WxH, each 1..65535");
     sizes.push_back({w, h});
   }
-  WorkQueue queue(threads);
+  WorkQueue queue(threads, "the benchmark's threads");
   std::vector<Row> rows;
   std::vector<std::pair<std::string, double>> rmw;
   if (!opt.json)

@@ -92,7 +92,7 @@ RF_FLATTEN void light_vertex(const RfSceneView* sc, const RfCamera* cam, RfSampl
 
 class NativeBackend final : public Backend {
  public:
-  NativeBackend(const DeviceDesc& desc, int threads) : m_desc(desc), m_queue(threads) {
+  NativeBackend(const DeviceDesc& desc, int threads) : m_desc(desc), m_queue(threads, "the native device's workers") {
     for (int t = 0; t < m_queue.threads(); ++t) m_waves.push_back(std::make_unique<Waves>());
   }
   ~NativeBackend() override {

@@ -52,7 +52,7 @@ MemoryFilm::MemoryFilm(int width, int height, bool huge_pages, int threads)
   madvise(p, m_bytes, huge_pages ? MADV_HUGEPAGE : MADV_NOHUGEPAGE);
 #endif
   m_pixels = static_cast<float4*>(p);
-  if (m_threads > 1) m_queue = std::make_unique<WorkQueue>(m_threads);
+  if (m_threads > 1) m_queue = std::make_unique<WorkQueue>(m_threads, "the film's threads");
 }
 
 MemoryFilm::~MemoryFilm() { munmap(m_pixels, m_bytes); }

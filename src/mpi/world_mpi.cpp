@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "mpi/world.h"
+#include "util/threads.h"
 
 namespace rf {
 namespace {
@@ -41,7 +42,7 @@ bool launched_by_mpi() {
 class ServingSource final : public RankSource {
  public:
   ServingSource(IndexRange all, int size) : m_queue(all.begin, all.end), m_first(all.begin) {
-    m_thread = std::thread([this, size] { serve(size - 1); });
+    m_thread = start_thread("rank 0's server of index ranges", [this, size] { serve(size - 1); });
   }
   ~ServingSource() override {  // (an error before finish): the other ranks get no more indices
     m_queue.close();

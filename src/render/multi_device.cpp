@@ -8,6 +8,7 @@
 
 #include "render/integrator.h"
 #include "util/progress.h"
+#include "util/threads.h"
 
 namespace rf {
 namespace {
@@ -97,14 +98,21 @@ RenderStats render_devices(const std::vector<DeviceJob>& jobs, const RfCamera& c
   std::vector<std::thread> threads;
   for (size_t i = 0; i < jobs.size(); ++i) {
     views.push_back(std::make_unique<SharedFilm>(film, film_lock));
-    threads.emplace_back([&, i] {
-      try {
-        stats[i] = render(*jobs[i].device, *jobs[i].scene, camera, ds, *views[i]);
-      } catch (...) {
-        errors[i] = std::current_exception();
-        queue.close();  // the others stop at their next batch
-      }
-    });
+    try {
+      threads.emplace_back([&, i] {
+        try {
+          stats[i] = render(*jobs[i].device, *jobs[i].scene, camera, ds, *views[i]);
+        } catch (...) {
+          errors[i] = std::current_exception();
+          queue.close();  // the others stop at their next batch
+        }
+      });
+    } catch (const std::system_error& e) {
+      queue.close();  // the devices started stop at their next batch, then the error leaves
+      for (std::thread& t : threads) t.join();
+      throw std::runtime_error(thread_refused("the devices' renders", static_cast<int>(i),
+                                              static_cast<int>(jobs.size()), e));
+    }
   }
   Progress progress(s.samples, integ->unit(), s.quiet);
   uint64_t forwarded = 0;  // of `completed`, added to *s.completed (by the watcher, then here)
@@ -115,16 +123,21 @@ RenderStats render_devices(const std::vector<DeviceJob>& jobs, const RfCamera& c
     forwarded = now;
   };
   std::atomic<bool> running{true};
-  std::thread watcher([&] {
-    while (running.load()) {
-      progress.update(s.progress_count ? s.progress_count() : completed.load());
-      forward();
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-  });
+  // The progress line's thread: where the system refuses it, the renders go on without it.
+  std::thread watcher;
+  try {
+    watcher = std::thread([&] {
+      while (running.load()) {
+        progress.update(s.progress_count ? s.progress_count() : completed.load());
+        forward();
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    });
+  } catch (const std::system_error&) {
+  }
   for (std::thread& t : threads) t.join();
   running.store(false);
-  watcher.join();
+  if (watcher.joinable()) watcher.join();
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
   progress.update(s.progress_count ? s.progress_count() : completed.load());

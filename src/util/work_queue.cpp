@@ -1,20 +1,33 @@
 #include "util/work_queue.h"
 
 #include <algorithm>
+#include <stdexcept>
+
+#include "util/threads.h"
 
 namespace rf {
 
-WorkQueue::WorkQueue(int threads) {
-  for (int i = 0; i < std::max(1, threads); ++i) m_threads.emplace_back([this, i] { run(i); });
+WorkQueue::WorkQueue(int threads, const std::string& what) {
+  const int n = std::max(1, threads);
+  try {
+    for (int i = 0; i < n; ++i) m_threads.emplace_back([this, i] { run(i); });
+  } catch (const std::system_error& e) {
+    const int started = static_cast<int>(m_threads.size());
+    stop();  // the ones that started end before the error leaves
+    throw std::runtime_error(thread_refused(what, started, n, e));
+  }
 }
 
-WorkQueue::~WorkQueue() {
+WorkQueue::~WorkQueue() { stop(); }
+
+void WorkQueue::stop() {
   {
     std::lock_guard<std::mutex> lock(m_mutex);
     m_stop = true;
   }
   m_work.notify_all();
-  for (std::thread& t : m_threads) t.join();
+  for (std::thread& t : m_threads)
+    if (t.joinable()) t.join();
 }
 
 uint64_t WorkQueue::submit(uint32_t n, uint32_t grain, Body body) {

@@ -8,6 +8,7 @@
 #include <deque>
 #include <functional>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -18,7 +19,9 @@ class WorkQueue {
   // fn(begin, end, thread) processes items [begin, end) on thread `thread` (0..threads-1).
   using Body = std::function<void(uint32_t, uint32_t, int)>;
 
-  explicit WorkQueue(int threads);
+  // Throws std::runtime_error naming `what` ("the native device's workers") when the system
+  // refuses a thread (util/threads.h).
+  explicit WorkQueue(int threads, const std::string& what = "a pool of threads");
   ~WorkQueue();
   WorkQueue(const WorkQueue&) = delete;
   WorkQueue& operator=(const WorkQueue&) = delete;
@@ -39,6 +42,7 @@ class WorkQueue {
     Body body;
   };
   void run(int thread);
+  void stop();  // ends and joins the threads
 
   std::mutex m_mutex;
   std::condition_variable m_work, m_done;
