@@ -252,7 +252,7 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
       reported = now;
     };
     for (uint64_t t = first_step; t < plan.steps; t += plan.steps_per_pass) {
-      if (s.stop && s.stop()) {
+      if ((s.stop && s.stop()) || (s.out_of_time && t > first_step && s.out_of_time())) {
         st.stopped = true;
         break;
       }

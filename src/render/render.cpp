@@ -171,7 +171,7 @@ RenderStats render_batches(Backend& dev, const CompiledScene& scene, const RfCam
     st.checkpoint_seconds += seconds_since(tc);
   };
   while (done < s.samples) {
-    if (s.stop && s.stop()) {
+    if ((s.stop && s.stop()) || (s.out_of_time && done > resumed && s.out_of_time())) {
       st.stopped = true;
       break;
     }

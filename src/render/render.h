@@ -63,8 +63,12 @@ struct RenderSettings {
   uint32_t chains = 0;      // 0: as many as the staging ring holds, at most kDefaultChains
   // Asked before every batch (Markov chains: every pass); true stops the render there: the
   // batches started finish, and the film holds exactly the samples of the batches done
-  // (RenderStats::samples, ::stopped). An interrupt or a time budget (app/main.cpp).
+  // (RenderStats::samples, ::stopped). An interrupt, a cancel (app/main.cpp, the Python module).
   std::function<bool()> stop;
+  // The time budget: asked as `stop` is, but only once this run has done a batch (Markov
+  // chains: their bootstrap and a pass of steps), so that a budget shorter than one batch still
+  // gives an image of what one batch holds.
+  std::function<bool()> out_of_time;
   // Checkpoints: asked at every batch (pass) boundary; when it says yes, the records in flight
   // are added to the film and `checkpoint` is called with where the render stands (the film
   // holds exactly those samples). Also called once at the end, stopped or complete.
