@@ -72,3 +72,11 @@ if(NOT RAYFILM_SANITIZE)
   add_test(NAME Python.Package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run.sh ${CMAKE_BINARY_DIR} $<TARGET_FILE:rayfilm>)
   set_tests_properties(Python.Package PROPERTIES TIMEOUT 1800 LABELS slow)
 endif()
+
+# The hostile-input suite (tests/hostile/README.md): one test per class of input, each case
+# with what it expects (a one-line refusal that leaves every input as it was, a located
+# warning, or a render), large inputs made by generators.
+foreach(class outputs)
+  add_test(NAME Hostile.${class} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile/run.sh $<TARGET_FILE:rayfilm> ${class})
+  set_tests_properties(Hostile.${class} PROPERTIES TIMEOUT 600 LABELS quick)
+endforeach()

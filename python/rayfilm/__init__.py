@@ -115,6 +115,14 @@ def load_builtin(name: str = "cornell-teapot") -> Scene:
     return _rayfilm.load_builtin(name)
 
 
+def _finite(name: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name}={value!r}: expected a number")
+    if not math.isfinite(float(value)):
+        raise ValueError(f"{name}={value!r}: expected a finite number")
+    return float(value)
+
+
 def _whole(name: str, value: Any, lo: int, hi: int) -> Optional[int]:
     if value is None:
         return None
@@ -266,10 +274,15 @@ def write(
     into place, so ``path`` never holds half an image. A Film of one render writes an EXR that
     ``rayfilm merge`` and ``Film.read`` take."""
     meta = {str(k): str(v) for k, v in (metadata or {}).items()}
+    exposure = _finite("exposure", exposure)
+    if not isinstance(compression, str):
+        raise TypeError(f"compression={compression!r}: expected a string such as 'zip'")
     if isinstance(image, Film):
-        image.write(os.fspath(path), float(exposure), compression, bool(half), meta)
+        image.write(os.fspath(path), exposure, compression, bool(half), meta)
         return
-    _rayfilm.write_image(_array(image), os.fspath(path), float(exposure), compression, bool(half), meta)
+    # an Image of a render keeps its film: never written over a file its scene was read from
+    source = image.film if isinstance(image, Image) else None
+    _rayfilm.write_image(_array(image), os.fspath(path), exposure, compression, bool(half), meta, source)
 
 
 def read(path: PathLike) -> np.ndarray:
@@ -301,4 +314,7 @@ def error_image(a: Union[ArrayLike, PathLike, Film], b: Union[ArrayLike, PathLik
     """The false-colour error image of ``rayfilm diff --error-image``: each pixel's mean |a - b|
     over its channels divided by ``scale`` (0: by the largest), through a black-blue-red-yellow-
     white ramp, as linear RGB (write it as a PNG)."""
-    return _rayfilm.error_image(_image(a), _image(b), float(scale))
+    scale = _finite("scale", scale)
+    if scale < 0:
+        raise ValueError(f"scale={scale!r}: expected 0 (the largest error) or a positive number")
+    return _rayfilm.error_image(_image(a), _image(b), scale)

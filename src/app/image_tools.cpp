@@ -7,6 +7,7 @@
 
 #include "film/image_file.h"
 #include "film/output.h"
+#include "util/paths.h"
 
 namespace rf {
 
@@ -68,7 +69,13 @@ Image false_colour_error(const Image& a, const Image& b, double scale) {
 }
 
 int cmd_diff(const DiffArgs& d) {
-  if (!d.error_image.empty()) check_output_path(d.error_image, "--error-image");
+  if (!d.error_image.empty()) {
+    check_output_path(d.error_image, "--error-image");
+    FileRoles roles;
+    roles.input(d.a, "the IMAGE");
+    roles.input(d.b, "the REFERENCE");
+    roles.output(d.error_image, "--error-image");
+  }
   const Image a = read_linear_image(d.a), b = read_linear_image(d.b);
   const DiffStats s = diff_images(a, b);
   static const char* const channel[] = {"R", "G", "B"};
@@ -96,6 +103,9 @@ int cmd_diff(const DiffArgs& d) {
 
 int cmd_convert(const ConvertArgs& c) {
   check_output_path(c.output, "OUTPUT");
+  FileRoles roles;
+  roles.input(c.input, "the INPUT");
+  roles.output(c.output, "OUTPUT");
   exr_compression_from_name(c.exr_compression);
   const bool exr_out = image_format_for(c.output, "OUTPUT") == ImageFormat::Exr;
   if (c.exr_half && !exr_out) throw std::invalid_argument("--exr-half applies to an EXR output");

@@ -41,6 +41,8 @@
 #include "scene/mitsuba_xml.h"
 #include "scene/scene_file.h"
 #include "util/cpus.h"
+#include "util/paths.h"
+#include "util/threads.h"
 
 namespace {
 
@@ -89,6 +91,23 @@ CLI::Validator finite_number() {
         return "";
       },
       "", "finite number");
+}
+
+// A finite number above `lo` (or at least `lo`): a threshold or a scale that cannot be negative.
+CLI::Validator number_above(double lo, bool or_equal) {
+  const std::string want = std::string(or_equal ? "at least " : "more than ") + (lo == 0 ? "0" : std::to_string(lo));
+  return CLI::Validator(
+      [lo, or_equal, want](std::string& v) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const double x = std::strtod(v.c_str(), &end);
+        if (v.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(x) ||
+            v.find_first_of("xXpP") != std::string::npos)
+          return "expected a finite decimal number, not '" + v + "'";
+        if (or_equal ? !(x >= lo) : !(x > lo)) return "expected a number " + want + ", not " + v;
+        return "";
+      },
+      "", "number");
 }
 
 // --time: "90", "90s", "2.5m", "1h", "1d" (a number of seconds, minutes, hours, days).
@@ -239,7 +258,10 @@ bool chains_render_of(const std::string& integrator) {
   return i && i->chains() != rf::ChainKind::None;
 }
 
-int cmd_render(const RenderArgs& a, const CLI::App& sub) {
+int cmd_render(RenderArgs a, const CLI::App& sub) {
+  // A resumed render checkpoints to the file it was resumed from, unless --checkpoint names
+  // another: a copy of a checkpoint goes on in the copy, never over the newer original.
+  if (!a.resume.empty() && a.checkpoint.empty()) a.checkpoint = a.resume;
   // ---- validate everything that can be validated before any work
   // An empty value is never meant as the default (--res "" from an unset shell variable).
   for (const CLI::Option* o : sub.get_options())
@@ -317,8 +339,8 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
       (!write || rf::image_format_for(output, "-o") != rf::ImageFormat::Exr))
     throw std::invalid_argument(std::string(a.exr_half ? "--exr-half" : "--exr-compression") +
                                 " applies to an EXR output (-o NAME.exr)");
-  if (sub.count("--film-threads") && (a.film_threads < 1 || a.film_threads > 4096))
-    throw std::invalid_argument("--film-threads must be between 1 and 4096");
+  if (sub.count("--film-threads") && (a.film_threads < 1 || a.film_threads > rf::kMaxThreads))
+    throw std::invalid_argument("--film-threads must be between 1 and " + std::to_string(rf::kMaxThreads));
   if (write && !a.png.empty()) {
     if (rf::image_format_for(a.png, "--png") != rf::ImageFormat::Png)
       throw std::invalid_argument("--png " + a.png + ": the file name must end in .png");
@@ -364,11 +386,19 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   if ((checkpoints || resuming) && s.film != rf::FilmMode::Host)
     throw std::invalid_argument(std::string(checkpoints ? "--checkpoint" : "--resume") +
                                 " keeps the host film, not --film " + a.film);
-  if (checkpoints) {
-    rf::check_checkpoint_path(a.checkpoint, "--checkpoint");
-    for (const std::string& o : {output, a.png})
-      if (!o.empty() && std::filesystem::absolute(o) == std::filesystem::absolute(a.checkpoint))
-        throw std::invalid_argument("--checkpoint " + a.checkpoint + ": the same file as the image " + o);
+  if (checkpoints) rf::check_checkpoint_path(a.checkpoint, "--checkpoint");
+  {
+    // No output may replace a file the render reads, nor another output (util/paths.h). The
+    // checkpoint resumed from is an input, but for --checkpoint itself, which replaces it.
+    rf::FileRoles roles;
+    for (const rf::Scene::Input& in : scene.inputs) roles.input(in.path, in.what);
+    rf::FileRoles resumed;
+    if (resuming) resumed.input(a.resume, "--resume");
+    const bool checkpoint_replaces_resume = resuming && checkpoints && resumed.is_input(a.checkpoint);
+    if (resuming && !checkpoint_replaces_resume) roles.input(a.resume, "the checkpoint given to --resume");
+    if (write) roles.output(output, "-o");
+    if (write && !a.png.empty()) roles.output(a.png, "--png");
+    if (checkpoints) roles.output(a.checkpoint, "--checkpoint");
   }
   // What the image depends on: kept in checkpoints (compared on resume) and written into a
   // mergeable EXR's header (rayfilm merge compares it).
@@ -434,10 +464,12 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
   std::string checkpoint_error;
   auto last_checkpoint = std::chrono::steady_clock::now();
   // The samples the checkpoint file holds now (-1: none written), for a device that fails.
-  int64_t checkpointed =
-      resuming && checkpoints && std::filesystem::absolute(a.resume) == std::filesystem::absolute(a.checkpoint)
-          ? static_cast<int64_t>(saved.state.done)
-          : -1;
+  int64_t checkpointed = -1;
+  if (resuming && checkpoints) {
+    rf::FileRoles resumed;
+    resumed.input(a.resume, "--resume");
+    if (resumed.is_input(a.checkpoint)) checkpointed = static_cast<int64_t>(saved.state.done);
+  }
   const std::vector<std::string> args =
       checkpoints ? resume_args(sub, write ? output : "") : std::vector<std::string>{};
   if (checkpoints) {
@@ -484,10 +516,11 @@ int cmd_render(const RenderArgs& a, const CLI::App& sub) {
                  static_cast<unsigned long long>(s.samples), device_names.c_str());
   // The time budget and interrupts end the render early.
   const auto t_render = std::chrono::steady_clock::now();
-  s.stop = [budget, t_render] {
-    return g_signal.load() != 0 ||
-           (budget > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t_render).count() >= budget);
-  };
+  s.stop = [] { return g_signal.load() != 0; };
+  if (budget > 0)
+    s.out_of_time = [budget, t_render] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_render).count() >= budget;
+    };
   catch_interrupts();
   // MPI: the ranks share the indices (rank 0 hands them out, or each takes its interleave)
   std::unique_ptr<rf::RankSource> rank_source;
@@ -689,7 +722,7 @@ Cli::Cli() {
   render->add_option("--device", a.device,
                      "cpu (the native device), a device index or a name substring (default: the first GPU, else cpu)");
   render->add_option("--threads", a.threads, "Threads of the native CPU device (default: every core)")
-      ->check(whole_number(0, INT32_MAX));
+      ->check(whole_number(0, rf::kMaxThreads));
   render->add_option("-o,--output", a.output,
                      "Output image: .exr (float32, with metadata), .pfm or .png (default SCENE.exr)");
   render->add_option("--png", a.png, "Also write a tone-mapped sRGB PNG here");
@@ -775,9 +808,9 @@ Cli::Cli() {
                    "Write the per-pixel error in false colour (.png), or as values (.exr, .pfm)");
   diff->add_option("--error-scale", diff_args.error_scale,
                    "The error shown as white in the error image (default: the largest)")
-      ->check(finite_number());
+      ->check(number_above(0, false));
   diff->add_option("--fail-above", diff_args.fail_above, "Exit 1 when the relative MSE is above this")
-      ->check(finite_number());
+      ->check(number_above(0, true));
   convert = app.add_subcommand("convert", "Convert an image: .exr, .pfm, .png (tone mapped by --exposure)");
   convert->add_option("INPUT", convert_args.input, "The image to read")->required();
   convert->add_option("OUTPUT", convert_args.output, "The image to write (.exr, .pfm or .png)")->required();
@@ -801,7 +834,7 @@ Cli::Cli() {
       ->check(whole_number(0, INT32_MAX))
       ->capture_default_str();
   bench_film->add_option("--threads", fb.threads, "Threads of rayfilm's contribution (default: every core)")
-      ->check(whole_number(0, INT32_MAX));
+      ->check(whole_number(0, rf::kMaxThreads));
   bench_film->add_flag("--json", fb.json, "JSON instead of a table");
 }
 
@@ -830,6 +863,17 @@ int main(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
       fail(kExitUsage, e.what());
     }
+    // The render goes on in the file it was resumed from (cmd_render), not in the one it was
+    // first checkpointed to: that may be newer work of which this file is an older copy.
+    std::vector<std::string> kept;
+    for (size_t i = 0; i < args.size(); ++i) {
+      if (args[i] == "--checkpoint") {
+        ++i;  // and its value
+        continue;
+      }
+      kept.push_back(args[i]);
+    }
+    args = kept;
     int at = 1;
     while (at < argc && std::string(argv[at]) != "render") ++at;
     std::vector<std::string> all = {argv[0], "render"};

@@ -8,6 +8,7 @@
 #include "film/film_file.h"
 #include "film/output.h"
 #include "film/placement.h"
+#include "util/paths.h"
 
 namespace rf {
 
@@ -20,6 +21,10 @@ int cmd_merge(const MergeArgs& m) {
       throw std::invalid_argument("--png " + m.png + ": the file name must end in .png");
     check_output_path(m.png, "--png");
   }
+  FileRoles roles;
+  for (const std::string& in : m.inputs) roles.input(in, "a film to merge");
+  roles.output(m.output, "-o");
+  if (!m.png.empty()) roles.output(m.png, "--png");
   std::vector<FilmFile> files;
   for (const std::string& in : m.inputs) {
     std::error_code ec;

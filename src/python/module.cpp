@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <memory>
@@ -38,6 +39,8 @@
 #include "scene/scene_error.h"
 #include "scene/scene_file.h"
 #include "util/cpus.h"
+#include "util/paths.h"
+#include "util/threads.h"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -72,6 +75,8 @@ struct PyFilm {
   Identity identity;  // empty: no render's, or a mix (then it is not continued)
   std::vector<rf::IndexRange> ranges;
   bool chains = false;  // filled by Markov chains: not continued by index
+  // The files the scenes rendered into it were read from: its image is never written over one.
+  std::vector<rf::Scene::Input> inputs;
 
   bool empty() const { return film->paths(rf::Estimator::Camera) == 0 && film->paths(rf::Estimator::Light) == 0; }
   // The samples a continuing render starts at: the end of [0, n), or -1 when the film does not
@@ -106,9 +111,18 @@ Rgb rgb_of(const rf::Image& img) {
   return out;
 }
 
-// rayfilm.write's options; throws for an unknown compression
+// An image of a film is never written over a file its scenes were read from (the command's rule,
+// util/paths.h).
+void check_not_an_input(const std::string& path, const std::vector<rf::Scene::Input>& inputs) {
+  rf::FileRoles roles;
+  for (const rf::Scene::Input& in : inputs) roles.input(in.path, in.what);
+  roles.output(path, "path");
+}
+
+// rayfilm.write's options; throws for an unknown compression or exposure
 rf::OutputOptions output_options(float exposure, const std::string& compression, bool half,
                                  const std::map<std::string, std::string>& metadata) {
+  if (!std::isfinite(exposure)) throw std::invalid_argument("exposure must be a finite number of stops");
   rf::exr_compression_from_name(compression);
   rf::OutputOptions opt;
   opt.exposure = exposure;
@@ -303,17 +317,18 @@ nb::tuple render(PyScene& py_scene, std::optional<std::string> integrator, std::
   const double budget = rr.time_budget;
   s.completed = &completed;
   s.quiet = !print_progress;
-  s.stop = [&cancel, budget, t0] {
-    return cancel.load() ||
-           (budget > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= budget);
-  };
+  s.stop = [&cancel] { return cancel.load(); };
+  if (budget > 0)
+    s.out_of_time = [budget, t0] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= budget;
+    };
   rf::RenderStats st;
   std::exception_ptr error;
   Poller poll;
   std::optional<nb::python_error> python_error;
   bool interrupted = false;
   {
-    std::thread worker([&] {
+    std::thread worker = rf::start_thread("the render", [&] {
       try {
         st = rf::render_devices(devices.jobs, cam, s, *film->film);
       } catch (...) {
@@ -360,6 +375,7 @@ nb::tuple render(PyScene& py_scene, std::optional<std::string> integrator, std::
   }
   // What the film now holds: this render's identity and its ranges.
   const uint64_t done = st.samples;  // of this call (a fresh render starts at its first index)
+  for (const rf::Scene::Input& in : scene.inputs) film->inputs.push_back(in);
   if (done > 0) {
     film->identity = identity;
     film->chains = chain_render;
@@ -496,7 +512,8 @@ NB_MODULE(_rayfilm, m) {
           [](PyFilm* f, int width, int height, int threads) {
             if (width < 1 || height < 1 || width > RF_MAX_IMAGE_DIM || height > RF_MAX_IMAGE_DIM)
               throw std::invalid_argument("Film: width and height must be between 1 and 65535");
-            if (threads < 1 || threads > 4096) throw std::invalid_argument("Film: threads must be between 1 and 4096");
+            if (threads < 1 || threads > rf::kMaxThreads)
+              throw std::invalid_argument("Film: threads must be between 1 and " + std::to_string(rf::kMaxThreads));
             new (f) PyFilm();
             f->film = std::make_unique<rf::MemoryFilm>(width, height, true, threads);
           },
@@ -572,6 +589,7 @@ NB_MODULE(_rayfilm, m) {
                 merged.push_back(r);
             }
             f.film->merge(*o.film);
+            f.inputs.insert(f.inputs.end(), o.inputs.begin(), o.inputs.end());
             if (same) {
               f.identity = o.identity;
               f.ranges = merged;
@@ -599,6 +617,7 @@ NB_MODULE(_rayfilm, m) {
               rf::put_provenance(prov, opt.metadata);
             }
             rf::check_output_path(path, "path");
+            check_not_an_input(path, f.inputs);
             nb::gil_scoped_release unlocked;
             rf::write_image(*f.film, path, opt);
           },
@@ -639,14 +658,15 @@ NB_MODULE(_rayfilm, m) {
   m.def(
       "write_image",
       [](const RgbIn& a, const std::string& path, float exposure, const std::string& compression, bool half,
-         const std::map<std::string, std::string>& metadata) {
+         const std::map<std::string, std::string>& metadata, const PyFilm* from) {
         const rf::OutputOptions opt = output_options(exposure, compression, half, metadata);
         rf::check_output_path(path, "path");
+        if (from) check_not_an_input(path, from->inputs);
         const rf::Image img = image_of(a);
         nb::gil_scoped_release unlocked;
         rf::write_linear_image(img, path, opt);
       },
-      "image"_a, "path"_a, "exposure"_a, "compression"_a, "half"_a, "metadata"_a);
+      "image"_a, "path"_a, "exposure"_a, "compression"_a, "half"_a, "metadata"_a, "film"_a.none());
   m.def(
       "image_info",
       [](const std::string& path) {

@@ -23,6 +23,7 @@ Scene load_mitsuba_xml(const std::string& path, const std::map<std::string, std:
   mitsuba::Document doc = mitsuba::parse_document(path, defines);
   Scene scene;
   scene.name = stem(path);
+  scene.inputs = doc.files;
   mitsuba::Builder(doc, scene).build();
   return scene;
 }
@@ -30,6 +31,7 @@ Scene load_mitsuba_xml(const std::string& path, const std::map<std::string, std:
 Scene load_mesh_scene(const std::string& path) {
   Scene s;
   s.name = stem(path);
+  s.inputs.push_back({path, "the scene file"});
   Mesh mesh = load_mesh_file(path, path);
   MaterialDesc md;
   md.albedo = {0.7f, 0.7f, 0.7f};

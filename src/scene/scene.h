@@ -157,6 +157,12 @@ struct Scene {
   int default_width = 512;
   int default_height = 512;
   std::vector<std::string> warnings;  // what a loader skipped or changed, one line each
+  // Every file the loader read (scene files, meshes, images, spectra) and who named it: a
+  // render's outputs may not replace one (util/paths.h, FileRoles).
+  struct Input {
+    std::string path, what;
+  };
+  std::vector<Input> inputs;
 };
 
 struct CompiledScene {

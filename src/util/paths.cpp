@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 namespace rf {
@@ -37,6 +38,58 @@ void check_destination(const std::string& path, const std::string& flag, const s
   }
   close(fd);
   unlink(probe.c_str());
+}
+
+void require_regular_file(const std::string& path, const std::string& what) {
+  struct stat sb;
+  const std::string at = what.empty() ? path : what + " " + path;
+  if (path.empty()) throw std::invalid_argument((what.empty() ? "a file" : what) + ": the file name is empty");
+  if (stat(path.c_str(), &sb) != 0) throw std::invalid_argument(at + ": " + std::strerror(errno));
+  if (S_ISDIR(sb.st_mode)) throw std::invalid_argument(at + ": is a directory");
+  if (!S_ISREG(sb.st_mode)) throw std::invalid_argument(at + ": is not a regular file (a FIFO, socket or device)");
+}
+
+FileRoles::Key FileRoles::key_of(const std::string& path) {
+  Key k;
+  struct stat sb;
+  if (stat(path.c_str(), &sb) == 0) {
+    k.exists = true;
+    k.dev = static_cast<unsigned long long>(sb.st_dev);
+    k.ino = static_cast<unsigned long long>(sb.st_ino);
+  }
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::absolute(path, ec);
+  const std::filesystem::path canon = ec ? std::filesystem::path(path) : std::filesystem::weakly_canonical(abs, ec);
+  k.absolute = (ec ? abs : canon).lexically_normal().string();
+  return k;
+}
+
+bool FileRoles::Key::same(const Key& o) const {
+  if (exists && o.exists) return dev == o.dev && ino == o.ino;
+  return absolute == o.absolute;
+}
+
+void FileRoles::input(const std::string& path, const std::string& what) {
+  m_entries.push_back({key_of(path), what, true});
+}
+
+bool FileRoles::is_input(const std::string& path) const {
+  const Key k = key_of(path);
+  for (const Entry& e : m_entries)
+    if (e.input && e.key.same(k)) return true;
+  return false;
+}
+
+void FileRoles::output(const std::string& path, const std::string& flag) {
+  const Key k = key_of(path);
+  for (const Entry& e : m_entries) {
+    if (!e.key.same(k)) continue;
+    if (e.input)
+      throw std::invalid_argument(flag + " " + path + ": that is a file this command reads (" + e.label +
+                                  "); rayfilm never writes over its inputs");
+    throw std::invalid_argument(flag + " " + path + ": the same file as " + e.label);
+  }
+  m_entries.push_back({k, flag + " " + path, false});
 }
 
 }  // namespace rf

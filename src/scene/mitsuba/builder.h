@@ -44,8 +44,13 @@ class Builder {
   void warn(const std::string& what) { m_scene.warnings.push_back(what); }
   Document& doc() { return m_doc; }
   Scene& scene() { return m_scene; }
-  // An asset named by `o`'s parameter: searched along the scene's search path.
-  std::string resolve(const std::string& name) const { return m_doc.search.resolve(name); }
+  // An asset file named by `o`'s parameter, searched along the scene's search path and kept in
+  // Scene::inputs as `o`'s (`kind`: "a mesh", "a texture", ...).
+  std::string input(const std::string& name, const Object& o, const char* kind) {
+    std::string path = m_doc.search.resolve(name);
+    m_scene.inputs.push_back({path, where(o) + ", " + kind});
+    return path;
+  }
   std::string where(const Object& o) const { return o.file + ":" + std::to_string(o.line); }
 
  private:

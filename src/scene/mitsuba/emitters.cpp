@@ -53,7 +53,7 @@ void parse_environment(Builder& b, Object& e) {
   }
   std::string fn = e.get_string("filename", "");
   if (fn.empty()) e.fail("missing parameter 'filename'");
-  Image img = read_image(b.resolve(fn), b.where(e), false);
+  Image img = read_image(b.input(fn, e, "an environment map"), b.where(e), false);
   if (img.width < 2 || img.height < 3) e.fail("the environment map must be at least 2x3 pixels");
   if (img.clamped_texels > 0)
     b.warn(b.where(e) + ": <emitter type=\"envmap\">: " + std::to_string(img.clamped_texels) +

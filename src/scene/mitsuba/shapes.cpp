@@ -34,7 +34,7 @@ Mesh parse_mesh_file(Builder& b, Object& s, Placed& placed) {
   opt.format = s.type;  // as Mitsuba: the plugin, not the file name, says what the file is
   opt.compute_normals = false;
   placed.to_world = s.get_transform("to_world");
-  std::string path = b.resolve(fn);
+  std::string path = b.input(fn, s, "a mesh");
   Mesh m = load_mesh_file(path, b.where(s), opt);
   placed.smooth = m.normals.empty() && !opt.face_normals;
   return m;

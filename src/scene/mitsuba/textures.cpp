@@ -14,7 +14,7 @@ void parse_bitmap(Builder& b, Object& o, TextureDesc& td) {
   std::string fn = o.get_string("filename", "");
   if (fn.empty()) o.fail("missing parameter 'filename'");
   bool raw = o.get_bool("raw", false);
-  Image img = read_image(b.resolve(fn), b.where(o), raw);
+  Image img = read_image(b.input(fn, o, "a texture"), b.where(o), raw);
   td.type = RF_TEX_BITMAP;
   td.width = img.width;
   td.height = img.height;

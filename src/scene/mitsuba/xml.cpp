@@ -123,6 +123,7 @@ class Parser {
     m_doc.main_file = path;
     if (const std::string why = file_problem(path); !why.empty()) throw SceneError(path + ": scene file " + why);
     m_doc.search.prepend(dir_of(path));
+    m_doc.files.push_back({path, "the scene file"});
     parse_file(path, m_doc.search, nullptr, "", 0);
     resolve_references();
     for (const Parameter& p : m_params)
@@ -285,6 +286,7 @@ class Parser {
         fail_at(file, line,
                 "<include>: file " + fn + " " + why +
                     (why == "does not exist" ? " (searched " + inner.describe() + ")" : inc == fn ? "" : " (" + inc + ")"));
+      m_doc.files.push_back({inc, file + ":" + std::to_string(line) + ", an include"});
       parse_file(inc, inner, parent, a.count("name") ? a["name"] : "", depth + 1);
       return;
     }
@@ -402,6 +404,7 @@ class Parser {
         if (!file_exists(p.value))
           fail_at(file, line,
                   "<spectrum>: file " + pa["filename"] + " does not exist (searched " + search.describe() + ")");
+        m_doc.files.push_back({p.value, file + ":" + std::to_string(line) + ", a spectrum"});
       } else {
         p.value = pa["value"];
       }

@@ -100,6 +100,7 @@ struct Document {
   std::vector<ObjectPtr> top;  // the scene's objects in document order (includes merged)
   std::map<std::string, ObjectPtr> ids;
   SearchPath search;  // as it stands after the whole scene (where assets are looked for)
+  std::vector<Scene::Input> files;  // the scene files read: the main one and every include
 };
 
 // Reads `path` and everything it includes. `defines` (-D name=value) override <default>s;
