@@ -39,7 +39,6 @@ find_package(tinyxml2 REQUIRED CONFIG)
 # another package (openimageio-tools) and fails without them.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
-find_package(tinyobjloader REQUIRED CONFIG)
 find_package(ZLIB REQUIRED)
 find_package(embree 3 REQUIRED CONFIG)
 
@@ -113,7 +112,7 @@ add_library(rayfilm_core STATIC
 target_include_directories(rayfilm_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(rayfilm_core PUBLIC CL_TARGET_OPENCL_VERSION=120)
 target_link_libraries(rayfilm_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXR OpenEXR::OpenEXRCore PNG::PNG Threads::Threads tinyxml2::tinyxml2
-                                          tinyobjloader::tinyobjloader ZLIB::ZLIB embree ${CMAKE_DL_LIBS})
+                                          ZLIB::ZLIB embree ${CMAKE_DL_LIBS})
 
 # Image decoding (OpenImageIO and its ~250 libraries) is a module loaded on first use, so that
 # they cost nothing at start-up (src/scene/image_decoder.h); beside the program in the build.

@@ -8,7 +8,7 @@ DEBIAN_PACKAGES=(
   ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo pocl-opencl-icd
   libopenexr-dev libimath-dev libpng-dev zlib1g-dev libopenimageio-dev
   libcli11-dev libgtest-dev libbenchmark-dev
-  libtinyxml2-dev libtinyobjloader-dev
+  libtinyxml2-dev
   libembree-dev
   python3 python3-pip python3-venv python3-dev
   clang libclang-rt-14-dev llvm-14

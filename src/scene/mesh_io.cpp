@@ -1,10 +1,10 @@
 #include "scene/mesh_io.h"
 
 #include <sys/stat.h>
-#include <tiny_obj_loader.h>
 #include <zlib.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -12,7 +12,10 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string_view>
+#include <system_error>
 #include <tuple>
+#include <unordered_map>
 #include <vector>
 
 #include "shared/rf_math.h"
@@ -367,79 +370,184 @@ Mesh load_ply(const std::string& path, const std::string& where, const MeshOptio
 
 // ------------------------------------------------------------------------------------------ OBJ
 
+namespace {
+
+// One line's words, split at spaces and tabs; a word starting with '#' ends the line.
+size_t obj_words(const char* p, const char* end, std::string_view* out, size_t max) {
+  size_t n = 0;
+  while (p < end) {
+    while (p < end && (*p == ' ' || *p == '\t')) ++p;
+    if (p == end || *p == '#') break;
+    const char* b = p;
+    while (p < end && *p != ' ' && *p != '\t') ++p;
+    if (n == max) return max + 1;  // more than the caller takes
+    out[n++] = std::string_view(b, static_cast<size_t>(p - b));
+  }
+  return n;
+}
+
+// A whole word as a finite number (a leading '+' allowed): "1.5.5", "1e99x", "nan" are not.
+bool obj_number(std::string_view w, float* v) {
+  if (!w.empty() && w[0] == '+') w.remove_prefix(1);
+  if (w.empty()) return false;
+  const std::from_chars_result r = std::from_chars(w.data(), w.data() + w.size(), *v);
+  return r.ec == std::errc() && r.ptr == w.data() + w.size() && std::isfinite(*v);
+}
+
+// An index of a face's corner: positive from the file's start (1 the first), negative from the
+// last one defined so far (-1 the last); 0 and numbers past 64 bits are not indices.
+bool obj_index(std::string_view w, int64_t* v) {
+  if (!w.empty() && w[0] == '+') w.remove_prefix(1);
+  if (w.empty()) return false;
+  const std::from_chars_result r = std::from_chars(w.data(), w.data() + w.size(), *v);
+  return r.ec == std::errc() && r.ptr == w.data() + w.size() && *v != 0;
+}
+
+}  // namespace
+
+// rayfilm's own OBJ reader (docs/assets.md, "Meshes"): Debian's tinyobjloader (2.0.0rc10) stores a
+// face's vertex count in a byte, so a face of 256 or more vertices was cut to (n mod 256) and
+// every later face read from the wrong place, and it wrapped indices past 2^32 and read
+// "1.5.5" as 1.5 and garbage as 0. Here every number is a whole word, every index is checked,
+// and what a mesh does not use (groups, materials, smoothing, curves) is skipped as Mitsuba
+// skips it.
 Mesh load_obj(const std::string& path, const std::string& where, const MeshOptions& opt) {
   std::vector<char> data = read_file(path, where);
-  std::string text(data.begin(), data.end());
-  std::istringstream in(text);
-  tinyobj::attrib_t attrib;
-  std::vector<tinyobj::shape_t> objs;
-  std::vector<tinyobj::material_t> materials;
-  std::string warn, err;
-  // No material reader (Mitsuba ignores .mtl files) and no triangulation: rayfilm splits
-  // polygons itself, after checking every index.
-  if (!tinyobj::LoadObj(&attrib, &objs, &materials, &warn, &err, &in, nullptr, false, false)) {
-    std::string first = err.substr(0, err.find('\n'));
-    fail(where, path, "cannot read OBJ: " + first);
+  const char* p = data.data();
+  const char* const end = p + data.size();
+  std::vector<float3> pos, nrm;
+  std::vector<float2> tex;
+  struct Corner {
+    int64_t v, t, n;  // 0-based; -1: not given (t, n)
+  };
+  std::vector<Corner> corners;
+  std::vector<uint32_t> face_sizes;
+  uint64_t line_no = 0;
+  constexpr size_t kMaxWords = kMaxPolygon + 1;
+  std::vector<std::string_view> w(kMaxWords + 1);
+  std::string joined;  // a line continued by a trailing backslash
+  auto at_line = [&](const std::string& what) { fail(where, path, "line " + std::to_string(line_no) + ": " + what); };
+  while (p < end) {
+    const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
+    const char* e = nl ? nl : end;
+    ++line_no;
+    const char* b = p;
+    p = nl ? nl + 1 : end;
+    if (e > b && e[-1] == '\r') --e;
+    if (e > b && e[-1] == '\\') {  // continues on the next line
+      joined.append(b, static_cast<size_t>(e - 1 - b)).push_back(' ');
+      continue;
+    }
+    if (!joined.empty()) {
+      joined.append(b, static_cast<size_t>(e - b));
+      b = joined.data();
+      e = b + joined.size();
+    }
+    const size_t n = obj_words(b, e, w.data(), kMaxWords);
+    const std::string_view key = n > 0 ? w[0] : std::string_view();
+    auto numbers = [&](float* out, size_t lo, size_t hi) {
+      if (n - 1 < lo || n - 1 > hi)
+        at_line("'" + std::string(key) + "' with " + std::to_string(n - 1) + " numbers (expected " +
+                std::to_string(lo) + (hi > lo ? " to " + std::to_string(hi) : "") + ")");
+      for (size_t k = 1; k < n; ++k)
+        if (!obj_number(w[k], &out[k - 1])) at_line("'" + std::string(w[k]) + "' is not a finite number");
+    };
+    float f[7] = {0, 0, 0, 0, 0, 0, 0};
+    if (key == "v") {
+      numbers(f, 3, 7);  // x y z, with w, or with a colour (r g b, and its alpha)
+      if (n - 1 == 5) at_line("'v' with 5 numbers (expected x y z, x y z w, or x y z r g b)");
+      pos.push_back({f[0], f[1], f[2]});
+    } else if (key == "vn") {
+      numbers(f, 3, 3);
+      nrm.push_back({f[0], f[1], f[2]});
+    } else if (key == "vt") {
+      numbers(f, 1, 3);
+      tex.push_back({f[0], f[1]});
+    } else if (key == "f") {
+      if (n > kMaxPolygon + 1) at_line("a face of more than " + std::to_string(kMaxPolygon) + " vertices");
+      if (n - 1 < 3) at_line("a face of " + std::to_string(n - 1) + " vertices (a face needs 3 or more)");
+      for (size_t k = 1; k < n; ++k) {
+        // v, v/t, v//n or v/t/n
+        const std::string_view c = w[k];
+        const size_t s1 = c.find('/');
+        const size_t s2 = s1 == std::string_view::npos ? s1 : c.find('/', s1 + 1);
+        if (s2 != std::string_view::npos && c.find('/', s2 + 1) != std::string_view::npos)
+          at_line("'" + std::string(c) + "' is not a face vertex (v, v/t, v//n or v/t/n)");
+        const std::string_view sv = c.substr(0, s1);
+        const std::string_view st = s1 == std::string_view::npos ? std::string_view() : c.substr(s1 + 1, s2 - s1 - 1);
+        const std::string_view sn = s2 == std::string_view::npos ? std::string_view() : c.substr(s2 + 1);
+        Corner cr{0, -1, -1};
+        int64_t x = 0;
+        auto resolve = [&](std::string_view word, size_t defined, const char* what) -> int64_t {
+          if (!obj_index(word, &x)) at_line("'" + std::string(c) + "': '" + std::string(word) + "' is not a " + what + " index");
+          // negative: from the last defined so far; positive ones are checked at the end
+          if (x < 0 && static_cast<uint64_t>(-(x + 1)) >= defined)
+            at_line("'" + std::string(c) + "' refers to " + what + " " + std::to_string(x) + ", before the first");
+          return x < 0 ? static_cast<int64_t>(defined) + x : x - 1;
+        };
+        cr.v = resolve(sv, pos.size(), "vertex");
+        if (s1 != std::string_view::npos && !(st.empty() && s2 != std::string_view::npos)) {
+          if (st.empty()) at_line("'" + std::string(c) + "' is not a face vertex (v, v/t, v//n or v/t/n)");
+          cr.t = resolve(st, tex.size(), "texture coordinate");
+        }
+        if (s2 != std::string_view::npos) cr.n = resolve(sn, nrm.size(), "normal");
+        corners.push_back(cr);
+      }
+      face_sizes.push_back(static_cast<uint32_t>(n - 1));
+    }
+    // anything else (o, g, s, usemtl, mtllib, l, p, curves and surfaces) is not part of a mesh
+    joined.clear();
   }
-  const size_t nv = attrib.vertices.size() / 3, nn = attrib.normals.size() / 3, nt = attrib.texcoords.size() / 2;
-  for (size_t i = 0; i < nv; ++i)
-    if (!finite3({attrib.vertices[3 * i], attrib.vertices[3 * i + 1], attrib.vertices[3 * i + 2]}))
-      fail(where, path, "vertex " + std::to_string(i + 1) + " is not finite");
+  for (const Corner& c : corners) {
+    if (c.v >= static_cast<int64_t>(pos.size()))
+      fail(where, path, "a face refers to vertex " + std::to_string(c.v + 1) + " of " + std::to_string(pos.size()));
+    if (c.n >= static_cast<int64_t>(nrm.size()))
+      fail(where, path, "a face refers to normal " + std::to_string(c.n + 1) + " of " + std::to_string(nrm.size()));
+    if (c.t >= static_cast<int64_t>(tex.size()))
+      fail(where, path,
+           "a face refers to texture coordinate " + std::to_string(c.t + 1) + " of " + std::to_string(tex.size()));
+  }
   Mesh m;
   // One mesh vertex per distinct (position, uv, normal) triple, as Mitsuba's OBJ reader; a
   // face without texture coordinates gets uv (0, 0) there, and normals are the file's only if
   // every face has them (else all are computed).
-  std::map<std::tuple<int, int, int>, uint32_t> ids;
-  bool all_normals = !opt.face_normals, any_uvs = false;
-  for (const auto& s : objs)
-    for (const auto& ix : s.mesh.indices) {
-      all_normals = all_normals && ix.normal_index >= 0;
-      any_uvs = any_uvs || ix.texcoord_index >= 0;
+  bool all_normals = !opt.face_normals && !corners.empty(), any_uvs = false;
+  for (const Corner& c : corners) {
+    all_normals = all_normals && c.n >= 0;
+    any_uvs = any_uvs || c.t >= 0;
+  }
+  struct KeyHash {
+    size_t operator()(const std::tuple<int64_t, int64_t, int64_t>& k) const {
+      const uint64_t h = static_cast<uint64_t>(std::get<0>(k)) * 0x9E3779B97F4A7C15ull ^
+                         static_cast<uint64_t>(std::get<1>(k)) * 0xC2B2AE3D27D4EB4Full ^
+                         static_cast<uint64_t>(std::get<2>(k)) * 0x165667B19E3779F9ull;
+      return static_cast<size_t>(h ^ (h >> 29));
     }
+  };
+  std::unordered_map<std::tuple<int64_t, int64_t, int64_t>, uint32_t, KeyHash> ids;
   std::vector<uint32_t> poly;
-  for (const auto& s : objs) {
-    size_t at = 0;
-    for (size_t f = 0; f < s.mesh.num_face_vertices.size(); ++f) {
-      const size_t n = s.mesh.num_face_vertices[f];
-      if (at + n > s.mesh.indices.size()) fail(where, path, "malformed face");
-      poly.clear();
-      for (size_t k = 0; k < n; ++k) {
-        const tinyobj::index_t& ix = s.mesh.indices[at + k];
-        if (ix.vertex_index < 0 || static_cast<size_t>(ix.vertex_index) >= nv)
-          fail(where, path,
-               "a face refers to vertex " + std::to_string(ix.vertex_index + 1) + " of " + std::to_string(nv));
-        if (ix.normal_index >= 0 && static_cast<size_t>(ix.normal_index) >= nn)
-          fail(where, path,
-               "a face refers to normal " + std::to_string(ix.normal_index + 1) + " of " + std::to_string(nn));
-        if (ix.texcoord_index >= 0 && static_cast<size_t>(ix.texcoord_index) >= nt)
-          fail(where, path,
-               "a face refers to texture coordinate " + std::to_string(ix.texcoord_index + 1) + " of " +
-                   std::to_string(nt));
-        auto key =
-            std::make_tuple(ix.vertex_index, any_uvs ? ix.texcoord_index : -1, all_normals ? ix.normal_index : -1);
-        auto it = ids.find(key);
-        if (it == ids.end()) {
-          uint32_t id = static_cast<uint32_t>(m.positions.size());
-          const float* v = &attrib.vertices[3 * static_cast<size_t>(ix.vertex_index)];
-          m.positions.push_back({v[0], v[1], v[2]});
-          if (all_normals) {
-            const float* nrm = &attrib.normals[3 * static_cast<size_t>(ix.normal_index)];
-            m.normals.push_back({nrm[0], nrm[1], nrm[2]});
-          }
-          if (any_uvs) {
-            float2 t{0, 0};
-            if (ix.texcoord_index >= 0)
-              t = {attrib.texcoords[2 * static_cast<size_t>(ix.texcoord_index)],
-                   attrib.texcoords[2 * static_cast<size_t>(ix.texcoord_index) + 1]};
-            m.uvs.push_back({t.x, opt.flip_v ? 1.0f - t.y : t.y});
-          }
-          it = ids.emplace(key, id).first;
+  size_t at = 0;
+  for (const uint32_t nf : face_sizes) {
+    poly.clear();
+    for (size_t k = 0; k < nf; ++k) {
+      const Corner& c = corners[at + k];
+      const auto key = std::make_tuple(c.v, any_uvs ? c.t : -1, all_normals ? c.n : -1);
+      auto it = ids.find(key);
+      if (it == ids.end()) {
+        if (m.positions.size() >= 0xFFFFFFFFull) fail(where, path, "more than 2^32 distinct vertices");
+        const uint32_t id = static_cast<uint32_t>(m.positions.size());
+        m.positions.push_back(pos[static_cast<size_t>(c.v)]);
+        if (all_normals) m.normals.push_back(nrm[static_cast<size_t>(c.n)]);
+        if (any_uvs) {
+          const float2 t = c.t >= 0 ? tex[static_cast<size_t>(c.t)] : float2{0, 0};
+          m.uvs.push_back({t.x, opt.flip_v ? 1.0f - t.y : t.y});
         }
-        poly.push_back(it->second);
+        it = ids.emplace(key, id).first;
       }
-      at += n;
-      if (n >= 3) add_polygon(m, poly.data(), n);
+      poly.push_back(it->second);
     }
+    at += nf;
+    add_polygon(m, poly.data(), nf);
   }
   return m;
 }
@@ -631,6 +739,15 @@ Mesh load_mesh_file(const std::string& path, const std::string& where, const Mes
   else
     throw SceneError(where + ": mesh file " + path + ": unknown format (.ply, .obj, .serialized)");
   if (m.indices.empty()) throw SceneError(where + ": mesh " + path + " has no triangles");
+  // Every reader checks its positions; the normals and uvs of each are checked here alike (a
+  // NaN uv in a .serialized file left its pixels black).
+  for (size_t i = 0; i < m.positions.size(); ++i)
+    if (!finite3(m.positions[i])) fail(where, path, "vertex " + std::to_string(i) + " is not finite");
+  for (size_t i = 0; i < m.normals.size(); ++i)
+    if (!finite3(m.normals[i])) fail(where, path, "the normal of vertex " + std::to_string(i) + " is not finite");
+  for (size_t i = 0; i < m.uvs.size(); ++i)
+    if (!std::isfinite(m.uvs[i].x) || !std::isfinite(m.uvs[i].y))
+      fail(where, path, "the uv of vertex " + std::to_string(i) + " is not finite");
   if (opt.face_normals)
     m.normals.clear();
   else if (m.normals.empty() && opt.compute_normals)

@@ -1,5 +1,5 @@
-// mesh_io.h: triangle meshes from files: PLY (rayfilm's own bounded reader), OBJ (Debian's
-// tinyobjloader) and Mitsuba's .serialized (zlib). docs/assets.md says why these readers.
+// mesh_io.h: triangle meshes from files: PLY and OBJ (rayfilm's own bounded readers)
+// and Mitsuba's .serialized (zlib). docs/assets.md says why these readers.
 //
 // Every reader checks what it reads before it allocates or indexes: counts in headers
 // against the bytes the file really has, indices against the vertex count, numbers for
