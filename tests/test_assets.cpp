@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -230,6 +231,75 @@ TEST(Assets, BrokenMeshesGiveLocatedErrors) {
       "in a scene", [&] { load_mitsuba_xml(scene); }, scene + ":3: mesh " + bad_ply, "out of range");
   expect_error(
       "as the scene", [&] { load_mesh_scene(bad_ply); }, bad_ply + ": mesh " + bad_ply, "out of range");
+}
+
+// rayfilm's OBJ reader (docs/assets.md): what Debian's tinyobjloader got wrong, and what an OBJ
+// from elsewhere holds.
+TEST(Assets, ObjFacesIndicesAndNumbersAreReadExactly) {
+  // A face of 300 vertices is a fan of 298 triangles, and the face after it is read as written
+  // (tinyobjloader kept the count in a byte: 300 mod 256 = 44 vertices, the next face from the
+  // wrong corners).
+  std::string big;
+  for (int i = 0; i < 300; ++i) {
+    const double a = 2.0 * 3.14159265358979 * i / 300;
+    big += "v " + std::to_string(std::cos(a)) + " " + std::to_string(std::sin(a)) + " 0\n";
+  }
+  big += "v 5 5 1\nv 6 5 1\nv 5 6 1\nf";
+  for (int i = 1; i <= 300; ++i) big += " " + std::to_string(i);
+  big += "\nf 301 302 303\n";
+  Mesh m = load_obj(write_file("big_face.obj", big), "here", {});
+  ASSERT_EQ(m.indices.size(), 3u * 299u);
+  const float3 last[3] = {m.positions[m.indices[3 * 298]], m.positions[m.indices[3 * 298 + 1]],
+                          m.positions[m.indices[3 * 298 + 2]]};
+  EXPECT_EQ(last[0].x, 5.0f);
+  EXPECT_EQ(last[1].x, 6.0f);
+  EXPECT_EQ(last[2].y, 6.0f);
+  EXPECT_EQ(last[2].z, 1.0f);
+  // uv and normals by index (v/t/n, v//n), CRLF endings, comments, a line continued by '\\',
+  // groups, materials and smoothing skipped, a leading '+'.
+  Mesh q = load_obj(write_file("full.obj",
+                               "# a quad\r\nmtllib x.mtl\r\no quad\r\nv 0 0 0\r\nv 1 0 0\r\nv 1 1 0 1\r\n"
+                               "v 0 1 0 0.5 0.5 0.5\r\nvt 0 0\r\nvt 1 0\r\nvt 1 1 0\r\nvt +0 1\r\n"
+                               "vn 0 0 1\r\ng side\r\nusemtl red\r\ns 1\r\nf 1/1/1 2/2/1 \\\r\n"
+                               " 3/3/1 4/4/1 # done\r\nl 1 2\r\n"),
+                    "here", {});
+  ASSERT_EQ(q.indices.size(), 6u);
+  ASSERT_EQ(q.uvs.size(), 4u);
+  ASSERT_EQ(q.normals.size(), 4u);
+  EXPECT_EQ(q.uvs[2].x, 1.0f);
+  EXPECT_EQ(q.normals[3].z, 1.0f);
+  Mesh vn = load_obj(write_file("vn.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n"), "here", {});
+  EXPECT_EQ(vn.normals.size(), 3u);
+  EXPECT_TRUE(vn.uvs.empty());
+  // Numbers and indices that are not what they look like are refused, each with its line.
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  struct Case {
+    const char* name;
+    std::string text, message;
+  };
+  const std::vector<Case> cases = {
+      {"index_past_2_32.obj", tri + "f 1 2 4294967299\n", "vertex 4294967299 of 3"},
+      {"index_past_2_64.obj", tri + "f 1 2 99999999999999999999\n", "line 4: '99999999999999999999'"},
+      {"index_0.obj", tri + "f 0 1 2\n", "line 4: '0': '0' is not a vertex index"},
+      {"index_real.obj", tri + "f 1 2 3.0\n", "line 4: '3.0': '3.0' is not a vertex index"},
+      {"two_dots.obj", "v 0 0 0\nv 1.5.5 0 0\nv 0 1 0\nf 1 2 3\n", "line 2: '1.5.5' is not a finite number"},
+      {"garbage.obj", "v 0 0 0\nv abc 0 0\nv 0 1 0\nf 1 2 3\n", "line 2: 'abc' is not a finite number"},
+      {"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "line 2: 'nan' is not a finite number"},
+      {"overflow.obj", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n", "line 2: '1e39' is not a finite number"},
+      {"two_numbers.obj", "v 0 0\n", "line 1: 'v' with 2 numbers"},
+      {"five_numbers.obj", "v 0 0 0 1 1\n", "line 1: 'v' with 5 numbers"},
+      {"vn_two.obj", tri + "vn 0 1\nf 1//1 2//1 3//1\n", "line 4: 'vn' with 2 numbers"},
+      {"two_corners.obj", tri + "f 1 2\n", "line 4: a face of 2 vertices"},
+      {"bad_corner.obj", tri + "f 1/1/1/1 2 3\n", "'1/1/1/1' is not a face vertex"},
+      {"uv_past.obj", tri + "vt 0 0\nf 1/1 2/2 3/1\n", "texture coordinate 2 of 1"},
+      {"normal_past.obj", tri + "vn 0 0 1\nf 1//1 2//3 3//1\n", "normal 3 of 1"},
+      {"relative_before.obj", tri + "f -1 -2 -4\n", "refers to vertex -4, before the first"},
+  };
+  for (const Case& c : cases) {
+    std::string path = write_file(c.name, c.text);
+    expect_error(
+        c.name, [&] { load_mesh_file(path, "scene.xml:7", {}); }, "scene.xml:7: mesh " + path, c.message);
+  }
 }
 
 TEST(Assets, SerializedMeshesRoundTripAndBrokenOnesAreRefused) {
@@ -480,6 +550,29 @@ TEST(Assets, HostileImagesGiveLocatedErrors) {
   ASSERT_EQ(s.warnings.size(), 1u);
   EXPECT_NE(s.warnings[0].find(scene + ":4: <emitter type=\"envmap\">: 2 negative texel values"), std::string::npos)
       << s.warnings[0];
+  // An EXR that holds no colour (an alpha mask, a depth pass) is refused, not read as grey;
+  // one named Y is grey.
+  for (const char* channel : {"A", "Z", "Y"}) {
+    std::string path = temp_path(std::string("only_") + channel + ".exr");
+    {
+      Imf::Header header(4, 3);
+      header.channels().insert(channel, Imf::Channel(Imf::FLOAT));
+      Imf::OutputFile out(path.c_str(), header);
+      std::vector<float> v(12, 0.25f);
+      Imf::FrameBuffer fb;
+      fb.insert(channel, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(v.data()), sizeof(float), 4 * sizeof(float)));
+      out.setFrameBuffer(fb);
+      out.writePixels(3);
+    }
+    if (std::string(channel) == "Y") {
+      Image grey = read_image(path, "t.xml:9", false);
+      EXPECT_EQ(grey.rgb[4], 0.25f);
+      continue;
+    }
+    expect_error(
+        channel, [&] { read_image(path, "t.xml:9", false); }, "t.xml:9: image " + path,
+        std::string("has no colour channels (R, G, B or Y) to read: its channels are ") + channel);
+  }
   // Radiance HDR (RGBE) is read, linear.
   Image hdr = read_image(std::string(RF_SOURCE_DIR) + "/tests/scenes/real/common/textures/sky.hdr", "x", false);
   EXPECT_EQ(hdr.width, 32);

@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "film/exr_header.h"
+#include "util/paths.h"
 
 namespace rf {
 namespace {
@@ -46,6 +47,7 @@ void put_provenance(const FilmProvenance& p, std::map<std::string, std::string>&
 FilmFile read_film_file(const std::string& path) {
   FilmFile f;
   f.path = path;
+  require_regular_file(path, "film");
   require_sound_exr(path);
   try {
     Imf::InputFile in(path.c_str());

@@ -19,6 +19,7 @@
 #include "film/exr_header.h"
 #include "film/film.h"
 #include "scene/scene_error.h"
+#include "util/paths.h"
 
 namespace rf {
 namespace {
@@ -107,6 +108,7 @@ Image read_pfm(const std::string& path) {
 }  // namespace
 
 Image read_linear_image(const std::string& path) {
+  require_regular_file(path, "image");  // a FIFO would block the reader forever
   std::ifstream probe(path, std::ios::binary);
   if (!probe) throw std::invalid_argument(path + ": cannot be opened");
   if (is_exr(path)) return read_exr(path);
@@ -134,6 +136,7 @@ void write_linear_image(const Image& img, const std::string& path, const OutputO
 }
 
 ImageInfo read_image_info(const std::string& path) {
+  require_regular_file(path, "image");
   std::ifstream probe(path, std::ios::binary);
   if (!probe) throw std::invalid_argument(path + ": cannot be opened");
   ImageInfo info;

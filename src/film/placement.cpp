@@ -1,5 +1,6 @@
 #include "film/placement.h"
 
+#include <sys/resource.h>
 #include <sys/statfs.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
@@ -53,6 +54,16 @@ uint64_t host_memory_available() {
   if (limit > 0) {
     const uint64_t used = read_u64_file("/sys/fs/cgroup/memory.current", 0);
     avail = std::min(avail, limit > used ? limit - used : 0);
+  }
+  // An address-space limit (ulimit -v, as batch systems set it) less what the process maps now.
+  struct rlimit as {};
+  if (getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY) {
+    std::ifstream statm("/proc/self/statm");
+    uint64_t pages = 0;
+    statm >> pages;
+    const uint64_t mapped = pages * static_cast<uint64_t>(sysconf(_SC_PAGE_SIZE));
+    const uint64_t cap = static_cast<uint64_t>(as.rlim_cur);
+    avail = std::min(avail, cap > mapped ? cap - mapped : 0);
   }
   return avail;
 }

@@ -11,7 +11,8 @@
 namespace rf {
 
 // Memory this process may still take: the kernel's MemAvailable, capped by the cgroup's
-// limit less its usage where one is set (cgroup v2, memory.max).
+// limit less its usage where one is set (cgroup v2, memory.max) and by the process's
+// address-space limit (ulimit -v, as batch systems set it) less what it maps now.
 uint64_t host_memory_available();
 
 struct DiskSpace {

@@ -7,11 +7,14 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <memory>
 #include <new>
+#include <vector>
 
 #include "film/exr_header.h"
 
@@ -59,6 +62,28 @@ std::string png_chunks_problem(const std::string& path, uint64_t file_bytes) {
   return problem;
 }
 
+// A PFM's header ("PF" or "Pf", width, height, scale): "" when its scale is a finite number other
+// than 0 (its sign is the byte order; a scale of 0 read as black), else the reason.
+std::string pfm_header_problem(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return "";
+  char buf[256] = {0};
+  const size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+  std::fclose(f);
+  // three whitespace-separated words after the magic, then the scale
+  size_t at = 2;
+  std::string word[3];
+  for (std::string& w : word) {
+    while (at < n && std::isspace(static_cast<unsigned char>(buf[at]))) ++at;
+    while (at < n && !std::isspace(static_cast<unsigned char>(buf[at]))) w += buf[at++];
+  }
+  char* end = nullptr;
+  const double scale = std::strtod(word[2].c_str(), &end);
+  if (word[2].empty() || *end != '\0' || !std::isfinite(scale) || scale == 0)
+    return "a PFM whose scale is '" + word[2] + "' (a finite number other than 0; its sign gives the byte order)";
+  return "";
+}
+
 // The reader for an image file, by its signature (TGA, which has none, by its name), or "" for
 // a format rayfilm does not read. Only that reader ever sees the file: OpenImageIO's
 // ImageInput::open hands a file its own reader refuses to every other reader it has (RLA,
@@ -102,6 +127,10 @@ bool decode(const std::string& path, uint64_t file_bytes, rf::DecodedImage& out,
   if (!png.empty()) return bad(png);
   const std::string reader = reader_for(path);
   if (reader.empty()) return bad("not an image rayfilm reads (EXR, HDR, PFM, PNG, JPEG, TIFF, TGA, BMP)");
+  if (reader == "pnm") {
+    const std::string pfm = pfm_header_problem(path);
+    if (!pfm.empty()) return bad(pfm);
+  }
   auto in = OIIO::ImageInput::create(reader);
   OIIO::ImageSpec opened;
   if (!in || !in->open(path, opened)) {
@@ -133,8 +162,22 @@ bool decode(const std::string& path, uint64_t file_bytes, rf::DecodedImage& out,
     ch[0] = r, ch[1] = g, ch[2] = b;
   } else if (spec.channelindex("Y") >= 0) {
     ch[0] = ch[1] = ch[2] = spec.channelindex("Y");
-  } else if (spec.nchannels >= 3) {
-    ch[0] = 0, ch[1] = 1, ch[2] = 2;
+  } else {
+    // An EXR names what its channels hold: without R, G, B or Y it holds no colour (an alpha
+    // mask, a depth pass). Other formats hold colour by position, alpha after it.
+    std::string names;
+    std::vector<int> colour;
+    for (int c = 0; c < spec.nchannels; ++c) {
+      const std::string& name = spec.channel_name(c);
+      names += (names.empty() ? "" : ", ") + name;
+      if (name != "A" && name != "alpha") colour.push_back(c);
+    }
+    if (reader == "openexr" || colour.empty())
+      return bad("has no colour channels (R, G, B or Y) to read: its channels are " + names);
+    if (colour.size() >= 3)
+      ch[0] = colour[0], ch[1] = colour[1], ch[2] = colour[2];
+    else
+      ch[0] = ch[1] = ch[2] = colour[0];
   }
   int lo = std::min(ch[0], std::min(ch[1], ch[2])), hi = std::max(ch[0], std::max(ch[1], ch[2])) + 1;
   const int n = hi - lo;

@@ -33,6 +33,9 @@ Scene load_mesh_scene(const std::string& path) {
   s.name = stem(path);
   s.inputs.push_back({path, "the scene file"});
   Mesh mesh = load_mesh_file(path, path);
+  if (triangles_with_area(mesh) == 0)
+    throw SceneError(path + ": mesh " + path + ": all " + std::to_string(mesh.indices.size() / 3) +
+                     " of its triangles have zero area: there is nothing to see");
   MaterialDesc md;
   md.albedo = {0.7f, 0.7f, 0.7f};
   md.two_sided = true;

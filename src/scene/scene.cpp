@@ -214,6 +214,22 @@ size_t CompiledScene::device_bytes() const {
          textures.size() * sizeof(RfTexture) + data.size() * sizeof(float);
 }
 
+bool triangle_has_area(float3 a, float3 b, float3 c) {
+  const float3 n = cross(b - a, c - a);
+  return dot(n, n) > 1e-24f;
+}
+
+size_t triangles_with_area(const Mesh& m) {
+  size_t n = 0;
+  for (size_t i = 0; i + 2 < m.indices.size(); i += 3) {
+    const uint32_t a = m.indices[i], b = m.indices[i + 1], c = m.indices[i + 2];
+    if (a < m.positions.size() && b < m.positions.size() && c < m.positions.size() &&
+        triangle_has_area(m.positions[a], m.positions[b], m.positions[c]))
+      ++n;
+  }
+  return n;
+}
+
 CompiledScene compile_scene(const Scene& scene, bool own_bvh) {
   if (scene.materials.empty()) throw std::invalid_argument("scene '" + scene.name + "' has no materials");
   std::vector<float> verts;     // 9 floats per triangle
@@ -239,8 +255,7 @@ CompiledScene compile_scene(const Scene& scene, bool own_bvh) {
                                       " out of range");
         p[k] = to_f3(m.positions[vi]);
       }
-      float3 c = cross(p[1] - p[0], p[2] - p[0]);
-      if (!(dot(c, c) > 1e-24f)) continue;  // degenerate: no area, never hit
+      if (!triangle_has_area(p[0], p[1], p[2])) continue;  // degenerate: never hit
       for (int k = 0; k < 3; ++k) {
         verts.insert(verts.end(), {p[k].x, p[k].y, p[k].z});
         if (m.normals.empty()) {

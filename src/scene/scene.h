@@ -183,6 +183,11 @@ struct CompiledScene {
   size_t device_bytes() const;
 };
 
+// Whether the triangle (a, b, c) has an area a ray can hit (compile_scene drops the others).
+bool triangle_has_area(float3 a, float3 b, float3 c);
+// The triangles of `m` that have one.
+size_t triangles_with_area(const Mesh& m);
+
 // Flattens meshes, validates, builds the BVH (binned SAH) and the emitter table.
 // Throws std::invalid_argument for an unusable scene (no triangles, bad indices).
 // own_bvh false: for a device with its own ray engine (the native device's Embree), the BVH

@@ -44,7 +44,8 @@ void require_regular_file(const std::string& path, const std::string& what) {
   struct stat sb;
   const std::string at = what.empty() ? path : what + " " + path;
   if (path.empty()) throw std::invalid_argument((what.empty() ? "a file" : what) + ": the file name is empty");
-  if (stat(path.c_str(), &sb) != 0) throw std::invalid_argument(at + ": " + std::strerror(errno));
+  if (stat(path.c_str(), &sb) != 0)
+    throw std::invalid_argument(at + ": " + (errno == ENOENT ? std::string("does not exist") : std::strerror(errno)));
   if (S_ISDIR(sb.st_mode)) throw std::invalid_argument(at + ": is a directory");
   if (!S_ISREG(sb.st_mode)) throw std::invalid_argument(at + ": is not a regular file (a FIFO, socket or device)");
 }

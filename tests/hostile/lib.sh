@@ -14,10 +14,12 @@ R="--res 16x16 --spp 1 -q"
 snapshot() { (cd "$T/in" && find . -type f -print0 | sort -z | xargs -0 -r md5sum) >"$T/inputs.md5"; }
 inputs_intact() { (cd "$T/in" && md5sum --quiet -c "$T/inputs.md5" >/dev/null 2>&1); }
 
-# run ARGS...: the command under the time limit, from $T/in; its status in $rc, its streams in
-# $T/stdout and $T/stderr.
+# run ARGS...: the command under the time limit (LIMIT seconds) and, where ULIMIT_V is set,
+# that address-space limit in KB (as batch systems set), from $T/in; its status in $rc, its
+# streams in $T/stdout and $T/stderr.
 run() {
-  (cd "$T/in" && timeout "$LIMIT" "$RF" "$@" >"$T/stdout" 2>"$T/stderr")
+  (cd "$T/in" && { [ -z "${ULIMIT_V:-}" ] || ulimit -v "$ULIMIT_V"; } &&
+    timeout "$LIMIT" "$RF" "$@" >"$T/stdout" 2>"$T/stderr")
   rc=$?
 }
 

@@ -6,6 +6,7 @@
 // A plugin reads its parameters through Object's typed access and ends with check_used():
 // a parameter it did not read is an error (unsupported, or a typo), as in Mitsuba.
 #pragma once
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -42,6 +43,12 @@ class Builder {
   ObjectPtr texture_child(Object& o, const std::string& name);
 
   void warn(const std::string& what) { m_scene.warnings.push_back(what); }
+  // Adds `added` triangles of shape `s` to the scene's count; a located error past the bounds.
+  void count_triangles(const Object& s, uint64_t added);
+  // A triangle index is an int on the devices (RfHit::tri); and the host memory one takes,
+  // from its mesh to the ray engine's structures (about 200 B measured on a 1M-triangle PLY).
+  static constexpr int64_t kMaxSceneTriangles = (int64_t{1} << 31) - 1;
+  static constexpr uint64_t kHostBytesPerTriangle = 256;
   Document& doc() { return m_doc; }
   Scene& scene() { return m_scene; }
   // An asset file named by `o`'s parameter, searched along the scene's search path and kept in
@@ -60,6 +67,7 @@ class Builder {
   std::map<int, int> m_scalar_checkerboards;  // a checkerboard read as one number: its swapped copy
   int m_default_material = -1, m_default_emitter_material = -1;
   bool m_have_sensor = false, m_have_integrator = false;
+  uint64_t m_triangles = 0, m_host_memory = 0;  // so far; 0: not looked up yet
 
  public:
   int default_material(bool emits);  // Mitsuba's: diffuse 0.5 one-sided; black on an emitter

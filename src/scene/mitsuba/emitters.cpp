@@ -19,10 +19,15 @@ void parse_point_or_spot(Builder& b, Object& e) {
   Mat4 m = e.get_transform("to_world").m;
   if (pos && e.has("to_world")) e.fail("give position or to_world, not both");
   pl.position = pos ? pos->vec : xform_point(m, {0, 0, 0});
+  if (!std::isfinite(pl.position.x) || !std::isfinite(pl.position.y) || !std::isfinite(pl.position.z))
+    e.fail("to_world puts the light beyond float range");
   pl.intensity = b.color(e, "intensity", {1, 1, 1}, SpectrumUse::Emission);
   if (e.type == "spot") {
     if (b.texture_child(e, "texture")) e.fail("a spot light projecting a texture is not supported");
-    pl.axis = normalize(xform_vector(m, {0, 0, 1}));
+    const float3 axis = xform_vector(m, {0, 0, 1});
+    if (!(dot(axis, axis) > 0) || !std::isfinite(dot(axis, axis)))
+      e.fail("to_world gives the spot light no direction (a scale of 0 along its axis?)");
+    pl.axis = normalize(axis);
     pl.cutoff_degrees = e.get_float("cutoff_angle", 20.0f);
     pl.beam_degrees = e.get_float("beam_width", pl.cutoff_degrees * 0.75f);
     if (!(pl.cutoff_degrees > 0 && pl.cutoff_degrees < 90)) e.fail("cutoff_angle must be between 0 and 90 degrees");

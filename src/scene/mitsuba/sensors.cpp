@@ -83,7 +83,9 @@ void parse_film(Builder& b, Object& f) {
   sc.filter.type = FilterType::Gaussian;
   sc.filter.stddev = 0.5f;
   sc.filter.radius = 2.0f;
-  for (auto& r : f.children_of("rfilter")) {
+  const auto filters = f.children_of("rfilter");
+  if (filters.size() > 1) filters[1]->fail("a second <rfilter> in this film (a film has one)");
+  for (auto& r : filters) {
     r->check_children({});
     if (r->type == "box") {
       sc.filter.type = FilterType::Box;
@@ -166,8 +168,13 @@ void Builder::sensor(Object& s) {
   } else {
     s.accept({"focus_distance"});  // read by Mitsuba's perspective camera, and not used
   }
-  for (auto& f : s.children_of("film")) parse_film(*this, *f);
-  for (auto& sm : s.children_of("sampler")) parse_sampler(*this, *sm);
+  // Mitsuba refuses a second one ("Only one film can be specified per sensor"), rather than
+  // letting the last one win.
+  const auto films = s.children_of("film"), samplers = s.children_of("sampler");
+  if (films.size() > 1) films[1]->fail("a second <film> in this sensor (a sensor has one)");
+  if (samplers.size() > 1) samplers[1]->fail("a second <sampler> in this sensor (a sensor has one)");
+  for (auto& f : films) parse_film(*this, *f);
+  for (auto& sm : samplers) parse_sampler(*this, *sm);
   s.check_used();
 }
 

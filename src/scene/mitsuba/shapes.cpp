@@ -2,10 +2,12 @@
 // shapes (rectangle, cube, sphere, disk, cylinder; tessellated), and instances of shapegroups.
 #include "scene/shapes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
 
+#include "film/placement.h"
 #include "scene/mesh_io.h"
 #include "scene/mitsuba/builder.h"
 #include "shared/rf_math.h"
@@ -92,6 +94,22 @@ const std::map<std::string, ShapeParser>& shape_parsers() {
 
 }  // namespace
 
+void Builder::count_triangles(const Object& s, uint64_t added) {
+  // Instances and tessellated shapes are flattened: 300 KB of XML made 3.9 GB of triangles.
+  // The scene's triangles are counted as they are made, against the triangle index's range
+  // and what the host has (kHostBytesPerTriangle: meshes, compiled scene and ray engine).
+  m_triangles += added;
+  if (m_triangles > static_cast<uint64_t>(kMaxSceneTriangles))
+    s.fail("the scene passes " + std::to_string(kMaxSceneTriangles) +
+           " triangles here (instances and tessellated shapes count each copy)");
+  if (m_host_memory == 0) m_host_memory = std::max<uint64_t>(host_memory_available(), 1);
+  const uint64_t need = m_triangles * kHostBytesPerTriangle;
+  if (need > m_host_memory)
+    s.fail("the scene's " + std::to_string(m_triangles) + " triangles so far (instances and tessellated shapes count " +
+           "each copy) need about " + std::to_string(need >> 20) + " MiB, more than the " +
+           std::to_string(m_host_memory >> 20) + " MiB this machine has available");
+}
+
 void Builder::shape(Object& s, const Transform& instance) {
   if (s.type == "instance") {
     // An instance: every shape of its shapegroup, placed by the instance's to_world.
@@ -124,8 +142,18 @@ void Builder::shape(Object& s, const Transform& instance) {
   Transform t = instance * placed.to_world;
   const Mat4& m = t.m;
   bool flip = s.get_bool("flip_normals", false);
-  for (float3& v : mesh.positions) v = xform_point(m, v);
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    float3& v = mesh.positions[i];
+    v = xform_point(m, v);
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+      s.fail("to_world takes vertex " + std::to_string(i) + " beyond float range");
+  }
   for (float3& n : mesh.normals) n = xform_normal(t, n);
+  // A shape nothing can see renders as if it were not there: said, with the likely cause.
+  if (triangles_with_area(mesh) == 0)
+    warn(where(s) + ": <shape type=\"" + s.type + "\">: all " + std::to_string(mesh.indices.size() / 3) +
+         " of its triangles have zero area, so it cannot be seen or lit" +
+         (std::fabs(det3(m)) < 1e-30 ? " (its to_world is singular: a scale of 0?)" : ""));
   if (det3(m) < 0) flip = !flip;  // a mirroring transform reverses the winding
   if (flip) {
     for (size_t i = 0; i < mesh.indices.size(); i += 3) std::swap(mesh.indices[i + 1], mesh.indices[i + 2]);
@@ -139,6 +167,7 @@ void Builder::shape(Object& s, const Transform& instance) {
   mesh.material = bsdfs.empty() ? default_material(!emitters.empty()) : material(bsdfs[0]);
   if (!emitters.empty()) area_emitter(*emitters[0], mesh);
   s.check_used();
+  count_triangles(s, mesh.indices.size() / 3);
   m_scene.meshes.push_back(std::move(mesh));
 }
 

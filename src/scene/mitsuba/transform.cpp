@@ -1,6 +1,7 @@
 #include "scene/mitsuba/transform.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "scene/mitsuba/xml.h"
 #include "shared/rf_math.h"
@@ -152,6 +153,13 @@ Transform transform_operation(const std::string& file, int line, const std::stri
       for (int i = 0; i < 16; ++i) m[i] = v[i];
     } else {
       fail(file, line, "<matrix>: expected 9 or 16 numbers, got " + std::to_string(v.size()));
+    }
+    // Mitsuba keeps transforms affine (ScalarAffineTransform4d): a projective last row would
+    // divide every point by its own w, and lose the geometry where w is 0.
+    if (m[12] != 0 || m[13] != 0 || m[14] != 0 || m[15] != 1) {
+      char row[128];
+      std::snprintf(row, sizeof row, "%g %g %g %g", m[12], m[13], m[14], m[15]);
+      fail(file, line, std::string("<matrix>: the last row must be 0 0 0 1 (a transform is affine), not ") + row);
     }
     return affine(m);
   }

@@ -9,7 +9,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <map>
 #include <set>
+#include <string_view>
+#include <unordered_map>
 
 #include "scene/mitsuba/transform.h"
 
@@ -21,11 +24,11 @@ namespace {
 constexpr int kMaxIncludeDepth = 15;
 constexpr int kMaxFiles = 4096;
 constexpr size_t kMaxTotalBytes = size_t{1} << 30;
+// Parameter substitution: an attribute at most 16 MiB long once substituted (a spectrum of a
+// hundred thousand pairs is about 2 MiB), and at most 2^30 steps for the whole scene (seconds).
+constexpr size_t kMaxSubstitutedBytes = size_t{16} << 20;
+constexpr uint64_t kMaxSubstitutionWork = uint64_t{1} << 30;
 
-bool file_exists(const std::string& p) {
-  struct stat sb;
-  return stat(p.c_str(), &sb) == 0 && S_ISREG(sb.st_mode);
-}
 // Why `p` cannot be read as a file: "does not exist", "is a directory", "is not a regular file"
 // (a FIFO would block the parser forever); empty when it is one.
 std::string file_problem(const std::string& p) {
@@ -126,38 +129,88 @@ class Parser {
     m_doc.files.push_back({path, "the scene file"});
     parse_file(path, m_doc.search, nullptr, "", 0);
     resolve_references();
-    for (const Parameter& p : m_params)
+    for (const auto& [order, p] : m_params)
       if (p.from_command_line && !p.used)
         throw SceneError(path + ": -D " + p.key.substr(1) + "=" + p.value + ": the scene has no parameter " + p.key);
   }
 
  private:
   // ---------------------------------------------------------------- parameters
+  // Mitsuba's order of substitution: the longest key first, then in order of definition.
+  using Order = std::pair<size_t, uint64_t>;  // (SIZE_MAX - key length, definition number)
   void add_parameter(const std::string& name, const std::string& value, bool cli) {
     Parameter p{"$" + name, value, cli, false};
-    auto at =
-        std::find_if(m_params.begin(), m_params.end(), [&](const Parameter& q) { return q.key.size() < p.key.size(); });
-    m_params.insert(at, p);
+    const Order at{SIZE_MAX - p.key.size(), m_defined++};
+    m_exact = m_exact && name.find('$') == std::string::npos && value.find('$') == std::string::npos;
+    m_by_name[name] = at;
+    m_lengths.insert(p.key.size());
+    m_params.emplace(at, std::move(p));
   }
-  bool has_parameter(const std::string& name) const {
-    for (const Parameter& p : m_params)
-      if (p.key.compare(1, std::string::npos, name) == 0) return true;
-    return false;
+  bool has_parameter(const std::string& name) const { return m_by_name.count(name) != 0; }
+
+  // Counts work and bytes against the scene's bounds, so that defaults that expand each other
+  // (ten of ten copies each: 10^10 bytes from a 1.3 KB file) or a hundred thousand of them end
+  // with a located error, not an exhausted machine.
+  void charge(const std::string& file, int line, size_t work, size_t bytes, size_t limit) {
+    m_work += work;
+    if (m_work > kMaxSubstitutionWork)
+      fail_at(file, line,
+              "substituting <default> values takes more than " + std::to_string(kMaxSubstitutionWork) + " steps (" +
+                  std::to_string(m_params.size()) + " parameters)");
+    if (bytes > limit)
+      fail_at(file, line,
+              "substituting <default> values makes this attribute longer than " +
+                  std::to_string(kMaxSubstitutedBytes >> 20) + " MiB (defaults that expand each other?)");
   }
+
+  // Mitsuba's substitution: each parameter in order replaces every occurrence of its key not
+  // escaped by a backslash, skipping what it put in. Where no name or value holds a '$' and the
+  // attribute has no "$$", only the keys found at the attribute's own '$'s can match (values
+  // bring in no '$'), so those are all that are tried, in the same order: the same result in
+  // time linear in the attribute and the number of key lengths, not in the parameters.
   std::string substitute(const std::string& file, int line, std::string v) {
     if (v.find('$') == std::string::npos) return v;
-    for (Parameter& p : m_params) {
-      size_t pos = 0;
-      while ((pos = v.find(p.key, pos)) != std::string::npos) {
-        if (pos > 0 && v[pos - 1] == '\\') {
-          pos += p.key.size();
-          continue;
+    const size_t limit = std::max(kMaxSubstitutedBytes, v.size());
+    std::vector<Parameter*> candidates;
+    if (m_exact && v.find("$$") == std::string::npos) {
+      std::vector<Order> found;
+      for (size_t pos = v.find('$'); pos != std::string::npos; pos = v.find('$', pos + 1))
+        for (const size_t len : m_lengths) {  // shortest first; each a hash lookup
+          charge(file, line, len, v.size(), limit);
+          if (pos + len > v.size()) break;
+          auto it = m_by_name.find(std::string_view(v).substr(pos + 1, len - 1));
+          if (it != m_by_name.end()) found.push_back(it->second);
         }
-        v.replace(pos, p.key.size(), p.value);
-        p.used = true;
-        pos += p.value.size();
-      }
+      std::sort(found.begin(), found.end());
+      found.erase(std::unique(found.begin(), found.end()), found.end());
+      for (const Order& o : found) candidates.push_back(&m_params.at(o));
+    } else {
+      for (auto& [order, p] : m_params) candidates.push_back(&p);
     }
+    std::string out;
+    for (Parameter* pp : candidates) {
+      Parameter& p = *pp;
+      out.clear();
+      size_t from = 0;  // v[from, ...) is not yet copied to `out`
+      for (size_t pos = v.find(p.key); pos != std::string::npos; pos = v.find(p.key, pos)) {
+        out.append(v, from, pos - from);
+        if (!out.empty() && out.back() == '\\') {  // what precedes it now, a value put in or not
+          out += p.key;  // escaped: kept as it is
+        } else {
+          out += p.value;
+          p.used = true;
+        }
+        pos += p.key.size();
+        from = pos;
+        charge(file, line, p.key.size() + p.value.size(), out.size() + (v.size() - from), limit);
+      }
+      out.append(v, from, std::string::npos);
+      v.swap(out);
+      charge(file, line, v.size(), v.size(), limit);
+    }
+    m_substituted += v.size();
+    if (m_substituted > kMaxTotalBytes)
+      fail_at(file, line, "the scene's attributes exceed 1 GiB in all once <default> values are substituted");
     for (size_t pos = 0; (pos = v.find('$', pos)) != std::string::npos; ++pos) {
       if (pos > 0 && v[pos - 1] == '\\') continue;
       size_t end = pos + 1;
@@ -401,9 +454,10 @@ class Parser {
       if (pa.count("filename")) {
         p.kind = "spectrum_file";
         p.value = search.resolve(pa["filename"]);
-        if (!file_exists(p.value))
+        if (const std::string why = file_problem(p.value); !why.empty())
           fail_at(file, line,
-                  "<spectrum>: file " + pa["filename"] + " does not exist (searched " + search.describe() + ")");
+                  "<spectrum>: file " + pa["filename"] + " " + why +
+                      (why == "does not exist" ? " (searched " + search.describe() + ")" : ""));
         m_doc.files.push_back({p.value, file + ":" + std::to_string(line) + ", a spectrum"});
       } else {
         p.value = pa["value"];
@@ -515,7 +569,16 @@ class Parser {
     int line;
   };
   Document& m_doc;
-  std::vector<Parameter> m_params;  // longest key first
+  std::map<Order, Parameter> m_params;  // in the order they are substituted
+  struct NameHash {
+    using is_transparent = void;
+    size_t operator()(std::string_view s) const { return std::hash<std::string_view>()(s); }
+  };
+  std::unordered_map<std::string, Order, NameHash, std::equal_to<>> m_by_name;
+  std::set<size_t> m_lengths;  // of the keys, '$' included
+  uint64_t m_defined = 0;
+  bool m_exact = true;  // no name or value holds a '$' (substitute's fast path)
+  uint64_t m_work = 0, m_substituted = 0;
   std::vector<Alias> m_aliases;
   std::vector<std::unique_ptr<tinyxml2::XMLDocument>> m_docs;
   int m_files = 0;
