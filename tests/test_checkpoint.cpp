@@ -4,7 +4,9 @@
 // killed and resumed equals one uninterrupted) is tests/resume_test.sh's.
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <zlib.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -40,7 +42,7 @@ void write_all(const std::string& p, const std::vector<unsigned char>& b, size_t
 }
 
 // A film of random sums (a quarter of the pixels left zero) and its path counts.
-void fill(Film& film, uint32_t seed) {
+void fill(Film& film, uint32_t seed, uint64_t camera = 12345, uint64_t light = 678) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(0.0f, 10.0f);
   std::vector<float4> recs;
@@ -51,8 +53,8 @@ void fill(Film& film, uint32_t seed) {
           recs.push_back(
               record_make(make_float3(u(rng), u(rng), u(rng)), static_cast<uint32_t>(x), static_cast<uint32_t>(y)));
   film.contribute(recs.data(), recs.size());
-  film.add_paths(Estimator::Camera, 12345);
-  film.add_paths(Estimator::Light, 678);
+  film.add_paths(Estimator::Camera, camera);
+  film.add_paths(Estimator::Light, light);
 }
 
 std::vector<float4> rows(const Film& f) {
@@ -86,14 +88,18 @@ Checkpoint chain_checkpoint(int w, int h) {
     r.chain_state.records.push_back(record_make(make_float3(0.1f * i, 0.2f, 0.3f), i, 1));
   r.chain_state.values = {1.0f, 2.0f, 0.0f, 4.5f};
   r.chain_state.depths = {1, 2, 3, 4};
-  for (uint32_t i = 0; i < 4 * r.chains; ++i) r.chain_state.counters.push_back(i * 7);
+  for (uint32_t c = 0; c < r.chains; ++c)  // proposed, accepted (large steps), then small steps
+    for (uint32_t k : {100 + c, 60 + c, 900 + c, 300 + c}) r.chain_state.counters.push_back(k);
+  r.params.chains = r.chains;
+  r.params.dims = dims;
+  r.params.records = recs;
   return ck;
 }
 
 TEST(Checkpoint, WhatIsWrittenIsReadBackExactly) {
   const int w = 37, h = 23;
   MemoryFilm film(w, h, false);
-  fill(film, 1);
+  fill(film, 1, 1000, 0);  // a Markov-chain film counts its mutations as camera paths
   Checkpoint ck = chain_checkpoint(w, h);
   ck.paths[0] = film.paths(Estimator::Camera);
   ck.paths[1] = film.paths(Estimator::Light);
@@ -107,8 +113,8 @@ TEST(Checkpoint, WhatIsWrittenIsReadBackExactly) {
   for (size_t i = 0; i < a.size(); ++i) {
     ASSERT_EQ(std::memcmp(&a[i], &b[i], 3 * sizeof(float)), 0) << "pixel " << i;
   }
-  EXPECT_EQ(back.paths(Estimator::Camera), 12345u);
-  EXPECT_EQ(back.paths(Estimator::Light), 678u);
+  EXPECT_EQ(back.paths(Estimator::Camera), 1000u);
+  EXPECT_EQ(back.paths(Estimator::Light), 0u);
   EXPECT_EQ(r.identity, ck.identity);
   EXPECT_EQ(r.args, ck.args);
   EXPECT_EQ(r.samples, ck.samples);
@@ -134,11 +140,15 @@ TEST(Checkpoint, WhatIsWrittenIsReadBackExactly) {
 TEST(Checkpoint, RestoresIntoAnOutOfCoreFilm) {
   const int w = 64, h = 48;
   MemoryFilm film(w, h, false);
-  fill(film, 2);
+  fill(film, 2, 10, 10);
   Checkpoint ck;
   ck.width = w;
   ck.height = h;
   ck.samples = 10;
+  ck.identity = {{"integrator", "ibpt"}};
+  ck.state.done = 10;
+  ck.state.batch = 10;
+  ck.paths[0] = ck.paths[1] = 10;
   const std::string p = temp_path("disk");
   write_checkpoint(p, ck, film);
   DiskFilm disk(w, h, "/tmp", 64 << 10, uint64_t{1} << 30);  // 64 KiB of memory: several bands
@@ -164,9 +174,11 @@ TEST(Checkpoint, RestoresIntoAnOutOfCoreFilm) {
 TEST(Checkpoint, TruncatedOrChangedFilesAreRefused) {
   const int w = 9, h = 5;
   MemoryFilm film(w, h, false);
-  fill(film, 4);
+  fill(film, 4, 1000, 0);
   const std::string p = temp_path("damage"), q = temp_path("damaged");
-  write_checkpoint(p, chain_checkpoint(w, h), film);
+  Checkpoint ck = chain_checkpoint(w, h);
+  ck.paths[0] = 1000;
+  write_checkpoint(p, ck, film);
   const std::vector<unsigned char> good = read_all(p);
   ASSERT_GT(good.size(), 600u);
   {
@@ -197,6 +209,116 @@ TEST(Checkpoint, TruncatedOrChangedFilesAreRefused) {
   write_all(q, longer, longer.size());
   MemoryFilm f(w, h, false);
   EXPECT_THROW(read_checkpoint(q, &f), std::invalid_argument);
+  std::remove(p.c_str());
+  std::remove(q.c_str());
+}
+
+// The checkpoint's layout (checkpoint.cpp), taken apart and put together again with its header
+// edited and its size, trailer and checksum recomputed: what an edit that the checksum cannot
+// see looks like.
+struct Parts {
+  std::string header;
+  std::vector<unsigned char> body;  // the film and the chains, as stored
+};
+Parts take_apart(const std::vector<unsigned char>& f) {
+  uint64_t h = 0;
+  std::memcpy(&h, f.data() + 8, 8);
+  Parts p;
+  p.header.assign(reinterpret_cast<const char*>(f.data()) + 16, h);
+  p.body.assign(f.begin() + 16 + static_cast<std::ptrdiff_t>(h), f.end() - 16);
+  return p;
+}
+std::vector<unsigned char> put_together(const Parts& p) {
+  std::vector<unsigned char> f(8);
+  std::memcpy(f.data(), "RFCHKPT\n", 8);
+  const uint64_t h = p.header.size();
+  f.insert(f.end(), reinterpret_cast<const unsigned char*>(&h), reinterpret_cast<const unsigned char*>(&h) + 8);
+  f.insert(f.end(), p.header.begin(), p.header.end());
+  f.insert(f.end(), p.body.begin(), p.body.end());
+  const uint64_t end = f.size();
+  const uint32_t crc = static_cast<uint32_t>(crc32_z(crc32_z(0L, Z_NULL, 0), f.data() + 8, end - 8));
+  f.insert(f.end(), reinterpret_cast<const unsigned char*>(&end), reinterpret_cast<const unsigned char*>(&end) + 8);
+  f.insert(f.end(), reinterpret_cast<const unsigned char*>(&crc), reinterpret_cast<const unsigned char*>(&crc) + 4);
+  f.insert(f.end(), {'E', 'N', 'D', '\n'});
+  return f;
+}
+std::string replace_line(std::string header, const std::string& key, const std::string& value) {
+  const size_t at = header.find("\n" + key + " ");
+  const size_t end = header.find('\n', at + 1);
+  return header.replace(at + 1, end - at - 1, key + " " + value);
+}
+
+// What a checksum cannot catch, an edit with the checksum recomputed, is checked where the
+// checkpoint's parts must agree: path counts with the samples done and the integrator (a count
+// edited resumed at the wrong brightness), the pixels' sums (never negative), the chains'
+// state (primary samples in [0, 1], contributions and records finite, lengths and counters).
+TEST(Checkpoint, EditsWithTheChecksumRecomputedAreRefusedWhereThePartsDisagree) {
+  const int w = 6, h = 4;
+  const std::string p = temp_path("edit"), q = temp_path("edited");
+  auto refused = [&](const std::vector<unsigned char>& bytes, const std::string& why) {
+    write_all(q, bytes, bytes.size());
+    MemoryFilm f(w, h, false);
+    try {
+      read_checkpoint(q, &f);
+      ADD_FAILURE() << why << ": accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  // an index render: ibpt, 24 samples done of 100, both estimators counting them
+  MemoryFilm film(w, h, false);
+  fill(film, 5, 24, 24);
+  Checkpoint ck;
+  ck.width = w, ck.height = h, ck.samples = 100;
+  ck.identity = {{"scene", "0123456789abcdef"}, {"integrator", "ibpt"}};
+  ck.state.done = 24, ck.state.batch = 8;
+  ck.paths[0] = ck.paths[1] = 24;
+  write_checkpoint(p, ck, film);
+  const Parts good = take_apart(read_all(p));
+  {  // the control: taken apart and put together unchanged, it is read
+    write_all(q, put_together(good), put_together(good).size());
+    MemoryFilm f(w, h, false);
+    EXPECT_NO_THROW(read_checkpoint(q, &f));
+  }
+  Parts e = good;
+  e.header = replace_line(good.header, "paths_camera", "6");  // four times as bright
+  refused(put_together(e), "its film counts 6 camera and 24 light paths for 24 samples of ibpt");
+  e.header = replace_line(good.header, "paths_light", "0");
+  refused(put_together(e), "its film counts 24 camera and 0 light paths");
+  e.header = replace_line(good.header, "done", "101");
+  refused(put_together(e), "101 samples done of 100");
+  e.header = replace_line(good.header, "id.integrator", "magic");
+  refused(put_together(e), "its integrator 'magic' is none of rayfilm's");
+  e.header = replace_line(good.header, "batch", "0");
+  refused(put_together(e), "a batch of 0 samples");
+  e = good;
+  const float minus = -1.0f;
+  std::memcpy(e.body.data() + 12 * 5, &minus, 4);  // pixel 5's red sum
+  refused(put_together(e), "a pixel's sums are negative");
+  // a Markov-chain render: its state's values
+  MemoryFilm chain_film(w, h, false);
+  fill(chain_film, 6, 1000, 0);
+  Checkpoint cc = chain_checkpoint(w, h);
+  cc.paths[0] = 1000;
+  write_checkpoint(p, cc, chain_film);
+  const Parts chain = take_apart(read_all(p));
+  {
+    write_all(q, put_together(chain), put_together(chain).size());
+    MemoryFilm f(w, h, false);
+    EXPECT_NO_THROW(read_checkpoint(q, &f));
+  }
+  const size_t state = static_cast<size_t>(w) * h * 12 + sizeof(RfChainParams);  // the primary samples
+  e = chain;
+  const float past = 1.5f;
+  std::memcpy(e.body.data() + state + 4 * 3, &past, 4);
+  refused(put_together(e), "a chain's primary sample is outside [0, 1]");
+  e = chain;
+  const float inf = INFINITY;
+  std::memcpy(e.body.data() + state + 4 * 28 + 16 * 2, &inf, 4);  // a record's red
+  refused(put_together(e), "a chain's record is negative or not finite");
+  e = chain;
+  e.header = replace_line(chain.header, "paths_light", "5");
+  refused(put_together(e), "its film counts 1000 camera and 5 light paths");
   std::remove(p.c_str());
   std::remove(q.c_str());
 }
@@ -275,6 +397,7 @@ TEST(Checkpoint, ADeviceFaultNamesTheStepAndLeavesTheLastCheckpoint) {
       ck.width = w;
       ck.height = h;
       ck.samples = s.samples;
+      ck.identity = {{"integrator", s.integrator}};
       ck.paths[0] = film.paths(Estimator::Camera);
       ck.paths[1] = film.paths(Estimator::Light);
       ck.state = r;

@@ -193,7 +193,8 @@ TEST(Split, FilmFilesRoundTripAndMerge) {
     MemoryFilm film(48, 32, false);
     render(*dev, b.cs, b.cam, p, film);
     FilmProvenance prov;
-    prov.identity = {{"scene", "h"}, {"seed", "0"}};
+    prov.identity = {{"scene", "h"},  {"integrator", "ibpt"}, {"width", "48"},
+                     {"height", "32"}, {"max_depth", "4"},      {"seed", "0"}};
     prov.paths[0] = film.paths(Estimator::Camera);
     prov.paths[1] = film.paths(Estimator::Light);
     prov.ranges = {r};
@@ -204,7 +205,7 @@ TEST(Split, FilmFilesRoundTripAndMerge) {
     files.push_back(read_film_file(paths.back()));
     EXPECT_EQ(files.back().provenance.paths[0], prov.paths[0]);
     EXPECT_TRUE(files.back().provenance.ranges == prov.ranges);
-    EXPECT_EQ(files.back().provenance.identity.size(), 2u);
+    EXPECT_EQ(files.back().provenance.identity.size(), 6u);
   }
   EXPECT_EQ(merge_conflict(files), "");
   MemoryFilm merged(48, 32, false);
@@ -213,9 +214,77 @@ TEST(Split, FilmFilesRoundTripAndMerge) {
   expect_close(whole, merged, 1e-5, "merged");
   std::vector<FilmFile> twice = {files[0], files[0]};
   EXPECT_NE(merge_conflict(twice).find("hold the same samples"), std::string::npos);
-  files[1].provenance.identity[1].second = "7";
+  for (auto& [k, v] : files[1].provenance.identity)
+    if (k == "seed") v = "7";
   EXPECT_NE(merge_conflict(files).find("seed is 0 in"), std::string::npos);
   for (const std::string& p : paths) std::remove(p.c_str());
+}
+
+// A film file whose header's parts disagree is no render's film to merge (a count edited would
+// merge at the wrong brightness; films without an identity of their render would add films of
+// two scenes): counts against the ranges and the integrator, the identity's keys and size,
+// and pixels that no render makes (negative) are refused. The control: the same film, as
+// written, is read and added.
+TEST(Split, FilmFilesWhosePartsDisagreeAreRefused) {
+  MemoryFilm film(8, 4, false);
+  std::vector<float4> recs;
+  for (uint32_t i = 0; i < 32; ++i) recs.push_back(record_make(make_float3(0.5f, 0.25f, 1.0f), i % 8, i / 8));
+  film.contribute(recs.data(), recs.size());
+  film.add_paths(Estimator::Camera, 100);
+  const std::vector<std::pair<std::string, std::string>> identity = {
+      {"scene", "h"}, {"integrator", "pt"}, {"width", "8"}, {"height", "4"}, {"max_depth", "4"}, {"seed", "0"}};
+  const std::string path = ::testing::TempDir() + "/rf_split_edited.exr";
+  auto write = [&](std::vector<std::pair<std::string, std::string>> id, uint64_t camera, uint64_t light,
+                   IndexRange range, float pixel) {
+    FilmProvenance prov;
+    prov.identity = std::move(id);
+    prov.paths[0] = camera;
+    prov.paths[1] = light;
+    prov.ranges = {range};
+    OutputOptions opt;
+    put_provenance(prov, opt.metadata);
+    MemoryFilm f(8, 4, false);
+    f.merge(film);
+    if (pixel != 0.5f) {
+      const float4 one = record_make(make_float3(pixel - 0.5f, 0.0f, 0.0f), 3, 2);
+      f.contribute(&one, 1);
+    }
+    write_image(f, path, opt);
+  };
+  auto refused = [&](const std::string& why) {
+    try {
+      FilmFile f = read_film_file(path);
+      MemoryFilm into(8, 4, false);
+      add_film_file(f, into);
+      ADD_FAILURE() << why << ": accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  write(identity, 100, 0, {0, 100}, 0.5f);
+  {
+    FilmFile f = read_film_file(path);
+    MemoryFilm into(8, 4, false);
+    add_film_file(f, into);
+    EXPECT_EQ(into.paths(Estimator::Camera), 100u);
+  }
+  write(identity, 25, 0, {0, 100}, 0.5f);  // four times as bright
+  refused("it counts 25 camera and 0 light paths for 100 samples of pt");
+  write(identity, 100, 100, {0, 100}, 0.5f);
+  refused("it counts 100 camera and 100 light paths");
+  write({{"seed", "0"}}, 100, 0, {0, 100}, 0.5f);
+  refused("its identity has no scene");
+  auto other = identity;
+  other[2].second = "16";
+  write(other, 100, 0, {0, 100}, 0.5f);
+  refused("its identity says 16x4, its pixels are 8x4");
+  other = identity;
+  other[1].second = "pssmlt";
+  write(other, 100, 0, {0, 100}, 0.5f);
+  refused("its integrator 'pssmlt' is not one whose films merge");
+  write(identity, 100, 0, {0, 100}, -1.0f);
+  refused("pixel (3, 2) is not a render's (negative or not finite)");
+  std::remove(path.c_str());
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "film/exr_header.h"
+#include "render/integrator.h"
 #include "util/paths.h"
 
 namespace rf {
@@ -33,6 +34,30 @@ uint64_t parse_count(const FilmFile& f, const char* key) {
   if (v.empty() || *end != '\0' || errno == ERANGE || v[0] == '-')
     throw std::invalid_argument(f.path + ": attribute " + key + " is not a count ('" + v + "')");
   return n;
+}
+
+// What the header's parts must say of each other for the sums to be this film's (an edit of
+// one count, or of the identity, added films of two renders into one image): the identity
+// names an index integrator, this size and a scene; the path counts are the samples of the
+// ranges, per estimator the integrator feeds. "" when they agree.
+std::string provenance_problem(const FilmFile& f) {
+  std::map<std::string, std::string> id(f.provenance.identity.begin(), f.provenance.identity.end());
+  for (const char* k : {"scene", "integrator", "width", "height", "max_depth", "seed"})
+    if (!id.count(k)) return std::string("its identity has no ") + k;
+  const Integrator* integ = find_integrator(id["integrator"]);
+  if (!integ || integ->chains() != ChainKind::None)
+    return "its integrator '" + id["integrator"] + "' is not one whose films merge";
+  if (id["width"] != std::to_string(f.width) || id["height"] != std::to_string(f.height))
+    return "its identity says " + id["width"] + "x" + id["height"] + ", its pixels are " + std::to_string(f.width) +
+           "x" + std::to_string(f.height);
+  const uint64_t n = ranges_size(f.provenance.ranges);
+  if (n == 0) return "it holds no samples";
+  const uint64_t camera = integ->camera_paths() ? n : 0, light = integ->light_paths() ? n : 0;
+  if (f.provenance.paths[0] != camera || f.provenance.paths[1] != light)
+    return "it counts " + std::to_string(f.provenance.paths[0]) + " camera and " +
+           std::to_string(f.provenance.paths[1]) + " light paths for " + std::to_string(n) + " samples of " +
+           id["integrator"];
+  return "";
 }
 
 }  // namespace
@@ -83,6 +108,8 @@ FilmFile read_film_file(const std::string& path) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(path + ": " + e.what());
   }
+  const std::string problem = provenance_problem(f);
+  if (!problem.empty()) throw std::invalid_argument(path + ": not a film rayfilm wrote as it is (" + problem + ")");
   return f;
 }
 
@@ -142,9 +169,10 @@ void add_film_file(const FilmFile& f, Film& film) {
       const size_t count = static_cast<size_t>(y1 - y0) * f.width;
       for (size_t i = 0; i < count; ++i) {
         float4& v = band[i];
-        if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+        if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z) || v.x < 0 || v.y < 0 || v.z < 0)
           throw std::invalid_argument(f.path + ": pixel (" + std::to_string(i % f.width) + ", " +
-                                      std::to_string(y0 + i / f.width) + ") is not finite");
+                                      std::to_string(y0 + i / f.width) +
+                                      ") is not a render's (negative or not finite)");
         v = make_float4(static_cast<float>(v.x * to_sum), static_cast<float>(v.y * to_sum),
                         static_cast<float>(v.z * to_sum), 0.0f);
       }

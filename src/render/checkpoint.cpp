@@ -18,6 +18,8 @@
 #include <map>
 #include <stdexcept>
 
+#include "render/integrator.h"
+#include "shared/rf_mlt.h"
 #include "shared/rf_record.h"
 #include "util/paths.h"
 
@@ -188,43 +190,38 @@ uint64_t chain_section_bytes(uint64_t chains, uint64_t dims, uint64_t records) {
 char g_partial[4096];
 std::atomic<bool> g_partial_set{false};
 
-// The file a checkpoint is written to before it is renamed onto `path`: in the same directory
-// (so the rename is atomic), with a short name of its own naming the host and the process.
-std::string temporary_prefix() {
-  char host[256] = {0};
-  if (gethostname(host, sizeof host - 1) != 0 || !host[0]) std::strcpy(host, "host");
-  for (char* c = host; *c; ++c)
-    if (*c == '/' || *c == '-') *c = '_';
-  return std::string(".rayfilm-checkpoint-") + host + "-";
-}
+// The file a checkpoint is written to before it is renamed onto `path` (util/paths.h).
+std::string temporary_for(const std::string& path) { return rf::temporary_for(path, "checkpoint", "tmp"); }
 
-std::string temporary_for(const std::string& path) {
-  const std::string dir = directory_of(path);
-  return (dir == "/" ? "" : dir) + "/" + temporary_prefix() + std::to_string(getpid()) + ".tmp";
-}
-
-// A process killed while it wrote a checkpoint (SIGKILL, a crash, a power cut) leaves its
-// temporary file: those of this host's processes that no longer run are removed.
-void remove_stale_temporaries(const std::string& dir) {
-  DIR* d = opendir(dir.c_str());
-  if (!d) return;
-  const std::string prefix = temporary_prefix();
-  while (const dirent* e = readdir(d)) {
-    const std::string name = e->d_name;
-    if (name.rfind(prefix, 0) != 0 || name.size() < prefix.size() + 5 || name.substr(name.size() - 4) != ".tmp")
-      continue;
-    const std::string digits = name.substr(prefix.size(), name.size() - 4 - prefix.size());
-    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
-    const pid_t pid = static_cast<pid_t>(std::stol(digits));
-    if (pid != getpid() && kill(pid, 0) != 0 && errno == ESRCH) unlink((dir + "/" + name).c_str());
-  }
-  closedir(d);
+// What the chains' state must be to be one the kernels left (rf_mlt.h): its sizes the
+// header's, primary samples in [0, 1], contributions and records finite and not negative, path
+// lengths within a chain's depth, acceptances at most the proposals. "" when it is.
+std::string chain_state_problem(const ResumeState& rs, uint64_t dims, uint64_t records) {
+  const RfChainParams& p = rs.params;
+  const ChainSnapshot& cs = rs.chain_state;
+  if (p.chains != rs.chains || p.dims != dims || p.records != records) return "its chain parameters' sizes";
+  if (!std::isfinite(p.b) || p.b < 0 || !(p.large_step >= 0 && p.large_step <= 1)) return "its chain parameters";
+  for (int k = 0; k < 33; ++k)
+    if (!std::isfinite(p.scale[k]) || p.scale[k] < 0 || !std::isfinite(p.large_density[k]) || p.large_density[k] < 0)
+      return "its chain parameters";
+  for (float u : cs.samples)
+    if (!(u >= 0.0f && u <= 1.0f)) return "a chain's primary sample is outside [0, 1]";
+  for (float v : cs.values)
+    if (!std::isfinite(v) || v < 0) return "a chain's contribution is negative or not finite";
+  for (const float4& r : cs.records)
+    if (!std::isfinite(r.x) || !std::isfinite(r.y) || !std::isfinite(r.z) || r.x < 0 || r.y < 0 || r.z < 0)
+      return "a chain's record is negative or not finite";
+  for (int32_t d : cs.depths)
+    if (d < 0 || d > RF_MLT_MAX_DEPTH) return "a chain's path length";
+  for (size_t c = 0; c + 3 < cs.counters.size(); c += 4)
+    if (cs.counters[c + 1] > cs.counters[c] || cs.counters[c + 3] > cs.counters[c + 2]) return "a chain's counters";
+  return "";
 }
 
 }  // namespace
 
 void check_checkpoint_path(const std::string& path, const std::string& flag) {
-  remove_stale_temporaries(directory_of(path));
+  remove_stale_temporaries(directory_of(path), "checkpoint");  // of renders killed while they wrote
   check_destination(path, flag, temporary_for(path));
 }
 
@@ -370,6 +367,28 @@ Checkpoint read_checkpoint(const std::string& path, Film* film) {
     if (rs.chains == 0 || rs.steps_per_pass == 0 || rs.done != rs.steps * rs.chains)
       in.bad("is damaged (its chains' steps do not add up)");
   }
+  // What the header's counts must say of each other (a checksum catches accidents, not edits:
+  // a count edited and the checksum recomputed resumed at the wrong brightness). The film's
+  // path counts are the samples done, per estimator the integrator feeds; chains count their
+  // mutations as camera paths (or none, when the bootstrap found no light).
+  {
+    std::string name;
+    for (const auto& [k, v] : ck.identity)
+      if (k == "integrator") name = v;
+    const Integrator* integ = find_integrator(name);
+    if (!integ) in.bad("is damaged (its integrator '" + name + "' is none of rayfilm's)");
+    const bool chains = integ->chains() != ChainKind::None;
+    if (chains != (rs.chains > 0))
+      in.bad(std::string("is damaged (") + (chains ? "a Markov-chain render without its chains" : "chains in a render of " + name) + ")");
+    if (rs.done > ck.samples)
+      in.bad("is damaged (" + std::to_string(rs.done) + " samples done of " + std::to_string(ck.samples) + ")");
+    if (!chains && rs.batch == 0) in.bad("is damaged (a batch of 0 samples)");
+    const uint64_t camera = chains ? rs.done : integ->camera_paths() ? rs.done : 0;
+    const uint64_t light = !chains && integ->light_paths() ? rs.done : 0;
+    if ((ck.paths[0] != camera && !(chains && ck.paths[0] == 0)) || ck.paths[1] != light)
+      in.bad("is damaged (its film counts " + std::to_string(ck.paths[0]) + " camera and " +
+             std::to_string(ck.paths[1]) + " light paths for " + std::to_string(rs.done) + " samples of " + name + ")");
+  }
   // The size the header promises, then the data, each byte in the checksum.
   const uint64_t pixels = static_cast<uint64_t>(ck.width) * static_cast<uint64_t>(ck.height);
   const uint64_t expected = sizeof kMagic + 8 + hbytes + pixels * 12 +
@@ -388,7 +407,7 @@ Checkpoint read_checkpoint(const std::string& path, Film* film) {
   std::vector<float> rgb(rows * static_cast<size_t>(ck.width) * 3);
   std::vector<float4> recs;
   recs.reserve(rows * static_cast<size_t>(ck.width));
-  bool finite = true;
+  bool finite = true, negative = false;
   for (int y0 = 0; y0 < ck.height; y0 += static_cast<int>(rows)) {
     const int y1 = std::min(ck.height, y0 + static_cast<int>(rows));
     const size_t n = static_cast<size_t>(y1 - y0) * ck.width;
@@ -397,6 +416,7 @@ Checkpoint read_checkpoint(const std::string& path, Film* film) {
     for (size_t i = 0; i < n; ++i) {
       const float r = rgb[3 * i], g = rgb[3 * i + 1], b = rgb[3 * i + 2];
       finite = finite && std::isfinite(r) && std::isfinite(g) && std::isfinite(b);
+      negative = negative || r < 0 || g < 0 || b < 0;  // radiance times non-negative filter weights
       if (r == 0.0f && g == 0.0f && b == 0.0f && !std::signbit(r) && !std::signbit(g) && !std::signbit(b)) continue;
       const uint32_t x = static_cast<uint32_t>(i % ck.width), y = static_cast<uint32_t>(y0 + i / ck.width);
       recs.push_back(record_make(make_float3(r, g, b), x, y));
@@ -428,6 +448,11 @@ Checkpoint read_checkpoint(const std::string& path, Film* film) {
   if (end != end_expected || std::memcmp(tail, kEnd, sizeof kEnd) != 0) in.bad("is damaged (its trailer)");
   if (saved_crc != crc) in.bad("is damaged (its checksum does not match its contents)");
   if (!finite) in.bad("is damaged (a pixel's sums are not finite)");
+  if (negative) in.bad("is damaged (a pixel's sums are negative)");
+  if (rs.chains > 0) {
+    const std::string chain_problem = chain_state_problem(rs, dims, records);
+    if (!chain_problem.empty()) in.bad("is damaged (" + chain_problem + ")");
+  }
   film->add_paths(Estimator::Camera, ck.paths[0]);
   film->add_paths(Estimator::Light, ck.paths[1]);
   return ck;
