@@ -5,6 +5,7 @@
 // point.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -103,6 +104,31 @@ TEST(LightSamplers, EnvironmentDirectionsFollowTheirPdf) {
   auto wrong = test::chi2_test(
       sampler, [](float3) { return 0.25f * RF_INV_PI; }, 400000, 16, 32);
   EXPECT_FALSE(wrong.passed) << wrong.message;
+}
+
+// The environment's light samples at the edges of the unit square (a Sobol point can be 0): a
+// direction at the map's pole, or past its last cell of mass, has no density; light_sample
+// makes it a sample of nothing (radiance 0 at density 1), so that no estimator divides by 0.
+// Mitsuba's sensor_thinlens.xml had 2 NaN records in 11 M from these. The control: such
+// (u1, u2) do give env_sample_dir a density of 0.
+TEST(LightSamplers, EnvironmentSamplesOfNoDensityAreSamplesOfNothing) {
+  CompiledScene cs = env_scene();
+  RfSceneView sc = host_view(cs);
+  const RfLight l = cs.lights[0];
+  const float edges[] = {0.0f, 1e-8f, 0.25f, 0.5f, 1.0f - 0x1p-24f, 0.99999994f};
+  int degenerate = 0;
+  for (float u1 : edges)
+    for (float u2 : edges) {
+      float pdf = 0;
+      env_sample_dir(cs.data.data(), l, u1, u2, &pdf);
+      degenerate += !(pdf > 0.0f);
+      const RfLightSample ls = light_sample(&sc, 0.5f, u1, u2);
+      ASSERT_TRUE(ls.env);
+      EXPECT_TRUE(ls.pdf_area > 0.0f && std::isfinite(ls.pdf_area)) << u1 << " " << u2;
+      const float3 w = ls.radiance * (1.0f / ls.pdf_area);  // what every estimator computes
+      EXPECT_TRUE(std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z)) << u1 << " " << u2;
+    }
+  EXPECT_GT(degenerate, 0) << "no (u1, u2) of the edges gave a direction of no density";
 }
 
 // A spot light's emission directions are uniform in its cone (light_emission_pdf); a cone of

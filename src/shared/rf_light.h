@@ -52,6 +52,14 @@ RF_FN_HOT RfLightSample light_sample(const RfSceneView* sc, float u_select, floa
     ls.n = -w;
     ls.p = f4_xyz(l.spot_axis) + w * (2.0f * l.spot_axis.w);
     ls.pdf_area = l.pdf_select * pdf;
+    /* A direction of no density (a pole of the map, where sin(theta) = 0, or past the last
+       cell of mass where the CDF's float sum ends below u) has measure zero: it is a sample
+       of nothing, radiance 0 at density 1, never radiance / 0 (which made the NaN records of
+       Mitsuba's sensor_thinlens.xml: 2 of 11 M). */
+    if (!(ls.pdf_area > 0.0f)) {
+      ls.radiance = make_float3(0.0f, 0.0f, 0.0f);
+      ls.pdf_area = 1.0f;
+    }
     ls.delta = 0;
     ls.directional = 1;
     ls.env = 1;
