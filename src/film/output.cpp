@@ -52,15 +52,15 @@ namespace {
 // the rename is atomic), with a short name of its own (so a name near the 255-byte limit still
 // has room), ending in the format's extension (OpenEXR wants one).
 std::string partial_path(const std::string& path, ImageFormat fmt) {
-  const std::string dir = directory_of(path);
-  return (dir == "/" ? "" : dir) + "/.rayfilm-partial-" + std::to_string(getpid()) +
-         (fmt == ImageFormat::Exr ? ".exr" : (fmt == ImageFormat::Pfm ? ".pfm" : ".png"));
+  return temporary_for(path, "partial", fmt == ImageFormat::Exr ? "exr" : (fmt == ImageFormat::Pfm ? "pfm" : "png"));
 }
 
 }  // namespace
 
 void check_output_path(const std::string& path, const std::string& flag) {
-  check_destination(path, flag, partial_path(path, image_format_for(path, flag)));
+  const ImageFormat fmt = image_format_for(path, flag);
+  remove_stale_temporaries(directory_of(path), "partial");  // of renders killed while they wrote
+  check_destination(path, flag, partial_path(path, fmt));
 }
 
 namespace {

@@ -1,8 +1,12 @@
 #include "util/paths.h"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include <ctime>
 
 #include <cerrno>
 #include <cstring>
@@ -38,6 +42,52 @@ void check_destination(const std::string& path, const std::string& flag, const s
   }
   close(fd);
   unlink(probe.c_str());
+}
+
+namespace {
+
+std::string this_host() {
+  char host[256] = {0};
+  if (gethostname(host, sizeof host - 1) != 0 || !host[0]) std::strcpy(host, "host");
+  for (char* c = host; *c; ++c)
+    if (*c == '/' || *c == '-') *c = '_';
+  return host;
+}
+
+bool process_gone(const std::string& digits) {
+  if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) return false;
+  const pid_t pid = static_cast<pid_t>(std::stol(digits));
+  return pid > 0 && pid != getpid() && kill(pid, 0) != 0 && errno == ESRCH;
+}
+
+}  // namespace
+
+std::string temporary_for(const std::string& target, const std::string& kind, const std::string& ext) {
+  const std::string dir = directory_of(target);
+  return (dir == "/" ? "" : dir) + "/.rayfilm-" + kind + "-" + this_host() + "-" + std::to_string(getpid()) + "." + ext;
+}
+
+void remove_stale_temporaries(const std::string& dir, const std::string& kind) {
+  DIR* d = opendir(dir.c_str());
+  if (!d) return;
+  const std::string prefix = ".rayfilm-" + kind + "-", mine = prefix + this_host() + "-";
+  const std::string base = dir == "/" ? "" : dir;
+  while (const dirent* e = readdir(d)) {
+    const std::string name = e->d_name;
+    const size_t dot = name.find_last_of('.');
+    if (name.rfind(prefix, 0) != 0 || dot == std::string::npos || dot < prefix.size()) continue;
+    const std::string path = base + "/" + name;
+    if (name.rfind(mine, 0) == 0) {
+      if (process_gone(name.substr(mine.size(), dot - mine.size()))) unlink(path.c_str());
+      continue;
+    }
+    // a name without a host (rayfilm before it had one): its own process may run elsewhere
+    struct stat sb;
+    if (process_gone(name.substr(prefix.size(), dot - prefix.size())) && stat(path.c_str(), &sb) == 0 &&
+        time(nullptr) - sb.st_mtime > 3600)
+      unlink(path.c_str());
+  }
+  closedir(d);
 }
 
 void require_regular_file(const std::string& path, const std::string& what) {

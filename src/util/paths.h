@@ -20,6 +20,18 @@ void check_destination(const std::string& path, const std::string& flag, const s
 // every reader checks before it opens a file, since opening a FIFO waits for a writer forever.
 void require_regular_file(const std::string& path, const std::string& what);
 
+// The file a writer writes before it renames it onto `target`: beside it (so that the rename is
+// atomic), named for what it is, this host and this process (DIR/.rayfilm-KIND-HOST-PID.EXT),
+// short enough to fit beside a name near the file system's limit.
+std::string temporary_for(const std::string& target, const std::string& kind, const std::string& ext);
+
+// Removes, in `dir`, the temporary files of `kind` (temporary_for's) that processes of this
+// host left when they were killed (SIGKILL, a crash, a power cut): those whose process no
+// longer runs. Another host's files are left alone (a shared file system); so are names from
+// rayfilm before the host was in them (.rayfilm-partial-PID.EXT) unless an hour old and their
+// process gone.
+void remove_stale_temporaries(const std::string& dir, const std::string& kind);
+
 // The files one command reads and writes. Every writer replaces its target by a rename, so
 // an output that names an input (the scene file, a texture it reads, an image to compare)
 // would replace that input: such an output is refused before any work, as is an output that
