@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -49,10 +50,28 @@ namespace {
 constexpr int kExitUsage = 2;
 constexpr int kExitDevice = 4;
 
-// Under MPI, a rank's error stops every rank (World::abort); ranks other than 0 say who they are.
+// A render under MPI: every rank passed its checks and agreed to start (World::agree_to_start).
+bool g_render_started = false;
+// The render subcommand is the one run (an error before its start is agreed on by all ranks).
+bool g_rendering = false;
+
+// Under MPI, an error before the render starts is agreed on by every rank, and said once: by
+// rank 0 where it failed too (the same scene, the same options), else by the ranks that did.
+// After the start, a rank's error stops every rank (World::abort). Ranks other than 0 say who
+// they are.
 [[noreturn]] void fail(int code, const std::string& msg) {
   rf::World& w = rf::World::get();
-  std::fprintf(stderr, "rayfilm: error: %s%s\n", w.rank() > 0 ? (w.who() + ": ").c_str() : "", msg.c_str());
+  auto say = [&] {
+    std::fprintf(stderr, "rayfilm: error: %s%s\n", w.rank() > 0 ? (w.who() + ": ").c_str() : "", msg.c_str());
+  };
+  if (w.distributed() && g_rendering && !g_render_started) {
+    const bool root_failed = w.agree_to_start(true).root_failed;
+    if (w.rank() == 0 || !root_failed) say();
+    std::fflush(stderr);
+    w.finalize();
+    std::exit(code);
+  }
+  say();
   w.abort(code);
 }
 
@@ -128,23 +147,51 @@ double parse_duration(const std::string& v, const std::string& flag) {
 // batches in flight finish, the image of what was done is written (its metadata counts its
 // samples) and rayfilm exits with 128 + the signal. A second one exits at once, removing the
 // partial image file if one is being written.
+//
+// Under a launcher, a rank may get the terminal's SIGINT and then the launcher's SIGTERM for the
+// same Ctrl-C (srun): there a second signal aborts only when it is of the same kind, and rank 0
+// alone says it was interrupted (set in catch_interrupts, before any signal).
 std::atomic<int> g_signal{0};
+bool g_same_kind_aborts = false;  // launched by MPI
+char g_interrupted[512] =
+    "\nrayfilm: interrupted: finishing the batches in flight and writing the image of what was done "
+    "(interrupt again to abort)\n";
 
 extern "C" void on_interrupt(int sig) {
   int none = 0;
   if (!g_signal.compare_exchange_strong(none, sig)) {
+    if (g_same_kind_aborts && g_signal.load() != sig) return;  // mpirun's SIGTERM after the terminal's SIGINT
     if (const char* p = rf::partial_image_in_progress()) unlink(p);
     if (const char* p = rf::partial_checkpoint_in_progress()) unlink(p);
     _exit(128 + sig);
   }
-  static const char msg[] =
-      "\nrayfilm: interrupted: finishing the batches in flight and writing the image of what was done "
-      "(interrupt again to abort)\n";
-  ssize_t ignored = write(STDERR_FILENO, msg, sizeof msg - 1);
+  ssize_t ignored = write(STDERR_FILENO, g_interrupted, std::strlen(g_interrupted));
   (void)ignored;
 }
 
+// Until a render starts, and in the commands that do not render (merge, convert, diff), an
+// interrupt ends the process at once, removing the partial file it may be writing.
+extern "C" void on_abort(int sig) {
+  if (const char* p = rf::partial_image_in_progress()) unlink(p);
+  if (const char* p = rf::partial_checkpoint_in_progress()) unlink(p);
+  _exit(128 + sig);
+}
+
+void catch_aborts() {
+  struct sigaction sa {};
+  sa.sa_handler = on_abort;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);
+}
+
 void catch_interrupts() {
+  const rf::World& w = rf::World::get();
+  if (w.launched()) {
+    g_same_kind_aborts = true;
+    if (w.rank() > 0) g_interrupted[0] = '\0';  // rank 0 speaks for all
+  }
   struct sigaction sa {};
   sa.sa_handler = on_interrupt;
   sigemptyset(&sa.sa_mask);
@@ -510,10 +557,20 @@ int cmd_render(RenderArgs a, const CLI::App& sub) {
   const std::string device_names = devices.names();
   rf::Backend* dev = devices.backends.front().get();
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "rayfilm: warning: %s\n", w.c_str());
-  if (!a.quiet)
+  if (!a.quiet && root)
     std::fprintf(stderr, "rayfilm: rendering %s (%zu triangles, %zu emitters) at %dx%d, %llu samples on %s\n",
                  scene.name.c_str(), cs.tris.size(), cs.lights.size(), r.w, r.h,
                  static_cast<unsigned long long>(s.samples), device_names.c_str());
+  // Open MPI's mpirun answers Ctrl-C by killing every rank odls_base_sigkill_timeout seconds
+  // after a SIGTERM (1 by default): too soon for a large image. Rank 0 says how to stop it so
+  // that its image is written: its own interrupt ends every rank at its next batch.
+  if (world.distributed() && root && !a.quiet && std::getenv("OMPI_COMM_WORLD_SIZE")) {
+    const char* grace = std::getenv("OMPI_MCA_odls_base_sigkill_timeout");
+    std::fprintf(stderr,
+                 "rayfilm: to stop this render and keep its image, kill -INT %d (rank 0, on %s); mpirun kills the "
+                 "ranks %s s after Ctrl-C, which may be too soon to write it (--mca odls_base_sigkill_timeout N)\n",
+                 static_cast<int>(getpid()), world.host().c_str(), grace && *grace ? grace : "1");
+  }
   // The time budget and interrupts end the render early.
   const auto t_render = std::chrono::steady_clock::now();
   s.stop = [] { return g_signal.load() != 0; };
@@ -522,6 +579,9 @@ int cmd_render(RenderArgs a, const CLI::App& sub) {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_render).count() >= budget;
     };
   catch_interrupts();
+  // MPI: every rank checked what it could; all start, or none (fail() says why, once)
+  if (world.distributed() && world.agree_to_start(false).any_failed) return kExitUsage;
+  g_render_started = true;
   // MPI: the ranks share the indices (rank 0 hands them out, or each takes its interleave)
   std::unique_ptr<rf::RankSource> rank_source;
   if (world.distributed()) {
@@ -539,6 +599,8 @@ int cmd_render(RenderArgs a, const CLI::App& sub) {
     if (world.distributed()) {
       // every rank's film into rank 0's, band by band; the shares to rank 0's summary
       const auto t_finish = std::chrono::steady_clock::now();
+      // a rank that stopped (rank 0 interrupted) hands out no more: every rank ends at its next batch
+      if (st.stopped) rank_source->close();
       rank_source->finish();  // rank 0: until every rank has asked for its last piece
       const double finish_wait = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_finish).count();
       rf::RankShare mine;
@@ -842,6 +904,8 @@ int main(int argc, char** argv) {
   rf::World& world = rf::World::init(&argc, &argv);  // MPI, when started by mpirun or srun
   // A write past a file-size limit (ulimit -f) fails with an error to report, not a kill.
   std::signal(SIGXFSZ, SIG_IGN);
+  catch_aborts();
+  g_rendering = argc > 1 && std::string(argv[1]) == "render";  // every rank has the same arguments
   auto cli = std::make_unique<Cli>();
   try {
     cli->app.parse(argc, argv);

@@ -77,6 +77,14 @@ class World {
   std::vector<RankShare> gather(const RankShare& mine);
   // Whether any rank says yes (a stopped render). Collective.
   bool any(bool mine);
+  // Where a render starts, every rank says whether it failed before (its error in hand): a
+  // failure anywhere stops them all there without MPI_Abort, and, where rank 0 failed, rank 0
+  // alone says why (the ranks read the same files and options: one line, not one per rank).
+  // Collective: the ranks that failed call it from their error, the others before the render.
+  struct StartAgreement {
+    bool any_failed = false, root_failed = false;
+  };
+  StartAgreement agree_to_start(bool failed);
 
  private:
   World() = default;

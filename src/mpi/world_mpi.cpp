@@ -291,6 +291,13 @@ std::vector<RankShare> World::gather(const RankShare& s) {
   return out;
 }
 
+World::StartAgreement World::agree_to_start(bool failed) {
+  if (m_size < 2) return {failed, failed};
+  int v[2] = {failed ? 1 : 0, failed && m_rank == 0 ? 1 : 0}, r[2] = {0, 0};
+  check(MPI_Allreduce(v, r, 2, MPI_INT, MPI_MAX, MPI_COMM_WORLD), "MPI_Allreduce");
+  return {r[0] != 0, r[1] != 0};
+}
+
 bool World::any(bool mine) {
   if (m_size < 2) return mine;
   int v = mine ? 1 : 0, r = 0;

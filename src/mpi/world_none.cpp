@@ -50,5 +50,6 @@ std::unique_ptr<RankSource> World::make_source(IndexRange all, Schedule) { retur
 ReduceStats World::reduce_film(Film&) { return {}; }
 std::vector<RankShare> World::gather(const RankShare& s) { return {s}; }
 bool World::any(bool mine) { return mine; }
+World::StartAgreement World::agree_to_start(bool failed) { return {failed, failed}; }
 
 }  // namespace rf
