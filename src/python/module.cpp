@@ -77,6 +77,9 @@ struct PyFilm {
   bool chains = false;  // filled by Markov chains: not continued by index
   // The files the scenes rendered into it were read from: its image is never written over one.
   std::vector<rf::Scene::Input> inputs;
+  // The identity of what it holds, kept when films of several seeds are added (identity is then
+  // cleared): the same scene, integrator, size and depths, which Film.add requires.
+  Identity family;
 
   bool empty() const { return film->paths(rf::Estimator::Camera) == 0 && film->paths(rf::Estimator::Light) == 0; }
   // The samples a continuing render starts at: the end of [0, n), or -1 when the film does not
@@ -109,6 +112,76 @@ Rgb rgb_of(const rf::Image& img) {
   Rgb out = new_rgb(img.width, img.height);
   std::copy(img.rgb.begin(), img.rgb.end(), out.data());
   return out;
+}
+
+// Film's arguments, converted here with one-line TypeErrors that name them: nanobind's own
+// message for an argument of the wrong type lists every signature over several lines.
+std::string short_repr(nb::handle v) {
+  std::string r = nb::cast<std::string>(nb::repr(v));
+  return r.size() > 60 ? r.substr(0, 57) + "..." : r;
+}
+int64_t arg_whole(nb::handle v, const std::string& name) {
+  if (!PyLong_Check(v.ptr()) || PyBool_Check(v.ptr()))
+    throw nb::type_error((name + "=" + short_repr(v) + ": expected a whole number").c_str());
+  int overflow = 0;
+  const long long x = PyLong_AsLongLongAndOverflow(v.ptr(), &overflow);
+  if (overflow) throw std::invalid_argument(name + "=" + short_repr(v) + ": out of range");
+  return x;
+}
+float arg_number(nb::handle v, const std::string& name) {
+  if (PyBool_Check(v.ptr()) || !(PyFloat_Check(v.ptr()) || PyLong_Check(v.ptr())))
+    throw nb::type_error((name + "=" + short_repr(v) + ": expected a number").c_str());
+  const double x = PyFloat_AsDouble(v.ptr());
+  if (!std::isfinite(x)) throw std::invalid_argument(name + "=" + short_repr(v) + ": expected a finite number");
+  return static_cast<float>(x);
+}
+std::string arg_string(nb::handle v, const std::string& name) {
+  if (!PyUnicode_Check(v.ptr())) throw nb::type_error((name + "=" + short_repr(v) + ": expected a string").c_str());
+  return nb::cast<std::string>(v);
+}
+// A path: a str or an os.PathLike (os.fspath's own one-line TypeError for anything else).
+std::string arg_path(nb::handle v) {
+  nb::object p = nb::module_::import_("os").attr("fspath")(v);
+  if (!PyUnicode_Check(p.ptr())) throw nb::type_error(("path=" + short_repr(v) + ": expected a str path, not bytes").c_str());
+  return nb::cast<std::string>(p);
+}
+std::map<std::string, std::string> arg_metadata(nb::handle v) {
+  std::map<std::string, std::string> m;
+  if (!nb::try_cast(v, m)) throw nb::type_error(("metadata=" + short_repr(v) + ": expected a dict of str to str").c_str());
+  return m;
+}
+
+// An identity but its seed: films of several seeds of one render add to their average.
+Identity without_seed(const Identity& id) {
+  Identity out;
+  for (const auto& kv : id)
+    if (kv.first != "seed") out.push_back(kv);
+  return out;
+}
+
+// Why a film's sums and counts cannot be a render's (they are writable from Python: .sums,
+// .paths), or "": every sum finite and not negative, and a film of one render counting the
+// samples of its ranges per estimator its integrator feeds.
+std::string sums_problem(const PyFilm& f) {
+  const rf::PixelSums p = f.film->pixel_sums();
+  for (size_t i = 0; i < static_cast<size_t>(p.width) * p.height; ++i) {
+    const float4& v = p.pixels[i];
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z) || v.x < 0 || v.y < 0 || v.z < 0)
+      return "holds a pixel (" + std::to_string(i % p.width) + ", " + std::to_string(i / p.width) +
+             ") whose sums are negative or not finite";
+  }
+  if (f.identity.empty() || f.chains) return "";
+  std::string name;
+  for (const auto& [k, v] : f.identity)
+    if (k == "integrator") name = v;
+  const rf::Integrator* integ = rf::find_integrator(name);
+  const uint64_t n = rf::ranges_size(f.ranges);
+  if (integ && (f.film->paths(rf::Estimator::Camera) != (integ->camera_paths() ? n : 0) ||
+                f.film->paths(rf::Estimator::Light) != (integ->light_paths() ? n : 0)))
+    return "counts " + std::to_string(f.film->paths(rf::Estimator::Camera)) + " camera and " +
+           std::to_string(f.film->paths(rf::Estimator::Light)) + " light paths for the " + std::to_string(n) +
+           " samples of its ranges";
+  return "";
 }
 
 // An image of a film is never written over a file its scenes were read from (the command's rule,
@@ -378,6 +451,7 @@ nb::tuple render(PyScene& py_scene, std::optional<std::string> integrator, std::
   for (const rf::Scene::Input& in : scene.inputs) film->inputs.push_back(in);
   if (done > 0) {
     film->identity = identity;
+    film->family = identity;
     film->chains = chain_render;
     if (!chain_render) {
       if (film->ranges.empty())
@@ -509,15 +583,18 @@ NB_MODULE(_rayfilm, m) {
                      "holds one render's samples is continued by the next render of the same scene and options.")
       .def(
           "__init__",
-          [](PyFilm* f, int width, int height, int threads) {
+          [](PyFilm* f, nb::handle w, nb::handle h, nb::handle t) {
+            const int64_t width = arg_whole(w, "width"), height = arg_whole(h, "height"),
+                          threads = arg_whole(t, "threads");
             if (width < 1 || height < 1 || width > RF_MAX_IMAGE_DIM || height > RF_MAX_IMAGE_DIM)
               throw std::invalid_argument("Film: width and height must be between 1 and 65535");
             if (threads < 1 || threads > rf::kMaxThreads)
               throw std::invalid_argument("Film: threads must be between 1 and " + std::to_string(rf::kMaxThreads));
             new (f) PyFilm();
-            f->film = std::make_unique<rf::MemoryFilm>(width, height, true, threads);
+            f->film = std::make_unique<rf::MemoryFilm>(static_cast<int>(width), static_cast<int>(height), true,
+                                                       static_cast<int>(threads));
           },
-          "width"_a, "height"_a, "threads"_a = 1,
+          "width"_a, "height"_a, "threads"_a = nb::int_(1),
           "A black film of width x height pixels; `threads` add the records into it (more pay with a GPU).")
       .def_prop_ro("width", [](const PyFilm& f) { return f.film->width(); })
       .def_prop_ro("height", [](const PyFilm& f) { return f.film->height(); })
@@ -568,10 +645,21 @@ NB_MODULE(_rayfilm, m) {
           "The normalized image, a new float32 array (height, width, 3): the values an EXR of it holds.")
       .def(
           "add",
-          [](PyFilm& f, const PyFilm& o) {
+          [](PyFilm& f, nb::handle other) {
+            PyFilm* op = nullptr;
+            if (!nb::try_cast(other, op) || !op)
+              throw nb::type_error(("Film.add: other=" + short_repr(other) + ": expected a rayfilm.Film").c_str());
+            const PyFilm& o = *op;
             if (&f == &o) throw std::invalid_argument("Film.add: a film cannot be added to itself");
             if (o.film->width() != f.film->width() || o.film->height() != f.film->height())
               throw std::invalid_argument("Film.add: the films' sizes differ");
+            // Films of one scene and integrator add (other seeds: to their average); films of
+            // two scenes, integrators or depths do not make an image of anything.
+            const std::string diff = rf::compare_identity(without_seed(f.family), without_seed(o.family));
+            if (!f.family.empty() && !o.family.empty() && !diff.empty())
+              throw std::invalid_argument("Film.add: the films are renders of different things (" + diff + ")");
+            const std::string problem = sums_problem(o);
+            if (!problem.empty()) throw std::invalid_argument("Film.add: the other film " + problem);
             const bool was_empty = f.empty();
             // The sum is still one render's where both are the same render's disjoint ranges.
             bool same = !f.chains && !o.chains && !o.identity.empty() &&
@@ -589,6 +677,7 @@ NB_MODULE(_rayfilm, m) {
                 merged.push_back(r);
             }
             f.film->merge(*o.film);
+            if (f.family.empty()) f.family = o.family;
             f.inputs.insert(f.inputs.end(), o.inputs.begin(), o.inputs.end());
             if (same) {
               f.identity = o.identity;
@@ -604,9 +693,12 @@ NB_MODULE(_rayfilm, m) {
           "add to that render; films of different renders (other seeds) add to their average.")
       .def(
           "write",
-          [](const PyFilm& f, const std::string& path, float exposure, const std::string& compression, bool half,
-             const std::map<std::string, std::string>& metadata) {
-            rf::OutputOptions opt = output_options(exposure, compression, half, metadata);
+          [](const PyFilm& f, nb::handle path_arg, nb::handle exposure, nb::handle compression, nb::handle half_arg,
+             nb::handle metadata) {
+            const std::string path = arg_path(path_arg);
+            const bool half = PyObject_IsTrue(half_arg.ptr()) == 1;
+            rf::OutputOptions opt = output_options(arg_number(exposure, "exposure"),
+                                                   arg_string(compression, "compression"), half, arg_metadata(metadata));
             const bool exr = rf::image_format_for(path, "path") == rf::ImageFormat::Exr;
             if (exr && !half && !f.identity.empty() && !f.chains) {
               rf::FilmProvenance prov;
@@ -621,18 +713,19 @@ NB_MODULE(_rayfilm, m) {
             nb::gil_scoped_release unlocked;
             rf::write_image(*f.film, path, opt);
           },
-          "path"_a, "exposure"_a = 0.0f, "compression"_a = "zip", "half"_a = false,
-          "metadata"_a = std::map<std::string, std::string>{},
+          "path"_a, "exposure"_a = nb::float_(0.0), "compression"_a = nb::str("zip"), "half"_a = nb::bool_(false),
+          "metadata"_a = nb::dict(),
           "Writes the image as .exr, .pfm or .png (rayfilm.write); an EXR of one render's film carries its\n"
           "provenance, so that `rayfilm merge` and Film.read take it.")
       .def_static(
           "read",
-          [](const std::string& path) {
-            const rf::FilmFile file = rf::read_film_file(path);
+          [](nb::handle path) {
+            const rf::FilmFile file = rf::read_film_file(arg_path(path));
             auto f = std::make_unique<PyFilm>();
             f->film = std::make_unique<rf::MemoryFilm>(file.width, file.height, true, 1);
             rf::add_film_file(file, *f->film);
             f->identity = file.provenance.identity;
+            f->family = file.provenance.identity;
             f->ranges = file.provenance.ranges;
             return f.release();
           },
