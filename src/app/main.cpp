@@ -308,6 +308,7 @@ bool chains_render_of(const std::string& integrator) {
 int cmd_render(RenderArgs a, const CLI::App& sub) {
   // A resumed render checkpoints to the file it was resumed from, unless --checkpoint names
   // another: a copy of a checkpoint goes on in the copy, never over the newer original.
+  if (!a.resume.empty()) rf::read_checkpoint(a.resume);  // a file that is no checkpoint is said as such first
   if (!a.resume.empty() && a.checkpoint.empty()) a.checkpoint = a.resume;
   // ---- validate everything that can be validated before any work
   // An empty value is never meant as the default (--res "" from an unset shell variable).
@@ -407,6 +408,11 @@ int cmd_render(RenderArgs a, const CLI::App& sub) {
       throw std::invalid_argument("checkpoints and resume are for renders in one process, not under MPI");
   }
   std::string film_dir = a.film_dir;
+  if (!film_dir.empty()) {  // given: it must be there, whether or not the film will need it
+    struct stat sb;
+    if (stat(film_dir.c_str(), &sb) != 0 || !S_ISDIR(sb.st_mode))
+      throw std::invalid_argument("--film-dir " + film_dir + ": no such directory");
+  }
   if (film_dir.empty()) {
     const size_t slash = output.find_last_of('/');
     const char* tmp = std::getenv("TMPDIR");

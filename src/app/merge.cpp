@@ -45,6 +45,9 @@ int cmd_merge(const MergeArgs& m) {
   fr.height = first.height;
   fr.memory_limit = m.film_memory.empty() ? 0 : parse_size(m.film_memory, "--film-memory");
   const std::string out_dir = std::filesystem::absolute(m.output).parent_path().string();
+  std::error_code ec;
+  if (!m.film_dir.empty() && !std::filesystem::is_directory(m.film_dir, ec))
+    throw std::invalid_argument("--film-dir " + m.film_dir + ": no such directory");
   fr.disk_dir = m.film_dir.empty() ? out_dir : m.film_dir;
   std::string placement;
   std::unique_ptr<Film> film = place_film(fr, &placement);

@@ -98,7 +98,9 @@ std::vector<DeviceDesc> select_device_descs(const std::vector<DeviceDesc>& devic
   while (at <= spec.size()) {
     size_t comma = spec.find(',', at);
     if (comma == std::string::npos) comma = spec.size();
-    const std::string item = spec.substr(at, comma - at);
+    std::string item = spec.substr(at, comma - at);  // spaces around an item ("0, cpu") are not its name
+    const size_t b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
+    item = b == std::string::npos ? "" : item.substr(b, e - b + 1);
     if (item.empty() || lower(item) == "all")
       throw std::invalid_argument(flag + " " + spec + ": expected a list of devices such as 0,cpu (or all)");
     out.push_back(select_device_desc(devices, item, flag));

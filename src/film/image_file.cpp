@@ -114,7 +114,7 @@ Image read_linear_image(const std::string& path) {
   if (is_exr(path)) return read_exr(path);
   if (extension(path) == "pfm") return read_pfm(path);
   try {
-    return read_image(path, path, false);
+    return read_image(path, "", false);
   } catch (const SceneError& e) {
     throw std::invalid_argument(e.what());
   }

@@ -59,6 +59,10 @@ std::string partial_path(const std::string& path, ImageFormat fmt) {
 
 void check_output_path(const std::string& path, const std::string& flag) {
   const ImageFormat fmt = image_format_for(path, flag);
+  // "-o $NAME.exr" with NAME unset: a hidden file of no name, never what was meant
+  const std::string base = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
+  if (!base.empty() && base[0] == '.' && base.find('.', 1) == std::string::npos)
+    throw std::invalid_argument(flag + " " + path + ": the file name is only an extension (an empty name before it?)");
   remove_stale_temporaries(directory_of(path), "partial");  // of renders killed while they wrote
   check_destination(path, flag, partial_path(path, fmt));
 }

@@ -9,6 +9,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <stdexcept>
 
@@ -65,6 +66,10 @@ uint64_t host_memory_available() {
     const uint64_t cap = static_cast<uint64_t>(as.rlim_cur);
     avail = std::min(avail, cap > mapped ? cap - mapped : 0);
   }
+  // A cap of the user's, where the system's limits do not say what a job may take (a batch
+  // system's memory request, a shared machine). A value that is no size is an error.
+  if (const char* cap = std::getenv("RAYFILM_HOST_MEMORY"); cap && *cap)
+    avail = std::min(avail, parse_size(cap, "RAYFILM_HOST_MEMORY"));
   return avail;
 }
 
@@ -106,7 +111,8 @@ uint64_t parse_size(const std::string& text, const std::string& flag) {
   else if (unit == "T") mul = 1024.0 * 1024 * 1024 * 1024;
   else return bad();
   const double bytes = v * mul;
-  if (!(bytes >= 1) || bytes > 1e18) return bad();
+  if (!(bytes >= 1)) throw std::invalid_argument(flag + " " + text + ": the size must be at least 1 byte");
+  if (bytes > 1e18) throw std::invalid_argument(flag + " " + text + ": larger than any machine (at most 1e18 bytes)");
   return static_cast<uint64_t>(bytes);
 }
 

@@ -12,7 +12,8 @@ namespace rf {
 
 // Memory this process may still take: the kernel's MemAvailable, capped by the cgroup's
 // limit less its usage where one is set (cgroup v2, memory.max) and by the process's
-// address-space limit (ulimit -v, as batch systems set it) less what it maps now.
+// address-space limit (ulimit -v, as batch systems set it) less what it maps now, and by
+// $RAYFILM_HOST_MEMORY (a size: 8G) where set. Throws std::invalid_argument for a bad size.
 uint64_t host_memory_available();
 
 struct DiskSpace {

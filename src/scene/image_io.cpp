@@ -64,10 +64,11 @@ DecodeFn decoder(std::string& why) {
 }  // namespace
 
 Image read_image(const std::string& path, const std::string& where, bool raw) {
-  const std::string at = where + ": image " + path;
+  const std::string at = (where.empty() ? "" : where + ": ") + "image " + path;
   struct stat sb;
   if (stat(path.c_str(), &sb) != 0) throw SceneError(at + " does not exist");
-  if (!S_ISREG(sb.st_mode)) throw SceneError(at + ": not a regular file");
+  if (S_ISDIR(sb.st_mode)) throw SceneError(at + " is a directory");
+  if (!S_ISREG(sb.st_mode)) throw SceneError(at + ": not a regular file (a FIFO, socket or device)");
   std::string why;
   const DecodeFn decode = decoder(why);
   if (!decode) throw SceneError(at + ": rayfilm's image module could not be loaded (" + why + ")");

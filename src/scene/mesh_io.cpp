@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -48,9 +49,11 @@ std::string lower_ext(const std::string& path) {
 std::vector<char> read_file(const std::string& path, const std::string& where) {
   struct stat sb;
   if (stat(path.c_str(), &sb) != 0) throw SceneError(where + ": mesh file " + path + " does not exist");
-  if (!S_ISREG(sb.st_mode)) throw SceneError(where + ": mesh file " + path + " is not a regular file");
+  if (S_ISDIR(sb.st_mode)) throw SceneError(where + ": mesh file " + path + " is a directory");
+  if (!S_ISREG(sb.st_mode))
+    throw SceneError(where + ": mesh file " + path + " is not a regular file (a FIFO, socket or device)");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError(where + ": mesh file " + path + " cannot be read");
+  if (!in) throw SceneError(where + ": mesh file " + path + " cannot be read: " + std::strerror(errno));
   if (sb.st_size == 0) throw SceneError(where + ": mesh " + path + ": the file is empty");
   std::vector<char> data(static_cast<size_t>(sb.st_size));
   if (!data.empty() && !in.read(data.data(), static_cast<std::streamsize>(data.size())))

@@ -4,6 +4,8 @@
 #include <sys/stat.h>
 
 #include <cctype>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
@@ -18,7 +20,8 @@ Scene load_scene_file(const std::string& path, const std::map<std::string, std::
   if (S_ISDIR(sb.st_mode)) throw std::invalid_argument("scene file " + path + " is a directory");
   if (!S_ISREG(sb.st_mode))  // opening a FIFO would wait for a writer forever
     throw std::invalid_argument("scene file " + path + " is not a regular file (a FIFO, socket or device)");
-  if (!std::ifstream(path)) throw std::invalid_argument("scene file " + path + " cannot be read");
+  if (!std::ifstream(path))
+    throw std::invalid_argument("scene file " + path + " cannot be read: " + std::strerror(errno));
   std::string ext = path.substr(path.find_last_of('.') + 1);
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext == "xml") return load_mitsuba_xml(path, defines);

@@ -58,3 +58,13 @@ fi
 # --checkpoint given again goes there instead.
 timeout "$LIMIT" "$RF" render --resume "$T/ck/backup.ck" --checkpoint "$T/ck/third.ck" --time 0.5 -q >/dev/null 2>&1
 if [ -s "$T/ck/third.ck" ]; then ok; else bad "--resume with --checkpoint: no checkpoint in the file named"; fi
+
+# Errors that name the actual cause (each once named another, or none).
+refused "-o with nothing before .exr" "the file name is only an extension" render envlit.xml $R -o "$T/out/.exr"
+refused "--film-memory 0" "the size must be at least 1 byte" render envlit.xml $R --film-memory 0 -o "$T/out/x.exr"
+refused "--film-dir that does not exist" "--film-dir $T/nowhere: no such directory" render envlit.xml $R --film-dir "$T/nowhere" -o "$T/out/x.exr"
+refused "--resume of a file that is no checkpoint" "checkpoint envlit.xml: is not a rayfilm checkpoint" render envlit.xml $R --resume envlit.xml -o "$T/out/x.exr"
+refused "info on a scene file" "image envlit.xml: not an image rayfilm reads" info envlit.xml
+if ! grep -q "envlit.xml: image envlit.xml" "$T/stderr"; then ok; else bad "info names the file twice: $(cat "$T/stderr")"; fi
+refused "--device with a space in its list" "--device" render envlit.xml $R --device "cpu, 99" -o "$T/out/x.exr"
+if grep -q -- "--device 99:" "$T/stderr"; then ok; else bad "a list's item not trimmed: $(cat "$T/stderr")"; fi

@@ -56,7 +56,7 @@ spectrum_case nan "is not a wavelength:value pair" value "400:nan, 700:0.5"
 spectrum_case decreasing "must increase" value "700:0.5, 400:0.5"
 spectrum_case invisible "outside the visible range" value "0.4:0.5, 0.7:0.5"
 spectrum_case constant_garbage "is not a spectrum" value "0.5abc"
-spectrum_case constant_reflectance "between 0 and 1" value "5"
+
 spectrum_case file_one_line "needs at least two" filename "one.spd"
 spectrum_case file_negative "must not be negative" filename "negative.spd"
 spectrum_case file_garbage "expected 'wavelength value'" filename "garbage.spd"
@@ -65,6 +65,10 @@ xml s_emitter.xml <<X
 $cam</sensor><shape type="rectangle"><emitter type="area"><spectrum name="radiance" value="1e39"/></emitter></shape>
 X
 refused "spectrum: an emission past float range" "beyond 1e30" render s_emitter.xml $R --no-output
+xml f_bright.xml <<X
+$cam</sensor><shape type="rectangle"><bsdf type="diffuse"><float name="reflectance" value="2"/></bsdf></shape>
+X
+warned "a <float> reflectance of 2 (Mitsuba takes it)" "f_bright.xml:3: <bsdf type=\"diffuse\">: reflectance 'reflectance' above 1 (2)" render f_bright.xml $R --no-output
 xml s_ok.xml <<X
 $cam</sensor><shape type="rectangle"><bsdf type="diffuse"><spectrum name="reflectance" filename="ok.spd"/></bsdf></shape>
 X

@@ -35,8 +35,13 @@ float3 Builder::color(Object& o, const std::string& name, float3 def, SpectrumUs
   // An emission near FLT_MAX overflows the film's float sums to infinity after a few records.
   if (use == SpectrumUse::Emission && (c.x > kMaxEmission || c.y > kMaxEmission || c.z > kMaxEmission))
     o.fail_at(*p, "parameter '" + name + "' is beyond 1e30: the image's float sums could not hold it");
-  if (use == SpectrumUse::Reflectance && p->kind == "rgb" && (c.x > 1 || c.y > 1 || c.z > 1))
-    o.fail_at(*p, "parameter '" + name + "' is a reflectance: its values must be between 0 and 1 (as in Mitsuba)");
+  if (use == SpectrumUse::Reflectance && (c.x > 1 || c.y > 1 || c.z > 1)) {
+    if (p->kind == "rgb")
+      o.fail_at(*p, "parameter '" + name + "' is a reflectance: its values must be between 0 and 1 (as in Mitsuba)");
+    // Mitsuba takes a <float> or a constant <spectrum> above 1 as it is: so does rayfilm, saying so
+    warn(p->file + ":" + std::to_string(p->line) + ": <" + o.tag + " type=\"" + o.type + "\">: reflectance '" + name +
+         "' above 1 (" + p->value + "): the surface gives back more light than it receives");
+  }
   return c;
 }
 

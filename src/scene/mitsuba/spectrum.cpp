@@ -120,8 +120,6 @@ float3 spectrum_value_to_rgb(const std::string& value, SpectrumUse use) {
       float3 w = xyz_to_srgb(1.0, 1.0, 1.0);
       return {static_cast<float>(v * w.x), static_cast<float>(v * w.y), static_cast<float>(v * w.z)};
     }
-    if (use == SpectrumUse::Reflectance && v > 1)
-      throw std::invalid_argument("a reflectance must be between 0 and 1, not " + text(items[0]));
     float c = static_cast<float>(v);
     return {c, c, c};
   }

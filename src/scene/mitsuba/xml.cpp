@@ -671,8 +671,9 @@ int Object::get_int(const std::string& name, int def) {
   errno = 0;
   long v = std::strtol(b, &end, 10);
   while (end && std::isspace(static_cast<unsigned char>(*end))) ++end;
-  if (end == b || *end || errno == ERANGE || v < -2147483647L || v > 2147483647L)
-    fail_at(*p, "'" + p->value + "' is not an integer");
+  if (end == b || *end) fail_at(*p, "'" + p->value + "' is not an integer");
+  if (errno == ERANGE || v < -2147483647L || v > 2147483647L)
+    fail_at(*p, "'" + p->value + "' is outside the integers a parameter holds (-2147483647 to 2147483647)");
   return static_cast<int>(v);
 }
 
