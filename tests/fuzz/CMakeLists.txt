@@ -1,6 +1,6 @@
 # Fuzz targets (README.md here): libFuzzer programs over rayfilm's readers of untrusted files.
 # With RAYFILM_SANITIZE they run under AddressSanitizer and UndefinedBehaviorSanitizer.
-foreach(t scene_xml mesh image checkpoint)
+foreach(t scene_xml mesh image checkpoint spectrum film_file)
   add_executable(fuzz_${t} fuzz_${t}.cpp)
   target_link_libraries(fuzz_${t} PRIVATE rayfilm_core)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
@@ -10,11 +10,11 @@ endforeach()
 target_sources(fuzz_image PRIVATE ${CMAKE_SOURCE_DIR}/src/scene/image_decoder.cpp)
 target_link_libraries(fuzz_image PRIVATE PkgConfig::OpenImageIO)
 set_target_properties(fuzz_image PROPERTIES ENABLE_EXPORTS ON)
-add_custom_target(fuzz DEPENDS fuzz_scene_xml fuzz_mesh fuzz_image fuzz_checkpoint)
+add_custom_target(fuzz DEPENDS fuzz_scene_xml fuzz_mesh fuzz_image fuzz_checkpoint fuzz_spectrum fuzz_film_file)
 
 # A short run of each in `make test` (the sanitizer build): the regressions replayed, then 30 s
 # of fuzzing from the seeds.
-foreach(t scene_xml mesh image checkpoint)
+foreach(t scene_xml mesh image checkpoint spectrum film_file)
   add_test(NAME Fuzz.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh ${t} 30 ${CMAKE_BINARY_DIR})
   set_tests_properties(Fuzz.${t} PROPERTIES TIMEOUT 300 LABELS fuzz)
 endforeach()

@@ -3,6 +3,7 @@
 // scene.xml and a.xml, b.xml, c.xml, so that <include filename="a.xml"/> reaches a file the
 // fuzzer writes too (and a cycle or fan-out of includes can be built). The test scenes' assets
 // (cbox_walls.xml, meshes, textures) lie beside them, so that the seeds load whole.
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <filesystem>
@@ -13,6 +14,9 @@
 #include "scene/scene.h"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  // The scene's triangles are bounded by the memory the host has (builder.h): here 1 GiB, so
+  // that flattened instances stop well within the fuzzer's 2 GB limit on this process.
+  setenv("RAYFILM_HOST_MEMORY", "1G", 1);
   for (const char* f : {"cbox_walls.xml", "tetra.obj", "prism.ply", "checker.png", "checker.jpg", "sky.exr",
                         "bumps.png", "normals.png"})
     std::filesystem::copy_file(std::string(RF_SOURCE_DIR) + "/tests/scenes/" + f, rf_fuzz::work_dir() + "/" + f,
