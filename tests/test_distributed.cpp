@@ -193,8 +193,8 @@ TEST(Split, FilmFilesRoundTripAndMerge) {
     MemoryFilm film(48, 32, false);
     render(*dev, b.cs, b.cam, p, film);
     FilmProvenance prov;
-    prov.identity = {{"scene", "h"},  {"integrator", "ibpt"}, {"width", "48"},
-                     {"height", "32"}, {"max_depth", "4"},      {"seed", "0"}};
+    prov.identity = {{"scene", "h"},   {"integrator", "ibpt"}, {"width", "48"},
+                     {"height", "32"}, {"max_depth", "4"},     {"seed", "0"}};
     prov.paths[0] = film.paths(Estimator::Camera);
     prov.paths[1] = film.paths(Estimator::Light);
     prov.ranges = {r};

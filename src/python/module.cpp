@@ -142,12 +142,14 @@ std::string arg_string(nb::handle v, const std::string& name) {
 // A path: a str or an os.PathLike (os.fspath's own one-line TypeError for anything else).
 std::string arg_path(nb::handle v) {
   nb::object p = nb::module_::import_("os").attr("fspath")(v);
-  if (!PyUnicode_Check(p.ptr())) throw nb::type_error(("path=" + short_repr(v) + ": expected a str path, not bytes").c_str());
+  if (!PyUnicode_Check(p.ptr()))
+    throw nb::type_error(("path=" + short_repr(v) + ": expected a str path, not bytes").c_str());
   return nb::cast<std::string>(p);
 }
 std::map<std::string, std::string> arg_metadata(nb::handle v) {
   std::map<std::string, std::string> m;
-  if (!nb::try_cast(v, m)) throw nb::type_error(("metadata=" + short_repr(v) + ": expected a dict of str to str").c_str());
+  if (!nb::try_cast(v, m))
+    throw nb::type_error(("metadata=" + short_repr(v) + ": expected a dict of str to str").c_str());
   return m;
 }
 
@@ -697,8 +699,8 @@ NB_MODULE(_rayfilm, m) {
              nb::handle metadata) {
             const std::string path = arg_path(path_arg);
             const bool half = PyObject_IsTrue(half_arg.ptr()) == 1;
-            rf::OutputOptions opt = output_options(arg_number(exposure, "exposure"),
-                                                   arg_string(compression, "compression"), half, arg_metadata(metadata));
+            rf::OutputOptions opt = output_options(
+                arg_number(exposure, "exposure"), arg_string(compression, "compression"), half, arg_metadata(metadata));
             const bool exr = rf::image_format_for(path, "path") == rf::ImageFormat::Exr;
             if (exr && !half && !f.identity.empty() && !f.chains) {
               rf::FilmProvenance prov;

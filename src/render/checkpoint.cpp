@@ -379,7 +379,8 @@ Checkpoint read_checkpoint(const std::string& path, Film* film) {
     if (!integ) in.bad("is damaged (its integrator '" + name + "' is none of rayfilm's)");
     const bool chains = integ->chains() != ChainKind::None;
     if (chains != (rs.chains > 0))
-      in.bad(std::string("is damaged (") + (chains ? "a Markov-chain render without its chains" : "chains in a render of " + name) + ")");
+      in.bad(std::string("is damaged (") +
+             (chains ? "a Markov-chain render without its chains" : "chains in a render of " + name) + ")");
     if (rs.done > ck.samples)
       in.bad("is damaged (" + std::to_string(rs.done) + " samples done of " + std::to_string(ck.samples) + ")");
     if (!chains && rs.batch == 0) in.bad("is damaged (a batch of 0 samples)");

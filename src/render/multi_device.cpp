@@ -110,8 +110,8 @@ RenderStats render_devices(const std::vector<DeviceJob>& jobs, const RfCamera& c
     } catch (const std::system_error& e) {
       queue.close();  // the devices started stop at their next batch, then the error leaves
       for (std::thread& t : threads) t.join();
-      throw std::runtime_error(thread_refused("the devices' renders", static_cast<int>(i),
-                                              static_cast<int>(jobs.size()), e));
+      throw std::runtime_error(
+          thread_refused("the devices' renders", static_cast<int>(i), static_cast<int>(jobs.size()), e));
     }
   }
   Progress progress(s.samples, integ->unit(), s.quiet);

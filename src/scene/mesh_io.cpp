@@ -4,9 +4,9 @@
 #include <zlib.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -482,7 +482,8 @@ Mesh load_obj(const std::string& path, const std::string& where, const MeshOptio
         Corner cr{0, -1, -1};
         int64_t x = 0;
         auto resolve = [&](std::string_view word, size_t defined, const char* what) -> int64_t {
-          if (!obj_index(word, &x)) at_line("'" + std::string(c) + "': '" + std::string(word) + "' is not a " + what + " index");
+          if (!obj_index(word, &x))
+            at_line("'" + std::string(c) + "': '" + std::string(word) + "' is not a " + what + " index");
           // negative: from the last defined so far; positive ones are checked at the end
           if (x < 0 && static_cast<uint64_t>(-(x + 1)) >= defined)
             at_line("'" + std::string(c) + "' refers to " + what + " " + std::to_string(x) + ", before the first");

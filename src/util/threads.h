@@ -19,8 +19,9 @@ constexpr int kMaxThreads = 4096;
 // The message for a thread that could not be started for `what` ("the native device's
 // workers"), after `started` of `wanted` were.
 inline std::string thread_refused(const std::string& what, int started, int wanted, const std::system_error& e) {
-  return "cannot start " + (wanted > 1 ? "thread " + std::to_string(started + 1) + " of " + std::to_string(wanted)
-                                       : std::string("a thread")) +
+  return "cannot start " +
+         (wanted > 1 ? "thread " + std::to_string(started + 1) + " of " + std::to_string(wanted)
+                     : std::string("a thread")) +
          " for " + what + ": " + e.code().message() +
          " (the system's limit on threads or on memory, ulimit -u and -v; fewer threads may do)";
 }

@@ -7,6 +7,8 @@
 // checkpoint's header or body and then rebuilds its size, trailer and CRC, three times in four;
 // the rest are plain byte mutations (what an accident does). A checkpoint read whole must be
 // one a render could have written: checked here, so that a wrong acceptance is a finding.
+#include <zlib.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -14,8 +16,6 @@
 #include <random>
 #include <string>
 #include <vector>
-
-#include <zlib.h>
 
 #include "film/film.h"
 #include "fuzz_common.h"

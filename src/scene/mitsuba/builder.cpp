@@ -39,8 +39,10 @@ float3 Builder::color(Object& o, const std::string& name, float3 def, SpectrumUs
     if (p->kind == "rgb")
       o.fail_at(*p, "parameter '" + name + "' is a reflectance: its values must be between 0 and 1 (as in Mitsuba)");
     // Mitsuba takes a <float> or a constant <spectrum> above 1 as it is: so does rayfilm, saying so
-    warn(p->file + ":" + std::to_string(p->line) + ": <" + o.tag + " type=\"" + o.type + "\">: reflectance '" + name +
-         "' above 1 (" + p->value + "): the surface gives back more light than it receives");
+    // where it is a BSDF's (a texture's colours mean what their user makes of them)
+    if (o.tag != "texture")
+      warn(p->file + ":" + std::to_string(p->line) + ": <" + o.tag + " type=\"" + o.type + "\">: reflectance '" + name +
+           "' above 1 (" + p->value + "): the surface gives back more light than it receives");
   }
   return c;
 }

@@ -195,7 +195,7 @@ class Parser {
       for (size_t pos = v.find(p.key); pos != std::string::npos; pos = v.find(p.key, pos)) {
         out.append(v, from, pos - from);
         if (!out.empty() && out.back() == '\\') {  // what precedes it now, a value put in or not
-          out += p.key;  // escaped: kept as it is
+          out += p.key;                            // escaped: kept as it is
         } else {
           out += p.value;
           p.used = true;
