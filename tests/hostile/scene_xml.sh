@@ -11,6 +11,7 @@ xml() {
     echo '</scene>'; } >"$T/in/$1"
 }
 cam='<sensor type="perspective"><transform name="to_world"><lookat origin="0,0,4" target="0,0,0" up="0,1,0"/></transform>'
+cp "$SCENES/checker.png" "$SCENES/envlit.xml" "$SCENES/sky.exr" "$T/in/"
 printf '400 0.5\n700 0.5\n' >"$T/in/ok.spd"
 printf '500 0.5\n' >"$T/in/one.spd"
 printf '400 -0.5\n700 0.5\n' >"$T/in/negative.spd"
@@ -124,6 +125,21 @@ open(d + "/many_defaults.xml", "w").write("\n".join(s))
 s = ['<scene version="3.0.0">'] + ['<default name="q%d" value="1"/>' % i for i in range(1000)]
 s += ['<sensor type="perspective"><string name="s" value="%s"/></sensor>' % ("$q1 " * 400000), '</scene>']
 open(d + "/long_attribute.xml", "w").write("\n".join(s))
+# a chain of 100000 references (it overflowed the stack), textures past the memory, a spectrum
+# file of 100000 samples used 300 times (its integration was quadratic)
+s = ['<scene version="3.0.0">', '<sensor type="perspective"/>', '<bsdf type="diffuse" id="b0"/>']
+s += ['<bsdf type="twosided" id="b%d"><ref id="b%d"/></bsdf>' % (i, i - 1) for i in range(1, 100000)]
+s += ['<shape type="cube"><ref id="b99999"/></shape>', '</scene>']
+open(d + "/ref_chain.xml", "w").write("\n".join(s))
+s = ['<scene version="3.0.0">', '<sensor type="perspective"/>']
+s += ['<shape type="rectangle"><bsdf type="diffuse"><texture type="bitmap" name="reflectance">'
+      '<string name="filename" value="checker.png"/></texture></bsdf></shape>'] * 3000 + ['</scene>']
+open(d + "/textures.xml", "w").write("\n".join(s))
+open(d + "/long.spd", "w").write("".join("%.3f 0.5\n" % (380 + i * 0.004) for i in range(100000)))
+s = ['<scene version="3.0.0">', cam, '<emitter type="constant"/>']
+s += ['<shape type="rectangle"><bsdf type="diffuse"><spectrum name="reflectance" filename="long.spd"/></bsdf></shape>'] * 300
+s += ['</scene>']
+open(d + "/long_spectra.xml", "w").write("\n".join(s).replace("$w", "8"))
 # spheres and instances: 300 KB of XML that would flatten to gigabytes of triangles
 s = ['<scene version="3.0.0">', '<sensor type="perspective"/>', '<shape type="shapegroup" id="g">']
 s += ['<shape type="sphere"/>'] * 100 + ['</shape>'] + ['<shape type="instance"><ref id="g"/></shape>'] * 6000 + ['</scene>']
@@ -136,5 +152,10 @@ LIMIT=20 refused "defaults that expand each other" "bomb.xml:9: substituting <de
 LIMIT=20 works "100000 defaults" render many_defaults.xml $R --no-output
 LIMIT=20 refused "an attribute of 400000 substitutions" "unused parameter 's'" render long_attribute.xml $R --no-output
 # within an address-space limit of 2 GB (a batch system's), the triangles are counted against it
-LIMIT=20 ULIMIT_V=2000000 refused "instances past the memory" "triangles so far (instances and tessellated shapes count each copy)" render instances.xml $R --no-output
-LIMIT=20 ULIMIT_V=2000000 refused "spheres past the memory" "triangles so far" render spheres.xml $R --no-output
+LIMIT=20 ULIMIT_V=2000000 refused "instances past the memory" "triangles (instances and tessellated shapes count each copy) and 0 texels so far need" render instances.xml $R --no-output
+LIMIT=20 ULIMIT_V=2000000 refused "spheres past the memory" "texels so far need" render spheres.xml $R --no-output
+LIMIT=20 RAYFILM_HOST_MEMORY=256M refused "instances past RAYFILM_HOST_MEMORY" "more than the 256 MiB the host has for it" render instances.xml $R --no-output
+LIMIT=20 RAYFILM_HOST_MEMORY=100M refused "textures past RAYFILM_HOST_MEMORY" "texels so far need" render textures.xml $R --no-output
+LIMIT=20 refused "a chain of 100000 references" "ref_chain.xml:103: objects nested or referenced more than 100 deep" render ref_chain.xml $R --no-output
+LIMIT=20 works "a spectrum file of 100000 samples, used 300 times" render long_spectra.xml $R --no-output
+LIMIT=20 RAYFILM_HOST_MEMORY=lots refused "RAYFILM_HOST_MEMORY that is no size" "RAYFILM_HOST_MEMORY lots: expected a size" render envlit.xml $R --no-output

@@ -43,12 +43,20 @@ class Builder {
   ObjectPtr texture_child(Object& o, const std::string& name);
 
   void warn(const std::string& what) { m_scene.warnings.push_back(what); }
-  // Adds `added` triangles of shape `s` to the scene's count; a located error past the bounds.
+  // Adds `added` triangles of shape `s` (texels of the image of `o`) to the scene's counts, and
+  // the host memory they take; a located error past the bounds (shapes.cpp).
   void count_triangles(const Object& s, uint64_t added);
+  void count_texels(const Object& o, uint64_t added) {
+    m_texels += added;
+    count_bytes(o, added * kHostBytesPerTexel);
+  }
+  void count_bytes(const Object& o, uint64_t added);
   // A triangle index is an int on the devices (RfHit::tri); and the host memory one takes,
   // from its mesh to the ray engine's structures (about 200 B measured on a 1M-triangle PLY).
   static constexpr int64_t kMaxSceneTriangles = (int64_t{1} << 31) - 1;
   static constexpr uint64_t kHostBytesPerTriangle = 256;
+  // A texel: its linear RGB floats in the scene, in the compiled scene's data, on the device.
+  static constexpr uint64_t kHostBytesPerTexel = 36;
   Document& doc() { return m_doc; }
   Scene& scene() { return m_scene; }
   // An asset file named by `o`'s parameter, searched along the scene's search path and kept in
@@ -67,7 +75,8 @@ class Builder {
   std::map<int, int> m_scalar_checkerboards;  // a checkerboard read as one number: its swapped copy
   int m_default_material = -1, m_default_emitter_material = -1;
   bool m_have_sensor = false, m_have_integrator = false;
-  uint64_t m_triangles = 0, m_host_memory = 0;  // so far; 0: not looked up yet
+  uint64_t m_triangles = 0, m_texels = 0, m_host_bytes = 0;  // so far
+  uint64_t m_host_memory = 0;                               // 0: not looked up yet
 
  public:
   int default_material(bool emits);  // Mitsuba's: diffuse 0.5 one-sided; black on an emitter

@@ -59,6 +59,7 @@ void parse_environment(Builder& b, Object& e) {
   std::string fn = e.get_string("filename", "");
   if (fn.empty()) e.fail("missing parameter 'filename'");
   Image img = read_image(b.input(fn, e, "an environment map"), b.where(e), false);
+  b.count_texels(e, static_cast<uint64_t>(img.width) * static_cast<uint64_t>(img.height));
   if (img.width < 2 || img.height < 3) e.fail("the environment map must be at least 2x3 pixels");
   if (img.clamped_texels > 0)
     b.warn(b.where(e) + ": <emitter type=\"envmap\">: " + std::to_string(img.clamped_texels) +

@@ -97,17 +97,22 @@ const std::map<std::string, ShapeParser>& shape_parsers() {
 void Builder::count_triangles(const Object& s, uint64_t added) {
   // Instances and tessellated shapes are flattened: 300 KB of XML made 3.9 GB of triangles.
   // The scene's triangles are counted as they are made, against the triangle index's range
-  // and what the host has (kHostBytesPerTriangle: meshes, compiled scene and ray engine).
+  // and, with its images, what the host has (kHostBytesPerTriangle: meshes, compiled scene
+  // and ray engine).
   m_triangles += added;
   if (m_triangles > static_cast<uint64_t>(kMaxSceneTriangles))
     s.fail("the scene passes " + std::to_string(kMaxSceneTriangles) +
            " triangles here (instances and tessellated shapes count each copy)");
+  count_bytes(s, added * kHostBytesPerTriangle);
+}
+
+void Builder::count_bytes(const Object& o, uint64_t added) {
+  m_host_bytes += added;
   if (m_host_memory == 0) m_host_memory = std::max<uint64_t>(host_memory_available(), 1);
-  const uint64_t need = m_triangles * kHostBytesPerTriangle;
-  if (need > m_host_memory)
-    s.fail("the scene's " + std::to_string(m_triangles) + " triangles so far (instances and tessellated shapes count " +
-           "each copy) need about " + std::to_string(need >> 20) + " MiB, more than the " +
-           std::to_string(m_host_memory >> 20) + " MiB this machine has available");
+  if (m_host_bytes > m_host_memory)
+    o.fail("the scene's " + std::to_string(m_triangles) + " triangles (instances and tessellated shapes count each " +
+           "copy) and " + std::to_string(m_texels) + " texels so far need about " + std::to_string(m_host_bytes >> 20) +
+           " MiB, more than the " + std::to_string(m_host_memory >> 20) + " MiB the host has for it");
 }
 
 void Builder::shape(Object& s, const Transform& instance) {

@@ -86,10 +86,10 @@ float3 spectrum_list_to_rgb(const std::vector<double>& wl, const std::vector<dou
   // linearly between its wavelengths and zero outside them.
   const int steps = 1000;
   double X = 0, Y = 0, Z = 0;
+  size_t k = 0;  // the list's interval of w: w only grows, so k does too (linear in steps + pairs)
   for (int i = 0; i < steps; ++i) {
     double w = kCieMin + (static_cast<double>(i) / (steps - 1)) * (kCieMax - kCieMin);
     if (w < wl.front() || w > wl.back()) continue;
-    size_t k = 0;
     while (k + 2 < wl.size() && wl[k + 1] <= w) ++k;
     double v = ((w - wl[k + 1]) * val[k] + (wl[k] - w) * val[k + 1]) / (wl[k] - wl[k + 1]);
     double weight = v * (d65 ? table_at(kCieD65, w) : 1.0);

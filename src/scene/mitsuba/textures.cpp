@@ -15,6 +15,7 @@ void parse_bitmap(Builder& b, Object& o, TextureDesc& td) {
   if (fn.empty()) o.fail("missing parameter 'filename'");
   bool raw = o.get_bool("raw", false);
   Image img = read_image(b.input(fn, o, "a texture"), b.where(o), raw);
+  b.count_texels(o, static_cast<uint64_t>(img.width) * static_cast<uint64_t>(img.height));
   td.type = RF_TEX_BITMAP;
   td.width = img.width;
   td.height = img.height;

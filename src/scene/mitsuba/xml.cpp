@@ -28,6 +28,9 @@ constexpr size_t kMaxTotalBytes = size_t{1} << 30;
 // hundred thousand pairs is about 2 MiB), and at most 2^30 steps for the whole scene (seconds).
 constexpr size_t kMaxSubstitutedBytes = size_t{16} << 20;
 constexpr uint64_t kMaxSubstitutionWork = uint64_t{1} << 30;
+// Objects within objects, nested or by reference: a BSDF wrapping another's wrapper is a few
+// levels deep; every stage after the parser follows the chain by recursion.
+constexpr size_t kMaxObjectDepth = 100;
 
 // Why `p` cannot be read as a file: "does not exist", "is a directory", "is not a regular file"
 // (a FIFO would block the parser forever); empty when it is one.
@@ -524,24 +527,49 @@ class Parser {
       }
     };
     for (auto& o : m_doc.top) resolve(*o);
-    // A reference cycle (a bsdf that names itself, directly or not) would recurse forever.
-    std::map<const Object*, int> state;  // 1: on the path, 2: done
-    std::function<void(const Object&)> visit = [&](const Object& o) {
-      state[&o] = 1;
-      for (const Child& c : o.children) {
-        int s = state[c.object.get()];
-        if (s == 1) {
-          const std::string file = c.file, id = c.ref_id;
-          const int line = c.line;
-          unlink_references();
-          fail_at(file, line, "<ref>: '" + id + "' refers back to itself (a reference cycle)");
-        }
-        if (s == 0) visit(*c.object);
-      }
-      state[&o] = 2;
+    // A reference cycle (a bsdf that names itself, directly or not) would recurse forever, and
+    // a chain of references 100000 deep overflowed the stack of every stage that follows it:
+    // both are refused here, by a walk with a stack of its own.
+    std::map<const Object*, int> state;      // 1: on the path, 2: done
+    std::map<const Object*, size_t> height;  // of a done object: the longest chain below it, itself included
+    struct Step {
+      const Object* o;
+      size_t next;  // the child to look at next
     };
-    for (auto& o : m_doc.top)
-      if (state[o.get()] == 0) visit(*o);
+    std::vector<Step> path;
+    auto refuse = [&](const Child& c, bool cycle) {
+      const std::string file = c.file, id = c.ref_id;
+      const int line = c.line;
+      unlink_references();
+      if (cycle) fail_at(file, line, "<ref>: '" + id + "' refers back to itself (a reference cycle)");
+      fail_at(file, line, "objects nested or referenced more than " + std::to_string(kMaxObjectDepth) + " deep here");
+    };
+    for (auto& top : m_doc.top) {
+      if (state[top.get()] != 0) continue;
+      path.push_back({top.get(), 0});
+      state[top.get()] = 1;
+      while (!path.empty()) {
+        Step& s = path.back();
+        if (s.next == s.o->children.size()) {  // every child done: this one's height
+          size_t h = 1;
+          for (const Child& c : s.o->children) {
+            h = std::max(h, 1 + height[c.object.get()]);
+            if (h > kMaxObjectDepth) refuse(c, false);
+          }
+          height[s.o] = h;
+          state[s.o] = 2;
+          path.pop_back();
+          continue;
+        }
+        const Child& c = s.o->children[s.next++];
+        const int seen = state[c.object.get()];
+        if (seen == 1) refuse(c, true);
+        if (seen == 0) {
+          state[c.object.get()] = 1;
+          path.push_back({c.object.get(), 0});
+        }
+      }
+    }
   }
 
   // Drops what every <ref> points to, so that a cycle of shared objects is freed when the
