@@ -275,6 +275,8 @@ def write(
     ``rayfilm merge`` and ``Film.read`` take."""
     meta = {str(k): str(v) for k, v in (metadata or {}).items()}
     exposure = _finite("exposure", exposure)
+    if abs(exposure) > 64:
+        raise ValueError(f"exposure={exposure!r}: at most 64 stops either way (beyond, every pixel is white or black)")
     if not isinstance(compression, str):
         raise TypeError(f"compression={compression!r}: expected a string such as 'zip'")
     if isinstance(image, Film):

@@ -129,6 +129,21 @@ CLI::Validator number_above(double lo, bool or_equal) {
       "", "number");
 }
 
+// An exposure in stops: 2^E scales the image, so beyond +-64 every pixel of a PNG is white or
+// black (rf::kMaxExposureStops).
+CLI::Validator exposure_stops() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        const std::string finite = finite_number()(v);
+        if (!finite.empty()) return finite;
+        if (std::fabs(std::strtod(v.c_str(), nullptr)) > rf::kMaxExposureStops)
+          return "an exposure of " + v + " stops makes every pixel white or black (at most " +
+                 std::to_string(static_cast<int>(rf::kMaxExposureStops)) + " either way)";
+        return "";
+      },
+      "", "stops");
+}
+
 // --time: "90", "90s", "2.5m", "1h", "1d" (a number of seconds, minutes, hours, days).
 double parse_duration(const std::string& v, const std::string& flag) {
   char* end = nullptr;
@@ -795,7 +810,7 @@ Cli::Cli() {
                      "Output image: .exr (float32, with metadata), .pfm or .png (default SCENE.exr)");
   render->add_option("--png", a.png, "Also write a tone-mapped sRGB PNG here");
   render->add_flag("--no-output", a.no_output, "Write no image (benchmarks)");
-  render->add_option("--exposure", a.exposure, "PNG exposure in stops")->check(finite_number())->capture_default_str();
+  render->add_option("--exposure", a.exposure, "PNG exposure in stops")->check(exposure_stops())->capture_default_str();
   render->add_option("--seed", a.seed, "Scrambling seed of the sample sequence")->check(u32)->capture_default_str();
   render->add_option("--film", a.film, "Where records are added: host (the design), device (atomic baseline), discard")
       ->capture_default_str();
@@ -862,7 +877,7 @@ Cli::Cli() {
       ->required();
   merge->add_option("-o,--output", m.output, "The merged image: .exr (mergeable again), .pfm or .png")->required();
   merge->add_option("--png", m.png, "Also write a tone-mapped sRGB PNG here");
-  merge->add_option("--exposure", m.exposure, "PNG exposure in stops")->check(finite_number())->capture_default_str();
+  merge->add_option("--exposure", m.exposure, "PNG exposure in stops")->check(exposure_stops())->capture_default_str();
   merge->add_option("--exr-compression", m.exr_compression, "OpenEXR compression of the output")
       ->capture_default_str();
   merge->add_option("--film-memory", m.film_memory, "Host memory the merged film may use (as for render)");
@@ -882,7 +897,7 @@ Cli::Cli() {
   convert = app.add_subcommand("convert", "Convert an image: .exr, .pfm, .png (tone mapped by --exposure)");
   convert->add_option("INPUT", convert_args.input, "The image to read")->required();
   convert->add_option("OUTPUT", convert_args.output, "The image to write (.exr, .pfm or .png)")->required();
-  convert->add_option("--exposure", convert_args.exposure, "PNG exposure in stops")->check(finite_number());
+  convert->add_option("--exposure", convert_args.exposure, "PNG exposure in stops")->check(exposure_stops());
   convert->add_option("--exr-compression", convert_args.exr_compression, "OpenEXR compression of the output")
       ->capture_default_str();
   convert->add_flag("--exr-half", convert_args.exr_half, "Write the EXR with 16-bit half channels");

@@ -21,6 +21,9 @@ ImageFormat image_format_for(const std::string& path, const std::string& flag);
 // before rendering, so no render is lost to it.
 void check_output_path(const std::string& path, const std::string& flag);
 
+// The most stops an exposure may move a PNG (2^64: beyond, every pixel is white or black).
+constexpr double kMaxExposureStops = 64;
+
 struct OutputOptions {
   float exposure = 0.0f;                        // PNG: multiply by 2^exposure before tone mapping
   std::map<std::string, std::string> metadata;  // EXR string attributes

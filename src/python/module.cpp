@@ -197,7 +197,8 @@ void check_not_an_input(const std::string& path, const std::vector<rf::Scene::In
 // rayfilm.write's options; throws for an unknown compression or exposure
 rf::OutputOptions output_options(float exposure, const std::string& compression, bool half,
                                  const std::map<std::string, std::string>& metadata) {
-  if (!std::isfinite(exposure)) throw std::invalid_argument("exposure must be a finite number of stops");
+  if (!std::isfinite(exposure) || std::fabs(exposure) > rf::kMaxExposureStops)
+    throw std::invalid_argument("exposure must be a finite number of stops, at most 64 either way");
   rf::exr_compression_from_name(compression);
   rf::OutputOptions opt;
   opt.exposure = exposure;

@@ -68,3 +68,5 @@ refused "info on a scene file" "image envlit.xml: not an image rayfilm reads" in
 if ! grep -q "envlit.xml: image envlit.xml" "$T/stderr"; then ok; else bad "info names the file twice: $(cat "$T/stderr")"; fi
 refused "--device with a space in its list" "--device" render envlit.xml $R --device "cpu, 99" -o "$T/out/x.exr"
 if grep -q -- "--device 99:" "$T/stderr"; then ok; else bad "a list's item not trimmed: $(cat "$T/stderr")"; fi
+refused "--exposure 1e300 (every pixel white)" "at most 64 either way" render envlit.xml $R --exposure 1e300 --png "$T/out/x.png" -o "$T/out/x.exr"
+refused "convert --exposure -100" "at most 64 either way" convert a.exr "$T/out/x.png" --exposure -100

@@ -47,7 +47,7 @@ def test_no_writer_replaces_a_file_the_scene_was_read_from(textured):
     assert (textured / "out.png").stat().st_size > 0
 
 
-@pytest.mark.parametrize("value", [math.nan, math.inf, "1"])
+@pytest.mark.parametrize("value", [math.nan, math.inf, "1", 1e300])
 def test_write_refuses_an_exposure_that_is_no_number(tmp_path, value):
     with pytest.raises((ValueError, TypeError)) as e:
         rayfilm.write(np.zeros((2, 2, 3), np.float32), tmp_path / "x.png", exposure=value)
