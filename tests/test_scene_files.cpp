@@ -826,6 +826,7 @@ TEST(SceneFiles, UnusedDefinitionsAreSkippedAndOldFilesUpgraded) {
       "<texture type=\"volume\" id=\"smoke\"/>\n"
       "<bsdf type=\"diffuse\" id=\"paint\"><rgb name=\"diffuseReflectance\" value=\"0.2\"/></bsdf>\n"
       "<shape type=\"sphere\"><bsdf type=\"dielectric\"><float name=\"intIOR\" value=\"1.33\"/></bsdf></shape>\n"
+      "<emitter type=\"constant\"/>\n"
       "</scene>\n";
   std::string path = write_temp("upgrade", text);
   Scene s = load_mitsuba_xml(path);

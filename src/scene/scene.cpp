@@ -214,6 +214,17 @@ size_t CompiledScene::device_bytes() const {
          textures.size() * sizeof(RfTexture) + data.size() * sizeof(float);
 }
 
+bool emits_light(const Scene& scene) {
+  auto positive = [](float3 c) { return c.x > 0 || c.y > 0 || c.z > 0; };
+  for (const Mesh& m : scene.meshes)
+    if ((positive(m.emission) || m.emission_texture >= 0) && triangles_with_area(m) > 0) return true;
+  for (const PointLightDesc& l : scene.point_lights)
+    if (positive(l.intensity)) return true;
+  for (const DirectionalLightDesc& l : scene.directional_lights)
+    if (positive(l.irradiance)) return true;
+  return scene.environment.present && positive(scene.environment.radiance);
+}
+
 bool triangle_has_area(float3 a, float3 b, float3 c) {
   const float3 n = cross(b - a, c - a);
   return dot(n, n) > 1e-24f;

@@ -183,6 +183,10 @@ struct CompiledScene {
   size_t device_bytes() const;
 };
 
+// Whether anything in the scene emits: an area emitter, a point, spot or directional light, or
+// an environment, of radiance above 0 (a textured one counts).
+bool emits_light(const Scene& scene);
+
 // Whether the triangle (a, b, c) has an area a ray can hit (compile_scene drops the others).
 bool triangle_has_area(float3 a, float3 b, float3 c);
 // The triangles of `m` that have one.

@@ -159,3 +159,10 @@ LIMIT=20 RAYFILM_HOST_MEMORY=100M refused "textures past RAYFILM_HOST_MEMORY" "t
 LIMIT=20 refused "a chain of 100000 references" "ref_chain.xml:103: objects nested or referenced more than 100 deep" render ref_chain.xml $R --no-output
 LIMIT=20 works "a spectrum file of 100000 samples, used 300 times" render long_spectra.xml $R --no-output
 LIMIT=20 RAYFILM_HOST_MEMORY=lots refused "RAYFILM_HOST_MEMORY that is no size" "RAYFILM_HOST_MEMORY lots: expected a size" render envlit.xml $R --no-output
+
+# A scene that emits nothing renders black: said before it renders, as Mitsuba does not.
+xml dark.xml <<X
+$cam</sensor><shape type="rectangle"/>
+X
+sed -i 's|<emitter type="constant"/>||' "$T/in/dark.xml"
+warned "a scene without light" "dark.xml: nothing in the scene emits light" render dark.xml $R --no-output

@@ -123,6 +123,9 @@ void Builder::build() {
     warn(where(*sensors[i]) + ": <sensor type=\"" + sensors[i]->type +
          "\">: skipped, rayfilm renders the first sensor");
   if (m_scene.meshes.empty()) throw SceneError(m_doc.main_file + ": the scene has no shapes");
+  // Mitsuba renders such a scene black without a word; the image is certain before it renders.
+  if (!emits_light(m_scene))
+    warn(m_doc.main_file + ": nothing in the scene emits light (no emitter, or each at zero): the image is black");
   if (m_scene.materials.empty()) m_scene.materials.push_back(MaterialDesc{});
 }
 
