@@ -30,6 +30,7 @@
 #include "film/film_file.h"
 #include "film/image_file.h"
 #include "film/output.h"
+#include "film/placement.h"
 #include "render/checkpoint.h"
 #include "render/index_range.h"
 #include "render/integrator.h"
@@ -90,8 +91,25 @@ struct PyFilm {
   }
 };
 
+// The host memory `bytes` take, refused (std::invalid_argument naming `what`) where more than the
+// host has for them: a film in memory is touched page by page as records land, and a film past
+// what the host has ends the interpreter by the kernel's OOM killer, not with an exception.
+void check_fits(const std::string& what, uint64_t bytes) {
+  const uint64_t available = rf::host_memory_available();
+  if (bytes > available)
+    throw std::invalid_argument(what + " takes " + std::to_string(bytes >> 20) + " MiB, more than the " +
+                                std::to_string(available >> 20) +
+                                " MiB the host has for it (the command line renders such films out of core)");
+}
+std::unique_ptr<rf::MemoryFilm> new_film(int width, int height, int threads) {
+  check_fits("a " + std::to_string(width) + "x" + std::to_string(height) + " film",
+             static_cast<uint64_t>(width) * static_cast<uint64_t>(height) * sizeof(float4));
+  return std::make_unique<rf::MemoryFilm>(width, height, true, threads);
+}
+
 Rgb new_rgb(int width, int height) {
   const size_t n = static_cast<size_t>(width) * static_cast<size_t>(height) * 3;
+  check_fits("a " + std::to_string(width) + "x" + std::to_string(height) + " image", n * sizeof(float));
   float* data = new float[n];
   nb::capsule owner(data, [](void* p) noexcept { delete[] static_cast<float*>(p); });
   return Rgb(data, {static_cast<size_t>(height), static_cast<size_t>(width), 3}, owner);
@@ -383,8 +401,7 @@ nb::tuple render(PyScene& py_scene, std::optional<std::string> integrator, std::
     const bool any_cpu = std::any_of(devices.descs.begin(), devices.descs.end(),
                                      [](const rf::DeviceDesc& d) { return d.type == "CPU"; });
     own = std::make_unique<PyFilm>();
-    own->film =
-        std::make_unique<rf::MemoryFilm>(rr.width, rr.height, true, any_cpu ? 1 : std::max(1, rf::usable_cpus() - 1));
+    own->film = new_film(rr.width, rr.height, any_cpu ? 1 : std::max(1, rf::usable_cpus() - 1));
     film = own.get();
   }
   std::atomic<uint64_t> completed{0};
@@ -593,9 +610,9 @@ NB_MODULE(_rayfilm, m) {
               throw std::invalid_argument("Film: width and height must be between 1 and 65535");
             if (threads < 1 || threads > rf::kMaxThreads)
               throw std::invalid_argument("Film: threads must be between 1 and " + std::to_string(rf::kMaxThreads));
+            auto film = new_film(static_cast<int>(width), static_cast<int>(height), static_cast<int>(threads));
             new (f) PyFilm();
-            f->film = std::make_unique<rf::MemoryFilm>(static_cast<int>(width), static_cast<int>(height), true,
-                                                       static_cast<int>(threads));
+            f->film = std::move(film);
           },
           "width"_a, "height"_a, "threads"_a = nb::int_(1),
           "A black film of width x height pixels; `threads` add the records into it (more pay with a GPU).")
@@ -725,7 +742,7 @@ NB_MODULE(_rayfilm, m) {
           [](nb::handle path) {
             const rf::FilmFile file = rf::read_film_file(arg_path(path));
             auto f = std::make_unique<PyFilm>();
-            f->film = std::make_unique<rf::MemoryFilm>(file.width, file.height, true, 1);
+            f->film = new_film(file.width, file.height, 1);
             rf::add_film_file(file, *f->film);
             f->identity = file.provenance.identity;
             f->family = file.provenance.identity;

@@ -137,3 +137,23 @@ def test_wrong_types_are_one_line_type_errors(tmp_path, monkeypatch, call, words
     with pytest.raises(TypeError) as e:
         call()
     assert words in one_line(e)
+
+
+def test_a_film_past_the_memory_is_refused_not_killed_later():
+    # a 65535^2 film is 64 GiB: in memory it would be touched page by page as records land, and
+    # the kernel's OOM killer, not an exception, would end the interpreter
+    code = (
+        "import rayfilm\n"
+        "try:\n"
+        "    rayfilm.Film(65535, 65535)\n"
+        "except ValueError as e:\n"
+        "    print('refused:', e)\n"
+    )
+    env = dict(os.environ, RAYFILM_HOST_MEMORY="4G")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, env=env)
+    assert "refused: a 65535x65535 film takes 65534 MiB, more than the 4096 MiB" in r.stdout, r.stdout + r.stderr
+
+
+def test_a_time_budget_shorter_than_a_batch_still_renders_one():
+    img = rayfilm.render(rayfilm.load_builtin("cornell-box"), spp=4096, res=32, time=1e-300, device="cpu")
+    assert img.summary["stopped"] and img.summary["samples"] > 0 and float(img.sum()) > 0
