@@ -77,6 +77,7 @@ endif()
 # with what it expects (a one-line refusal that leaves every input as it was, a located
 # warning, or a render), large inputs made by generators.
 foreach(class outputs scene_xml meshes_images checkpoints_merge faults)
-  add_test(NAME Hostile.${class} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile/run.sh $<TARGET_FILE:rayfilm> ${class})
+  add_test(NAME Hostile.${class} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile/run.sh $<TARGET_FILE:rayfilm> ${class}
+                                         $<BOOL:${RAYFILM_SANITIZE}>)
   set_tests_properties(Hostile.${class} PROPERTIES TIMEOUT 600 LABELS quick)
 endforeach()

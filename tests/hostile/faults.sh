@@ -6,8 +6,10 @@ host=$(hostname | tr '/-' '__')
   "$RF" render --scene cornell-box --res 1200x1200 --spp 1 --part 2/2 -q -o p2.exr >/dev/null 2>&1)
 snapshot
 
-ULIMIT_V=4000000 refused "--threads 1000 under an address-space limit" "cannot start thread" render --scene cornell-box $R --threads 1000 --no-output
-if grep -q "the native device's workers" "$T/stderr"; then ok; else bad "the thread error does not name the pool: $(cat "$T/stderr")"; fi
+if [ "$SANITIZED" != 1 ]; then  # (lib.sh: an address-space limit stops AddressSanitizer itself)
+  ULIMIT_V=4000000 refused "--threads 1000 under an address-space limit" "cannot start thread" render --scene cornell-box $R --threads 1000 --no-output
+  if grep -q "the native device's workers" "$T/stderr"; then ok; else bad "the thread error does not name the pool: $(cat "$T/stderr")"; fi
+fi
 
 # Stale partial files: this host's of a process that is gone are removed, a live one's kept,
 # another host's left alone.

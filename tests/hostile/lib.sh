@@ -16,8 +16,17 @@ inputs_intact() { (cd "$T/in" && md5sum --quiet -c "$T/inputs.md5" >/dev/null 2>
 
 # run ARGS...: the command under the time limit (LIMIT seconds) and, where ULIMIT_V is set,
 # that address-space limit in KB (as batch systems set), from $T/in; its status in $rc, its
-# streams in $T/stdout and $T/stderr.
+# streams in $T/stdout and $T/stderr. AddressSanitizer maps terabytes of shadow memory at
+# start, so under it (SANITIZED=1) an address-space limit stops the sanitizer itself: there
+# ULIMIT_V becomes RAYFILM_HOST_MEMORY of the same size, which bounds the scene's memory by the
+# same code (film/placement.h), and the cases that need the limit itself (threads the system
+# refuses) are the Release build's alone (faults.sh).
 run() {
+  if [ "${SANITIZED:-0}" = 1 ] && [ -n "${ULIMIT_V:-}" ]; then
+    local RAYFILM_HOST_MEMORY="${ULIMIT_V}K"
+    export RAYFILM_HOST_MEMORY
+    local ULIMIT_V=""
+  fi
   (cd "$T/in" && { [ -z "${ULIMIT_V:-}" ] || ulimit -v "$ULIMIT_V"; } &&
     timeout "$LIMIT" "$RF" "$@" >"$T/stdout" 2>"$T/stderr")
   rc=$?

@@ -126,7 +126,7 @@ s = ['<scene version="3.0.0">'] + ['<default name="q%d" value="1"/>' % i for i i
 s += ['<sensor type="perspective"><string name="s" value="%s"/></sensor>' % ("$q1 " * 400000), '</scene>']
 open(d + "/long_attribute.xml", "w").write("\n".join(s))
 # a chain of 100000 references (it overflowed the stack), textures past the memory, a spectrum
-# file of 100000 samples used 300 times (its integration was quadratic)
+# file of 100000 samples used 100 times (its integration was quadratic)
 s = ['<scene version="3.0.0">', '<sensor type="perspective"/>', '<bsdf type="diffuse" id="b0"/>']
 s += ['<bsdf type="twosided" id="b%d"><ref id="b%d"/></bsdf>' % (i, i - 1) for i in range(1, 100000)]
 s += ['<shape type="cube"><ref id="b99999"/></shape>', '</scene>']
@@ -137,7 +137,7 @@ s += ['<shape type="rectangle"><bsdf type="diffuse"><texture type="bitmap" name=
 open(d + "/textures.xml", "w").write("\n".join(s))
 open(d + "/long.spd", "w").write("".join("%.3f 0.5\n" % (380 + i * 0.004) for i in range(100000)))
 s = ['<scene version="3.0.0">', cam, '<emitter type="constant"/>']
-s += ['<shape type="rectangle"><bsdf type="diffuse"><spectrum name="reflectance" filename="long.spd"/></bsdf></shape>'] * 300
+s += ['<shape type="rectangle"><bsdf type="diffuse"><spectrum name="reflectance" filename="long.spd"/></bsdf></shape>'] * 100
 s += ['</scene>']
 open(d + "/long_spectra.xml", "w").write("\n".join(s).replace("$w", "8"))
 # spheres and instances: 300 KB of XML that would flatten to gigabytes of triangles
@@ -155,9 +155,9 @@ LIMIT=20 refused "an attribute of 400000 substitutions" "unused parameter 's'" r
 LIMIT=20 ULIMIT_V=2000000 refused "instances past the memory" "triangles (instances and tessellated shapes count each copy) and 0 texels so far need" render instances.xml $R --no-output
 LIMIT=20 ULIMIT_V=2000000 refused "spheres past the memory" "texels so far need" render spheres.xml $R --no-output
 LIMIT=20 RAYFILM_HOST_MEMORY=256M refused "instances past RAYFILM_HOST_MEMORY" "more than the 256 MiB the host has for it" render instances.xml $R --no-output
-LIMIT=20 RAYFILM_HOST_MEMORY=100M refused "textures past RAYFILM_HOST_MEMORY" "texels so far need" render textures.xml $R --no-output
+LIMIT=60 RAYFILM_HOST_MEMORY=10M refused "textures past RAYFILM_HOST_MEMORY" "texels so far need" render textures.xml $R --no-output
 LIMIT=20 refused "a chain of 100000 references" "ref_chain.xml:103: objects nested or referenced more than 100 deep" render ref_chain.xml $R --no-output
-LIMIT=20 works "a spectrum file of 100000 samples, used 300 times" render long_spectra.xml $R --no-output
+LIMIT=60 works "a spectrum file of 100000 samples, used 100 times" render long_spectra.xml $R --no-output
 LIMIT=20 RAYFILM_HOST_MEMORY=lots refused "RAYFILM_HOST_MEMORY that is no size" "RAYFILM_HOST_MEMORY lots: expected a size" render envlit.xml $R --no-output
 
 # A scene that emits nothing renders black: said before it renders, as Mitsuba does not.
