@@ -577,7 +577,8 @@ int cmd_render(RenderArgs a, const CLI::App& sub) {
   const std::vector<rf::DeviceJob>& jobs = devices.jobs;
   const std::string device_names = devices.names();
   rf::Backend* dev = devices.backends.front().get();
-  for (const std::string& w : scene.warnings) std::fprintf(stderr, "rayfilm: warning: %s\n", w.c_str());
+  if (root)  // every rank loads the same scene: rank 0 says what it has to say of it
+    for (const std::string& w : scene.warnings) std::fprintf(stderr, "rayfilm: warning: %s\n", w.c_str());
   if (!a.quiet && root)
     std::fprintf(stderr, "rayfilm: rendering %s (%zu triangles, %zu emitters) at %dx%d, %llu samples on %s\n",
                  scene.name.c_str(), cs.tris.size(), cs.lights.size(), r.w, r.h,
