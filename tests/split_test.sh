@@ -148,6 +148,36 @@ if command -v mpirun >/dev/null; then
     bad "a killed rank: mpirun exit $rc, image $(ls "$T"/k.exr 2>/dev/null), $(grep rank "$T/err")"
   else ok; fi
   ls -a "$T" | grep -q rayfilm-partial && bad "a killed MPI render left a partial image" || ok
+  # an error before the render, the same on every rank, is said once (mpirun --quiet: its own
+  # lines about the exit status left out)
+  printf '<scene version="3.0.0">\n<shape type="hair"/>\n</scene>\n' >"$T/hair.xml"
+  timeout 120 mpirun --quiet --allow-run-as-root --oversubscribe -x "ASAN_OPTIONS=${ASAN_OPTIONS:-}:detect_leaks=0" \
+    -np 2 "$RF" render "$T/hair.xml" -q --no-output >/dev/null 2>"$T/err"
+  rc=$?
+  if [ $rc -eq 2 ] && [ "$(wc -l <"$T/err")" -eq 1 ] && grep -q "hair.xml:2: <shape type=\"hair\">" "$T/err"; then ok; else
+    bad "a scene error under mpirun: exit $rc, $(wc -l <"$T/err") lines: $(head -5 "$T/err")"
+  fi
+  # kill -INT of rank 0, as rank 0 prints it: every rank ends at its next batch and the image
+  # of what was done is written (mpirun's Ctrl-C kills the ranks a second later)
+  rm -f "$T/i.exr"
+  timeout 120 "${MPIRUN[@]}" -np 2 "$RF" render --scene cornell-box --res 96x64 --spp 100000 --integrator pt \
+    --device cpu --threads 1 -o "$T/i.exr" >"$T/out" 2>"$T/err" &
+  mp=$!
+  root=""
+  for _ in $(seq 400); do
+    root=$(grep -o "kill -INT [0-9]*" "$T/err" | awk '{print $3}')
+    [ -n "$root" ] && break
+    sleep 0.05
+  done
+  sleep 1
+  [ -n "$root" ] && kill -INT "$root"
+  wait $mp
+  rc=$?
+  if [ -n "$root" ] && [ $rc -eq 130 ] && [ -s "$T/i.exr" ] && "$RF" info "$T/i.exr" | grep -q "rayfilm:stopped: by SIGINT"; then
+    ok
+  else
+    bad "kill -INT of rank 0: exit $rc, pid '$root', image $(ls "$T"/i.exr 2>/dev/null): $(grep -v progress "$T/err" | tail -3)"
+  fi
 fi
 
 finish split_test
