@@ -33,14 +33,6 @@ Scene load_mesh_scene(const std::string& path) {
   s.name = stem(path);
   s.inputs.push_back({path, "the scene file"});
   Mesh mesh = load_mesh_file(path, path);
-  if (triangles_with_area(mesh) == 0)
-    throw SceneError(path + ": mesh " + path + ": all " + std::to_string(mesh.indices.size() / 3) +
-                     " of its triangles have zero area: there is nothing to see");
-  MaterialDesc md;
-  md.albedo = {0.7f, 0.7f, 0.7f};
-  md.two_sided = true;
-  s.materials = {md, MaterialDesc{}};
-  mesh.material = 0;
   float3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
   for (const float3& p : mesh.positions) {
     lo = fmin(lo, p);
@@ -48,7 +40,17 @@ Scene load_mesh_scene(const std::string& path) {
   }
   float3 c = (lo + hi) * 0.5f;
   float radius = 0.5f * length(hi - lo);
+  if (!std::isfinite(radius))
+    throw SceneError(path + ": mesh " + path + ": its extent overflows float (coordinates near 3.4e38)");
+  if (triangles_with_area(mesh) == 0)
+    throw SceneError(path + ": mesh " + path + ": all " + std::to_string(mesh.indices.size() / 3) +
+                     " of its triangles have zero area: there is nothing to see");
   if (!(radius > 0)) throw SceneError(path + ": the mesh has no extent");
+  MaterialDesc md;
+  md.albedo = {0.7f, 0.7f, 0.7f};
+  md.two_sided = true;
+  s.materials = {md, MaterialDesc{}};
+  mesh.material = 0;
   // Camera on +z of the bounding sphere (y up), far enough for the sphere to fill the view.
   s.camera.fov_degrees = 40.0f;
   float dist = radius / std::sin(0.5f * 40.0f * RF_PI / 180.0f) * 1.05f;

@@ -15,6 +15,9 @@ w("two_dots.obj", "v 0 0 0\nv 1.5.5 0 0\nv 0 1 0\nf 1 2 3\n")
 w("garbage.obj", "v 0 0 0\nv one 0 0\nv 0 1 0\nf 1 2 3\n")
 w("two_corners.obj", tri + "f 1 2\n")
 w("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 3 0 0\nf 1 2 3\nf 2 3 4\n")
+w("huge.obj", "v -3e38 0 0\nv 3e38 0 0\nv 0 3e38 0\nf 1 2 3\n")  # finite, but no edge between them is
+w("huge.xml", '<scene version="3.0.0"><sensor type="perspective"/><emitter type="constant"/>'
+  '<shape type="obj"><string name="filename" value="huge.obj"/></shape></scene>')
 w("nan_normal.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
   "property float nx\nproperty float ny\nproperty float nz\nelement face 1\nproperty list uchar int vertex_indices\n"
   "end_header\n0 0 0 0 0 1\n1 0 0 nan 0 1\n0 1 0 0 0 1\n3 0 1 2\n")
@@ -55,6 +58,8 @@ refused "an OBJ number '1.5.5'" "line 2: '1.5.5' is not a finite number" render 
 refused "an OBJ coordinate 'one'" "line 2: 'one' is not a finite number" render garbage.obj $R --no-output
 refused "an OBJ face of 2 vertices" "a face of 2 vertices" render two_corners.obj $R --no-output
 refused "a mesh of no area, rendered as the scene" "all 2 of its triangles have zero area" render flat.obj $R --no-output
+refused "a mesh past float's range, rendered as the scene" "its extent overflows float" render huge.obj $R --no-output
+refused "a mesh past float's range, in a scene" "huge.xml:1: <shape type=\"obj\">: its extent overflows float" render huge.xml $R --no-output
 refused "a PLY normal that is NaN" "the normal of vertex 1 is not finite" render nan_normal.ply $R --no-output
 refused "a .serialized uv that is NaN" "the uv of vertex 2 is not finite" render ser_nan_uv.xml $R --no-output
 works "a good .serialized" render ser_good.xml $R --no-output

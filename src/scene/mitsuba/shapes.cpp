@@ -147,12 +147,18 @@ void Builder::shape(Object& s, const Transform& instance) {
   Transform t = instance * placed.to_world;
   const Mat4& m = t.m;
   bool flip = s.get_bool("flip_normals", false);
+  float3 lo{0, 0, 0}, hi{0, 0, 0};
   for (size_t i = 0; i < mesh.positions.size(); ++i) {
     float3& v = mesh.positions[i];
     v = xform_point(m, v);
     if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
       s.fail("to_world takes vertex " + std::to_string(i) + " beyond float range");
+    lo = i == 0 ? v : fmin(lo, v);
+    hi = i == 0 ? v : fmax(hi, v);
   }
+  // finite vertices whose distances are not (coordinates near 3.4e38): no edge, area or ray
+  // between them can be computed
+  if (!std::isfinite(length(hi - lo))) s.fail("its extent overflows float (coordinates near 3.4e38)");
   for (float3& n : mesh.normals) n = xform_normal(t, n);
   // A shape nothing can see renders as if it were not there: said, with the likely cause.
   if (triangles_with_area(mesh) == 0)
