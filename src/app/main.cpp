@@ -117,12 +117,9 @@ CLI::Validator number_above(double lo, bool or_equal) {
   const std::string want = std::string(or_equal ? "at least " : "more than ") + (lo == 0 ? "0" : std::to_string(lo));
   return CLI::Validator(
       [lo, or_equal, want](std::string& v) -> std::string {
-        char* end = nullptr;
-        errno = 0;
-        const double x = std::strtod(v.c_str(), &end);
-        if (v.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(x) ||
-            v.find_first_of("xXpP") != std::string::npos)
-          return "expected a finite decimal number, not '" + v + "'";
+        const std::string finite = finite_number()(v);
+        if (!finite.empty()) return finite;
+        const double x = std::strtod(v.c_str(), nullptr);
         if (or_equal ? !(x >= lo) : !(x > lo)) return "expected a number " + want + ", not " + v;
         return "";
       },
