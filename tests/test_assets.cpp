@@ -152,6 +152,18 @@ TEST(Assets, PlyEncodingsPolygonsAndDegenerateFaces) {
     EXPECT_EQ(b.indices.size(), 6u) << order;
     EXPECT_FLOAT_EQ(b.positions[2].y, 1.0f) << order;
   }
+  // An element of no properties holds nothing, whatever its count: it is read past at once
+  // (a count of 6e16 spun in the reader: fuzz_mesh's fifth finding; the test would time out).
+  const std::string empty_element =
+      "ply\nformat binary_little_endian 1.0\nelement junk 60000000000000000\nelement vertex 3\n"
+      "property float x\nproperty float y\nproperty float z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  std::string bytes = empty_element;
+  for (float v : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) bytes.append(reinterpret_cast<const char*>(&v), 4);
+  bytes += '\x03';
+  for (int32_t i : {0, 1, 2}) bytes.append(reinterpret_cast<const char*>(&i), 4);
+  Mesh c = load_ply(write_file("empty_element.ply", bytes), "here", {});
+  EXPECT_EQ(c.indices.size(), 3u);
 }
 
 TEST(Assets, BrokenMeshesGiveLocatedErrors) {

@@ -355,7 +355,10 @@ Mesh load_ply(const std::string& path, const std::string& where, const MeshOptio
         }
       }
     } else {
-      // another element (edges, materials...): read past it
+      // another element (edges, materials...): read past it. One of no properties holds no
+      // bytes, whatever its count: nothing to read (a count of 6e16 spun here for ever:
+      // fuzz_mesh's fifth finding).
+      if (e.props.empty()) continue;
       for (uint64_t r = 0; r < e.count; ++r)
         for (const PlyProperty& pr : e.props) {
           double n = 1, v;
