@@ -118,7 +118,10 @@ int cmd_convert(const ConvertArgs& c) {
     const ImageInfo info = read_image_info(c.input);
     opt.metadata = info.metadata;
   }
-  write_linear_image(img, c.output, opt);
+  const uint64_t lost = write_linear_image(img, c.output, opt);
+  if (lost > 0)
+    std::fprintf(stderr, "rayfilm: warning: %llu values of %s are not finite: black (white for +inf) in %s\n",
+                 static_cast<unsigned long long>(lost), c.input.c_str(), c.output.c_str());
   return 0;
 }
 

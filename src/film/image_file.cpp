@@ -8,6 +8,7 @@
 #include <ImfStringAttribute.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -120,7 +121,10 @@ Image read_linear_image(const std::string& path) {
   }
 }
 
-void write_linear_image(const Image& img, const std::string& path, const OutputOptions& opt) {
+uint64_t write_linear_image(const Image& img, const std::string& path, const OutputOptions& opt) {
+  uint64_t lost = 0;
+  if (image_format_for(path, "output") == ImageFormat::Png)
+    for (float v : img.rgb) lost += !std::isfinite(v);
   // a film of these sums with one path per pixel: scale 1, the values written as they are
   MemoryFilm film(img.width, img.height, false);
   std::vector<float4> row(static_cast<size_t>(img.width));
@@ -133,6 +137,7 @@ void write_linear_image(const Image& img, const std::string& path, const OutputO
   }
   film.add_paths(Estimator::Camera, static_cast<uint64_t>(img.width) * static_cast<uint64_t>(img.height));
   write_image(film, path, opt);
+  return lost;
 }
 
 ImageInfo read_image_info(const std::string& path) {

@@ -15,8 +15,9 @@ namespace rf {
 Image read_linear_image(const std::string& path);
 
 // Writes `img` (linear RGB) as .exr, .pfm or .png (sRGB, `opt.exposure`), through write_image:
-// a partial file renamed into place.
-void write_linear_image(const Image& img, const std::string& path, const OutputOptions& opt);
+// a partial file renamed into place. Returns how many values a PNG could not hold (not finite:
+// written black, +inf white) for the caller to say; EXR and PFM keep every value.
+uint64_t write_linear_image(const Image& img, const std::string& path, const OutputOptions& opt);
 
 // What `rayfilm info` shows of a file: its size, its format's particulars, and for an EXR its
 // channels, compression and every string attribute (rayfilm's metadata among them).

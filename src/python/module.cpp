@@ -389,7 +389,7 @@ nb::tuple render(PyScene& py_scene, std::optional<std::string> integrator, std::
     if (at < 0)
       throw std::invalid_argument(
           "film: it holds samples of no single render to continue (added films, or a Markov-chain render)");
-    const std::string diff = rf::compare_identity(film_in->identity, identity);
+    const std::string diff = rf::compare_identity(film_in->identity, identity, "the film", "this render");
     if (!diff.empty()) throw std::invalid_argument("film: it holds another render: " + diff);
     s.first_index = static_cast<uint64_t>(at);
   }
@@ -675,7 +675,8 @@ NB_MODULE(_rayfilm, m) {
               throw std::invalid_argument("Film.add: the films' sizes differ");
             // Films of one scene and integrator add (other seeds: to their average); films of
             // two scenes, integrators or depths do not make an image of anything.
-            const std::string diff = rf::compare_identity(without_seed(f.family), without_seed(o.family));
+            const std::string diff =
+                rf::compare_identity(without_seed(f.family), without_seed(o.family), "this film", "the other");
             if (!f.family.empty() && !o.family.empty() && !diff.empty())
               throw std::invalid_argument("Film.add: the films are renders of different things (" + diff + ")");
             const std::string problem = sums_problem(o);
@@ -776,8 +777,16 @@ NB_MODULE(_rayfilm, m) {
         rf::check_output_path(path, "path");
         if (from) check_not_an_input(path, from->inputs);
         const rf::Image img = image_of(a);
-        nb::gil_scoped_release unlocked;
-        rf::write_linear_image(img, path, opt);
+        uint64_t lost = 0;
+        {
+          nb::gil_scoped_release unlocked;
+          lost = rf::write_linear_image(img, path, opt);
+        }
+        if (lost > 0) {
+          const std::string w =
+              std::to_string(lost) + " values of the image are not finite: black (white for +inf) in " + path;
+          if (PyErr_WarnEx(PyExc_RuntimeWarning, w.c_str(), 1) != 0) throw nb::python_error();
+        }
       },
       "image"_a, "path"_a, "exposure"_a, "compression"_a, "half"_a, "metadata"_a, "film"_a.none());
   m.def(

@@ -460,14 +460,15 @@ Checkpoint read_checkpoint(const std::string& path, Film* film) {
 }
 
 std::string compare_identity(const std::vector<std::pair<std::string, std::string>>& saved,
-                             const std::vector<std::pair<std::string, std::string>>& now) {
+                             const std::vector<std::pair<std::string, std::string>>& now, const std::string& first,
+                             const std::string& second) {
   std::map<std::string, std::string> s(saved.begin(), saved.end());
   for (const auto& [k, v] : now) {
     auto it = s.find(k);
     const std::string was = it == s.end() ? "none" : it->second;
-    if (was != v) return k + ": the checkpoint has " + was + ", this render " + v;
+    if (was != v) return k + ": " + first + " has " + was + ", " + second + " " + v;
   }
-  if (saved.size() != now.size()) return "the checkpoint describes its render by other settings than this rayfilm";
+  if (saved.size() != now.size()) return first + " describes its render by other settings than " + second;
   return "";
 }
 

@@ -48,9 +48,10 @@ void write_checkpoint(const std::string& path, const Checkpoint& ck, const Film&
 Checkpoint read_checkpoint(const std::string& path, Film* film = nullptr);
 
 // The first difference between a checkpoint's identity and a render's, as "NAME: the checkpoint
-// has A, this render B", or "" when they agree.
+// has A, this render B" (or what `first` and `second` name: two films), or "" when they agree.
 std::string compare_identity(const std::vector<std::pair<std::string, std::string>>& saved,
-                             const std::vector<std::pair<std::string, std::string>>& now);
+                             const std::vector<std::pair<std::string, std::string>>& now,
+                             const std::string& first = "the checkpoint", const std::string& second = "this render");
 
 // The content hash of a scene as a device sees it (triangles in input order, materials, lights,
 // textures, the camera), 16 hex digits. `cs` compiled without rayfilm's BVH

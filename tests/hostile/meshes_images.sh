@@ -33,6 +33,10 @@ def pfm(scale):
     return b"PF\n2 3\n" + scale + b"\n" + struct.pack("<18f", *([0.5] * 18))
 for name, scale in (("zero", b"0"), ("nan", b"nan"), ("good", b"-1.0")):
     open(d + "/scale_%s.pfm" % name, "wb").write(pfm(scale))
+# an image of two NaN values (an EXR or PFM keeps them; a PNG cannot)
+vals = [0.5] * 18
+vals[4] = vals[11] = float("nan")
+open(d + "/nan_pixels.pfm", "wb").write(b"PF\n2 3\n-1.0\n" + struct.pack("<18f", *vals))
 PY
 for name in zero nan good; do
   cat >"$T/in/tex_$name.xml" <<X
@@ -66,6 +70,8 @@ works "a good .serialized" render ser_good.xml $R --no-output
 refused "a PFM texture of scale 0" "a PFM whose scale is '0'" render tex_zero.xml $R --no-output
 refused "a PFM texture of scale nan" "a PFM whose scale is 'nan'" render tex_nan.xml $R --no-output
 works "a good PFM texture" render tex_good.xml $R --no-output
+warned "converting NaN values to a PNG" "2 values of nan_pixels.pfm are not finite: black (white for +inf) in" convert nan_pixels.pfm "$T/out/n.png"
+works "converting NaN values to an EXR (kept)" convert nan_pixels.pfm "$T/out/n.exr"
 refused "a FIFO as the scene" "is not a regular file" render fifo.obj $R --no-output
 refused "info on a FIFO" "is not a regular file" info fifo.exr
 refused "diff against a FIFO" "is not a regular file" diff a.exr fifo.exr

@@ -63,12 +63,21 @@ def test_error_image_refuses_a_scale_that_is_no_scale(scale):
     assert "scale" in one_line(e)
 
 
+def test_a_png_of_nan_values_is_written_with_a_warning(tmp_path):
+    img = np.full((2, 3, 3), 0.5, np.float32)
+    img[1, 2, 0] = np.nan
+    with pytest.warns(RuntimeWarning, match=r"1 values of the image are not finite: black \(white for \+inf\) in"):
+        rayfilm.write(img, tmp_path / "n.png")
+    rayfilm.write(img, tmp_path / "n.exr")  # an EXR keeps it
+    assert np.isnan(rayfilm.read(tmp_path / "n.exr")[1, 2, 0])
+
+
 def test_films_of_two_scenes_do_not_add():
     a = rayfilm.render(rayfilm.load_builtin("cornell-box"), spp=1, res=8, device="cpu").film
     b = rayfilm.render(rayfilm.load_builtin("furnace"), spp=1, res=8, device="cpu").film
     with pytest.raises(ValueError) as e:
         a.add(b)
-    assert "renders of different things" in one_line(e) and "scene" in str(e.value)
+    assert "renders of different things (scene: this film has" in one_line(e)
     c = rayfilm.render(rayfilm.load_builtin("cornell-box"), spp=1, res=8, seed=5, device="cpu").film
     a.add(c)  # another seed of the same render: their average
     assert a.paths[0] == 2 * 64

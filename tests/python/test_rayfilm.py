@@ -232,7 +232,8 @@ def test_write_and_read_round_trip(tmp_path):
         back = rayfilm.read(tmp_path / f"x.{ext}")
         assert np.array_equal(back, img), ext
     assert rayfilm.info(tmp_path / "x.exr")["metadata"]["note"] == "hi"
-    rayfilm.write(img.astype(np.float64), tmp_path / "x.png", exposure=-1)
+    with pytest.warns(RuntimeWarning, match="1 values of the image are not finite"):  # the inf
+        rayfilm.write(img.astype(np.float64), tmp_path / "x.png", exposure=-1)
     png = rayfilm.read(tmp_path / "x.png")
     assert png.shape == (7, 13, 3) and 0 <= png.min() and png.max() <= 1
     with pytest.raises(ValueError, match="shape"):
