@@ -208,7 +208,7 @@ struct FileCloser {
 
 void write_pfm(const Film& f, const std::string& path, bool show_progress) {
   std::unique_ptr<FILE, FileCloser> fp(std::fopen(path.c_str(), "wb"));
-  if (!fp) throw std::runtime_error("cannot open " + path + " for writing");
+  if (!fp) throw std::runtime_error(std::string("cannot create the partial file: ") + std::strerror(errno));
   const int w = f.width(), h = f.height();
   std::fprintf(fp.get(), "PF\n%d %d\n-1.0\n", w, h);  // negative scale: little-endian
   // PFM stores rows bottom to top: the film's rows are read top down, a chunk at a time, and
@@ -218,36 +218,67 @@ void write_pfm(const Film& f, const std::string& path, bool show_progress) {
   for_each_row(f, show_progress, [&](int y, const float* rgb) {
     const off_t at = static_cast<off_t>(header) + static_cast<off_t>(h - 1 - y) * static_cast<off_t>(row_bytes);
     if (fseeko(fp.get(), at, SEEK_SET) != 0 || std::fwrite(rgb, 1, row_bytes, fp.get()) != row_bytes)
-      throw std::runtime_error("write to " + path + " failed");
+      throw std::runtime_error(std::strerror(errno));
   });
-  if (std::fflush(fp.get()) != 0) throw std::runtime_error("write to " + path + " failed");
+  if (std::fflush(fp.get()) != 0) throw std::runtime_error(std::strerror(errno));
+}
+
+// libpng's output: our own writes, so that a write that fails (a full disk) is remembered and
+// ends the image from our code, not by libpng's longjmp across C++ frames; its messages are
+// kept for the one error line, never printed (libpng's own handlers print to stderr).
+struct PngSink {
+  FILE* file = nullptr;
+  int error = 0;  // errno of the first write that failed
+  std::string message;
+};
+void png_sink_write(png_structp png, png_bytep data, size_t n) {
+  auto* s = static_cast<PngSink*>(png_get_io_ptr(png));
+  if (s->error == 0 && std::fwrite(data, 1, n, s->file) != n) s->error = errno ? errno : EIO;
+}
+void png_sink_flush(png_structp png) {
+  auto* s = static_cast<PngSink*>(png_get_io_ptr(png));
+  if (s->error == 0 && std::fflush(s->file) != 0) s->error = errno ? errno : EIO;
+}
+void png_quiet(png_structp, png_const_charp) {}
+[[noreturn]] void png_fail(png_structp png, png_const_charp msg) {
+  static_cast<PngSink*>(png_get_error_ptr(png))->message = msg ? msg : "an error";
+  png_longjmp(png, 1);
 }
 
 void write_png(const Film& f, const std::string& path, float exposure, bool show_progress) {
   std::unique_ptr<FILE, FileCloser> fp(std::fopen(path.c_str(), "wb"));
-  if (!fp) throw std::runtime_error("cannot open " + path + " for writing");
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  if (!fp) throw std::runtime_error(std::string("cannot create the partial file: ") + std::strerror(errno));
+  PngSink sink;
+  sink.file = fp.get();
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, png_fail, png_quiet);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) throw std::runtime_error("libpng could not start");
+  const int w = f.width(), h = f.height();
+  std::vector<unsigned char> row(static_cast<size_t>(w) * 3);  // before setjmp: no destructor skipped
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    throw std::runtime_error("libpng failed writing " + path);
+    throw std::runtime_error("libpng: " + sink.message);
   }
-  const int w = f.width(), h = f.height();
-  png_init_io(png, fp.get());
+  png_set_write_fn(png, &sink, png_sink_write, png_sink_flush);
   png_set_IHDR(png, info, w, h, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
   png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
   png_write_info(png, info);
   const float mul = std::exp2(exposure);
-  std::vector<unsigned char> row(static_cast<size_t>(w) * 3);
+  auto written = [&] {
+    if (sink.error == 0) return;
+    png_destroy_write_struct(&png, &info);
+    throw std::runtime_error(std::strerror(sink.error));
+  };
   for_each_row(f, show_progress, [&](int, const float* rgb) {
     for (size_t i = 0; i < row.size(); ++i) row[i] = srgb_encode(rgb[i] * mul);
     png_write_row(png, row.data());
+    written();  // a full disk stops the image at the row it failed in
   });
   png_write_end(png, info);
+  written();
   png_destroy_write_struct(&png, &info);
-  if (std::fflush(fp.get()) != 0) throw std::runtime_error("write to " + path + " failed");
+  if (std::fflush(fp.get()) != 0) throw std::runtime_error(std::strerror(errno));
 }
 
 }  // namespace

@@ -11,6 +11,21 @@ if [ "$SANITIZED" != 1 ]; then  # (lib.sh: an address-space limit stops AddressS
   if grep -q "the native device's workers" "$T/stderr"; then ok; else bad "the thread error does not name the pool: $(cat "$T/stderr")"; fi
 fi
 
+# A disk that fills while the image or a checkpoint is written (a limit on a file's size, as
+# a full disk answers a write): one line, no partial file, no output; a checkpoint that cannot
+# be written is a warning, the render goes on, and the exit status says so at the end.
+ULIMIT_F=64 refused "the image's write fails (the disk full)" "writing $T/out/big.exr failed" render --scene cornell-box --res 512x512 --spp 1 -q --exr-compression none -o "$T/out/big.exr"
+ULIMIT_F=64 refused "merge's write fails (the disk full)" "failed" merge p1.exr p2.exr -o "$T/out/m.exr" --exr-compression none -q
+rm -rf "$T/ckf" && mkdir -p "$T/ckf"
+(cd "$T/in" && ulimit -f 256 && timeout "$LIMIT" "$RF" render --scene cornell-box --res 256x256 --spp 64 -q --device cpu \
+  --checkpoint "$T/ckf/c.ck" --checkpoint-every 0.1 -o "$T/ckf/small.png" >"$T/stdout" 2>"$T/stderr")
+rc=$?
+if [ $rc -eq 1 ] && grep -q "^rayfilm: warning: checkpoint $T/ckf/c.ck: writing failed" "$T/stderr" &&
+  grep -q "^rayfilm: error: the last checkpoint could not be written" "$T/stderr" && [ -s "$T/ckf/small.png" ] &&
+  ! ls -A "$T/ckf" | grep -q "rayfilm-"; then ok; else
+  bad "a checkpoint that cannot be written: exit $rc, $(ls -A "$T/ckf"): $(head -c 400 "$T/stderr")"
+fi
+
 # Stale partial files: this host's of a process that is gone are removed, a live one's kept,
 # another host's left alone.
 mkdir -p "$T/stale"

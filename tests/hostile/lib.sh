@@ -15,7 +15,8 @@ snapshot() { (cd "$T/in" && find . -type f -print0 | sort -z | xargs -0 -r md5su
 inputs_intact() { (cd "$T/in" && md5sum --quiet -c "$T/inputs.md5" >/dev/null 2>&1); }
 
 # run ARGS...: the command under the time limit (LIMIT seconds) and, where ULIMIT_V is set,
-# that address-space limit in KB (as batch systems set), from $T/in; its status in $rc, its
+# that address-space limit in KB (as batch systems set), where ULIMIT_F is set, that limit on
+# a file's size in KB (a full disk as a write sees it: EFBIG), from $T/in; its status in $rc, its
 # streams in $T/stdout and $T/stderr. AddressSanitizer maps terabytes of shadow memory at
 # start, so under it (SANITIZED=1) an address-space limit stops the sanitizer itself: there
 # ULIMIT_V becomes RAYFILM_HOST_MEMORY of the same size, which bounds the scene's memory by the
@@ -27,7 +28,7 @@ run() {
     export RAYFILM_HOST_MEMORY
     local ULIMIT_V=""
   fi
-  (cd "$T/in" && { [ -z "${ULIMIT_V:-}" ] || ulimit -v "$ULIMIT_V"; } &&
+  (cd "$T/in" && { [ -z "${ULIMIT_V:-}" ] || ulimit -v "$ULIMIT_V"; } && { [ -z "${ULIMIT_F:-}" ] || ulimit -f "$ULIMIT_F"; } &&
     timeout "$LIMIT" "$RF" "$@" >"$T/stdout" 2>"$T/stderr")
   rc=$?
 }
