@@ -283,7 +283,12 @@ TEST(Split, FilmFilesWhosePartsDisagreeAreRefused) {
   write(other, 100, 0, {0, 100}, 0.5f);
   refused("its integrator 'pssmlt' is not one whose films merge");
   write(identity, 100, 0, {0, 100}, -1.0f);
-  refused("pixel (3, 2) is not a render's (negative or not finite)");
+  refused("pixel (3, 2) is not a render's (negative, not finite or beyond 1e30)");
+  write(identity, 100, 0, {0, 100}, 1e31f);  // beyond the radiance a scene may give
+  refused("pixel (3, 2) is not a render's (negative, not finite or beyond 1e30)");
+  const uint64_t many = uint64_t{1} << 63;  // counts whose sums no float holds (fuzz_film_file's finding)
+  write(identity, many, 0, {0, many}, 1e29f);
+  refused("pixel (3, 2) times its 9223372036854775808 paths overflows a float sum");
   std::remove(path.c_str());
 }
 
