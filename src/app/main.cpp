@@ -205,11 +205,11 @@ void catch_interrupts() {
     if (w.rank() > 0) g_interrupted[0] = '\0';  // rank 0 speaks for all
     // mpirun's own SIGTERM (Ctrl-C) comes with its SIGKILL a moment later: no promise then
     if (w.rank() == 0 && std::getenv("OMPI_COMM_WORLD_SIZE"))
-      std::snprintf(g_interrupted, sizeof g_interrupted,
-                    "\nrayfilm: interrupted: finishing the batches in flight and writing the image of what was done, "
-                    "if mpirun leaves the time (after its own SIGTERM it kills the ranks %s s later)\n",
-                    std::getenv("OMPI_MCA_odls_base_sigkill_timeout") ? std::getenv("OMPI_MCA_odls_base_sigkill_timeout")
-                                                                       : "1");
+      std::snprintf(
+          g_interrupted, sizeof g_interrupted,
+          "\nrayfilm: interrupted: finishing the batches in flight and writing the image of what was done, "
+          "if mpirun leaves the time (after its own SIGTERM it kills the ranks %s s later)\n",
+          std::getenv("OMPI_MCA_odls_base_sigkill_timeout") ? std::getenv("OMPI_MCA_odls_base_sigkill_timeout") : "1");
   }
   struct sigaction sa {};
   sa.sa_handler = on_interrupt;

@@ -171,17 +171,18 @@ void add_film_file(const FilmFile& f, Film& film) {
       const size_t count = static_cast<size_t>(y1 - y0) * f.width;
       for (size_t i = 0; i < count; ++i) {
         float4& v = band[i];
-        const std::string at = f.path + ": pixel (" + std::to_string(i % f.width) + ", " +
-                               std::to_string(y0 + i / f.width) + ")";
+        const auto at = [&] {
+          return f.path + ": pixel (" + std::to_string(i % f.width) + ", " + std::to_string(y0 + i / f.width) + ")";
+        };
         // a render's pixel is an average of radiance, which a scene bounds at 1e30 (builder.cpp)
         if (!(v.x >= 0 && v.x <= kMaxPixel && v.y >= 0 && v.y <= kMaxPixel && v.z >= 0 && v.z <= kMaxPixel))
-          throw std::invalid_argument(at + " is not a render's (negative, not finite or beyond 1e30)");
+          throw std::invalid_argument(at() + " is not a render's (negative, not finite or beyond 1e30)");
         v = make_float4(static_cast<float>(v.x * to_sum), static_cast<float>(v.y * to_sum),
                         static_cast<float>(v.z * to_sum), 0.0f);
         // its sums: the pixel times its path count over the pixels, which a float must hold
         // (3.4e38 times 2 was infinite: fuzz_film_file's first finding)
         if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
-          throw std::invalid_argument(at + " times its " + std::to_string(n) + " paths overflows a float sum");
+          throw std::invalid_argument(at() + " times its " + std::to_string(n) + " paths overflows a float sum");
       }
       film.add_rows(y0, y1, band.data());
     }

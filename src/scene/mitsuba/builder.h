@@ -76,7 +76,7 @@ class Builder {
   int m_default_material = -1, m_default_emitter_material = -1;
   bool m_have_sensor = false, m_have_integrator = false;
   uint64_t m_triangles = 0, m_texels = 0, m_host_bytes = 0;  // so far
-  uint64_t m_host_memory = 0;                               // 0: not looked up yet
+  uint64_t m_host_memory = 0;                                // 0: not looked up yet
 
  public:
   int default_material(bool emits);  // Mitsuba's: diffuse 0.5 one-sided; black on an emitter
