@@ -12,6 +12,13 @@ knows the reference's noise level. Rerun after changing a parity scene:
 With names, only those scenes are rendered (the others' entries in refs.json stay). The
 teapot scene's mesh comes from rayfilm: build/tests/teapot_ply tests/scenes/teapot.ply; the
 texture and environment images from scripts/make_test_images.py.
+
+Beside each reference, NAME.var.exr holds the reference's own variance: one channel Y, per
+pixel the variance of the reference's channel mean (R + G + B) / 3, estimated from VARIANCE_SEEDS
+independent renders of VARIANCE_SPP samples per pixel each (the spread of those renders'
+pixels, scaled to the reference's sample count: the variance of a mean of N samples is the
+per-sample variance over N). The parity tests' two-sample statistic takes it as the
+reference's side. `--variance-only` renders these alone, for references that exist.
 """
 import json
 import os
@@ -41,6 +48,21 @@ REFERENCE_SPP = 4096
 # variant in passes of PASS_SPP (one pass of all of them would not fit in memory), averaged.
 OVERRIDES = {"door": {"variant": "llvm_ad_rgb", "spp": 262144}}
 PASS_SPP = 8192
+VARIANCE_SEEDS = 16
+VARIANCE_SPP = 64
+
+
+def write_variance(scene_path, variant, ref_spp, out_path):
+    """NAME.var.exr: the variance of the reference's pixel channel means (module docstring)."""
+    import numpy as np
+
+    mi.set_variant(variant)
+    scene = mi.load_file(scene_path, spp=VARIANCE_SPP)
+    runs = [np.asarray(mi.render(scene, seed=1000 + k), np.float64)[:, :, :3].mean(axis=2)
+            for k in range(VARIANCE_SEEDS)]
+    per_render = np.var(np.stack(runs), axis=0, ddof=1)  # of a VARIANCE_SPP-sample pixel
+    var = (per_render * VARIANCE_SPP / ref_spp).astype(np.float32)
+    mi.Bitmap(var[:, :, None], mi.Bitmap.PixelFormat.Y).write(out_path)
 
 
 def main():
@@ -48,18 +70,28 @@ def main():
     out_dir = os.path.join(root, "tests", "data", "mitsuba")
     os.makedirs(out_dir, exist_ok=True)
     meta_path = os.path.join(out_dir, "refs.json")
-    names = sys.argv[1:] or SCENES
+    args = [a for a in sys.argv[1:] if a != "--variance-only"]
+    variance_only = len(args) != len(sys.argv[1:])
+    names = args or SCENES
     for n in names:
         if n not in SCENES:
             sys.exit(f"unknown parity scene {n} (known: {' '.join(SCENES)})")
     meta = {"mitsuba": mi.__version__, "variant": "scalar_rgb", "scenes": {}}
-    if sys.argv[1:] and os.path.exists(meta_path):
+    if (args or variance_only) and os.path.exists(meta_path):
         with open(meta_path) as f:
             meta["scenes"] = json.load(f).get("scenes", {})
     for name in names:
         path = os.path.join(root, "tests", "scenes", name + ".xml")
         o = OVERRIDES.get(name, {})
         spp = o.get("spp", REFERENCE_SPP)
+        stem = os.path.join(out_dir, name.replace("/", "_"))
+        t0 = time.time()
+        # scalar_rgb for every scene: the variant changes the speed, not the estimator
+        write_variance(path, "scalar_rgb", spp, stem + ".var.exr")
+        meta["scenes"].setdefault(name, {})["variance"] = {"seeds": VARIANCE_SEEDS, "spp": VARIANCE_SPP}
+        print(f"{name}: variance, {time.time() - t0:.1f} s", file=sys.stderr)
+        if variance_only:
+            continue
         mi.set_variant(o.get("variant", "scalar_rgb"))
         t0 = time.time()
         if spp <= REFERENCE_SPP:
@@ -73,8 +105,8 @@ def main():
                 img = part if img is None else img + part
                 print(f"{name}: pass {k + 1}/{passes}, {time.time() - t0:.0f} s", file=sys.stderr)
         mi.Bitmap(img).convert(mi.Bitmap.PixelFormat.RGB, mi.Struct.Type.Float32).write(
-            os.path.join(out_dir, name.replace("/", "_") + ".exr"))
-        meta["scenes"][name] = {"spp": spp, "seconds": round(time.time() - t0, 1)}
+            stem + ".exr")
+        meta["scenes"][name].update({"spp": spp, "seconds": round(time.time() - t0, 1)})
         if "variant" in o:
             meta["scenes"][name]["variant"] = o["variant"]
         print(f"{name}: {time.time() - t0:.1f} s", file=sys.stderr)

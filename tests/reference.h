@@ -1,5 +1,5 @@
 // reference.h: the reference images the tests compare rayfilm against (Mitsuba 3's renders of
-// the scenes in tests/scenes, made by scripts/render_mitsuba_refs.py).
+// the scenes in tests/scenes, made by scripts/render_mitsuba_refs.py), and their variances.
 #pragma once
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
@@ -30,6 +30,21 @@ inline Reference read_exr(const std::string& path) {
   in.setFrameBuffer(fb);
   in.readPixels(dw.min.y, dw.max.y);
   return r;
+}
+
+// NAME.var.exr beside a reference: one channel Y, per pixel the variance of the reference's
+// channel mean (scripts/render_mitsuba_refs.py). Empty when the file has no such channel.
+inline std::vector<float> read_variance_exr(const std::string& path, int w, int h) {
+  Imf::InputFile in(path.c_str());
+  auto dw = in.header().dataWindow();
+  if (dw.max.x - dw.min.x + 1 != w || dw.max.y - dw.min.y + 1 != h || !in.header().channels().findChannel("Y"))
+    return {};
+  std::vector<float> v(static_cast<size_t>(w) * h);
+  Imf::FrameBuffer fb;
+  fb.insert("Y", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(v.data()), sizeof(float), sizeof(float) * w));
+  in.setFrameBuffer(fb);
+  in.readPixels(dw.min.y, dw.max.y);
+  return v;
 }
 
 }  // namespace rf::test
