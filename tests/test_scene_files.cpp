@@ -495,128 +495,236 @@ TEST(SceneFiles, BlackEnvironmentMapEmitsNothing) {
   EXPECT_EQ(lit.lights[0].tri, RF_LIGHT_ENV);
 }
 
-namespace {
-
-constexpr int kReferenceSpp = 4096;  // scripts/render_mitsuba_refs.py, kept in refs.json
-
-}  // namespace
-
 // Each parity scene renders in rayfilm (PT, IBPT, and LT where no specular surface is seen
-// directly) to Mitsuba 3's image within the noise: over blocks of 8x8 pixels, the sum of
-// (rayfilm - Mitsuba)^2 / (var_rayfilm + var_mitsuba + (1% of the block)^2) stays below twice
-// the chi-square 0.999 quantile. Variances come from 4 rayfilm seeds (Mitsuba's from the same
-// per-sample variance at its sample count); the 1% term admits the tessellation of Mitsuba's
-// analytic spheres and disks (rayfilm meshes them: 64x128 and 128 segments). A biased
-// estimator (a wrong MIS weight, a missed strategy) is off by far more.
+// directly) to Mitsuba 3's image within the noise of both: docs/testing.md, "Parity". Two
+// statistics, each with its stated bound, over the scene's image:
+//  - blocks (eq. T1): over blocks of 8x8 pixels (4x4 where a blur must show), the sum of
+//    (rayfilm - Mitsuba)^2 / (var_rayfilm + var_mitsuba + (1 % of the block)^2) below twice the
+//    chi-square 0.999 quantile: a local error (a wrong lobe on one object, a missed strategy);
+//  - the image mean (eq. T2): |rayfilm - Mitsuba| / sqrt(var_rayfilm + var_mitsuba +
+//    (kMeanFloor of the mean)^2) below kMeanBound: a small error everywhere (a light or a
+//    reflectance a few percent off), which the blocks' 1 % floor would admit.
+// rayfilm's variances come from the spread of independent renders (ParityCase::seeds) (so they hold
+// for Markov chains, whose pixels are correlated within a render), Mitsuba's from its own
+// variance image (NAME.var.exr, scripts/render_mitsuba_refs.py). The floors admit the
+// tessellation of Mitsuba's analytic spheres and disks (rayfilm meshes them: 64x128 and 128
+// segments). The power (the negative control, every case, every integrator): the same renders
+// scaled by 1 + kControlBias, which is exactly the render of a scene whose emitters are that
+// much brighter (radiance is linear in emission and no sampling decision depends on its
+// scale), must fail; SceneFiles.ParityCatchesAReflectanceTwoPercentOff renders a biased BSDF.
 struct ParityCase {
   const char* scene;
   std::vector<const char*> integrators;
-  int block = 8;  // pixels per block side (dof: 4, so that blur shows)
-  int spp = 256;  // per seed
+  int block = 8;  // pixels per block side (dof, filters: 4, so that blur shows)
+  int spp = 64;   // per seed (Metropolis: mutations per pixel)
+  // independent renders: 4 where the floors dominate the blocks' denominators; 8 where rayfilm's
+  // own noise does (its variance is estimated from the renders: with s seeds a block's term is
+  // then F(1, s - 1)-distributed, of mean 3 for 4 seeds, near the bound's 2 per block; 1.4 for 8)
+  int seeds = 4;
+  // integrators that need more samples than `spp` for the power against a 2 % bias (their
+  // noise on this scene is higher: light tracing through a crop, a thin sheet), and how many
+  std::map<std::string, int> spp_of = {};
 };
 void PrintTo(const ParityCase& c, std::ostream* os) { *os << c.scene; }
-class Parity : public ::testing::TestWithParam<ParityCase> {};
 
-// The parity scene rendered with 4 seeds at c.spp (256) / spp_divisor on device `on` against
-// Mitsuba's reference. The block variance is the spread of the 4 independent renders, so it
-// holds for Markov chains too (their pixels are correlated within a render, not between seeds).
+namespace {
+
+constexpr double kBlockFloor = 0.01, kMeanFloor = 0.002, kMeanBound = 4.0, kControlBias = 0.02;
+
+// The reference's pixels (channel means) and their variances, by block and for the image.
+struct ParityReference {
+  int w = 0, h = 0, bx = 0, by = 0, block = 0;
+  std::vector<double> mean, var;  // per block: the reference's mean and its variance
+  double image_mean = 0, image_var = 0;
+  template <typename F>
+  std::vector<double> blocks_of(F value) const {
+    std::vector<double> b(static_cast<size_t>(bx) * by, 0.0);
+    for (int y = 0; y < by * block; ++y)
+      for (int x = 0; x < bx * block; ++x)
+        b[(y / block) * bx + x / block] += value(x, y) / (block * block);
+    return b;
+  }
+};
+
+ParityReference parity_reference(const std::string& scene, int block) {
+  std::string name = scene;
+  for (char& ch : name)
+    if (ch == '/') ch = '_';
+  const std::string stem = std::string(RF_SOURCE_DIR) + "/tests/data/mitsuba/" + name;
+  const test::Reference ref = test::read_exr(stem + ".exr");
+  const std::vector<float> var = test::read_variance_exr(stem + ".var.exr", ref.w, ref.h);
+  if (var.empty()) throw std::runtime_error(stem + ".var.exr: no variance image of the reference's size");
+  ParityReference r;
+  r.w = ref.w, r.h = ref.h, r.block = block, r.bx = ref.w / block, r.by = ref.h / block;
+  r.mean = r.blocks_of([&](int x, int y) {
+    const float* p = &ref.rgb[3 * (static_cast<size_t>(y) * ref.w + x)];
+    return (p[0] + p[1] + p[2]) / 3.0;
+  });
+  // the reference's pixels are independent (Mitsuba's independent sampler; its box filter, and
+  // its wider filters only where they are the scene's: there the sum is a little low, on the
+  // side that makes the test stricter): a block mean's variance is its pixels' over block^4
+  r.var = r.blocks_of([&](int x, int y) { return var[static_cast<size_t>(y) * ref.w + x] / (block * block); });
+  const double nb = static_cast<double>(r.mean.size());
+  for (size_t k = 0; k < r.mean.size(); ++k) r.image_mean += r.mean[k] / nb, r.image_var += r.var[k] / (nb * nb);
+  return r;
+}
+
+struct ParityVerdict {
+  double blocks = 0, blocks_bound = 0, z = 0;
+  bool pass() const { return blocks < blocks_bound && std::fabs(z) < kMeanBound; }
+};
+
+// Eqs. T1 and T2 of docs/testing.md for rayfilm's block means `runs` (one vector per seed),
+// each scaled by `scale` (1: the render; 1 + kControlBias: the negative control).
+ParityVerdict parity_verdict(const ParityReference& ref, const std::vector<std::vector<double>>& runs, double scale) {
+  ParityVerdict v;
+  const size_t nb = ref.mean.size();
+  const double seeds = static_cast<double>(runs.size());
+  double sum_var_mean = 0, image = 0;
+  std::vector<double> image_of(runs.size(), 0.0);
+  for (size_t k = 0; k < nb; ++k) {
+    double mean = 0, var = 0;
+    for (auto& r : runs) mean += scale * r[k] / seeds;
+    for (auto& r : runs) var += (scale * r[k] - mean) * (scale * r[k] - mean) / (seeds - 1);
+    const double var_mean = var / seeds, d = mean - ref.mean[k], floor = kBlockFloor * ref.mean[k];
+    v.blocks += d * d / (var_mean + ref.var[k] + floor * floor + 1e-12);
+    sum_var_mean += var_mean;
+    image += mean / static_cast<double>(nb);
+    for (size_t s = 0; s < runs.size(); ++s) image_of[s] += scale * runs[s][k] / static_cast<double>(nb);
+  }
+  v.blocks_bound = 2.0 * test::chi2_quantile(0.001, static_cast<int>(nb));
+  // the image mean's variance: from the blocks' (as if independent) or from the spread of the
+  // seeds' image means (which holds where a render's blocks are correlated, as a chain's
+  // normalization correlates them), the larger
+  double spread = 0;
+  for (double m : image_of) spread += (m - image) * (m - image) / (seeds - 1);
+  const double var_image = std::max(sum_var_mean / (static_cast<double>(nb) * nb), spread / seeds);
+  const double floor = kMeanFloor * ref.image_mean;
+  v.z = (image - ref.image_mean) / std::sqrt(var_image + ref.image_var + floor * floor + 1e-24);
+  return v;
+}
+
+}  // namespace
+
+// rayfilm's block means of `scene` (one vector per seed, `seeds` of them) at `spp` samples
+// (mutations) per pixel on device `on`.
+std::vector<std::vector<double>> parity_runs(const Scene& scene, const ParityReference& ref, const char* integrator,
+                                             int spp, test::On on, int seeds = 4) {
+  std::vector<std::vector<double>> runs;
+  for (int s = 0; s < seeds; ++s) {
+    RenderSettings rs;
+    rs.integrator = integrator;
+    rs.samples = static_cast<uint64_t>(ref.w) * ref.h * spp;
+    rs.max_depth = scene.hints.max_depth;
+    rs.rr_depth = scene.hints.rr_depth;
+    rs.hide_emitters = scene.hints.hide_emitters;
+    rs.seed = 40 + s;
+    // Markov chains: a bootstrap of one sample per mutation, so that the normalization's own
+    // noise (the image mean of a chain render is the bootstrap's) is not all the test sees
+    if (std::string(integrator) == "pssmlt" || std::string(integrator) == "mmlt") rs.bootstrap = rs.samples;
+    auto r = test::render_scene(scene, ref.w, ref.h, rs, on);
+    runs.push_back(ref.blocks_of([&](int x, int y) {
+      float3 v = r.film->value(x, y);
+      return (v.x + v.y + v.z) / 3.0;
+    }));
+  }
+  return runs;
+}
+
+Scene parity_scene(const char* name) {
+  return load_mitsuba_xml(std::string(RF_SOURCE_DIR) + "/tests/scenes/" + name + ".xml");
+}
+
+// The parity scene rendered at c.spp / spp_divisor on device `on` against Mitsuba's
+// reference; the negative control from the same renders.
 void check_parity(const ParityCase& c, test::On on, int spp_divisor = 1) {
-  const std::string dir = std::string(RF_SOURCE_DIR) + "/tests/";
-  const int kParityBlock = c.block;
-  {
-    std::string ref_name = c.scene;
-    for (char& ch : ref_name)
-      if (ch == '/') ch = '_';
-    test::Reference ref = test::read_exr(dir + "data/mitsuba/" + ref_name + ".exr");
-    Scene scene = load_mitsuba_xml(dir + "scenes/" + c.scene + ".xml");
-    ASSERT_EQ(scene.default_width, ref.w);
-    ASSERT_EQ(scene.default_height, ref.h);
-    const int bx = ref.w / kParityBlock, by = ref.h / kParityBlock, nb = bx * by;
-    auto blocks_of = [&](auto value) {
-      std::vector<double> b(nb, 0.0);
-      for (int y = 0; y < by * kParityBlock; ++y)
-        for (int x = 0; x < bx * kParityBlock; ++x)
-          b[(y / kParityBlock) * bx + x / kParityBlock] += value(x, y) / (kParityBlock * kParityBlock);
-      return b;
-    };
-    std::vector<double> mb = blocks_of([&](int x, int y) {
-      const float* p = &ref.rgb[3 * (static_cast<size_t>(y) * ref.w + x)];
-      return (p[0] + p[1] + p[2]) / 3.0;
-    });
-    for (const char* integ : c.integrators) {
-      const int seeds = 4, spp = std::max(1, c.spp / spp_divisor);
-      std::vector<std::vector<double>> runs;
-      for (int s = 0; s < seeds; ++s) {
-        RenderSettings rs;
-        rs.integrator = integ;
-        rs.samples = static_cast<uint64_t>(ref.w) * ref.h * spp;
-        rs.max_depth = scene.hints.max_depth;
-        rs.rr_depth = scene.hints.rr_depth;
-        rs.hide_emitters = scene.hints.hide_emitters;
-        rs.seed = 40 + s;
-        auto r = test::render_scene(scene, ref.w, ref.h, rs, on);
-        runs.push_back(blocks_of([&](int x, int y) {
-          float3 v = r.film->value(x, y);
-          return (v.x + v.y + v.z) / 3.0;
-        }));
-      }
-      double stat = 0;
-      for (int k = 0; k < nb; ++k) {
-        double mean = 0, var = 0;
-        for (auto& r : runs) mean += r[k] / seeds;
-        for (auto& r : runs) var += (r[k] - mean) * (r[k] - mean) / (seeds - 1);
-        double var_mean = var / seeds, var_ref = var * spp / kReferenceSpp;
-        double d = mean - mb[k];
-        stat += d * d / (var_mean + var_ref + 1e-4 * mb[k] * mb[k] + 1e-12);
-      }
-      ::testing::Test::RecordProperty(std::string("parity_chi2_") + test::on_name(on) + "_" + c.scene + "_" + integ,
-                                      std::to_string(stat));
-      EXPECT_LT(stat, 2.0 * test::chi2_quantile(0.001, nb)) << c.scene << " " << integ << " on " << test::on_name(on);
-    }
+  const ParityReference ref = parity_reference(c.scene, c.block);
+  const Scene scene = parity_scene(c.scene);
+  ASSERT_EQ(scene.default_width, ref.w);
+  ASSERT_EQ(scene.default_height, ref.h);
+  for (const char* integ : c.integrators) {
+    const int spp = c.spp_of.count(integ) ? c.spp_of.at(integ) : c.spp;
+    const auto runs = parity_runs(scene, ref, integ, std::max(1, spp / spp_divisor), on, c.seeds);
+    const ParityVerdict v = parity_verdict(ref, runs, 1.0), control = parity_verdict(ref, runs, 1.0 + kControlBias);
+    const std::string what = std::string(c.scene) + " " + integ + " on " + test::on_name(on);
+    ::testing::Test::RecordProperty("parity_" + what, std::to_string(v.blocks) + " " + std::to_string(v.z));
+    std::printf("parity %s: blocks %.1f (bound %.1f), mean z %.2f; control +%.0f%%: blocks %.1f, z %.2f\n",
+                what.c_str(), v.blocks, v.blocks_bound, v.z, 100 * kControlBias, control.blocks, control.z);
+    EXPECT_LT(v.blocks, v.blocks_bound) << what << ": the blocks (eq. T1)";
+    EXPECT_LT(std::fabs(v.z), kMeanBound) << what << ": the image mean (eq. T2)";
+    EXPECT_FALSE(control.pass()) << what << ": the negative control, the render " << 100 * kControlBias
+                                 << " % too bright, passed: the test has no power here";
   }
 }
 
+// The negative control through a render: the Cornell box's diffuse reflectances 2 % too high
+// (a BSDF lobe scaled, which changes the paths' weights bounce by bounce, not the image by a
+// factor) fail the parity test on both statistics' account, for PT and for IBPT.
+TEST(SceneFiles, ParityCatchesAReflectanceTwoPercentOff) {
+  const ParityReference ref = parity_reference("cbox", 8);
+  Scene scene = parity_scene("cbox");
+  int scaled = 0;
+  for (MaterialDesc& m : scene.materials)
+    if (m.type == RF_MAT_DIFFUSE && m.texture < 0) m.albedo = m.albedo * (1.0f + kControlBias), ++scaled;
+  ASSERT_GE(scaled, 3) << "the box's walls";
+  for (const char* integ : {"pt", "ibpt"}) {
+    const ParityVerdict v = parity_verdict(ref, parity_runs(scene, ref, integ, 64, test::On::Native), 1.0);
+    std::printf("parity cbox %s, reflectances +2%%: blocks %.1f (bound %.1f), mean z %.2f\n", integ, v.blocks,
+                v.blocks_bound, v.z);
+    EXPECT_FALSE(v.pass()) << integ << ": a 2 % brighter BSDF passed the parity test";
+  }
+}
+
+// The parity scenes, on the native device (make test) and on the OpenCL device (make
+// test-full); the two devices' equivalence for the same samples is Devices/SameSamples.
+const std::vector<ParityCase> kParityCases = {
+    ParityCase{"cbox", {"pt", "ibpt"}}, ParityCase{"mirror", {"pt", "ibpt"}, 8, 64, 4, {{"pt", 128}}},
+    ParityCase{"meshes", {"pt", "lt", "ibpt"}}, ParityCase{"rough", {"pt", "lt", "ibpt"}},
+    ParityCase{"point", {"pt", "lt", "ibpt"}}, ParityCase{"spot", {"pt", "lt", "ibpt"}},
+    ParityCase{"sun", {"pt", "lt", "ibpt"}}, ParityCase{"dof", {"pt", "lt", "ibpt"}, 4},
+    ParityCase{"teapot", {"pt", "lt", "ibpt"}}, ParityCase{"glass", {"pt", "ibpt"}},
+    ParityCase{"plastic", {"pt", "ibpt"}}, ParityCase{"textured", {"pt", "lt", "ibpt"}, 8, 64, 4, {{"lt", 128}}},
+    ParityCase{"envlit", {"pt", "lt", "ibpt"}}, ParityCase{"principled", {"pt", "ibpt"}},
+    ParityCase{"bumped", {"pt", "lt", "ibpt"}},
+    // the camera sees a null part and a smooth plastic's delta lobe: no lt
+    ParityCase{"blended", {"pt", "ibpt"}}, ParityCase{"thin", {"pt", "lt", "ibpt"}, 8, 64, 4, {{"lt", 256}}},
+    // a crop window and a principal point offset
+    ParityCase{"framed", {"pt", "lt", "ibpt"}},
+    // the real-files corpus: scenes in the styles of Mitsuba's own files
+    ParityCase{"real/studio", {"pt", "lt", "ibpt"}}, ParityCase{"real/filter_tent", {"pt", "lt", "ibpt"}, 4},
+    ParityCase{"real/filter_gaussian", {"pt", "lt", "ibpt"}, 4}, ParityCase{"real/masked", {"pt", "ibpt"}},
+    ParityCase{"real/clipped", {"pt", "lt", "ibpt"}, 8, 64, 4, {{"pt", 128}, {"lt", 4096}}},
+    ParityCase{"real/sky", {"pt", "ibpt"}},
+    // difficult visibility: light through a door's gap (the Metropolis integrators' scene)
+    ParityCase{"door", {"pt", "ibpt"}, 8, 128, 8, {{"pt", 512}}}};
+
+std::string parity_name(const ::testing::TestParamInfo<ParityCase>& i) {
+  std::string n = i.param.scene;
+  for (char& ch : n)
+    if (ch == '/') ch = '_';
+  return n;
+}
+
+class Parity : public ::testing::TestWithParam<ParityCase> {};
 TEST_P(Parity, MatchesMitsuba) { check_parity(GetParam(), test::On::OpenCL, test::kSanitizedSppDivisor); }
 TEST_P(Parity, MatchesMitsubaOnNative) { check_parity(GetParam(), test::On::Native, test::kSanitizedSppDivisor); }
-
-INSTANTIATE_TEST_SUITE_P(
-    SceneFiles, Parity,
-    ::testing::Values(ParityCase{"cbox", {"pt", "ibpt"}}, ParityCase{"mirror", {"pt", "ibpt"}},
-                      ParityCase{"meshes", {"pt", "lt", "ibpt"}}, ParityCase{"rough", {"pt", "lt", "ibpt"}},
-                      ParityCase{"point", {"pt", "lt", "ibpt"}}, ParityCase{"spot", {"pt", "lt", "ibpt"}},
-                      ParityCase{"sun", {"pt", "lt", "ibpt"}}, ParityCase{"dof", {"pt", "lt", "ibpt"}, 4},
-                      ParityCase{"teapot", {"pt", "lt", "ibpt"}}, ParityCase{"glass", {"pt", "ibpt"}},
-                      ParityCase{"plastic", {"pt", "ibpt"}}, ParityCase{"textured", {"pt", "lt", "ibpt"}},
-                      ParityCase{"envlit", {"pt", "lt", "ibpt"}}, ParityCase{"principled", {"pt", "ibpt"}},
-                      ParityCase{"bumped", {"pt", "lt", "ibpt"}},
-                      // the camera sees a null part and a smooth plastic's delta lobe: no lt
-                      ParityCase{"blended", {"pt", "ibpt"}}, ParityCase{"thin", {"pt", "lt", "ibpt"}},
-                      // a crop window and a principal point offset
-                      ParityCase{"framed", {"pt", "lt", "ibpt"}},
-                      // the real-files corpus: scenes in the styles of Mitsuba's own files
-                      ParityCase{"real/studio", {"pt", "lt", "ibpt"}},
-                      ParityCase{"real/filter_tent", {"pt", "lt", "ibpt"}, 4},
-                      ParityCase{"real/filter_gaussian", {"pt", "lt", "ibpt"}, 4},
-                      ParityCase{"real/masked", {"pt", "ibpt"}}, ParityCase{"real/clipped", {"pt", "lt", "ibpt"}},
-                      ParityCase{"real/sky", {"pt", "ibpt"}}),
-    [](const ::testing::TestParamInfo<ParityCase>& i) {
-      std::string n = i.param.scene;
-      for (char& ch : n)
-        if (ch == '/') ch = '_';
-      return n;
-    });
+INSTANTIATE_TEST_SUITE_P(SceneFiles, Parity, ::testing::ValuesIn(kParityCases), parity_name);
 
 // PSSMLT and MMLT against the references of four parity scenes (diffuse, several meshes,
-// rough conductors, textures), at 32 mutations per pixel per seed; on the OpenCL device (the
-// native device's chains are checked against IBPT in test_integrators.cpp).
+// rough conductors, textures) on the native device (make test), and of the door too on both
+// devices (make test-full: the door's chains need minutes for the power).
+// MMLT's image mean is its bootstrap's normalization, noisier than PSSMLT's: more mutations
+// (and so a larger bootstrap) give it the power against a 2 % bias.
+const std::vector<ParityCase> kParityMltCases = {
+    ParityCase{"cbox", {"pssmlt", "mmlt"}, 8, 32, 8, {{"mmlt", 96}}},
+    ParityCase{"meshes", {"pssmlt", "mmlt"}, 8, 32, 8, {{"mmlt", 96}}},
+    ParityCase{"rough", {"pssmlt", "mmlt"}, 8, 32, 8, {{"mmlt", 96}}},
+    ParityCase{"textured", {"pssmlt", "mmlt"}, 8, 32, 8, {{"mmlt", 96}}},
+    ParityCase{"door", {"pssmlt", "mmlt"}, 8, 256, 8, {{"mmlt", 1024}}}};
 class ParityMlt : public ::testing::TestWithParam<ParityCase> {};
 TEST_P(ParityMlt, MatchesMitsuba) { check_parity(GetParam(), test::On::OpenCL); }
-INSTANTIATE_TEST_SUITE_P(SceneFiles, ParityMlt,
-                         ::testing::Values(ParityCase{"cbox", {"pssmlt", "mmlt"}, 8, 32},
-                                           ParityCase{"meshes", {"pssmlt", "mmlt"}, 8, 32},
-                                           ParityCase{"rough", {"pssmlt", "mmlt"}, 8, 32},
-                                           ParityCase{"textured", {"pssmlt", "mmlt"}, 8, 32}),
-                         [](const ::testing::TestParamInfo<ParityCase>& i) { return std::string(i.param.scene); });
+TEST_P(ParityMlt, MatchesMitsubaOnNative) { check_parity(GetParam(), test::On::Native); }
+INSTANTIATE_TEST_SUITE_P(SceneFiles, ParityMlt, ::testing::ValuesIn(kParityMltCases), parity_name);
 
 namespace {
 
