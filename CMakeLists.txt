@@ -156,7 +156,21 @@ if(RAYFILM_PYTHON)
                   OUTPUT_VARIABLE nanobind_ROOT)
   find_package(nanobind CONFIG REQUIRED)
   nanobind_add_module(_rayfilm NB_STATIC src/python/module.cpp)
-  target_link_libraries(_rayfilm PRIVATE rayfilm_core rayfilm_world)
+  target_link_libraries(_rayfilm PRIVATE rayfilm_core)
+  if(NOT SKBUILD)
+    # In a build tree (make build): the package assembled in BUILD/python/rayfilm, the sources
+    # linked and the extension beside them, so that tests/python runs against this build's core
+    # (tests/CMakeLists.txt, Python.Package) without compiling it again; the image module is
+    # found at its build path (RF_IMAGE_MODULE_PATH).
+    set(RF_PY_PACKAGE ${CMAKE_BINARY_DIR}/python/rayfilm)
+    set_target_properties(_rayfilm PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${RF_PY_PACKAGE})
+    file(GLOB RF_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/python/rayfilm/*)
+    foreach(f ${RF_PY_SOURCES})
+      get_filename_component(n ${f} NAME)
+      file(MAKE_DIRECTORY ${RF_PY_PACKAGE})
+      file(CREATE_LINK ${f} ${RF_PY_PACKAGE}/${n} SYMBOLIC)
+    endforeach()
+  endif()
   # the image module beside the extension, where the core looks for it (scene/image_io.cpp)
   install(TARGETS _rayfilm rayfilm_images LIBRARY DESTINATION rayfilm)
   nanobind_add_stub(_rayfilm_stub MODULE _rayfilm OUTPUT _rayfilm.pyi PYTHON_PATH $<TARGET_FILE_DIR:_rayfilm>

@@ -18,8 +18,10 @@ DEBIAN_PACKAGES=(
 # fuzz targets that `make test` runs (build-san/, tests/fuzz/). Open MPI: `mpirun rayfilm render`
 # (docs/distributed.md). python3-venv and python3-dev: the Python package, built by pip in a
 # virtual environment (tests/python/run.sh; scikit-build-core and nanobind come from PyPI).
-# Python packages used only by tests and table generation (SciPy's Sobol is the oracle).
-PYTHON_PACKAGES=(numpy scipy)
+# Python packages for the tests and table generation (SciPy's Sobol is the oracle), and for the
+# Python extension the build tree assembles for its tests (nanobind, pytest; `pip install .`
+# gets its own build requirements from PyPI).
+PYTHON_PACKAGES=(numpy scipy "nanobind>=2.2" pytest)
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then
@@ -40,7 +42,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 PY=${PYTHON:-python3}
-if ! "$PY" -c "import numpy, scipy.stats" >/dev/null 2>&1; then
+if ! "$PY" -c "import numpy, scipy.stats, nanobind, pytest" >/dev/null 2>&1; then
   echo "install-deps: installing Python packages ${PYTHON_PACKAGES[*]}"
   "$PY" -m pip install -q "${PYTHON_PACKAGES[@]}" 2>/dev/null \
     || "$PY" -m pip install -q --break-system-packages "${PYTHON_PACKAGES[@]}"

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# The Python package's tests (tests/python/test_rayfilm.py): `pip install` of this checkout into
-# a fresh virtual environment, as a user does, then pytest against the installed package.
+# The Python package as a user installs it (`Python.PipInstall`, make test-full): `pip install`
+# of this checkout into a fresh virtual environment, then every test of tests/python (the
+# packaging's own, test_packaging.py, included) against the installed package. make test runs
+# the same tests but the packaging's against the build tree's package (tests/CMakeLists.txt).
 # Usage: run.sh BUILD_DIR RAYFILM_PROGRAM. The package's CMake build is kept in
 # BUILD_DIR/python-build, so that a second run compiles only what changed.
 set -euo pipefail
