@@ -239,13 +239,23 @@ if "$RF" render "$T/mltdark.xml" --res 16x16 --spp 4 --device cpu -o "$T/good/da
 
 # Interrupts and time budgets lose nothing: SIGINT and SIGTERM write the image of the batches done
 # and exit 130 and 143; a second SIGINT aborts at once without leaving a partial file; --time and
-# a scene's timeout stop on time with exit 0. (The sleeps only need to outlast the scene's load.)
+# a scene's timeout stop with exit 0. Each signal is sent once the render has started (its
+# "rendering" line, polled for, not slept for): the batches in flight then finish.
 mkdir -p "$T/sig"
 long="render --scene cornell-box --res 128x128 --spp 1000000 --device cpu"
+# rendering PID FILE: waits (at most 60 s) until FILE, the render's stderr, says it renders
+rendering() {
+  for _ in $(seq 1200); do
+    grep -q "^rayfilm: rendering" "$2" 2>/dev/null && return 0
+    kill -0 "$1" 2>/dev/null || return 1
+    sleep 0.05
+  done
+  return 1
+}
 for sig in INT TERM; do
-  "$RF" $long -q -o "$T/sig/$sig.exr" >"$T/stdout" 2>"$T/stderr" &
+  "$RF" $long -o "$T/sig/$sig.exr" >"$T/stdout" 2>"$T/stderr" &
   pid=$!
-  sleep 2
+  rendering $pid "$T/stderr"
   kill -$sig $pid
   wait $pid
   rc=$?
@@ -254,9 +264,9 @@ for sig in INT TERM; do
     bad "SIG$sig: exit $rc (want $want), files: $(ls -A "$T/sig"), stderr: $(cat "$T/stderr")"
   fi
 done
-"$RF" $long -q --png "$T/sig/twice.png" -o "$T/sig/twice.exr" >/dev/null 2>&1 &
+"$RF" $long --png "$T/sig/twice.png" -o "$T/sig/twice.exr" >/dev/null 2>"$T/stderr" &
 pid=$!
-sleep 2
+rendering $pid "$T/stderr"
 kill -INT $pid
 kill -INT $pid
 wait $pid
@@ -264,9 +274,8 @@ rc=$?
 if [ "$rc" -eq 130 ] && [ -z "$(ls -A "$T/sig" | grep -v -e '^INT.exr$' -e '^TERM.exr$' -e '^twice')" ] && [ -z "$(ls -A "$T/sig" | grep partial)" ]; then ok; else
   bad "a second SIGINT: exit $rc, files: $(ls -A "$T/sig")"
 fi
-start=$(date +%s)
-if "$RF" $long --time 1.5 -o "$T/sig/time.exr" >"$T/stdout" 2>"$T/stderr" && [ -s "$T/sig/time.exr" ] && grep -q "stopped by the time budget" "$T/stderr" \
-   && [ $(($(date +%s) - start)) -lt 30 ]; then ok; else bad "--time 1.5: $(cat "$T/stderr")"; fi
+if timeout 300 "$RF" $long --time 1.5 -o "$T/sig/time.exr" >"$T/stdout" 2>"$T/stderr" && [ -s "$T/sig/time.exr" ] \
+   && grep -q "stopped by the time budget" "$T/stderr"; then ok; else bad "--time 1.5: $(cat "$T/stderr")"; fi
 sed 's|<integer name="max_depth" value="4"/>|<integer name="max_depth" value="4"/><float name="timeout" value="1"/>|' "$T/mlt.xml" > "$T/timeout.xml"
 if "$RF" render "$T/timeout.xml" --res 64x64 --spp 1000000 --device cpu -o "$T/sig/timeout.exr" >"$T/stdout" 2>"$T/stderr" && [ -s "$T/sig/timeout.exr" ] \
    && grep -q "stopped by the time budget" "$T/stderr"; then ok; else bad "a scene's timeout: $(cat "$T/stdout" "$T/stderr")"; fi

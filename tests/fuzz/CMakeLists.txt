@@ -12,9 +12,11 @@ target_link_libraries(fuzz_image PRIVATE PkgConfig::OpenImageIO)
 set_target_properties(fuzz_image PROPERTIES ENABLE_EXPORTS ON)
 add_custom_target(fuzz DEPENDS fuzz_scene_xml fuzz_mesh fuzz_image fuzz_checkpoint fuzz_spectrum fuzz_film_file)
 
-# A short run of each in `make test` (the sanitizer build): the regressions replayed, then 30 s
-# of fuzzing from the seeds.
+# In the sanitizer build: each target's regressions and seeds replayed once (label quick: make
+# test), and 30 s of fuzzing from the seeds (label full: make test-full).
 foreach(t scene_xml mesh image checkpoint spectrum film_file)
+  add_test(NAME FuzzReplay.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh ${t} 0 ${CMAKE_BINARY_DIR})
+  set_tests_properties(FuzzReplay.${t} PROPERTIES TIMEOUT 300 LABELS quick)
   add_test(NAME Fuzz.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh ${t} 30 ${CMAKE_BINARY_DIR})
-  set_tests_properties(Fuzz.${t} PROPERTIES TIMEOUT 300 LABELS fuzz)
+  set_tests_properties(Fuzz.${t} PROPERTIES TIMEOUT 300 LABELS full)
 endforeach()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs one fuzz target for a fixed time over its seed corpus and replays its regression inputs
-# (README.md here). Usage: run.sh TARGET SECONDS BUILD_DIR [extra libFuzzer options]
+# (README.md here). Usage: run.sh TARGET SECONDS BUILD_DIR [extra libFuzzer options]; SECONDS 0
+# replays the regressions and the seeds only.
 # Exit 0: no crash, no sanitizer report, no timeout, no memory blow-up. The inputs the fuzzer
 # found go to a temporary corpus (printed) and are dropped; a crash's input is kept in
 # BUILD_DIR/fuzz-artifacts/ for a regression file.
@@ -23,6 +24,16 @@ if compgen -G "$here/regressions/$target/*" >/dev/null; then
     echo "run.sh: $target: a regression input fails again"
     exit 1
   }
+fi
+# SECONDS 0: a replay, each seed of the corpus run once (the quick tier of make test)
+if [ "$seconds" = 0 ]; then
+  "$bin" -rss_limit_mb=2048 -timeout=20 -runs=0 "$@" "$here/corpus/$target" >"$work/fuzz.log" 2>&1 || {
+    tail -60 "$work/fuzz.log"
+    echo "run.sh: $target: a seed of the corpus fails"
+    exit 1
+  }
+  echo "run.sh: $target: regressions and $(find "$here/corpus/$target" -type f | wc -l) seeds replayed, no finding"
+  exit 0
 fi
 "$bin" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=20 -print_final_stats=1 \
   -artifact_prefix="$build/fuzz-artifacts/$target-" "$@" "$work" "$here/corpus/$target" >"$work/fuzz.log" 2>&1
