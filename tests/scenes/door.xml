@@ -4,7 +4,7 @@
      the camera's room is lit only by light that bounced in the far room and found the gap,
      and the camera sees a sliver of the lit far room through it. Camera paths reach the light
      only through the gap and light paths reach the camera's room only through it
-     (tests/test_integrators.cpp, Integrators.DoorSceneAtEqualTime). -->
+     (a parity scene, tests/test_scene_files.cpp; the equal-time benchmark, bench/equal_time.py). -->
 <scene version="3.0.0">
     <default name="spp" value="64"/>
     <default name="res" value="64"/>
