@@ -68,6 +68,7 @@ test-sanitize-full: build-san
 
 bench: build
 	bash bench/run.sh baselines 3 && bash bench/run.sh integrators 3 && $(BUILD)/rayfilm bench film
+	PYTHONPATH=$(BUILD)/python python3 bench/equal_time.py --json $(BUILD)/equal_time.json
 
 clean:
 	rm -rf $(BUILD) $(SAN_BUILD)
