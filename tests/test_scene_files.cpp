@@ -725,8 +725,8 @@ const std::vector<ParityCase> kParityMltCases = {
     ParityCase{"textured", {"pssmlt", "mmlt"}, 8, 32, 8, {{"mmlt", 96}}},
     ParityCase{"door", {"pssmlt", "mmlt"}, 8, 256, 8, {{"mmlt", 1024}}}};
 class ParityMlt : public ::testing::TestWithParam<ParityCase> {};
-TEST_P(ParityMlt, MatchesMitsuba) { check_parity(GetParam(), test::On::OpenCL); }
-TEST_P(ParityMlt, MatchesMitsubaOnNative) { check_parity(GetParam(), test::On::Native); }
+TEST_P(ParityMlt, MatchesMitsuba) { check_parity(GetParam(), test::On::OpenCL, test::kSanitizedSppDivisor); }
+TEST_P(ParityMlt, MatchesMitsubaOnNative) { check_parity(GetParam(), test::On::Native, test::kSanitizedSppDivisor); }
 INSTANTIATE_TEST_SUITE_P(SceneFiles, ParityMlt, ::testing::ValuesIn(kParityMltCases), parity_name);
 
 namespace {
