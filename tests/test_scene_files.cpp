@@ -688,7 +688,7 @@ const std::vector<ParityCase> kParityCases = {
     ParityCase{"teapot", {"pt", "lt", "ibpt"}}, ParityCase{"glass", {"pt", "ibpt"}},
     ParityCase{"plastic", {"pt", "ibpt"}}, ParityCase{"textured", {"pt", "lt", "ibpt"}, 8, 64, 4, {{"lt", 128}}},
     ParityCase{"envlit", {"pt", "lt", "ibpt"}}, ParityCase{"principled", {"pt", "ibpt"}},
-    ParityCase{"bumped", {"pt", "lt", "ibpt"}},
+    ParityCase{"bumped", {"pt", "lt", "ibpt"}, 8, 64, 8, {{"lt", 512}}},
     // the camera sees a null part and a smooth plastic's delta lobe: no lt
     ParityCase{"blended", {"pt", "ibpt"}}, ParityCase{"thin", {"pt", "lt", "ibpt"}, 8, 64, 4, {{"lt", 256}}},
     // a crop window and a principal point offset
