@@ -660,6 +660,48 @@ void check_parity(const ParityCase& c, test::On on, int spp_divisor = 1) {
   }
 }
 
+// What the parity tests' negative control stands on: a scene whose emitters (area lights,
+// point and spot lights, a directional light, the environment) are all 1 + kControlBias
+// brighter renders, sample for sample, the image times 1 + kControlBias, for every integrator
+// (Russian roulette, light selection and the chains' acceptance depend on ratios alone): each
+// pixel within 1e-4 of k times the other, where a render 2 % off is 200 times that.
+TEST(SceneFiles, BrighterEmittersScaleTheRenderExactly) {
+  const float k = static_cast<float>(1.0 + kControlBias);
+  for (const char* name : {"cbox", "spot", "sun", "envlit"}) {
+    const Scene scene = parity_scene(name);
+    Scene bright = scene;
+    for (Mesh& m : bright.meshes) m.emission = m.emission * k;
+    for (PointLightDesc& l : bright.point_lights) l.intensity = l.intensity * k;
+    for (DirectionalLightDesc& l : bright.directional_lights) l.irradiance = l.irradiance * k;
+    bright.environment.radiance = bright.environment.radiance * k;
+    for (const char* integ : {"pt", "lt", "ibpt", "pssmlt", "mmlt"}) {
+      SCOPED_TRACE(std::string(name) + " " + integ);
+      RenderSettings rs;
+      rs.integrator = integ;
+      rs.samples = 24 * 24 * 8;
+      rs.max_depth = scene.hints.max_depth;
+      rs.rr_depth = scene.hints.rr_depth;
+      rs.seed = 3;
+      const auto a = test::render_scene(scene, 24, 24, rs, test::On::Native);
+      const auto b = test::render_scene(bright, 24, 24, rs, test::On::Native);
+      ASSERT_GT(test::mean_value(*a.film), 0);
+      int off = 0;
+      for (int y = 0; y < 24; ++y)
+        for (int x = 0; x < 24; ++x) {
+          const float3 p = a.film->value(x, y), q = b.film->value(x, y);
+          const float ma = (p.x + p.y + p.z) / 3, mb = (q.x + q.y + q.z) / 3;
+          off += std::fabs(mb - k * ma) > 1e-4f * std::max(k * ma, 1e-6f);
+        }
+      // a chain's acceptance ratio f' k / (f k) may round otherwise than f' / f, and a chain
+      // carries a decision that flipped on to its later states: a few pixels (measured: 1 of
+      // 576, envlit's MMLT) may move, not the image
+      const bool chain = std::string(integ) == "pssmlt" || std::string(integ) == "mmlt";
+      EXPECT_LE(off, chain ? 24 * 24 / 100 : 0) << off << " pixels not scaled by " << k;
+      EXPECT_NEAR(test::mean_value(*b.film), k * test::mean_value(*a.film), 2e-3 * test::mean_value(*a.film));
+    }
+  }
+}
+
 // The negative control through a render: the Cornell box's diffuse reflectances 2 % too high
 // (a BSDF lobe scaled, which changes the paths' weights bounce by bounce, not the image by a
 // factor) fail the parity test on both statistics' account, for PT and for IBPT.
