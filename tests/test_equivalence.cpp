@@ -12,8 +12,8 @@
 // A pixel is then equal to within kPixelTolerance (relative), unless one of its paths took
 // another turn at a grazing hit, which is rare: at least kSamePixels of the lit pixels (either
 // image above zero) are equal, and the image means within kMeanTolerance. Measured (AVX-512,
-// 2026-12-25): every lit pixel equal in 65 of the 76 cases, the fewest 96.5 % (real/studio, pt: a
-// bump-mapped floor), means within 1.3e-4. A Markov chain would amplify such a turn (its later
+// 2026-12-25): every lit pixel equal in 65 of the 76 cases, the fewest 96.5 % (real/studio, pt),
+// means within 1.3e-4. A Markov chain would amplify such a turn (its later
 // states differ), and yet the Metropolis integrators' images were equal in every pixel too;
 // their bootstraps' normalizations are compared as well. The negative control: another seed
 // on one device must fail the pixel criterion (it left at most 12 % of the lit pixels equal).
