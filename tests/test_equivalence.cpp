@@ -56,8 +56,6 @@ Comparison compare(const MemoryFilm& a, const MemoryFilm& b) {
   return c;
 }
 
-bool is_chain(const std::string& integrator) { return integrator == "pssmlt" || integrator == "mmlt"; }
-
 struct Case {
   const char* scene;
   std::vector<const char*> integrators;
@@ -76,7 +74,7 @@ TEST_P(SameSamples, GiveTheSameImageOnBothDevices) {
     rs.max_depth = scene.hints.max_depth;
     rs.rr_depth = scene.hints.rr_depth;
     rs.hide_emitters = scene.hints.hide_emitters;
-    if (is_chain(integ)) rs.chains = 64;
+    if (test::is_chain(integ)) rs.chains = 64;
     rs.seed = 7;
     const auto cl = test::render_scene(scene, kSize, kSize, rs, test::On::OpenCL);
     const auto native = test::render_scene(scene, kSize, kSize, rs, test::On::Native);
@@ -93,7 +91,7 @@ TEST_P(SameSamples, GiveTheSameImageOnBothDevices) {
     EXPECT_GE(same.same, kSamePixels);
     EXPECT_LT(mean_diff, kMeanTolerance);
     EXPECT_LT(control.same, kSamePixels) << "the control: another seed must not pass";
-    if (is_chain(integ))
+    if (test::is_chain(integ))
       EXPECT_NEAR(cl.stats.chains.b, native.stats.chains.b, 1e-4 * cl.stats.chains.b)
           << "the bootstraps' normalization";
   }

@@ -621,7 +621,7 @@ std::vector<std::vector<double>> parity_runs(const Scene& scene, const ParityRef
     rs.seed = 40 + s;
     // Markov chains: a bootstrap of one sample per mutation, so that the normalization's own
     // noise (the image mean of a chain render is the bootstrap's) is not all the test sees
-    if (std::string(integrator) == "pssmlt" || std::string(integrator) == "mmlt") rs.bootstrap = rs.samples;
+    if (test::is_chain(integrator)) rs.bootstrap = rs.samples;
     auto r = test::render_scene(scene, ref.w, ref.h, rs, on);
     runs.push_back(ref.blocks_of([&](int x, int y) {
       float3 v = r.film->value(x, y);
@@ -695,7 +695,7 @@ TEST(SceneFiles, BrighterEmittersScaleTheRenderExactly) {
       // a chain's acceptance ratio f' k / (f k) may round otherwise than f' / f, and a chain
       // carries a decision that flipped on to its later states: a few pixels (measured: 1 of
       // 576, envlit's MMLT) may move, not the image
-      const bool chain = std::string(integ) == "pssmlt" || std::string(integ) == "mmlt";
+      const bool chain = test::is_chain(integ);
       EXPECT_LE(off, chain ? 24 * 24 / 100 : 0) << off << " pixels not scaled by " << k;
       EXPECT_NEAR(test::mean_value(*b.film), k * test::mean_value(*a.film), 2e-3 * test::mean_value(*a.film));
     }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "device/backend.h"
@@ -12,6 +13,7 @@
 #include "device/native_backend.h"
 #include "device/program.h"
 #include "film/film.h"
+#include "render/integrator.h"
 #include "render/render.h"
 #include "scene/builtin.h"
 #include "scene/scene.h"
@@ -70,6 +72,12 @@ constexpr int kSanitizedSppDivisor = 4;
 #else
 constexpr int kSanitizedSppDivisor = 1;
 #endif
+
+// Whether `integrator` renders Markov chains (PSSMLT, MMLT): asked of the integrator itself.
+inline bool is_chain(const std::string& integrator) {
+  const Integrator* i = find_integrator(integrator);
+  return i != nullptr && i->chains() != ChainKind::None;
+}
 
 inline void run_kernel(cl_kernel k, size_t n) {
   RF_CL_CHECK(clEnqueueNDRangeKernel(device().compute(), k, 1, nullptr, &n, nullptr, 0, nullptr, nullptr));
