@@ -57,6 +57,11 @@ def main():
     a = ap.parse_args()
     if a.seconds <= 0 or a.seeds < 1:
         sys.exit("equal_time: --seconds must be positive and --seeds at least 1")
+    # the output may not be a file the benchmark reads (the scene, the reference)
+    if a.json and os.path.exists(a.json):
+        for path in (a.scene, a.reference):
+            if os.path.exists(path) and os.path.samefile(a.json, path):
+                sys.exit(f"equal_time: --json {a.json} is the file {path} that the benchmark reads")
     ref = rayfilm.read(a.reference)
     scene = rayfilm.load_file(a.scene)
     names = a.integrators.split(",")

@@ -166,3 +166,16 @@ def test_a_film_past_the_memory_is_refused_not_killed_later():
 def test_a_time_budget_shorter_than_a_batch_still_renders_one():
     img = rayfilm.render(rayfilm.load_builtin("cornell-box"), spp=4096, res=32, time=1e-300, device="cpu")
     assert img.summary["stopped"] and img.summary["samples"] > 0 and float(img.sum()) > 0
+
+
+def test_the_equal_time_benchmark_never_writes_over_what_it_reads(tmp_path):
+    # bench/equal_time.py --json naming its reference (through another spelling) is refused
+    # before any render, the reference untouched
+    root = pathlib.Path(__file__).resolve().parents[2]
+    ref = tmp_path / "ref.exr"
+    ref.write_bytes((root / "tests/data/mitsuba/door.exr").read_bytes())
+    before = ref.read_bytes()
+    r = subprocess.run([sys.executable, str(root / "bench/equal_time.py"), "--reference", str(ref),
+                        "--json", str(tmp_path / "." / "ref.exr")], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1 and "that the benchmark reads" in r.stderr, r.stdout + r.stderr
+    assert ref.read_bytes() == before
