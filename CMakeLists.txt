@@ -63,6 +63,7 @@ add_library(rayfilm_core STATIC
   src/device/opencl_scene.cpp
   src/device/opencl_sort.cpp
   src/device/native_backend.cpp
+  src/device/native_passes.cpp
   src/device/embree_scene.cpp
   src/util/work_queue.cpp
   src/util/parallel_radix.cpp
@@ -91,6 +92,7 @@ add_library(rayfilm_core STATIC
   src/app/bench_film.cpp
   src/film/output.cpp
   src/render/integrator.cpp
+  src/render/chain_state.cpp
   src/render/markov.cpp
   src/render/record_pipeline.cpp
   src/render/render.cpp
@@ -101,13 +103,12 @@ add_library(rayfilm_core STATIC
   src/render/render_options.cpp
   src/film/film_file.cpp
   src/app/merge.cpp
-  src/app/image_tools.cpp
+  src/film/image_tools.cpp
   src/film/image_file.cpp
   src/film/exr_header.cpp
   src/util/progress.cpp
   src/util/paths.cpp
   src/util/cpus.cpp
-  src/app/summary.cpp
   ${RF_EMBEDDED})
 target_include_directories(rayfilm_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(rayfilm_core PUBLIC CL_TARGET_OPENCL_VERSION=120)
@@ -129,7 +130,7 @@ add_dependencies(rayfilm_core rayfilm_images)
 # branch to the library for negative arguments (the same results; 1.2 % fewer cycles for pt).
 option(RAYFILM_NATIVE_ARCH "Compile the native CPU device for this machine's instruction set" ON)
 if(RAYFILM_NATIVE_ARCH)
-  set_source_files_properties(src/device/native_backend.cpp src/device/embree_scene.cpp
+  set_source_files_properties(src/device/native_backend.cpp src/device/native_passes.cpp src/device/embree_scene.cpp
                               PROPERTIES COMPILE_OPTIONS "-march=native;-fno-math-errno")
 endif()
 
@@ -147,8 +148,16 @@ else()
   target_link_libraries(rayfilm_world PUBLIC rayfilm_core)
 endif()
 
+# The render job every front end runs (src/job/): planned from a scene and a request, run on
+# the devices, under MPI over ranks. It calls the world's interface; the command links the
+# MPI world (rayfilm_world), the Python module a world of one process (rayfilm_world_single).
+add_library(rayfilm_job STATIC src/job/render_job.cpp src/job/summary.cpp)
+target_link_libraries(rayfilm_job PUBLIC rayfilm_core)
+add_library(rayfilm_world_single STATIC src/mpi/world_none.cpp)
+target_link_libraries(rayfilm_world_single PUBLIC rayfilm_core)
+
 add_executable(rayfilm src/app/main.cpp)
-target_link_libraries(rayfilm PRIVATE rayfilm_core rayfilm_world CLI11::CLI11)
+target_link_libraries(rayfilm PRIVATE rayfilm_job rayfilm_world CLI11::CLI11)
 
 if(RAYFILM_PYTHON)
   find_package(Python 3.9 COMPONENTS Interpreter Development.Module REQUIRED)
@@ -156,7 +165,7 @@ if(RAYFILM_PYTHON)
                   OUTPUT_VARIABLE nanobind_ROOT)
   find_package(nanobind CONFIG REQUIRED)
   nanobind_add_module(_rayfilm NB_STATIC src/python/module.cpp)
-  target_link_libraries(_rayfilm PRIVATE rayfilm_core)
+  target_link_libraries(_rayfilm PRIVATE rayfilm_job rayfilm_world_single)
   if(NOT SKBUILD)
     # In a build tree (make build): the package assembled in BUILD/python/rayfilm, the sources
     # linked and the extension beside them, so that tests/python runs against this build's core

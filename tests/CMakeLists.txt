@@ -20,7 +20,7 @@ add_executable(rayfilm_tests
   test_distributed.cpp
   test_image_tools.cpp
   test_equivalence.cpp)
-target_link_libraries(rayfilm_tests PRIVATE rayfilm_core GTest::gtest_main OpenEXR::OpenEXR)
+target_link_libraries(rayfilm_tests PRIVATE rayfilm_job rayfilm_world_single GTest::gtest_main OpenEXR::OpenEXR)
 target_include_directories(rayfilm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rayfilm_tests PRIVATE RF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 if(RAYFILM_SANITIZE)

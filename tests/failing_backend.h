@@ -7,8 +7,9 @@
 
 namespace rf {
 
-// A device that fails at its `fail_at`-th pass (camera or chain step) with a DeviceError, as a
-// lost GPU or CL_OUT_OF_RESOURCES would; otherwise the native device.
+// A device that fails at its `fail_at`-th pass that writes records and raises no alive flag (a
+// camera pass or a chain step) with a DeviceError, as a lost GPU or CL_OUT_OF_RESOURCES would;
+// otherwise the native device.
 class FailingBackend final : public Backend {
  public:
   explicit FailingBackend(int fail_at, int threads = 0)
@@ -18,29 +19,18 @@ class FailingBackend final : public Backend {
   void begin(const CompiledScene& scene, const RfCamera& camera, const PassSetup& setup) override {
     m_dev->begin(scene, camera, setup);
   }
-  void camera_pass(int slot, const RfBatchParams& bp) override {
-    pass();
-    m_dev->camera_pass(slot, bp);
+  void launch(const Launch& l) override {
+    if (l.slot >= 0 && !l.alive) pass();
+    m_dev->launch(l);
   }
-  void light_pass(int slot, const RfBatchParams& bp) override { m_dev->light_pass(slot, bp); }
-  bool light_paths_alive(int bounce) override { return m_dev->light_paths_alive(bounce); }
-  void chain_bootstrap(const RfBatchParams& bp, const RfChainParams& cp, float* values) override {
-    m_dev->chain_bootstrap(bp, cp, values);
+  void read_state(const std::string& name, void* to, size_t bytes) override { m_dev->read_state(name, to, bytes); }
+  void write_state(const std::string& name, const void* from, size_t bytes) override {
+    m_dev->write_state(name, from, bytes);
   }
-  void chain_start(const RfBatchParams& bp, const RfChainParams& cp, const uint64_t* start,
-                   const int32_t* depth) override {
-    m_dev->chain_start(bp, cp, start, depth);
-  }
-  void chain_step(int slot, const RfBatchParams& bp, const RfChainParams& cp) override {
-    pass();
-    m_dev->chain_step(slot, bp, cp);
-  }
-  ChainCounters chain_counters() override { return m_dev->chain_counters(); }
-  ChainSnapshot chain_snapshot() override { return m_dev->chain_snapshot(); }
-  void chain_restore(const ChainSnapshot& state) override { m_dev->chain_restore(state); }
+  bool alive(int bounce) override { return m_dev->alive(bounce); }
   const float4* wait_records(int slot, uint32_t count) override { return m_dev->wait_records(slot, count); }
   void release(int slot) override { m_dev->release(slot); }
-  void end(Film& film) override { m_dev->end(film); }
+  std::vector<float> end() override { return m_dev->end(); }
   DeviceStats stats() const override { return m_dev->stats(); }
 
  private:

@@ -377,7 +377,7 @@ TEST(Checkpoint, ADeviceFaultNamesTheStepAndLeavesTheLastCheckpoint) {
     SCOPED_TRACE(in);
     const bool chains = std::string(in) == "pssmlt";
     RenderSettings s;
-    s.integrator = in;
+    s.integrator = &integrator_named(in);
     s.samples = chains ? 10 * kPassMutations : 20 * 1024;  // 10 passes or 20 batches
     s.batch = chains ? 0 : 1024;
     s.chains = chains ? 64 : 0;
@@ -397,7 +397,7 @@ TEST(Checkpoint, ADeviceFaultNamesTheStepAndLeavesTheLastCheckpoint) {
       ck.width = w;
       ck.height = h;
       ck.samples = s.samples;
-      ck.identity = {{"integrator", s.integrator}};
+      ck.identity = {{"integrator", s.integrator->name()}};
       ck.paths[0] = film.paths(Estimator::Camera);
       ck.paths[1] = film.paths(Estimator::Light);
       ck.state = r;

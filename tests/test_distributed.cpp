@@ -111,7 +111,7 @@ struct Box {
 
 RenderSettings settings(const char* integrator) {
   RenderSettings s;
-  s.integrator = integrator;
+  s.integrator = &integrator_named(integrator);
   s.samples = 48 * 32 * 24;
   s.batch = 4096;  // several batches each
   s.quiet = true;

@@ -69,7 +69,7 @@ TEST_P(SameSamples, GiveTheSameImageOnBothDevices) {
   for (const char* integ : c.integrators) {
     SCOPED_TRACE(integ);
     RenderSettings rs;
-    rs.integrator = integ;
+    rs.integrator = &integrator_named(integ);
     rs.samples = static_cast<uint64_t>(kSize) * kSize * kSpp;
     rs.max_depth = scene.hints.max_depth;
     rs.rr_depth = scene.hints.rr_depth;

@@ -211,7 +211,7 @@ TEST(Filters, SharpEdgeProfileIsTheKernelsMass) {
         std::vector<std::vector<double>> runs(width);
         for (int s = 0; s < seeds; ++s) {
           RenderSettings rs;
-          rs.integrator = integ;
+          rs.integrator = &integrator_named(integ);
           rs.samples = static_cast<uint64_t>(width) * height * spp;
           rs.max_depth = 2;
           rs.seed = 100 + s;

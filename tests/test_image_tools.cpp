@@ -1,4 +1,4 @@
-// rayfilm diff, convert, info (app/image_tools.h, film/image_file.h): the numbers of a
+// rayfilm diff, convert, info (film/image_tools.h, film/image_file.h): the numbers of a
 // constructed pair, exact zeros for identical images, exact round trips through EXR and PFM.
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <string>
 
-#include "app/image_tools.h"
+#include "film/image_tools.h"
 #include "film/image_file.h"
 
 namespace rf {

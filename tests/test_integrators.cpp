@@ -39,7 +39,7 @@ Estimate estimate(const Scene& scene, const std::string& integrator, uint64_t sa
   std::vector<std::vector<double>> runs;
   for (int s = 0; s < seeds; ++s) {
     RenderSettings rs;
-    rs.integrator = integrator;
+    rs.integrator = &integrator_named(integrator);
     rs.samples = samples;
     rs.seed = 100 + s;
     rs.max_depth = depth;
@@ -137,7 +137,7 @@ TEST(Integrators, FurnaceIsExactForLtAndIbpt) {
   for (const char* in : {"lt", "ibpt"})
     for (int depth : {1, 2, 5}) {
       RenderSettings s;
-      s.integrator = in;
+      s.integrator = &integrator_named(in);
       s.samples = 64 * 64 * 16;
       s.max_depth = depth;
       auto r = render_scene(scene, 64, 64, s);
@@ -155,7 +155,7 @@ TEST(Integrators, UnlimitedDepthCostsOnlyTheBouncesPathsUse) {
   Scene scene = furnace_scene(a, 1.0f);
   for (const char* in : {"pt", "lt", "ibpt"}) {
     RenderSettings s;
-    s.integrator = in;
+    s.integrator = &integrator_named(in);
     s.samples = 64 * 64 * 16;
     s.batch = 16384;
     s.max_depth = kUnlimitedDepth;
@@ -175,7 +175,7 @@ TEST(Integrators, UnlimitedDepthCostsOnlyTheBouncesPathsUse) {
   }
   // and a finite depth never runs more bounces than it allows
   RenderSettings s;
-  s.integrator = "lt";
+  s.integrator = &integrator_named("lt");
   s.samples = 64 * 64 * 4;
   s.batch = 16384;
   s.max_depth = 5;
@@ -189,7 +189,7 @@ TEST(Integrators, IbptBeatsPtOnTheCaustic) {
   Scene scene = builtin_scene("cornell-glass");
   const int w = 64, h = 64;
   RenderSettings ref;
-  ref.integrator = "ibpt";
+  ref.integrator = &integrator_named("ibpt");
   ref.samples = static_cast<uint64_t>(w) * h * 1024;
   ref.seed = 999;
   auto reference = render_scene(scene, w, h, ref);
@@ -216,9 +216,9 @@ TEST(Integrators, IbptBeatsPtOnTheCaustic) {
   RenderSettings s;
   s.samples = static_cast<uint64_t>(w) * h * 32;
   s.seed = 5;
-  s.integrator = "pt";
+  s.integrator = &integrator_named("pt");
   double e_pt = region_mse(*render_scene(scene, w, h, s).film);
-  s.integrator = "ibpt";
+  s.integrator = &integrator_named("ibpt");
   double e_ibpt = region_mse(*render_scene(scene, w, h, s).film);
   RecordProperty("caustic_mse_ratio_pt_over_ibpt", std::to_string(e_pt / e_ibpt));
   EXPECT_GT(e_pt / e_ibpt, 5.0) << "pt " << e_pt << " ibpt " << e_ibpt;
@@ -232,7 +232,7 @@ TEST(Integrators, LightPathAccounting) {
     for (int slots : {1, 3})
       for (uint32_t batch : {777u, 65536u}) {
         RenderSettings s;
-        s.integrator = in;
+        s.integrator = &integrator_named(in);
         s.samples = samples;
         s.batch = batch;
         s.staging_buffers = slots;
@@ -256,7 +256,7 @@ TEST(Integrators, LightTracerDeviceMatchesHost) {
   Scene scene = builtin_scene("cornell-teapot");
   const int w = 32, h = 32;
   RenderSettings s;
-  s.integrator = "lt";
+  s.integrator = &integrator_named("lt");
   s.samples = w * h * 16;
   s.seed = 4;
   s.max_depth = 4;
@@ -324,9 +324,9 @@ TEST(Integrators, LightTracingMissesOnlySpecularFirstVertices) {
   RenderSettings s;
   s.samples = n;
   s.max_depth = 5;
-  s.integrator = "lt";
+  s.integrator = &integrator_named("lt");
   auto a = render_scene(scene, kRes, kRes, s);
-  s.integrator = "ibpt";
+  s.integrator = &integrator_named("ibpt");
   auto b = render_scene(scene, kRes, kRes, s);
   double sum_lt = 0, sum_ib = 0;
   for (int i = 0; i < kRes * kRes; ++i)
@@ -355,7 +355,7 @@ TEST(Integrators, PointLightInASphereIsExact) {
   for (const char* in : {"pt", "lt", "ibpt"})
     for (int depth : {2, 1000}) {
       RenderSettings s;
-      s.integrator = in;
+      s.integrator = &integrator_named(in);
       s.samples = 32 * 32 * 64;
       s.max_depth = depth;
       s.rr_depth = depth > 2 ? 2 : 1 << 30;

@@ -115,7 +115,7 @@ TEST(Mlt, BootstrapAndImageAreUnbiasedInTheFurnace) {
         std::vector<double> means;
         for (int seed = 0; seed < 4; ++seed) {
           RenderSettings s;
-          s.integrator = in;
+          s.integrator = &integrator_named(in);
           s.samples = 32 * 32 * 16;
           s.max_depth = depth;
           s.seed = 11 + seed;
@@ -145,7 +145,7 @@ TEST(Mlt, SameSeedSameImage) {
     for (const char* in : {"pssmlt", "mmlt"}) {
       SCOPED_TRACE(std::string(in) + " on " + test::on_name(on));
       RenderSettings s;
-      s.integrator = in;
+      s.integrator = &integrator_named(in);
       s.samples = 32 * 32 * 8;
       s.chains = 512;
       s.seed = 5;
@@ -173,7 +173,7 @@ TEST(Mlt, ChainMemoryDoesNotGrowWithResolution) {
     for (int i = 0; i < 2; ++i) {
       const int res = i == 0 ? 64 : 4096;
       RenderSettings s;
-      s.integrator = in;
+      s.integrator = &integrator_named(in);
       s.samples = 4096;
       s.chains = 4096;
       s.bootstrap = 4096;
@@ -186,10 +186,10 @@ TEST(Mlt, ChainMemoryDoesNotGrowWithResolution) {
     EXPECT_LE(staging[0], kMaxStagingBytes) << in;
     const ChainPlan p = [&] {
       RenderSettings s;
-      s.integrator = in;
+      s.integrator = &integrator_named(in);
       s.samples = 4096;
       s.chains = 4096;
-      return plan_chains(s, *find_integrator(in));
+      return plan_chains(s, test::chain_integrator(in));
     }();
     // current and proposed primary samples and records, contribution, path length, 4 counters;
     // the bootstrap's batch of records (and of contributions: OpenCL), the start samples (OpenCL)
@@ -205,9 +205,9 @@ TEST(Mlt, ChainMemoryDoesNotGrowWithResolution) {
 // Settings the chains cannot run with are refused before anything renders.
 TEST(Mlt, ImpossibleSettingsAreRefused) {
   RenderSettings s;
-  s.integrator = "pssmlt";
+  s.integrator = &integrator_named("pssmlt");
   s.samples = 1 << 20;
-  const Integrator& in = *find_integrator("pssmlt");
+  const ChainIntegrator& in = test::chain_integrator("pssmlt");
   s.max_depth = RF_MLT_MAX_DEPTH + 1;
   EXPECT_THROW(plan_chains(s, in), std::invalid_argument);
   s.max_depth = 6;
@@ -234,8 +234,8 @@ TEST(Mlt, ChainsAndPassesFitTheDevice) {
   gpu.compute_units = 132;
   for (const char* name : {"pssmlt", "mmlt"}) {
     SCOPED_TRACE(name);
-    s.integrator = name;
-    const Integrator& in = *find_integrator(name);
+    s.integrator = &integrator_named(name);
+    const ChainIntegrator& in = test::chain_integrator(name);
     const ChainPlan c = plan_chains(s, in, &cpu), g = plan_chains(s, in, &gpu);
     EXPECT_EQ(c.chains, 2 * kChainsPerCore);
     EXPECT_EQ(c.steps_per_pass, kPassMutations / c.chains);
@@ -250,7 +250,7 @@ TEST(Mlt, ChainsAndPassesFitTheDevice) {
     s.samples = 1 << 16;
     const ChainPlan few = plan_chains(s, in, &cpu);
     const uint64_t items = s.samples / 8;  // 8192: above the chains, below kDefaultBootstrap
-    EXPECT_EQ(few.bootstrap, in.chains() == ChainKind::Mmlt ? (items + 5) / 6 : items);
+    EXPECT_EQ(few.bootstrap, in.mmlt() ? (items + 5) / 6 : items);
     s.samples = 1 << 22;
   }
 }
@@ -263,7 +263,7 @@ TEST(Mlt, ImageDoesNotDependOnThePassSplit) {
   for (On on : {On::OpenCL, On::Native}) {
     SCOPED_TRACE(test::on_name(on));
     RenderSettings s;
-    s.integrator = "pssmlt";
+    s.integrator = &integrator_named("pssmlt");
     s.samples = 32 * 32 * 16;
     s.chains = 128;
     s.max_depth = RF_MLT_MAX_DEPTH;

@@ -246,7 +246,7 @@ TEST_P(NativeAgreement, MatchesOpenCL) {
   for (const char* integ : c.integrators) {
     SCOPED_TRACE(integ);
     RenderSettings rs;
-    rs.integrator = integ;
+    rs.integrator = &integrator_named(integ);
     rs.samples = static_cast<uint64_t>(w) * h * kSpp;
     if (!builtin) {
       rs.max_depth = scene.hints.max_depth;

@@ -83,7 +83,7 @@ TEST(Pipeline, StoppedRenderEqualsTheRenderOfItsSamples) {
       SCOPED_TRACE(std::string(in) + " on " + test::on_name(on));
       const bool chains = std::string(in) == "pssmlt" || std::string(in) == "mmlt";
       RenderSettings s;
-      s.integrator = in;
+      s.integrator = &integrator_named(in);
       s.samples = 1 << 22;
       s.batch = chains ? 0 : 4096;
       s.chains = 256;
@@ -136,7 +136,7 @@ TEST(Pipeline, HostDeviceAndDiscardFilmsAgree) {
       SCOPED_TRACE(std::string(in) + " on " + test::on_name(on));
       Scene scene = builtin_scene("cornell-box");
       RenderSettings s;
-      s.integrator = in;
+      s.integrator = &integrator_named(in);
       s.samples = 64 * 64 * 8;
       s.batch = std::string(in) == "pt" ? 8192 : 0;  // chains set their own passes
       s.chains = std::string(in) == "pt" ? 0 : 1024;

@@ -613,7 +613,7 @@ std::vector<std::vector<double>> parity_runs(const Scene& scene, const ParityRef
   std::vector<std::vector<double>> runs;
   for (int s = 0; s < seeds; ++s) {
     RenderSettings rs;
-    rs.integrator = integrator;
+    rs.integrator = &integrator_named(integrator);
     rs.samples = static_cast<uint64_t>(ref.w) * ref.h * spp;
     rs.max_depth = scene.hints.max_depth;
     rs.rr_depth = scene.hints.rr_depth;
@@ -677,7 +677,7 @@ TEST(SceneFiles, BrighterEmittersScaleTheRenderExactly) {
     for (const char* integ : {"pt", "lt", "ibpt", "pssmlt", "mmlt"}) {
       SCOPED_TRACE(std::string(name) + " " + integ);
       RenderSettings rs;
-      rs.integrator = integ;
+      rs.integrator = &integrator_named(integ);
       rs.samples = 24 * 24 * 8;
       rs.max_depth = scene.hints.max_depth;
       rs.rr_depth = scene.hints.rr_depth;

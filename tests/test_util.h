@@ -14,6 +14,7 @@
 #include "device/program.h"
 #include "film/film.h"
 #include "render/integrator.h"
+#include "render/markov.h"
 #include "render/render.h"
 #include "scene/builtin.h"
 #include "scene/scene.h"
@@ -76,7 +77,11 @@ constexpr int kSanitizedSppDivisor = 1;
 // Whether `integrator` renders Markov chains (PSSMLT, MMLT): asked of the integrator itself.
 inline bool is_chain(const std::string& integrator) {
   const Integrator* i = find_integrator(integrator);
-  return i != nullptr && i->chains() != ChainKind::None;
+  return i != nullptr && i->chains();
+}
+// A Metropolis integrator by name (plan_chains asks for one).
+inline const ChainIntegrator& chain_integrator(const std::string& name) {
+  return dynamic_cast<const ChainIntegrator&>(integrator_named(name));
 }
 
 inline void run_kernel(cl_kernel k, size_t n) {

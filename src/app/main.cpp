@@ -22,14 +22,15 @@
 #include <vector>
 
 #include "app/bench_film.h"
-#include "app/image_tools.h"
 #include "app/merge.h"
-#include "app/summary.h"
 #include "device/backend.h"
 #include "device/native_backend.h"
 #include "film/film_file.h"
+#include "film/image_tools.h"
 #include "film/output.h"
 #include "film/placement.h"
+#include "job/render_job.h"
+#include "job/summary.h"
 #include "mpi/world.h"
 #include "render/checkpoint.h"
 #include "render/index_range.h"
@@ -219,8 +220,6 @@ void catch_interrupts() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-int hardware_threads() { return rf::usable_cpus(); }
-
 struct Resolution {
   int w = 0, h = 0;
 };
@@ -319,17 +318,12 @@ std::vector<std::string> resume_args(const CLI::App& sub, const std::string& out
   return args;
 }
 
-bool chains_render_of(const std::string& integrator) {
-  const rf::Integrator* i = rf::find_integrator(integrator);
-  return i && i->chains() != rf::ChainKind::None;
-}
-
 int cmd_render(RenderArgs a, const CLI::App& sub) {
   // A resumed render checkpoints to the file it was resumed from, unless --checkpoint names
   // another: a copy of a checkpoint goes on in the copy, never over the newer original.
   if (!a.resume.empty()) rf::read_checkpoint(a.resume);  // a file that is no checkpoint is said as such first
   if (!a.resume.empty() && a.checkpoint.empty()) a.checkpoint = a.resume;
-  // ---- validate everything that can be validated before any work
+  // ---- the arguments, mapped to a render job (job/render_job.h), which checks the rest
   // An empty value is never meant as the default (--res "" from an unset shell variable).
   for (const CLI::Option* o : sub.get_options())
     if (o->count() > 0 && o->get_type_size() != 0)
@@ -350,8 +344,8 @@ int cmd_render(RenderArgs a, const CLI::App& sub) {
     if (!defines.empty()) throw std::invalid_argument("-D applies to scene files only");
     scene = rf::builtin_scene(a.scene_name.empty() ? "cornell-teapot" : a.scene_name);
   }
-  // What the command line gives, over the scene file's choices (render/render_options.h).
-  rf::RenderOptions o;
+  rf::JobRequest req;
+  rf::RenderOptions& o = req.options;
   if (sub.count("--integrator")) o.integrator = a.integrator;
   if (sub.count("--spp")) o.spp = a.spp;
   if (sub.count("--samples")) o.samples = a.samples;
@@ -374,31 +368,17 @@ int cmd_render(RenderArgs a, const CLI::App& sub) {
   if (sub.count("--chains")) o.chains = a.chains;
   o.filter = a.filter;
   if (!a.time.empty()) o.time_budget = parse_duration(a.time, "--time");
-  const rf::ResolvedRender rr = rf::resolve_render(scene, o);
-  rf::RenderSettings s = rr.settings;
-  const Resolution r{rr.width, rr.height};
-  const uint64_t samples = s.samples;
-  s.quiet = a.quiet || rf::World::get().rank() > 0;
-  // --part K/N: the K-th of N disjoint ranges of the render's sample indices (docs/distributed.md)
-  uint64_t part_k = 0, part_n = 0;
-  if (!a.part.empty()) {
-    rf::parse_part(a.part, &part_k, &part_n);
-    if (rr.integrator->chains() != rf::ChainKind::None)
-      throw std::invalid_argument("--part applies to pt, lt and ibpt: Markov chains are not split by sample index");
-    const rf::IndexRange pr = rf::part_range(samples, part_k, part_n);
-    if (pr.size() == 0)
-      throw std::invalid_argument("--part " + a.part + ": " + std::to_string(samples) + " samples make no part " +
-                                  std::to_string(part_k) + " of " + std::to_string(part_n));
-    s.first_index = pr.begin;
-    s.samples = pr.size();
-  }
+  o.device = a.device;
+  if (sub.count("--threads")) o.threads = a.threads;
+  req.part = a.part;
 
+  // The outputs: checked here for what only the command knows (formats, flags that go together).
   std::string output = a.output;
-  if (s.film == rf::FilmMode::Discard && (!a.output.empty() || !a.png.empty()))
+  if (a.film == "discard" && (!a.output.empty() || !a.png.empty()))
     throw std::invalid_argument("--film discard keeps no image; drop -o/--png (or use --no-output)");
   if (a.no_output && (!a.output.empty() || !a.png.empty()))
     throw std::invalid_argument("--no-output contradicts -o/--png");
-  bool write = !a.no_output && s.film != rf::FilmMode::Discard;
+  bool write = !a.no_output && a.film != "discard";
   if (write && output.empty()) output = scene.name + ".exr";
   if (write) rf::check_output_path(output, "-o");
   rf::exr_compression_from_name(a.exr_compression);  // throws on an unknown name
@@ -413,259 +393,90 @@ int cmd_render(RenderArgs a, const CLI::App& sub) {
       throw std::invalid_argument("--png " + a.png + ": the file name must end in .png");
     rf::check_output_path(a.png, "--png");
   }
-
   // Under MPI every rank renders, rank 0 alone writes (the others keep an out-of-core film in $TMPDIR).
   rf::World& world = rf::World::get();
   const bool root = world.rank() == 0;
   if (!root) write = false;
   if (a.mpi_schedule != "dynamic" && a.mpi_schedule != "static")
     throw std::invalid_argument("--mpi-schedule " + a.mpi_schedule + ": expected dynamic or static");
-  if (world.distributed()) {
-    if (chains_render_of(s.integrator))
-      throw std::invalid_argument("--integrator " + s.integrator + ": Markov chains are not split over MPI ranks");
-    if (!a.checkpoint.empty() || !a.resume.empty())
-      throw std::invalid_argument("checkpoints and resume are for renders in one process, not under MPI");
+  req.world = &world;
+  req.mpi_schedule = a.mpi_schedule == "static" ? rf::Schedule::Static : rf::Schedule::Dynamic;
+  if (write) {
+    req.image = output;
+    req.outputs.push_back({output, "-o"});
+    if (!a.png.empty()) req.outputs.push_back({a.png, "--png"});
   }
-  std::string film_dir = a.film_dir;
-  if (!film_dir.empty()) {  // given: it must be there, whether or not the film will need it
-    struct stat sb;
-    if (stat(film_dir.c_str(), &sb) != 0 || !S_ISDIR(sb.st_mode))
-      throw std::invalid_argument("--film-dir " + film_dir + ": no such directory");
-  }
-  if (film_dir.empty()) {
-    const size_t slash = output.find_last_of('/');
-    const char* tmp = std::getenv("TMPDIR");
-    film_dir = write ? (slash == std::string::npos ? "." : (slash == 0 ? "/" : output.substr(0, slash)))
-                     : (tmp && *tmp ? tmp : "/var/tmp");
-  }
-  const uint64_t film_memory = a.film_memory.empty() ? 0 : rf::parse_size(a.film_memory, "--film-memory");
-  const double budget = rr.time_budget;
-  o.device = a.device;
-  if (sub.count("--threads")) o.threads = a.threads;
-  rf::DeviceSet devices = rf::compile_for_devices(scene, rf::choose_devices(o, rr));
-  const std::vector<rf::DeviceDesc>& descs = devices.descs;
-  const size_t natives = devices.natives();
-  if (descs.size() > 1 && (!a.checkpoint.empty() || !a.resume.empty()))
-    throw std::invalid_argument("--device " + a.device + ": checkpoints and resume are for renders on one device");
-  const rf::CompiledScene& cs = *devices.scene;
-  RfCamera cam = rf::make_camera(scene.camera, r.w, r.h, scene.filter);
-  // Checkpoints and resume (render/checkpoint.h): what the image depends on, compared on resume.
-  const bool checkpoints = !a.checkpoint.empty();
-  if (!a.checkpoint_every.empty() && !checkpoints)
+  req.film_dir = a.film_dir;
+  req.film_memory = a.film_memory.empty() ? 0 : rf::parse_size(a.film_memory, "--film-memory");
+  req.huge_pages = !a.no_huge_pages;
+  req.film_threads = a.film_threads;
+  req.checkpoint = a.checkpoint;
+  if (!a.checkpoint_every.empty() && a.checkpoint.empty())
     throw std::invalid_argument("--checkpoint-every needs --checkpoint FILE");
-  const double every = a.checkpoint_every.empty() ? 600.0 : parse_duration(a.checkpoint_every, "--checkpoint-every");
-  const bool resuming = !a.resume.empty();
-  if ((checkpoints || resuming) && s.film != rf::FilmMode::Host)
-    throw std::invalid_argument(std::string(checkpoints ? "--checkpoint" : "--resume") +
-                                " keeps the host film, not --film " + a.film);
-  if (checkpoints) rf::check_checkpoint_path(a.checkpoint, "--checkpoint");
-  {
-    // No output may replace a file the render reads, nor another output (util/paths.h). The
-    // checkpoint resumed from is an input, but for --checkpoint itself, which replaces it.
-    rf::FileRoles roles;
-    for (const rf::Scene::Input& in : scene.inputs) roles.input(in.path, in.what);
-    rf::FileRoles resumed;
-    if (resuming) resumed.input(a.resume, "--resume");
-    const bool checkpoint_replaces_resume = resuming && checkpoints && resumed.is_input(a.checkpoint);
-    if (resuming && !checkpoint_replaces_resume) roles.input(a.resume, "the checkpoint given to --resume");
-    if (write) roles.output(output, "-o");
-    if (write && !a.png.empty()) roles.output(a.png, "--png");
-    if (checkpoints) roles.output(a.checkpoint, "--checkpoint");
-  }
-  // What the image depends on: kept in checkpoints (compared on resume) and written into a
-  // mergeable EXR's header (rayfilm merge compares it).
-  const bool chains_render = rf::find_integrator(s.integrator)->chains() != rf::ChainKind::None;
-  const bool mergeable = write && !chains_render && rf::image_format_for(output, "-o") == rf::ImageFormat::Exr;
-  std::vector<std::pair<std::string, std::string>> identity;
-  rf::Checkpoint saved;
-  if (checkpoints || resuming || mergeable) {
-    identity = rf::render_identity(scene, devices, cam, s, r.w, r.h);
-  }
-  // A checkpoint also holds where its samples start (a part's checkpoint is not another part's).
-  std::vector<std::pair<std::string, std::string>> checkpoint_identity = identity;
-  checkpoint_identity.emplace_back("first_index", std::to_string(s.first_index));
-  if (resuming) {
-    saved = rf::read_checkpoint(a.resume);  // the header: what it is a checkpoint of
-    const std::string diff = rf::compare_identity(saved.identity, checkpoint_identity);
-    if (!diff.empty())
-      throw std::invalid_argument("--resume " + a.resume + ": not a checkpoint of this render: " + diff);
-    if (saved.state.chains > 0) {
-      if (s.samples != saved.samples)
-        throw std::invalid_argument("--resume " + a.resume +
-                                    ": Markov chains go on only to the mutations they were "
-                                    "started for, " +
-                                    std::to_string(saved.samples) + " (not " + std::to_string(samples) + ")");
-      if (!sub.count("--chains")) s.chains = saved.state.chains;
-    } else {
-      if (saved.state.done > s.samples)
-        throw std::invalid_argument("--resume " + a.resume + ": the checkpoint holds " +
-                                    std::to_string(saved.state.done) + " samples, more than the " +
-                                    std::to_string(s.samples) + " asked for");
-      if (!sub.count("--batch")) s.batch = saved.state.batch;  // the same batches: the same additions
-    }
-  }
-  // The film is placed before anything renders: one that fits nowhere stops the render here.
-  rf::FilmRequest fr;
-  fr.width = r.w;
-  fr.height = r.h;
-  fr.memory_limit = film_memory;
-  fr.disk_dir = film_dir;
-  fr.huge_pages = !a.no_huge_pages;
-  // The film takes the host cores the device does not need: a CPU device needs them all.
-  const bool any_cpu =
-      std::any_of(descs.begin(), descs.end(), [](const rf::DeviceDesc& d) { return d.type == "CPU"; });
-  fr.threads = a.film_threads > 0 ? a.film_threads : (any_cpu ? 1 : std::max(1, hardware_threads() - 1));
-  fr.need_dense = s.film == rf::FilmMode::Device;
-  const rf::Integrator* integ = rf::find_integrator(s.integrator);
-  // A bound on the records (one per camera path, one per light vertex), where there is one.
-  const uint64_t per_sample = integ->records_per_sample(s.max_depth);
-  if (s.max_depth < rf::kUnlimitedDepth && s.samples <= UINT64_MAX / per_sample) fr.max_records = s.samples * per_sample;
-  std::string placement;
-  std::unique_ptr<rf::Film> film_ptr =
-      s.film == rf::FilmMode::Discard ? std::make_unique<rf::MemoryFilm>(r.w, r.h) : rf::place_film(fr, &placement);
-  rf::Film& film = *film_ptr;
-  if (resuming) {
-    saved = rf::read_checkpoint(a.resume, &film);
-    s.resume = &saved.state;
-    if (!a.quiet)
-      std::fprintf(stderr, "rayfilm: resuming from %s: %llu of %llu samples done\n", a.resume.c_str(),
-                   static_cast<unsigned long long>(saved.state.done), static_cast<unsigned long long>(s.samples));
-  }
-  // A checkpoint that cannot be written (a full disk) is a warning: the render goes on, the
-  // last checkpoint stays, and the exit status says so at the end.
-  std::string checkpoint_error;
-  auto last_checkpoint = std::chrono::steady_clock::now();
-  // The samples the checkpoint file holds now (-1: none written), for a device that fails.
-  int64_t checkpointed = -1;
-  if (resuming && checkpoints) {
-    rf::FileRoles resumed;
-    resumed.input(a.resume, "--resume");
-    if (resumed.is_input(a.checkpoint)) checkpointed = static_cast<int64_t>(saved.state.done);
-  }
-  const std::vector<std::string> args =
-      checkpoints ? resume_args(sub, write ? output : "") : std::vector<std::string>{};
-  if (checkpoints) {
-    s.checkpoint_due = [&] {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >= every;
-    };
-    s.checkpoint = [&](const rf::ResumeState& state) {
-      rf::Checkpoint ck;
-      ck.identity = checkpoint_identity;
-      ck.args = args;
-      ck.width = r.w;
-      ck.height = r.h;
-      ck.samples = s.samples;
-      ck.paths[0] = film.paths(rf::Estimator::Camera);
-      ck.paths[1] = film.paths(rf::Estimator::Light);
-      ck.state = state;
-      try {
-        rf::write_checkpoint(a.checkpoint, ck, film);
-        checkpoint_error.clear();
-        checkpointed = static_cast<int64_t>(state.done);
-      } catch (const std::runtime_error& e) {
-        checkpoint_error = e.what();
-        std::fprintf(stderr, "\nrayfilm: warning: %s; the render goes on, the last checkpoint stays\n", e.what());
-      }
-      last_checkpoint = std::chrono::steady_clock::now();
-    };
-  }
+  req.checkpoint_every =
+      a.checkpoint_every.empty() ? 600.0 : parse_duration(a.checkpoint_every, "--checkpoint-every");
+  req.resume = a.resume;
+  if (!a.checkpoint.empty()) req.resume_args = resume_args(sub, write ? output : "");
+
+  const std::unique_ptr<rf::RenderJob> job = rf::RenderJob::plan(scene, req);
+  const rf::RenderSettings& s = job->settings();
+  const Resolution r{job->width(), job->height()};
+  const uint64_t samples = job->total_samples();
+  rf::Film& film = job->film();
+  const bool resuming = job->resumed() != nullptr;
+  const bool checkpoints = job->checkpoints();
+  // What the image depends on, in a mergeable EXR's header (rayfilm merge compares it).
+  const bool mergeable = write && !s.integrator->chains() && rf::image_format_for(output, "-o") == rf::ImageFormat::Exr;
+  if (resuming && !a.quiet)
+    std::fprintf(stderr, "rayfilm: resuming from %s: %llu of %llu samples done\n", a.resume.c_str(),
+                 static_cast<unsigned long long>(job->resumed()->state.done),
+                 static_cast<unsigned long long>(s.samples));
   // A launcher binds ranks to cores (Open MPI: one core each for up to 2 ranks): the native
   // device then runs on what the binding leaves it, which the user should know.
-  if (world.launched() && natives > 0 && a.threads == 0 && world.rank() == 0 &&
+  if (world.launched() && job->devices().natives() > 0 && a.threads == 0 && world.rank() == 0 &&
       rf::usable_cpus() < static_cast<int>(std::thread::hardware_concurrency()))
     std::fprintf(stderr,
                  "rayfilm: warning: the launcher bound this rank to %d of the machine's %u CPUs; the native device "
                  "uses those (mpirun --bind-to none, or --map-by ppr:1:node:PE=N, gives a rank more)\n",
                  rf::usable_cpus(), std::thread::hardware_concurrency());
-  devices.open(a.threads);
-  const std::vector<rf::DeviceJob>& jobs = devices.jobs;
-  const std::string device_names = devices.names();
-  rf::Backend* dev = devices.backends.front().get();
-  if (root)  // every rank loads the same scene: rank 0 says what it has to say of it
-    for (const std::string& w : scene.warnings) std::fprintf(stderr, "rayfilm: warning: %s\n", w.c_str());
-  if (!a.quiet && root)
-    std::fprintf(stderr, "rayfilm: rendering %s (%zu triangles, %zu emitters) at %dx%d, %llu samples on %s\n",
-                 scene.name.c_str(), cs.tris.size(), cs.lights.size(), r.w, r.h,
-                 static_cast<unsigned long long>(s.samples), device_names.c_str());
-  // Open MPI's mpirun answers Ctrl-C by killing every rank odls_base_sigkill_timeout seconds
-  // after a SIGTERM (1 by default): too soon for a large image. Rank 0 says how to stop it so
-  // that its image is written: its own interrupt ends every rank at its next batch.
-  if (world.distributed() && root && !a.quiet && std::getenv("OMPI_COMM_WORLD_SIZE")) {
-    const char* grace = std::getenv("OMPI_MCA_odls_base_sigkill_timeout");
-    std::fprintf(stderr,
-                 "rayfilm: to stop this render and keep its image, kill -INT %d (rank 0, on %s); mpirun kills the "
-                 "ranks %s s after Ctrl-C, which may be too soon to write it (--mca odls_base_sigkill_timeout N)\n",
-                 static_cast<int>(getpid()), world.host().c_str(), grace && *grace ? grace : "1");
-  }
-  // The time budget and interrupts end the render early.
-  const auto t_render = std::chrono::steady_clock::now();
-  s.stop = [] { return g_signal.load() != 0; };
-  if (budget > 0)
-    s.out_of_time = [budget, t_render] {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_render).count() >= budget;
-    };
-  catch_interrupts();
-  // MPI: every rank checked what it could; all start, or none (fail() says why, once)
-  if (world.distributed() && world.agree_to_start(false).any_failed) return kExitUsage;
-  g_render_started = true;
-  // MPI: the ranks share the indices (rank 0 hands them out, or each takes its interleave)
-  std::unique_ptr<rf::RankSource> rank_source;
-  if (world.distributed()) {
-    rank_source = world.make_source({s.first_index, s.first_index + s.samples},
-                                    a.mpi_schedule == "static" ? rf::Schedule::Static : rf::Schedule::Dynamic);
-    s.source = rank_source.get();
-    if (root && a.mpi_schedule == "dynamic") s.progress_count = [&] { return rank_source->handed_out(); };
-    if (root && a.mpi_schedule == "static") s.quiet = true;  // rank 0 knows only its own share
-  }
-  rf::RenderStats st;
-  rf::ReduceStats reduced;
-  std::vector<rf::RankShare> ranks;
-  try {
-    st = rf::render_devices(jobs, cam, s, film);
-    if (world.distributed()) {
-      // every rank's film into rank 0's, band by band; the shares to rank 0's summary
-      const auto t_finish = std::chrono::steady_clock::now();
-      // a rank that stopped (rank 0 interrupted) hands out no more: every rank ends at its next batch
-      if (st.stopped) rank_source->close();
-      rank_source->finish();  // rank 0: until every rank has asked for its last piece
-      const double finish_wait = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_finish).count();
-      rf::RankShare mine;
-      mine.host = world.host();
-      mine.devices = static_cast<int>(jobs.size());
-      mine.samples = st.samples, mine.batches = st.batches, mine.records = st.pipeline.records;
-      mine.light_bounces = st.light_bounces;
-      mine.seconds = st.seconds, mine.device_seconds = st.device.device_seconds;
-      mine.copy_seconds = st.device.copy_seconds, mine.contribute_seconds = st.pipeline.contribute_seconds;
-      mine.wait_seconds = st.pipeline.wait_seconds, mine.film = st.pipeline.film;
-      const bool stopped = world.any(st.stopped);
-      reduced = world.reduce_film(film);
-      reduced.wait_seconds += finish_wait;
-      ranks = world.gather(mine);
-      if (!root) return g_signal.load() ? 128 + g_signal.load() : 0;
-      rf::RenderStats total = st;
-      total.samples = total.batches = total.pipeline.records = total.light_bounces = 0;
-      total.pipeline.film = {};
-      total.device.device_seconds = total.device.copy_seconds = 0;
-      total.pipeline.contribute_seconds = total.pipeline.wait_seconds = 0;
-      for (const rf::RankShare& k : ranks) {
-        total.samples += k.samples, total.batches += k.batches, total.pipeline.records += k.records;
-        total.light_bounces += k.light_bounces;
-        total.device.device_seconds += k.device_seconds, total.device.copy_seconds += k.copy_seconds;
-        total.pipeline.contribute_seconds += k.contribute_seconds, total.pipeline.wait_seconds += k.wait_seconds;
-        total.pipeline.film.merge(k.film);
-      }
-      total.stopped = stopped;
-      st = total;
+  rf::JobCallbacks cb;
+  cb.quiet = a.quiet;
+  cb.stop = [] { return g_signal.load() != 0; };
+  cb.warn = [](const std::string& w) { std::fprintf(stderr, "\nrayfilm: warning: %s\n", w.c_str()); };
+  bool usage_failure = false;
+  cb.start = [&] {
+    if (root)  // every rank loads the same scene: rank 0 says what it has to say of it
+      for (const std::string& w : scene.warnings) std::fprintf(stderr, "rayfilm: warning: %s\n", w.c_str());
+    if (!a.quiet && root)
+      std::fprintf(stderr, "rayfilm: rendering %s (%zu triangles, %zu emitters) at %dx%d, %llu samples on %s\n",
+                   scene.name.c_str(), job->compiled().tris.size(), job->compiled().lights.size(), r.w, r.h,
+                   static_cast<unsigned long long>(s.samples), job->device_names().c_str());
+    // Open MPI's mpirun answers Ctrl-C by killing every rank odls_base_sigkill_timeout seconds
+    // after a SIGTERM (1 by default): too soon for a large image. Rank 0 says how to stop it so
+    // that its image is written: its own interrupt ends every rank at its next batch.
+    if (world.distributed() && root && !a.quiet && std::getenv("OMPI_COMM_WORLD_SIZE")) {
+      const char* grace = std::getenv("OMPI_MCA_odls_base_sigkill_timeout");
+      std::fprintf(stderr,
+                   "rayfilm: to stop this render and keep its image, kill -INT %d (rank 0, on %s); mpirun kills the "
+                   "ranks %s s after Ctrl-C, which may be too soon to write it (--mca odls_base_sigkill_timeout N)\n",
+                   static_cast<int>(getpid()), world.host().c_str(), grace && *grace ? grace : "1");
     }
-  } catch (const rf::DeviceError& e) {
-    // The film holds part of a batch: no image, no checkpoint from it; the last one stays.
-    if (!checkpoints) throw;
-    throw rf::DeviceError(std::string(e.what()) +
-                          (checkpointed < 0
-                               ? "; no checkpoint was written before"
-                               : "; the last checkpoint, " + a.checkpoint + ", holds " + std::to_string(checkpointed) +
-                                     " samples (rayfilm render --resume " + a.checkpoint + " continues from it)"));
-  }
+    catch_interrupts();
+    // MPI: every rank checked what it could; all start, or none (fail() says why, once)
+    if (world.distributed() && world.agree_to_start(false).any_failed) {
+      usage_failure = true;
+      return false;
+    }
+    g_render_started = true;
+    return true;
+  };
+  rf::RenderStats st = job->run(cb);
+  if (usage_failure) return kExitUsage;
+  if (world.distributed() && !root) return g_signal.load() ? 128 + g_signal.load() : 0;
+  const std::string device_names = job->device_names();
+  const rf::ReduceStats& reduced = job->reduced();
+  const std::vector<rf::RankShare>& ranks = job->ranks();
+  const std::string& checkpoint_error = job->checkpoint_error();
   const int sig = g_signal.load();
   const char* why = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "the time budget";
   if (st.stopped && st.samples == 0) {
@@ -687,7 +498,7 @@ int cmd_render(RenderArgs a, const CLI::App& sub) {
     opt.exr_compression = a.exr_compression;
     opt.exr_half = a.exr_half;
     opt.progress = !a.quiet;
-    opt.metadata["rayfilm:integrator"] = s.integrator;
+    opt.metadata["rayfilm:integrator"] = s.integrator->name();
     opt.metadata["rayfilm:samples"] = std::to_string(st.samples);
     opt.metadata["rayfilm:spp"] = std::to_string(static_cast<double>(st.samples) / (static_cast<double>(r.w) * r.h));
     if (st.stopped)
@@ -701,11 +512,11 @@ int cmd_render(RenderArgs a, const CLI::App& sub) {
         world.distributed() ? std::to_string(world.size()) + " MPI ranks; rank 0: " + device_names : device_names;
     opt.metadata["rayfilm:scene"] = scene.name;
     if (!a.part.empty())
-      opt.metadata["rayfilm:part"] = std::to_string(part_k) + "/" + std::to_string(part_n) + " of " +
+      opt.metadata["rayfilm:part"] = std::to_string(job->part_k()) + "/" + std::to_string(job->part_n()) + " of " +
                                      std::to_string(samples) + " samples";
     if (mergeable) {
       rf::FilmProvenance prov;
-      prov.identity = identity;
+      prov.identity = job->identity();
       prov.paths[0] = film.paths(rf::Estimator::Camera);
       prov.paths[1] = film.paths(rf::Estimator::Light);
       prov.ranges = {{s.first_index, s.first_index + st.samples}};
@@ -715,8 +526,7 @@ int cmd_render(RenderArgs a, const CLI::App& sub) {
     rf::write_image(film, output, opt);
     if (!a.png.empty()) rf::write_image(film, a.png, opt);
   }
-  st.film_storage = s.film == rf::FilmMode::Host ? placement + "; " + film.storage() : "";
-  rf::print_summary(stdout, dev->desc(), s, st, r.w, r.h);
+  rf::print_summary(stdout, job->devices().backends.front()->desc(), s, st, r.w, r.h);
   if (world.distributed()) {
     std::printf("  mpi             %d ranks, %s schedule; films reduced to rank 0 in %d bands (%.1f MiB from each rank) in "
                 "%.3f s, after %.3f s waiting for the last rank\n",

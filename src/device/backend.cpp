@@ -121,13 +121,4 @@ std::unique_ptr<Backend> open_backend(const DeviceDesc& desc, int threads) {
   return make_opencl_backend(desc, cl[static_cast<size_t>(desc.opencl_index)]);
 }
 
-void check_snapshot_sizes(const ChainSnapshot& st, const PassSetup& setup) {
-  const size_t c = setup.chains;
-  if (st.samples.size() != c * setup.chain_dims || st.records.size() != c * setup.chain_records ||
-      st.values.size() != c || st.depths.size() != c || st.counters.size() != 4 * c)
-    throw std::invalid_argument("the saved chains' state does not fit " + std::to_string(c) + " chains of " +
-                                std::to_string(setup.chain_dims) + " dimensions and " +
-                                std::to_string(setup.chain_records) + " records");
-}
-
 }  // namespace rf

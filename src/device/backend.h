@@ -1,7 +1,7 @@
-// backend.h: the device seam. A backend runs the integrators' passes over ranges of sample
-// indices and hands back the records they write; render() (src/render/) drives any backend
-// through this interface alone and holds no device type. docs/devices.md says what a device
-// must provide. Two exist: OpenCL (any OpenCL device: a GPU, or the CPU through PoCL) and
+// backend.h: the device seam. A backend runs declared passes (kernels) over ranges of items
+// and hands back the records they write; the render drivers (src/render/) drive any backend
+// through this interface alone and hold no device type, and no backend knows an integrator.
+// docs/devices.md says what a device must provide. Two exist: OpenCL (any OpenCL device: a GPU, or the CPU through PoCL) and
 // native (the host's cores running the shared kernel code, with Embree for ray queries).
 #pragma once
 #include <cstdint>
@@ -15,8 +15,6 @@
 #include "shared/rf_types.h"
 
 namespace rf {
-
-class Film;
 
 // Where records are added (DESIGN section 4 and its baselines).
 enum class FilmMode { Host, Device, Discard };
@@ -41,53 +39,53 @@ struct DeviceDesc {
   bool own_ray_engine = false;  // traces without rayfilm's BVH (compile_scene's own_bvh false)
 };
 
-// What one render asks of a device, fixed before its first pass.
+// A buffer the passes of one render keep on the device between passes (light paths' state
+// between bounces, the Markov chains' state): the integrator declares it, the device allocates
+// it at begin() and binds it to the passes that name it; read_state and write_state move it.
+struct StateBuffer {
+  std::string name;
+  size_t bytes = 0;
+};
+
+// A pass an integrator launches: a kernel over a range of items (sample indices, bootstrap
+// items, chains). `kernel` names the OpenCL kernel and the native device's pass
+// (device/native_passes.cpp); `stage` is what the statistics call its time. Its arguments
+// are, in this order, the scene, the camera, RfBatchParams, RfChainParams, the items' order,
+// the record slot, the alive flags, then `state`, the state buffers it binds
+// (docs/devices.md, "A pass's arguments").
+struct PassDecl {
+  std::string kernel;
+  std::string stage;
+  std::vector<std::string> state;
+};
+
+// What one render asks of a device, fixed before its first pass: the record ring, the film
+// and transfer modes, the Morton order's inputs, and what the integrator declared.
 struct PassSetup {
-  uint32_t batch = 0;  // samples (or light paths) per pass, at most
+  uint32_t batch = 0;  // records per staging slot, at most
   int slots = 3;       // staging slots in the record ring
   FilmMode film = FilmMode::Host;
   TransferMode transfer = TransferMode::Auto;
-  bool camera_paths = false;  // the integrator traces camera paths (needs the sort when morton)
-  bool light_paths = false;   // ... light paths (needs their state between bounces)
-  bool morton = true;
-  bool random_image = false;
+  bool ordered = false;  // some pass visits its items in the Morton order of their pixels
+  bool random_image = false;  // the image positions the order sorts (rf_sobol.h, image_position)
   uint32_t seed = 0;
-  // Markov chains (PSSMLT, MMLT: render/markov.cpp), when chains > 0: each chain's state is
-  // chain_dims primary samples and chain_records records, twice (current, proposed).
-  uint32_t chains = 0;
-  uint32_t chain_dims = 0;
-  uint32_t chain_records = 0;
-  uint32_t bootstrap_batch = 0;  // bootstrap items per chain_bootstrap call, at most
+  std::vector<StateBuffer> state;
+  std::vector<PassDecl> passes;
 };
 
-// The chains' acceptance counts, summed over the chains.
-struct ChainCounters {
-  uint64_t large_proposed = 0, large_accepted = 0, small_proposed = 0, small_accepted = 0;
+// One launch of a declared pass.
+struct Launch {
+  int pass = 0;         // index into PassSetup::passes
+  uint32_t items = 0;   // work-items: bp.index_base + [0, items) for sample passes
+  int slot = -1;        // the staging slot it writes records into; -1: none
+  uint32_t records = 0;  // records it writes there
+  bool ordered = false;  // its items in the Morton order of sample bp.index_base + j's pixel
+  bool alive = false;    // it raises flag bp.bounce % RF_ALIVE_SLOTS when an item goes on
+  uint32_t item_samples = 1;  // samples one item runs (a chain's steps): the devices' grain
+  bool spread = false;  // few long items (one per chain): spread over the compute units
+  RfBatchParams bp{};
+  RfChainParams cp{};
 };
-// Sums the chains' counters as the kernels keep them: four per chain, in that order.
-inline ChainCounters sum_chain_counters(const uint32_t* counters, size_t chains) {
-  ChainCounters k;
-  for (size_t c = 0; c < chains; ++c) {
-    k.large_proposed += counters[4 * c];
-    k.large_accepted += counters[4 * c + 1];
-    k.small_proposed += counters[4 * c + 2];
-    k.small_accepted += counters[4 * c + 3];
-  }
-  return k;
-}
-
-// The chains' state between steps (rf_mlt.h), as a checkpoint keeps it: the current state of
-// every chain; the proposals are made afresh at each step.
-struct ChainSnapshot {
-  std::vector<float> samples;      // chains x chain_dims primary samples
-  std::vector<float4> records;     // chains x chain_records records
-  std::vector<float> values;       // the contribution I of each chain's state
-  std::vector<int32_t> depths;     // path lengths (MMLT; 0 for PSSMLT)
-  std::vector<uint32_t> counters;  // four per chain (ChainCounters' order)
-};
-
-// Throws std::invalid_argument unless `state` has the sizes of setup's chains.
-void check_snapshot_sizes(const ChainSnapshot& state, const PassSetup& setup);
 
 // What a device measured of itself, for the summary.
 struct DeviceStats {
@@ -98,15 +96,16 @@ struct DeviceStats {
   bool from_cache = false;                                    // OpenCL kernels from the binary cache
   TransferMode transfer = TransferMode::Auto;                 // the transfer actually used
   size_t staging_bytes = 0;
-  size_t sampling_bytes = 0;  // sort buffers, light path state
+  size_t sampling_bytes = 0;  // sort buffers and the declared state
   size_t scene_bytes = 0;
   size_t device_film_bytes = 0;
   uint64_t device_film_rejected = 0;  // --film device: records outside the image or not finite
   void add_stage(const std::string& stage, double seconds);
 };
 
-// One device, driven by render(): begin(), then passes into staging slots, each slot waited
-// for and released in the order the passes were started, then end().
+// One device, driven by the render drivers (src/render/): begin(), then launches, each
+// record slot waited for and released in the order the launches were started, then end().
+// The device knows no integrator: every pass is a declared kernel over items.
 class Backend {
  public:
   virtual ~Backend() = default;
@@ -114,41 +113,27 @@ class Backend {
   // Samples per pass that keep this device busy with `slots` staging slots of at most
   // kMaxStagingBytes in all.
   virtual uint32_t default_batch(int slots) const = 0;
-  // Uploads the scene and allocates what the passes need. Throws std::invalid_argument for a
-  // setup the device cannot run (a device film larger than its memory), DeviceError on failure.
+  // Uploads the scene, builds the declared passes and allocates the ring and the state. Throws
+  // std::invalid_argument for a setup the device cannot run (a device film larger than its
+  // memory, a pass it does not have), DeviceError on failure.
   virtual void begin(const CompiledScene& scene, const RfCamera& camera, const PassSetup& setup) = 0;
-  // Starts a camera pass over samples [bp.index_base, + bp.count) that writes one record per
-  // sample into staging slot `slot` (PT; IBPT's camera paths with bp.mis).
-  virtual void camera_pass(int slot, const RfBatchParams& bp) = 0;
-  // Starts bounce bp.bounce of the light paths of the batch (bounce 0 starts them), at most one
-  // record per path into `slot`.
-  virtual void light_pass(int slot, const RfBatchParams& bp) = 0;
-  // Whether any light path of the current batch went on after bounce `bounce` (blocks until
-  // known; render() asks a few bounces behind the one it starts).
-  virtual bool light_paths_alive(int bounce) = 0;
-  // Markov chains (setup.chains > 0; rf_mlt.h has the kernels' bodies):
-  // Evaluates bootstrap items [bp.index_base, + cp.count) (cp.count <= setup.bootstrap_batch)
-  // and writes their contributions to `values` (blocks until done).
-  virtual void chain_bootstrap(const RfBatchParams& bp, const RfChainParams& cp, float* values) = 0;
-  // Starts chain c at bootstrap sample start[c] with path length depth[c] (MMLT; 0 for PSSMLT).
-  virtual void chain_start(const RfBatchParams& bp, const RfChainParams& cp, const uint64_t* start,
-                           const int32_t* depth) = 0;
-  // Starts steps cp.step .. cp.step + cp.steps - 1 of every chain: 2 x chain_records records per
-  // chain and step into `slot` (mlt_run_chain's layout).
-  virtual void chain_step(int slot, const RfBatchParams& bp, const RfChainParams& cp) = 0;
-  // The acceptance counts of the steps run so far (blocks until they are done).
-  virtual ChainCounters chain_counters() = 0;
-  // The chains' state after the steps started so far (blocks until they are done), and the
-  // chains set to a saved state instead of chain_start (a resumed render).
-  virtual ChainSnapshot chain_snapshot() = 0;
-  virtual void chain_restore(const ChainSnapshot& state) = 0;
+  // Starts a pass (Launch).
+  virtual void launch(const Launch& l) = 0;
+  // Copies `bytes` of state buffer `name` from offset 0 to the host, after every pass started
+  // (blocks until they are done); write_state sets it before the next pass.
+  virtual void read_state(const std::string& name, void* to, size_t bytes) = 0;
+  virtual void write_state(const std::string& name, const void* from, size_t bytes) = 0;
+  // Whether a pass that raised alive flags saw an item go on at bounce `bounce` (blocks until
+  // known; the driver asks a few bounces behind the one it starts).
+  virtual bool alive(int bounce) = 0;
   // Blocks until the records of `slot` are readable on the host and returns them, or nullptr
   // where the film mode consumed them on the device (device, discard).
   virtual const float4* wait_records(int slot, uint32_t count) = 0;
   // The host is done with the records of `slot`: the next pass may write it.
   virtual void release(int slot) = 0;
-  // Finishes every pass; with --film device adds the device's image into `film`.
-  virtual void end(Film& film) = 0;
+  // Finishes every pass. With --film device returns the device's image (width x height RGBA
+  // sums, what the records added), else an empty one.
+  virtual std::vector<float> end() = 0;
   virtual DeviceStats stats() const = 0;
 };
 

@@ -9,17 +9,20 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <map>
+#include <memory>
+#include <new>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
 #include <vector>
 
 #include "device/embree_scene.h"
-#include "film/film.h"
+#include "device/native_passes.h"
 #include "shared/rf_lt.h"
-#include "shared/rf_mlt.h"
 #include "shared/rf_morton.h"
-#include "shared/rf_pt.h"
+#include "shared/rf_record.h"
+#include "shared/rf_sobol.h"
 #include "util/cpus.h"
 #include "util/parallel_radix.h"
 #include "util/work_queue.h"
@@ -30,10 +33,6 @@ namespace {
 // Items per chunk a thread takes: small enough to balance the threads' load at the end of a
 // pass, large enough that taking one costs nothing against tracing it.
 constexpr uint32_t kGrain = 256;
-// Paths per wavefront (trace_camera_paths, light_path_stage): a wave's state, about 70 KB for
-// camera paths, stays in a core's L2 cache; 128 and 512 measured the same (docs/devices.md).
-constexpr uint32_t kWave = 256;
-
 std::string cpu_model() {
   std::ifstream f("/proc/cpuinfo");
   std::string line;
@@ -61,39 +60,10 @@ std::string instruction_set() {
 
 int hardware_threads() { return usable_cpus(); }
 
-// `flatten` inlines the calls in a function's body into it (clang 14: one level deep), which
-// the stage wrappers below need. GCC inlines recursively: this file then took 55 s and 920 MB
-// to compile instead of 8 s, for a 4x larger object, so GCC builds go without it. (clang 19
-// counted 1.5 % fewer cycles with it than without, both above clang 14's: docs/devices.md.)
-#if defined(__clang__)
-#define RF_FLATTEN __attribute__((flatten))
-#else
-#define RF_FLATTEN
-#endif
-
-// The vertex stages with the integrator's constant arguments folded in: pt's and ibpt's
-// camera vertex (with_lt 0 or 1), lt's and ibpt's light vertex (mis). `flatten` inlines the
-// shared stage into each, so the compiler drops the other integrator's branches; with the
-// stages' hot helpers RF_FN_HOT, cachegrind counted 9 % fewer cycles per pt sample and 7 %
-// per lt path on cornell.xml (docs/devices.md, "Counted, not timed").
-template <int WithLt>
-RF_FLATTEN void camera_vertex(const RfSceneView* sc, const RfCamera* cam, RfHit h, RfPtPath* p, RfSampler* smp,
-                              int max_depth, int rr_depth, int hide_emitters) {
-  pt_path_vertex(sc, cam, h, p, smp, max_depth, rr_depth, WithLt, hide_emitters, 0);
-}
-template <int Mis>
-RF_FLATTEN void light_vertex(const RfSceneView* sc, const RfCamera* cam, RfSampler* smp, int max_depth, int rr_depth,
-                             int hide_emitters, bool start, RfLightPath* st, RfHit h, RfLtConnection* c) {
-  if (start)  // h is not read: the start has no ray traced yet
-    lt_start_vertex(sc, cam, smp, Mis, max_depth, hide_emitters, 0, st, c);
-  else
-    lt_vertex(sc, cam, smp, Mis, max_depth, rr_depth, hide_emitters, 0, st, h, c);
-}
-
 class NativeBackend final : public Backend {
  public:
   NativeBackend(const DeviceDesc& desc, int threads) : m_desc(desc), m_queue(threads, "the native device's workers") {
-    for (int t = 0; t < m_queue.threads(); ++t) m_waves.push_back(std::make_unique<Waves>());
+    m_scratch.resize(static_cast<size_t>(m_queue.threads()));
   }
   ~NativeBackend() override {
     try {
@@ -124,8 +94,9 @@ class NativeBackend final : public Backend {
     m_thread_seconds.clear();
     m_slots.clear();
     m_sort = ParallelRadixSort{};
-    m_morton = setup.camera_paths && setup.morton;
-    m_paths.clear();
+    m_morton = setup.ordered;
+    m_state.clear();
+    m_passes.clear();
     m_image.clear();
     m_rejected = 0;
     m_setup = setup;
@@ -150,22 +121,17 @@ class NativeBackend final : public Backend {
       while ((1 << bits) < std::max(camera.width, camera.height)) ++bits;
       m_key_bits = std::max(2, 2 * bits);
     }
-    if (setup.light_paths) {
-      m_paths.resize(setup.batch);
-      m_stats.sampling_bytes += static_cast<size_t>(setup.batch) * sizeof(RfLightPath);
+    for (const StateBuffer& b : setup.state) {
+      if (m_state.count(b.name)) throw std::invalid_argument("state buffer \"" + b.name + "\" declared twice");
+      // 16-byte units: the buffers hold float4s among others
+      m_state[b.name].assign((b.bytes + sizeof(float4) - 1) / sizeof(float4), float4{});
+      m_stats.sampling_bytes += b.bytes;
     }
-    m_chain = ChainState{};
-    if (setup.chains > 0) {
-      const size_t c = setup.chains, dims = setup.chain_dims, n = setup.chain_records;
-      m_chain.pss_cur.resize(c * dims);
-      m_chain.pss_prop.resize(c * dims);
-      m_chain.recs_cur.resize(c * n);
-      m_chain.recs_prop.resize(c * n);
-      m_chain.value.resize(c);
-      m_chain.depth.resize(c);
-      m_chain.counters.resize(4 * c);
-      m_chain.scratch.resize(static_cast<size_t>(setup.bootstrap_batch) * n);
-      m_stats.sampling_bytes += m_chain.bytes();
+    for (const PassDecl& p : setup.passes) {
+      Pass pass{find_native_pass(p.kernel), {}};
+      if (!pass.fn) throw std::invalid_argument("the native device has no pass " + p.kernel);
+      for (const std::string& name : p.state) pass.state.push_back(state(name).data());
+      m_passes.push_back(std::move(pass));
     }
     if (setup.film == FilmMode::Device) {
       m_image.assign(static_cast<size_t>(camera.width) * camera.height * 4, 0.0f);
@@ -173,12 +139,15 @@ class NativeBackend final : public Backend {
     }
   }
 
-  void camera_pass(int slot, const RfBatchParams& bp) override {
-    Slot& s = m_slots[static_cast<size_t>(slot)];
+  void launch(const Launch& l) override {
+    const PassDecl& decl = m_setup.passes.at(static_cast<size_t>(l.pass));
+    const Pass& pass = m_passes[static_cast<size_t>(l.pass)];
+    Slot* s = l.slot >= 0 ? &m_slots.at(static_cast<size_t>(l.slot)) : nullptr;
     const uint32_t* order = nullptr;
-    if (bp.sorted != 0 && m_morton) {
-      // the sample order of the batch: Morton codes of the samples' pixels, sorted (DESIGN M7)
-      submit(bp.count, "morton sort", [this, bp](uint32_t b, uint32_t e, int) {
+    if (l.ordered && m_morton) {
+      // the items' order: Morton codes of the samples' pixels, sorted (DESIGN M7)
+      const RfBatchParams bp = l.bp;
+      submit(l.items, "morton sort", [this, bp](uint32_t b, uint32_t e, int) {
         uint32_t *keys = m_sort.keys(), *vals = m_sort.vals();
         for (uint32_t j = b; j < e; ++j) {
           float2 pos =
@@ -187,96 +156,60 @@ class NativeBackend final : public Backend {
           vals[j] = j;
         }
       });
-      // the sort's jobs come after the keys' and before the paths' (the queue's order); the
-      // next batch's keys and sort, queued perhaps before these ran, overwrite the pairs only
-      // after this batch's paths have read them
-      order = m_sort.sort(bp.count, m_key_bits, [this](uint32_t count, uint32_t grain, auto body) {
+      // the sort's jobs come after the keys' and before the pass's (the queue's order); the
+      // next launch's keys and sort, queued perhaps before these ran, overwrite the pairs only
+      // after this pass has read them
+      order = m_sort.sort(l.items, m_key_bits, [this](uint32_t count, uint32_t grain, auto body) {
         submit(
             count, "morton sort", [body](uint32_t b, uint32_t e, int) { body(b, e); }, grain);
       });
     }
-    const char* stage = bp.mis ? "ibpt camera paths" : "pt paths";
-    s.ticket = submit(bp.count, stage, [this, bp, order, &s](uint32_t b, uint32_t e, int thread) {
-      for (uint32_t w = b; w < e; w += kWave) trace_camera_paths(bp, order, s, w, std::min(e, w + kWave), thread);
-      consume(s, b, e);
-    });
-  }
-
-  void light_pass(int slot, const RfBatchParams& bp) override {
-    Slot& s = m_slots[static_cast<size_t>(slot)];
-    const int flag = bp.bounce % RF_ALIVE_SLOTS;
-    const bool start = bp.bounce == 0;
-    // The flag holds the ticket of the last job that saw a path alive, so it needs no reset
+    // A launch's arguments live in the job (a copy) as long as it runs.
+    auto job = std::make_shared<Job>();
+    job->launch = l;
+    job->args.view = &m_view;
+    job->args.camera = &m_camera;
+    job->args.rays = m_embree.get();
+    job->args.order = order;
+    job->args.records = s ? s->records.data() : nullptr;
+    job->args.state = &pass.state;
+    job->args.scratch = &NativeBackend::scratch;
+    job->args.backend = this;
+    job->args.launch = &job->launch;
+    const uint32_t records_per_item = s && l.items ? l.records / l.items : 0;
+    const int flag = l.bp.bounce % RF_ALIVE_SLOTS;
+    // The flag holds the ticket of the last job that saw an item alive, so it needs no reset
     // (jobs run one after the other: an older job never writes after a newer one).
     const uint64_t ticket = m_last_ticket + 1;  // the ticket this pass's job gets
-    m_job_of_flag[flag] = ticket;
-    s.ticket = submit(bp.count, start ? "light path start" : "light path bounces",
-                      [this, bp, start, flag, ticket, &s](uint32_t b, uint32_t e, int thread) {
-                        bool alive = false;
-                        for (uint32_t w = b; w < e; w += kWave)
-                          alive = light_path_stage(bp, start, s, w, std::min(e, w + kWave), thread) || alive;
-                        if (alive) m_alive[flag].store(ticket, std::memory_order_relaxed);
-                        consume(s, b, e);
-                      });
-  }
-
-  void chain_bootstrap(const RfBatchParams& bp, const RfChainParams& cp, float* values) override {
-    const RfChainRender r = mlt_chain_render(bp);
-    m_queue.wait(submit(cp.count, "mlt bootstrap", [this, bp, cp, r, values](uint32_t b, uint32_t e, int) {
-      for (uint32_t j = b; j < e; ++j)
-        values[j] = mlt_bootstrap_item(&m_view, &m_camera, r, bp.seed, &cp, bp.index_base + j,
-                                       m_chain.scratch.data() + static_cast<size_t>(j) * cp.records);
-    }));
-  }
-
-  void chain_start(const RfBatchParams& bp, const RfChainParams& cp, const uint64_t* start,
-                   const int32_t* depth) override {
-    const RfChainRender r = mlt_chain_render(bp);
-    std::copy(depth, depth + cp.chains, m_chain.depth.begin());
-    m_queue.wait(submit(cp.chains, "mlt chain start", [this, bp, cp, r, start](uint32_t b, uint32_t e, int) {
-      for (uint32_t c = b; c < e; ++c)
-        mlt_start_chain(&m_view, &m_camera, r, bp.seed, &cp, c, start[c], m_chain.depth[c], m_chain.pss_cur.data(),
-                        m_chain.recs_cur.data(), m_chain.value.data(), m_chain.counters.data());
-    }));
-  }
-
-  void chain_step(int slot, const RfBatchParams& bp, const RfChainParams& cp) override {
-    Slot& s = m_slots[static_cast<size_t>(slot)];
-    const RfChainRender r = mlt_chain_render(bp);
-    const uint32_t per_chain = 2 * cp.records * cp.steps;
-    s.ticket = submit(
-        cp.chains, cp.mmlt ? "mmlt steps" : "pssmlt steps",
-        [this, bp, cp, r, per_chain, &s](uint32_t b, uint32_t e, int) {
-          for (uint32_t c = b; c < e; ++c)
-            mlt_run_chain(&m_view, &m_camera, r, bp.seed, &cp, c, m_chain.pss_cur.data(), m_chain.pss_prop.data(),
-                          m_chain.recs_cur.data(), m_chain.recs_prop.data(), m_chain.value.data(), m_chain.depth.data(),
-                          m_chain.counters.data(), s.records.data());
-          consume(s, b * per_chain, e * per_chain);
+    if (l.alive) m_job_of_flag[flag] = ticket;
+    const NativePassFn fn = pass.fn;
+    const bool raises = l.alive;
+    const uint64_t t = submit(
+        l.items, decl.stage.c_str(),
+        [this, job, fn, s, records_per_item, raises, flag, ticket](uint32_t b, uint32_t e, int thread) {
+          const bool alive = fn(job->args, b, e, thread);
+          if (raises && alive) m_alive[flag].store(ticket, std::memory_order_relaxed);
+          if (s) consume(*s, b * records_per_item, e * records_per_item);
         },
-        std::max<uint32_t>(1, kGrain / cp.steps));  // a chain's item is cp.steps paths
+        std::max<uint32_t>(1, kGrain / std::max(1u, l.item_samples)));
+    if (s) s->ticket = t;
   }
 
-  ChainCounters chain_counters() override {
+  void read_state(const std::string& name, void* to, size_t bytes) override {
     m_queue.wait_all();
-    return sum_chain_counters(m_chain.counters.data(), m_chain.counters.size() / 4);
+    const std::vector<float4>& v = state(name);
+    if (bytes > v.size() * sizeof(float4)) throw std::logic_error("read_state: " + name + " is smaller than asked");
+    if (bytes > 0) std::memcpy(to, v.data(), bytes);
   }
 
-  ChainSnapshot chain_snapshot() override {
+  void write_state(const std::string& name, const void* from, size_t bytes) override {
     m_queue.wait_all();
-    return ChainSnapshot{m_chain.pss_cur, m_chain.recs_cur, m_chain.value, m_chain.depth, m_chain.counters};
+    std::vector<float4>& v = state(name);
+    if (bytes > v.size() * sizeof(float4)) throw std::logic_error("write_state: " + name + " is smaller than asked");
+    if (bytes > 0) std::memcpy(v.data(), from, bytes);
   }
 
-  void chain_restore(const ChainSnapshot& state) override {
-    m_queue.wait_all();
-    check_snapshot_sizes(state, m_setup);
-    m_chain.pss_cur = state.samples;
-    m_chain.recs_cur = state.records;
-    m_chain.value = state.values;
-    m_chain.depth = state.depths;
-    m_chain.counters = state.counters;
-  }
-
-  bool light_paths_alive(int bounce) override {
+  bool alive(int bounce) override {
     const int flag = bounce % RF_ALIVE_SLOTS;
     m_queue.wait(m_job_of_flag[flag]);
     return m_alive[flag].load(std::memory_order_relaxed) == m_job_of_flag[flag];
@@ -291,11 +224,11 @@ class NativeBackend final : public Backend {
 
   void release(int) override {}
 
-  void end(Film& film) override {
+  std::vector<float> end() override {
     m_queue.wait_all();
-    if (m_setup.film != FilmMode::Device) return;
+    if (m_setup.film != FilmMode::Device) return {};
     m_stats.device_film_rejected = m_rejected.load();
-    film.add_image(m_image.data());
+    return std::move(m_image);
   }
 
   DeviceStats stats() const override {
@@ -316,139 +249,38 @@ class NativeBackend final : public Backend {
     std::vector<float4> records;
     uint64_t ticket = 0;
   };
-  // A worker's wavefront state (trace_camera_paths, light_path_stage), on the heap: as
-  // thread_local it made LeakSanitizer's tracer crash at exit in the sanitizer build.
-  struct CameraWave {
-    RfPtPath path[kWave];
-    RfSampler smp[kWave];
-    RfCameraRay ray[kWave];
-    uint32_t live[kWave];  // the paths still tracing, then those with a shadow ray
-    float3 o[kWave], d[kWave];
-    float tmin[kWave], tmax[kWave];
-    RfHit hit[kWave];
+  struct Pass {
+    NativePassFn fn = nullptr;
+    std::vector<void*> state;  // the buffers it binds, in its declaration's order
   };
-  struct LightWave {
-    uint32_t live[kWave];
-    RfSampler smp[kWave];
-    RfLtConnection conn[kWave];
-    float3 o[kWave], d[kWave];
-    float tmin[kWave], tmax[kWave];
-    RfHit hit[kWave];
+  struct Job {
+    Launch launch;
+    NativePassArgs args;
   };
-  struct Waves {
-    CameraWave camera;
-    LightWave light;
+  // A worker's scratch memory (NativePassArgs::scratch), aligned for any of the passes' types.
+  struct Scratch {
+    struct Free {
+      void operator()(std::byte* p) const { ::operator delete[](p, std::align_val_t{kScratchAlign}); }
+    };
+    std::unique_ptr<std::byte[], Free> data;
+    size_t bytes = 0;
   };
-  // The chains' state (rf_mlt.h): primary samples and records of the current and the proposed
-  // state, the current contribution, the path length (MMLT), four acceptance counters.
-  struct ChainState {
-    std::vector<float> pss_cur, pss_prop, value;
-    std::vector<float4> recs_cur, recs_prop, scratch;  // scratch: the bootstrap items' records
-    std::vector<int32_t> depth;
-    std::vector<uint32_t> counters;
-    size_t bytes() const {
-      return (pss_cur.size() + pss_prop.size() + value.size()) * sizeof(float) +
-             (recs_cur.size() + recs_prop.size() + scratch.size()) * sizeof(float4) + depth.size() * sizeof(int32_t) +
-             counters.size() * sizeof(uint32_t);
-    }
-  };
+  static constexpr size_t kScratchAlign = 64;
 
-  // The camera paths of batch items [b, e) (at most kWave) as a wavefront: rf_pt.h's stages
-  // over all of them, each stage's rays (closest hits, then the light samples' shadow rays)
-  // traced together as Embree packets. The paths move in step (every live path has traced as
-  // many segments), so one stage's queries share their kind. Records as pt_sample's.
-  // flatten: the sampler, camera-ray and record helpers inlined (0.5 % of pt's cycles)
-  RF_FLATTEN void trace_camera_paths(const RfBatchParams& bp, const uint32_t* order, Slot& s, uint32_t b, uint32_t e,
-                                     int thread) {
-    CameraWave& wv = m_waves[static_cast<size_t>(thread)]->camera;
-    const uint32_t n = e - b;
-    uint32_t live = 0;
-    for (uint32_t k = 0; k < n; ++k) {
-      const uint32_t local = order ? order[b + k] : b + k;
-      wv.smp[k] = sampler_make(bp.index_base + local, bp.seed, RF_PT_FIRST_DIM);
-      const float2 pos = image_position_of(&wv.smp[k], bp.random_image, m_camera.width, m_camera.height);
-      wv.ray[k] = pt_camera_ray(&m_camera, pos, &wv.smp[k]);
-      wv.path[k] = pt_path_begin(wv.ray[k].o, wv.ray[k].d);
-      if (bp.max_depth > 0) wv.live[live++] = k;
+  static void* scratch(const NativePassArgs& a, int thread, size_t bytes) {
+    auto* self = static_cast<NativeBackend*>(a.backend);
+    Scratch& s = self->m_scratch[static_cast<size_t>(thread)];  // only `thread` touches it
+    if (s.bytes < bytes) {
+      s.data.reset(static_cast<std::byte*>(::operator new[](bytes, std::align_val_t{kScratchAlign})));
+      s.bytes = bytes;
     }
-    while (live > 0) {
-      const bool skip = pt_path_skips_emitters(&wv.path[wv.live[0]], bp.hide_emitters);
-      for (uint32_t i = 0; i < live; ++i) {
-        const RfPtPath& p = wv.path[wv.live[i]];
-        const float2 seg = pt_path_segment(&m_camera, &p);
-        wv.o[i] = p.o, wv.d[i] = p.d, wv.tmin[i] = seg.x, wv.tmax[i] = seg.y;
-      }
-      m_embree->query(live, wv.o, wv.d, wv.tmin, wv.tmax, false, skip, wv.hit);
-      for (uint32_t i = 0; i < live; ++i) pt_path_expect(&wv.path[wv.live[i]], &wv.smp[wv.live[i]]);
-      uint32_t shadows = 0;
-      for (uint32_t i = 0; i < live; ++i) {
-        RfPtPath& p = wv.path[wv.live[i]];
-        if (bp.mis)
-          camera_vertex<1>(&m_view, &m_camera, wv.hit[i], &p, &wv.smp[wv.live[i]], bp.max_depth, bp.rr_depth,
-                           bp.hide_emitters);
-        else
-          camera_vertex<0>(&m_view, &m_camera, wv.hit[i], &p, &wv.smp[wv.live[i]], bp.max_depth, bp.rr_depth,
-                           bp.hide_emitters);
-        if (p.shadow) {
-          wv.o[shadows] = p.shadow_o, wv.d[shadows] = p.shadow_d, wv.tmin[shadows] = 0.0f;
-          wv.tmax[shadows] = p.shadow_len;
-          wv.live[shadows++] = wv.live[i];  // i >= shadows: the entry is read before it is overwritten
-        }
-      }
-      // the live list now begins with the paths that have a shadow ray; rebuild it after
-      m_embree->query(shadows, wv.o, wv.d, wv.tmin, wv.tmax, true, false, wv.hit);
-      for (uint32_t i = 0; i < shadows; ++i) pt_path_shadow(&wv.path[wv.live[i]], wv.hit[i].tri >= 0);
-      live = 0;
-      for (uint32_t k = 0; k < n; ++k)
-        if (wv.path[k].alive) wv.live[live++] = k;
-    }
-    for (uint32_t k = 0; k < n; ++k) s.records[b + k] = pt_record(wv.path[k].L, wv.ray[k]);
+    return s.data.get();
   }
 
-  // The start (bounce 0) or one bounce of light paths [b, e) (at most kWave): a bounce's rays
-  // as Embree packets, rf_lt.h's stage for each path, then the camera connections' visibility
-  // as packets. Records as lt_start's and lt_bounce's; returns whether a path is still alive.
-  RF_FLATTEN bool light_path_stage(const RfBatchParams& bp, bool start, Slot& s, uint32_t b, uint32_t e, int thread) {
-    LightWave& wv = m_waves[static_cast<size_t>(thread)]->light;
-    uint32_t live = 0;
-    for (uint32_t j = b; j < e; ++j) {
-      s.records[j] = record_empty();
-      const RfLightPath& st = m_paths[j];
-      if (!start && !st.alive) continue;
-      if (!start) wv.o[live] = f4_xyz(st.o), wv.d[live] = f4_xyz(st.d), wv.tmin[live] = 0.0f, wv.tmax[live] = RF_INF;
-      wv.live[live++] = j;
-    }
-    if (!start) m_embree->query(live, wv.o, wv.d, wv.tmin, wv.tmax, false, false, wv.hit);
-    for (uint32_t i = 0; i < live; ++i) {
-      const uint32_t j = wv.live[i];
-      if (start) {
-        wv.smp[i] = lt_sampler(bp.index_base + j, bp.seed);
-        lt_start_expect(&wv.smp[i]);
-      } else {
-        wv.smp[i] = lt_sampler(m_paths[j].index, bp.seed);
-        lt_vertex_expect(&m_paths[j], &wv.smp[i]);
-      }
-    }
-    uint32_t conns = 0;
-    bool alive = false;
-    for (uint32_t i = 0; i < live; ++i) {
-      const uint32_t j = wv.live[i];
-      RfLightPath& st = m_paths[j];
-      RfLtConnection& c = wv.conn[conns];
-      if (bp.mis)
-        light_vertex<1>(&m_view, &m_camera, &wv.smp[i], bp.max_depth, bp.rr_depth, bp.hide_emitters, start, &st,
-                        wv.hit[i], &c);
-      else
-        light_vertex<0>(&m_view, &m_camera, &wv.smp[i], bp.max_depth, bp.rr_depth, bp.hide_emitters, start, &st,
-                        wv.hit[i], &c);
-      alive = alive || st.alive;
-      if (!c.pending) continue;
-      wv.o[conns] = c.o, wv.d[conns] = c.d, wv.tmin[conns] = c.tmin, wv.tmax[conns] = c.tmax;
-      wv.live[conns++] = j;  // conns <= i: entry i is read before it is overwritten
-    }
-    m_embree->query(conns, wv.o, wv.d, wv.tmin, wv.tmax, true, bp.hide_emitters != 0, wv.hit);
-    for (uint32_t i = 0; i < conns; ++i) s.records[wv.live[i]] = lt_connection_record(&wv.conn[i], wv.hit[i].tri >= 0);
-    return alive;
+  std::vector<float4>& state(const std::string& name) {
+    auto it = m_state.find(name);
+    if (it == m_state.end()) throw std::invalid_argument("no state buffer \"" + name + "\" was declared");
+    return it->second;
   }
 
   // Queues a job and times its chunks by stage; returns its ticket.
@@ -506,9 +338,9 @@ class NativeBackend final : public Backend {
   bool m_morton = false;     // camera paths in the Morton order of their pixels
   ParallelRadixSort m_sort;  // that order, a batch at a time
   int m_key_bits = 2;
-  std::vector<RfLightPath> m_paths;
-  std::vector<std::unique_ptr<Waves>> m_waves;  // one per worker thread
-  ChainState m_chain;
+  std::map<std::string, std::vector<float4>> m_state;  // the declared state buffers
+  std::vector<Pass> m_passes;                          // PassSetup::passes' bodies
+  std::vector<Scratch> m_scratch;                      // one per worker thread
   std::atomic<uint64_t> m_alive[RF_ALIVE_SLOTS] = {};
   uint64_t m_job_of_flag[RF_ALIVE_SLOTS] = {};
   uint64_t m_last_ticket = 0;

@@ -47,14 +47,15 @@ std::string provenance_problem(const FilmFile& f) {
   for (const char* k : {"scene", "integrator", "width", "height", "max_depth", "seed"})
     if (!id.count(k)) return std::string("its identity has no ") + k;
   const Integrator* integ = find_integrator(id["integrator"]);
-  if (!integ || integ->chains() != ChainKind::None)
+  if (!integ || integ->chains())
     return "its integrator '" + id["integrator"] + "' is not one whose films merge";
   if (id["width"] != std::to_string(f.width) || id["height"] != std::to_string(f.height))
     return "its identity says " + id["width"] + "x" + id["height"] + ", its pixels are " + std::to_string(f.width) +
            "x" + std::to_string(f.height);
   const uint64_t n = ranges_size(f.provenance.ranges);
   if (n == 0) return "it holds no samples";
-  const uint64_t camera = integ->camera_paths() ? n : 0, light = integ->light_paths() ? n : 0;
+  const uint64_t camera = n * integ->paths_per_sample(Estimator::Camera),
+                 light = n * integ->paths_per_sample(Estimator::Light);
   if (f.provenance.paths[0] != camera || f.provenance.paths[1] != light)
     return "it counts " + std::to_string(f.provenance.paths[0]) + " camera and " +
            std::to_string(f.provenance.paths[1]) + " light paths for " + std::to_string(n) + " samples of " +

@@ -4,8 +4,7 @@
 #include "rf_lt.h"
 #include "rf_scene_args.cl"
 
-__kernel void lt_start_kernel(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, __global RfLightPath* paths,
-                              __global float4* records, __global uint* alive) {
+__kernel void lt_start_kernel(RF_PASS_ARGS, __global RfLightPath* paths) {
   uint j = get_global_id(0);
   if (j >= bp.count) return;
   RF_SCENE_VIEW(sc, bp);
@@ -17,8 +16,7 @@ __kernel void lt_start_kernel(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, __g
   if (st.alive && alive[bp.bounce % RF_ALIVE_SLOTS] == 0u) alive[bp.bounce % RF_ALIVE_SLOTS] = 1u;
 }
 
-__kernel void lt_bounce_kernel(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, __global RfLightPath* paths,
-                               __global float4* records, __global uint* alive) {
+__kernel void lt_bounce_kernel(RF_PASS_ARGS, __global RfLightPath* paths) {
   uint j = get_global_id(0);
   if (j >= bp.count) return;
   RF_SCENE_VIEW(sc, bp);

@@ -6,8 +6,7 @@
 #include "rf_record.h"
 #include "rf_scene_args.cl"
 
-__kernel void pt_trace(RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, __global const uint* order,
-                       __global float4* records) {
+__kernel void pt_trace(RF_PASS_ARGS) {
   uint j = get_global_id(0);
   if (j >= bp.count) return;
   RF_SCENE_VIEW(sc, bp);

@@ -1,5 +1,7 @@
-/* rf_scene_args.cl: the scene's buffers as kernel arguments, and the view that gathers them
-   (shared by the integrators' entry points). */
+/* rf_scene_args.cl: the arguments every pass's kernel starts with (device/backend.h, PassDecl;
+   docs/devices.md): the scene's buffers, the camera, the batch's and the chains' parameters,
+   the items' order, the record slot and the alive flags; then the state buffers it declares.
+   And the view that gathers the scene. */
 #ifndef RF_SCENE_ARGS_CL
 #define RF_SCENE_ARGS_CL
 #include "rf_scene_view.h"
@@ -9,6 +11,9 @@
       __global const RfMaterial *materials, __global const RfLight *lights, __global const RfTriUV *uvs,  \
       __global const RfTexture *textures, __global const float *data
 
+#define RF_PASS_ARGS                                                                                   \
+  RF_SCENE_ARGS, RfCamera cam, RfBatchParams bp, RfChainParams cp, __global const uint *order, \
+      __global float4 *records, __global uint *alive
 #define RF_SCENE_VIEW(sc, bp)    \
   RfSceneView sc;                \
   sc.nodes = nodes;              \

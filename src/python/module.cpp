@@ -23,14 +23,15 @@
 #include <regex>
 #include <thread>
 
-#include "app/image_tools.h"
-#include "app/summary.h"
 #include "device/device_error.h"
 #include "film/film.h"
 #include "film/film_file.h"
 #include "film/image_file.h"
+#include "film/image_tools.h"
 #include "film/output.h"
 #include "film/placement.h"
+#include "job/render_job.h"
+#include "job/summary.h"
 #include "render/checkpoint.h"
 #include "render/index_range.h"
 #include "render/integrator.h"
@@ -196,8 +197,8 @@ std::string sums_problem(const PyFilm& f) {
     if (k == "integrator") name = v;
   const rf::Integrator* integ = rf::find_integrator(name);
   const uint64_t n = rf::ranges_size(f.ranges);
-  if (integ && (f.film->paths(rf::Estimator::Camera) != (integ->camera_paths() ? n : 0) ||
-                f.film->paths(rf::Estimator::Light) != (integ->light_paths() ? n : 0)))
+  if (integ && (f.film->paths(rf::Estimator::Camera) != n * integ->paths_per_sample(rf::Estimator::Camera) ||
+                f.film->paths(rf::Estimator::Light) != n * integ->paths_per_sample(rf::Estimator::Light)))
     return "counts " + std::to_string(f.film->paths(rf::Estimator::Camera)) + " camera and " +
            std::to_string(f.film->paths(rf::Estimator::Light)) + " light paths for the " + std::to_string(n) +
            " samples of its ranges";
@@ -256,9 +257,10 @@ std::string summary_text(const rf::DeviceDesc& dev, const rf::RenderSettings& s,
 }
 
 nb::dict summary_dict(const rf::DeviceSet& devices, const rf::RenderSettings& s, const rf::RenderStats& st, int w,
-                      int h, const rf::Integrator& integ) {
+                      int h) {
+  const rf::Integrator& integ = *s.integrator;
   nb::dict d;
-  d["integrator"] = s.integrator;
+  d["integrator"] = integ.name();
   d["unit"] = std::string(integ.unit());
   d["device"] = devices.names();
   d["width"] = w;
@@ -299,7 +301,7 @@ nb::dict summary_dict(const rf::DeviceSet& devices, const rf::RenderSettings& s,
   mem["scene"] = st.device.scene_bytes;
   mem["host_film"] = st.host_film_bytes;
   d["memory_bytes"] = mem;
-  if (integ.chains() != rf::ChainKind::None) {
+  if (integ.chains()) {
     const rf::ChainStats& c = st.chains;
     nb::dict ch;
     ch["chains"] = c.chains;
@@ -349,7 +351,8 @@ nb::tuple render(PyScene& py_scene, std::optional<std::string> integrator, std::
                  std::optional<uint64_t> bootstrap, std::optional<uint32_t> chains, std::optional<uint32_t> batch,
                  std::optional<std::string> image_sampler, bool morton) {
   rf::Scene scene = py_scene.scene;  // resolve_render may set its filter
-  rf::RenderOptions o;
+  rf::JobRequest req;
+  rf::RenderOptions& o = req.options;
   o.name_of = python_name;
   o.integrator = integrator;
   o.spp = spp;
@@ -370,51 +373,32 @@ nb::tuple render(PyScene& py_scene, std::optional<std::string> integrator, std::
   o.time_budget = time;
   o.device = device;
   o.threads = threads;
-  const rf::ResolvedRender rr = rf::resolve_render(scene, o);
-  rf::RenderSettings s = rr.settings;
-  const bool chain_render = rr.integrator->chains() != rf::ChainKind::None;
-  if (film_in && (film_in->film->width() != rr.width || film_in->film->height() != rr.height))
-    throw std::invalid_argument("film is " + std::to_string(film_in->film->width()) + "x" +
-                                std::to_string(film_in->film->height()) + ", the render " + std::to_string(rr.width) +
-                                "x" + std::to_string(rr.height));
-  rf::DeviceSet devices = rf::compile_for_devices(scene, rf::choose_devices(o, rr));
-  const RfCamera cam = rf::make_camera(scene.camera, rr.width, rr.height, scene.filter);
-  Identity identity = rf::render_identity(scene, devices, cam, s, rr.width, rr.height);
-  // A film that holds samples is continued: the next samples of the same render.
-  if (film_in && !film_in->empty()) {
-    if (chain_render)
-      throw std::invalid_argument("film: Markov chains (" + s.integrator +
-                                  ") do not continue a film; render into a new Film and add them with Film.add");
-    const int64_t at = film_in->continues_at();
-    if (at < 0)
-      throw std::invalid_argument(
-          "film: it holds samples of no single render to continue (added films, or a Markov-chain render)");
-    const std::string diff = rf::compare_identity(film_in->identity, identity, "the film", "this render");
-    if (!diff.empty()) throw std::invalid_argument("film: it holds another render: " + diff);
-    s.first_index = static_cast<uint64_t>(at);
-  }
-  devices.open(threads ? *threads : 0);
+  // The film: the one given (continued where it holds samples), else a new one in memory.
   std::unique_ptr<PyFilm> own;
   PyFilm* film = film_in;
-  if (!film) {
-    // the film takes the host cores the device does not need: a CPU device needs them all
-    const bool any_cpu = std::any_of(devices.descs.begin(), devices.descs.end(),
-                                     [](const rf::DeviceDesc& d) { return d.type == "CPU"; });
-    own = std::make_unique<PyFilm>();
-    own->film = new_film(rr.width, rr.height, any_cpu ? 1 : std::max(1, rf::usable_cpus() - 1));
-    film = own.get();
+  if (film_in) {
+    req.film = film_in->film.get();
+    if (!film_in->empty()) {
+      req.continue_identity = film_in->identity;
+      req.continue_at = film_in->continues_at();
+    }
+  } else {
+    req.make_film = [&own](int w, int h, int threads) -> rf::Film* {
+      own = std::make_unique<PyFilm>();
+      own->film = new_film(w, h, threads);
+      return own->film.get();
+    };
   }
+  const std::unique_ptr<rf::RenderJob> job = rf::RenderJob::plan(scene, req);
+  if (!film) film = own.get();
+  const rf::RenderSettings& s = job->settings();
+  const bool chain_render = s.integrator->chains();
   std::atomic<uint64_t> completed{0};
   std::atomic<bool> cancel{false};
-  const auto t0 = std::chrono::steady_clock::now();
-  const double budget = rr.time_budget;
-  s.completed = &completed;
-  s.quiet = !print_progress;
-  s.stop = [&cancel] { return cancel.load(); };
-  if (budget > 0)
-    s.out_of_time = [budget, t0] {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= budget;
-    };
+  rf::JobCallbacks cb;
+  cb.completed = &completed;
+  cb.quiet = !print_progress;
+  cb.stop = [&cancel] { return cancel.load(); };
   rf::RenderStats st;
   std::exception_ptr error;
   Poller poll;
@@ -423,7 +407,7 @@ nb::tuple render(PyScene& py_scene, std::optional<std::string> integrator, std::
   {
     std::thread worker = rf::start_thread("the render", [&] {
       try {
-        st = rf::render_devices(devices.jobs, cam, s, *film->film);
+        st = job->run(cb);
       } catch (...) {
         error = std::current_exception();
       }
@@ -470,8 +454,8 @@ nb::tuple render(PyScene& py_scene, std::optional<std::string> integrator, std::
   const uint64_t done = st.samples;  // of this call (a fresh render starts at its first index)
   for (const rf::Scene::Input& in : scene.inputs) film->inputs.push_back(in);
   if (done > 0) {
-    film->identity = identity;
-    film->family = identity;
+    film->identity = job->identity();
+    film->family = job->identity();
     film->chains = chain_render;
     if (!chain_render) {
       if (film->ranges.empty())
@@ -481,7 +465,7 @@ nb::tuple render(PyScene& py_scene, std::optional<std::string> integrator, std::
     }
   }
   st.host_film_bytes = film->film->bytes();
-  nb::dict summary = summary_dict(devices, s, st, rr.width, rr.height, *rr.integrator);
+  nb::dict summary = summary_dict(job->devices(), s, st, job->width(), job->height());
   summary["interrupted"] = interrupted;
   nb::object film_obj = own ? nb::cast(own.release(), nb::rv_policy::take_ownership) : nb::find(film_in);
   return nb::make_tuple(film_obj, summary);

@@ -377,15 +377,15 @@ Checkpoint read_checkpoint(const std::string& path, Film* film) {
       if (k == "integrator") name = v;
     const Integrator* integ = find_integrator(name);
     if (!integ) in.bad("is damaged (its integrator '" + name + "' is none of rayfilm's)");
-    const bool chains = integ->chains() != ChainKind::None;
+    const bool chains = integ->chains();
     if (chains != (rs.chains > 0))
       in.bad(std::string("is damaged (") +
              (chains ? "a Markov-chain render without its chains" : "chains in a render of " + name) + ")");
     if (rs.done > ck.samples)
       in.bad("is damaged (" + std::to_string(rs.done) + " samples done of " + std::to_string(ck.samples) + ")");
     if (!chains && rs.batch == 0) in.bad("is damaged (a batch of 0 samples)");
-    const uint64_t camera = chains ? rs.done : integ->camera_paths() ? rs.done : 0;
-    const uint64_t light = !chains && integ->light_paths() ? rs.done : 0;
+    const uint64_t camera = rs.done * integ->paths_per_sample(Estimator::Camera);
+    const uint64_t light = rs.done * integ->paths_per_sample(Estimator::Light);
     if ((ck.paths[0] != camera && !(chains && ck.paths[0] == 0)) || ck.paths[1] != light)
       in.bad("is damaged (its film counts " + std::to_string(ck.paths[0]) + " camera and " +
              std::to_string(ck.paths[1]) + " light paths for " + std::to_string(rs.done) + " samples of " + name + ")");

@@ -1,80 +1,102 @@
 #include "render/integrator.h"
 
+#include <stdexcept>
+
+#include "render/markov.h"
+#include "shared/rf_types.h"
+
 namespace rf {
 namespace {
 
+// The light paths' state between bounces (rf_lt.h), one per sample of a batch.
+const char* const kLightPaths = "light paths";
+
+void declare_light_paths(PassSetup& setup) {
+  setup.state.push_back({kLightPaths, static_cast<size_t>(setup.batch) * sizeof(RfLightPath)});
+}
+
 // Path tracing: next-event estimation and BSDF sampling combined by MIS (estimators.md, PT).
-class PathTracer final : public Integrator {
+class PathTracer final : public BatchIntegrator {
  public:
   const char* name() const override { return "pt"; }
   const char* description() const override { return "path tracing"; }
-  bool camera_paths() const override { return true; }
-  bool light_paths() const override { return false; }
+  uint64_t paths_per_sample(Estimator e) const override { return e == Estimator::Camera ? 1 : 0; }
+  uint64_t records_per_sample(int) const override { return 1; }
+  void declare(PassSetup& setup) const override {
+    setup.ordered = true;
+    setup.passes.push_back({"pt_trace", "pt paths", {}});
+  }
+  // Figure 3 of the paper: sort, trace whole paths, one record each.
+  void run_batch(BatchPasses& p) const override { p.sample_pass(0, Estimator::Camera); }
 };
 
 // Light tracing: light paths connected to the camera at every vertex (estimators.md, LT).
-class LightTracer final : public Integrator {
+class LightTracer final : public BatchIntegrator {
  public:
   const char* name() const override { return "lt"; }
   const char* description() const override { return "light tracing"; }
-  bool camera_paths() const override { return false; }
-  bool light_paths() const override { return true; }
   const char* unit() const override { return "light paths"; }
+  uint64_t paths_per_sample(Estimator e) const override { return e == Estimator::Light ? 1 : 0; }
+  uint64_t records_per_sample(int max_depth) const override { return static_cast<uint64_t>(max_depth); }
+  void declare(PassSetup& setup) const override {
+    declare_light_paths(setup);
+    setup.passes.push_back({"lt_start_kernel", "light path start", {kLightPaths}});
+    setup.passes.push_back({"lt_bounce_kernel", "light path bounces", {kLightPaths}});
+  }
+  // Figure 4: one pass per bounce, each bounce's records in their own slot.
+  void run_batch(BatchPasses& p) const override { p.bounce_passes(0, 1, Estimator::Light); }
 };
 
 // Instant BPT: a camera path and a light path per sample, PT's two strategies and LT's one
 // weighted against each other (estimators.md, IBPT).
-class InstantBpt final : public Integrator {
+class InstantBpt final : public BatchIntegrator {
  public:
   const char* name() const override { return "ibpt"; }
   const char* description() const override { return "instant bidirectional path tracing"; }
-  bool camera_paths() const override { return true; }
-  bool light_paths() const override { return true; }
   bool mis() const override { return true; }
+  uint64_t paths_per_sample(Estimator) const override { return 1; }
+  uint64_t records_per_sample(int max_depth) const override { return 1 + static_cast<uint64_t>(max_depth); }
+  void declare(PassSetup& setup) const override {
+    setup.ordered = true;
+    setup.passes.push_back({"pt_trace", "ibpt camera paths", {}});
+    declare_light_paths(setup);
+    setup.passes.push_back({"lt_start_kernel", "light path start", {kLightPaths}});
+    setup.passes.push_back({"lt_bounce_kernel", "light path bounces", {kLightPaths}});
+  }
+  void run_batch(BatchPasses& p) const override {
+    p.sample_pass(0, Estimator::Camera);
+    p.bounce_passes(1, 2, Estimator::Light);
+  }
 };
 
-// Metropolis light transport over IBPT's primary samples (estimators.md, MLT): PSSMLT mutates
-// whole IBPT samples; MMLT also picks one path length and one strategy per state.
-class Metropolis final : public Integrator {
- public:
-  explicit Metropolis(ChainKind k) : m_kind(k) {}
-  const char* name() const override { return m_kind == ChainKind::Pssmlt ? "pssmlt" : "mmlt"; }
-  const char* description() const override {
-    return m_kind == ChainKind::Pssmlt ? "primary sample space Metropolis light transport"
-                                       : "multiplexed Metropolis light transport";
-  }
-  bool camera_paths() const override { return false; }  // the chains trace their own
-  bool light_paths() const override { return false; }
-  bool mis() const override { return true; }
-  const char* unit() const override { return "mutations"; }
-  ChainKind chains() const override { return m_kind; }
-  // a step writes the current and the proposed state's records
-  uint64_t records_per_sample(int max_depth) const override {
-    return m_kind == ChainKind::Pssmlt ? 2 * (1 + static_cast<uint64_t>(max_depth)) : 2;
-  }
-
- private:
-  ChainKind m_kind;
-};
-
-const PathTracer k_pt;
-const LightTracer k_lt;
-const InstantBpt k_ibpt;
-const Metropolis k_pssmlt(ChainKind::Pssmlt), k_mmlt(ChainKind::Mmlt);
+const std::vector<const Integrator*>& registry() {
+  static const PathTracer pt;
+  static const LightTracer lt;
+  static const InstantBpt ibpt;
+  static const ChainIntegrator pssmlt(false), mmlt(true);
+  static const std::vector<const Integrator*> all{&pt, &lt, &ibpt, &pssmlt, &mmlt};
+  return all;
+}
 
 }  // namespace
 
-std::vector<const Integrator*> all_integrators() { return {&k_pt, &k_lt, &k_ibpt, &k_pssmlt, &k_mmlt}; }
+std::vector<const Integrator*> all_integrators() { return registry(); }
 
 const Integrator* find_integrator(const std::string& name) {
-  for (const Integrator* i : all_integrators())
+  for (const Integrator* i : registry())
     if (name == i->name()) return i;
   return nullptr;
 }
 
+const Integrator& integrator_named(const std::string& name, const std::string& flag) {
+  const Integrator* i = find_integrator(name);
+  if (!i) throw std::invalid_argument(flag + " " + name + ": unknown integrator (available: " + integrator_names() + ")");
+  return *i;
+}
+
 std::string integrator_names() {
   std::string s;
-  for (const Integrator* i : all_integrators()) s += std::string(s.empty() ? "" : ", ") + i->name();
+  for (const Integrator* i : registry()) s += std::string(s.empty() ? "" : ", ") + i->name();
   return s;
 }
 

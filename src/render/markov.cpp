@@ -39,8 +39,8 @@ std::vector<uint32_t> share_chains(const std::vector<double>& bk, uint32_t chain
   return nk;
 }
 
-ChainPlan plan_chains(const RenderSettings& s, const Integrator& integ, const DeviceDesc* device) {
-  const bool mmlt = integ.chains() == ChainKind::Mmlt;
+ChainPlan plan_chains(const RenderSettings& s, const ChainIntegrator& integ, const DeviceDesc* device) {
+  const bool mmlt = integ.mmlt();
   const std::string opt = std::string("--integrator ") + integ.name();
   if (s.max_depth > RF_MLT_MAX_DEPTH)
     throw std::invalid_argument(opt + ": --max-depth must be at most " + std::to_string(RF_MLT_MAX_DEPTH) +
@@ -100,25 +100,24 @@ ChainPlan plan_chains(const RenderSettings& s, const Integrator& integ, const De
   return p;
 }
 
-RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
-                          Film& film, const Integrator& integ, std::string* step) {
-  std::string unused;
-  std::string& at = step ? *step : unused;
-  const bool mmlt = integ.chains() == ChainKind::Mmlt;
-  const ChainPlan plan = plan_chains(s, integ, &dev.desc());
+RenderStats ChainIntegrator::render(RenderContext& ctx) const {
+  Backend& dev = ctx.dev;
+  const RenderSettings& s = ctx.s;
+  std::string& at = ctx.step;
+  const bool mmlt = m_mmlt;
+  const ChainPlan plan = plan_chains(s, *this, &dev.desc());
   RenderStats st;
   auto t0 = std::chrono::steady_clock::now();
   const uint32_t per_pass = plan.chains * plan.steps_per_pass * 2 * plan.records;  // records of one pass
   st.batch = per_pass;
 
+  const ChainSizes sizes{plan.chains, plan.dims, plan.records, std::max(plan.chains, kBootstrapBatch)};
   PassSetup setup = pass_setup(s, per_pass);
-  setup.chains = plan.chains;
-  setup.chain_dims = plan.dims;
-  setup.chain_records = plan.records;
-  setup.bootstrap_batch = std::max(plan.chains, kBootstrapBatch);
-  dev.begin(scene, camera, setup);
-  RecordPipeline pipe(dev, s.staging_buffers, s.film, &film);
-  RfBatchParams bp = batch_params(scene, s, integ);
+  setup.state = chain_state_buffers(sizes);
+  setup.passes = chain_passes(mmlt);
+  dev.begin(ctx.scene, ctx.camera, setup);
+  RecordPipeline pipe(dev, s.staging_buffers, s.film, &ctx.film);
+  RfBatchParams bp = batch_params(ctx.scene, s);
   RfChainParams cp{};
   cp.chains = plan.chains;
   cp.dims = plan.dims;
@@ -126,6 +125,15 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
   cp.mmlt = mmlt ? 1 : 0;
   cp.large_step = s.large_step;
   cp.index_base = RF_MLT_BOOTSTRAP_INDEX_BASE;
+  // A launch of one of chain_passes(), with the parameters as they stand.
+  auto launch = [&](int pass, uint32_t items) {
+    Launch l;
+    l.pass = pass;
+    l.items = items;
+    l.bp = bp;
+    l.cp = cp;
+    return l;
+  };
   auto t_loop = std::chrono::steady_clock::now();
   st.setup_seconds = seconds_since(t0);
 
@@ -155,22 +163,23 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
     std::copy(std::begin(rs->params.large_density), std::end(rs->params.large_density), std::begin(cp.large_density));
     steps_done = rs->steps;
     at = "restoring the chains' state";
-    dev.chain_restore(rs->chain_state);
+    write_chain_snapshot(dev, sizes, rs->chain_state);
   } else {
     // The bootstrap (equation MLT.4): I of independent IBPT samples (MMLT: of each sample at
     // every path length), in passes of at most setup.bootstrap_batch items.
     const uint64_t lengths = mmlt ? static_cast<uint64_t>(s.max_depth) : 1;
     const uint64_t items = plan.bootstrap * lengths;
     std::vector<float> values(items);
-    for (uint64_t first = 0; first < items; first += setup.bootstrap_batch) {
+    for (uint64_t first = 0; first < items; first += sizes.bootstrap_batch) {
       if (s.stop && s.stop()) {
         st.stopped = true;  // no chain starts: the film stays empty
         break;
       }
       bp.index_base = first;
-      cp.count = static_cast<uint32_t>(std::min<uint64_t>(setup.bootstrap_batch, items - first));
+      cp.count = static_cast<uint32_t>(std::min<uint64_t>(sizes.bootstrap_batch, items - first));
       at = "the bootstrap (items " + std::to_string(first) + " to " + std::to_string(first + cp.count - 1) + ")";
-      dev.chain_bootstrap(bp, cp, values.data() + first);
+      dev.launch(launch(kChainBootstrap, cp.count));
+      read_bootstrap_values(dev, cp.count, values.data() + first);
     }
     double sum = 0, sum2 = 0;
     for (uint64_t i = 0; i < plan.bootstrap; ++i) {
@@ -215,7 +224,8 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
       }
       cp.count = plan.chains;
       at = "starting the chains";
-      dev.chain_start(bp, cp, start.data(), depth.data());
+      write_chain_starts(dev, sizes, start.data(), depth.data());
+      dev.launch(launch(kChainStart, plan.chains));
     }
   }
 
@@ -235,13 +245,13 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
       r.steps = steps;
       r.params = cp;
       r.stats = cs;
-      r.chain_state = dev.chain_snapshot();
+      r.chain_state = read_chain_snapshot(dev, sizes);
       s.checkpoint(r);
       st.checkpoints += 1;
       st.checkpoint_seconds += seconds_since(tc);
     };
     // Passes of steps_per_pass steps of every chain (the last one the rest).
-    Progress progress(plan.steps * plan.chains, integ.unit(), s.quiet);
+    Progress progress(plan.steps * plan.chains, unit(), s.quiet);
     progress.start_from(steps_done * plan.chains);
     const uint64_t first_step = steps_done;
     uint64_t reported = 0;  // mutations added to *s.completed
@@ -261,10 +271,13 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
       cp.steps = static_cast<uint32_t>(std::min<uint64_t>(plan.steps_per_pass, plan.steps - t));
       at = "pass " + std::to_string(st.batches + 1) + " (steps " + std::to_string(t) + " to " +
            std::to_string(t + cp.steps - 1) + " of every chain)";
-      const int slot = pipe.acquire();
-      dev.chain_step(slot, bp, cp);
-      pipe.submit(slot, plan.chains * cp.steps * 2 * plan.records, Estimator::Camera,
-                  static_cast<uint64_t>(plan.chains) * cp.steps);
+      Launch l = launch(kChainStep, plan.chains);
+      l.slot = pipe.acquire();
+      l.records = plan.chains * cp.steps * 2 * plan.records;
+      l.item_samples = cp.steps;
+      l.spread = true;
+      dev.launch(l);
+      pipe.submit(l.slot, l.records, Estimator::Camera, static_cast<uint64_t>(plan.chains) * cp.steps);
       st.batches += 1;
       steps_done += cp.steps;
       progress.update(first_step * plan.chains + pipe.paths_completed());
@@ -276,7 +289,7 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
     progress.update(first_step * plan.chains + pipe.paths_completed());
     report();
     progress.finish();
-    cs.counters = dev.chain_counters();
+    cs.counters = read_chain_counters(dev, sizes);
     st.resumed = first_step * plan.chains;
   }
   // with b = 0 the chains would have found nothing: the steps count as run, on a black image
@@ -284,16 +297,15 @@ RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCame
   cs.steps_per_pass = plan.steps_per_pass;
   cs.mutations = cs.steps * plan.chains;
   at = "finishing the render";
-  dev.end(film);
   // The film's count is the mutations, steps that ran or not: with b = 0 the image is black.
-  const uint64_t counted = s.film == FilmMode::Host && b > 0 ? 0 : cs.mutations;
-  film.add_paths(Estimator::Camera, counted);
+  if (!(b > 0)) pipe.count_paths(Estimator::Camera, cs.mutations);
+  pipe.finish();
   st.pipeline = pipe.stats();
   st.device = dev.stats();
   if (s.film == FilmMode::Device) st.pipeline.film.rejected_coords = st.device.device_film_rejected;
   cs.state_bytes = st.device.sampling_bytes;
   st.samples = cs.mutations;
-  st.host_film_bytes = film.memory_bytes();
+  st.host_film_bytes = ctx.film.memory_bytes();
   st.seconds = seconds_since(t_loop);
   return st;
 }

@@ -6,6 +6,7 @@
 
 #include "render/integrator.h"
 #include "render/render.h"
+#include "shared/rf_mlt.h"
 
 namespace rf {
 
@@ -32,21 +33,41 @@ struct ChainPlan {
   uint32_t steps_per_pass = 1;  // steps of every chain in one pass
   uint64_t steps = 0, bootstrap = 0;
 };
+// Metropolis light transport over IBPT's primary samples (estimators.md, MLT): PSSMLT mutates
+// whole IBPT samples; MMLT also picks one path length and one strategy per state. render():
+// a bootstrap pass estimates the normalization b and starts the chains by resampling it, then
+// every pass is steps_per_pass steps of every chain, its records into the film. s.samples
+// counts mutations (rounded up to whole steps of every chain).
+class ChainIntegrator final : public Integrator {
+ public:
+  explicit ChainIntegrator(bool mmlt) : m_mmlt(mmlt) {}
+  const char* name() const override { return m_mmlt ? "mmlt" : "pssmlt"; }
+  const char* description() const override {
+    return m_mmlt ? "multiplexed Metropolis light transport" : "primary sample space Metropolis light transport";
+  }
+  const char* unit() const override { return "mutations"; }
+  bool mis() const override { return true; }
+  bool chains() const override { return true; }
+  // a mutation is a camera sample of the film (the chains trace their own light paths)
+  uint64_t paths_per_sample(Estimator e) const override { return e == Estimator::Camera ? 1 : 0; }
+  // a step writes the current and the proposed state's records
+  uint64_t records_per_sample(int max_depth) const override {
+    return 2 * static_cast<uint64_t>(mlt_state_records(m_mmlt ? 1 : 0, max_depth));
+  }
+  bool mmlt() const { return m_mmlt; }
+  RenderStats render(RenderContext& ctx) const override;  // markov.cpp
+
+ private:
+  bool m_mmlt;
+};
+
 // `device`, where known, chooses the default number of chains (nullptr: as for a GPU).
-ChainPlan plan_chains(const RenderSettings& s, const Integrator& integ, const DeviceDesc* device = nullptr);
+ChainPlan plan_chains(const RenderSettings& s, const ChainIntegrator& integ, const DeviceDesc* device = nullptr);
 
 // MMLT: the chains at each path length k (equation MLT.5), from the bootstrap's b_k: in
 // proportion to b_k, with at least half of an even share for every length with b_k > 0 (the
 // lengths that light little of the image are not left to one or two chains), summing to
 // `chains`. The record weights (MLT.3) take whatever n_k are chosen.
 std::vector<uint32_t> share_chains(const std::vector<double>& bk, uint32_t chains);
-
-// render() for an integrator with chains() != None: a bootstrap pass estimates the
-// normalization b and starts the chains by resampling it, then every pass is steps_per_pass
-// steps of every chain, its records into the film. s.samples counts mutations (rounded up to whole
-// steps of every chain).
-// `step`, where given, says what the render is doing (render() names it when the device fails).
-RenderStats render_chains(Backend& dev, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
-                          Film& film, const Integrator& integ, std::string* step = nullptr);
 
 }  // namespace rf

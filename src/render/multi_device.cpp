@@ -73,11 +73,11 @@ void add_stats(RenderStats& t, const RenderStats& d) {
 
 RenderStats render_devices(const std::vector<DeviceJob>& jobs, const RfCamera& camera, const RenderSettings& s,
                            Film& film) {
-  const Integrator* integ = find_integrator(s.integrator);
-  if (!integ) throw std::invalid_argument("--integrator " + s.integrator + ": unknown integrator");
+  const Integrator* integ = s.integrator;
+  if (!integ) throw std::invalid_argument("render_devices: no integrator");
   if (jobs.empty()) throw std::invalid_argument("render_devices: no device");
-  if ((jobs.size() > 1 || s.source) && integ->chains() != ChainKind::None)
-    throw std::invalid_argument("--integrator " + s.integrator +
+  if ((jobs.size() > 1 || s.source) && integ->chains())
+    throw std::invalid_argument(std::string("--integrator ") + integ->name() +
                                 ": Markov chains run on one device (give one --device)");
   if ((jobs.size() > 1 || s.source) && (s.checkpoint || s.resume))
     throw std::invalid_argument("checkpoints and resume are for renders on one device (give one --device)");

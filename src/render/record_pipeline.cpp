@@ -46,4 +46,17 @@ void RecordPipeline::drain() {
   while (!m_pending.empty()) complete_oldest();
 }
 
+void RecordPipeline::count_paths(Estimator est, uint64_t paths) {
+  m_paths[static_cast<int>(est)] += paths;
+  if (m_film_mode == FilmMode::Host) m_film->add_paths(est, paths);
+}
+
+void RecordPipeline::finish() {
+  drain();
+  const std::vector<float> image = m_dev.end();
+  if (!image.empty()) m_film->add_image(image.data());
+  if (m_film_mode != FilmMode::Host)
+    for (Estimator e : {Estimator::Camera, Estimator::Light}) m_film->add_paths(e, m_paths[static_cast<int>(e)]);
+}
+
 }  // namespace rf

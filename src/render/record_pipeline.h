@@ -34,9 +34,14 @@ class RecordPipeline {
   void submit(int slot, uint32_t count, Estimator est, uint64_t paths);
   // Contributes every pending chunk.
   void drain();
+  // Paths that wrote no records (a chain render whose bootstrap found no light: its steps
+  // count, on a black image); they are counted as submitted ones are.
+  void count_paths(Estimator est, uint64_t paths);
+  // The render is over: drains, ends the device, adds the device film's image where it kept
+  // one, and counts the paths where no host film counted them as they arrived (device,
+  // discard). The pipeline alone counts a render's paths into the film.
+  void finish();
   const PipelineStats& stats() const { return m_stats; }
-  // Total paths submitted per estimator (for device and discard modes, where no host film counts them).
-  uint64_t paths_submitted(Estimator e) const { return m_paths[static_cast<int>(e)]; }
   // Paths whose records have all reached the film (what progress reports).
   uint64_t paths_completed() const { return m_paths_done; }
 
@@ -56,7 +61,7 @@ class RecordPipeline {
   std::deque<Pending> m_pending;
   size_t m_next = 0;
   PipelineStats m_stats;
-  uint64_t m_paths[2] = {0, 0};
+  uint64_t m_paths[2] = {0, 0};  // submitted (and counted without records), per estimator
   uint64_t m_paths_done = 0;
 };
 

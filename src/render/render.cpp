@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "render/integrator.h"
-#include "render/markov.h"
 #include "shared/rf_types.h"
 #include "util/progress.h"
 
@@ -15,42 +14,54 @@ namespace {
 // One batch's passes on a backend, their records through the pipeline.
 class Passes final : public BatchPasses {
  public:
-  Passes(Backend& dev, RecordPipeline& pipe, RfBatchParams& bp, int max_depth, RenderStats& st, double& flag_wait)
-      : m_dev(dev), m_pipe(pipe), m_bp(bp), m_max_depth(max_depth), m_st(st), m_flag_wait(flag_wait) {}
+  Passes(Backend& dev, RecordPipeline& pipe, RfBatchParams& bp, bool morton, int max_depth, RenderStats& st,
+         double& flag_wait)
+      : m_dev(dev), m_pipe(pipe), m_bp(bp), m_morton(morton), m_max_depth(max_depth), m_st(st), m_flag_wait(flag_wait) {}
 
-  // Figure 3 of the paper: sort, trace whole paths, one record each.
-  void camera_paths() override {
-    const int slot = m_pipe.acquire();
-    m_dev.camera_pass(slot, m_bp);
-    m_pipe.submit(slot, m_bp.count, Estimator::Camera, m_bp.count);
+  void sample_pass(int pass, Estimator est) override {
+    Launch l = launch(pass);
+    l.ordered = m_morton;
+    l.slot = m_pipe.acquire();
+    m_dev.launch(l);
+    m_pipe.submit(l.slot, l.records, est, m_bp.count);
   }
 
-  // Figure 4: one pass per bounce, each bounce's records in their own slot, so the records of
-  // bounce k are moved while bounce k+1 computes. A batch's bounces end at max_depth, or once
-  // a bounce leaves no path alive: that is asked kFlagLag bounces behind, so that the device
-  // never waits for the host's question, and at most kFlagLag bounces run idle (an unlimited
-  // depth costs only the bounces the paths use).
-  void light_paths() override {
+  // One pass per bounce, each bounce's records in their own slot, so the records of bounce k
+  // are moved while bounce k+1 computes. A batch's bounces end at max_depth, or once a bounce
+  // leaves no sample alive: that is asked kFlagLag bounces behind, so that the device never
+  // waits for the host's question, and at most kFlagLag bounces run idle (an unlimited depth
+  // costs only the bounces the paths use).
+  void bounce_passes(int start, int bounce, Estimator est) override {
     constexpr int kFlagLag = 2;
     for (int b = 0; b < m_max_depth; ++b) {
       if (b >= kFlagLag) {
         auto tw = std::chrono::steady_clock::now();
-        const bool alive = m_dev.light_paths_alive(b - kFlagLag);
+        const bool alive = m_dev.alive(b - kFlagLag);
         m_flag_wait += seconds_since(tw);
         if (!alive) break;
       }
-      const int slot = m_pipe.acquire();
       m_bp.bounce = b;
-      m_dev.light_pass(slot, m_bp);
-      m_pipe.submit(slot, m_bp.count, Estimator::Light, b == 0 ? m_bp.count : 0);
+      Launch l = launch(b == 0 ? start : bounce);
+      l.alive = true;
+      l.slot = m_pipe.acquire();
+      m_dev.launch(l);
+      m_pipe.submit(l.slot, l.records, est, b == 0 ? m_bp.count : 0);
       m_st.light_bounces += 1;
     }
   }
 
  private:
+  Launch launch(int pass) const {
+    Launch l;
+    l.pass = pass;
+    l.items = l.records = m_bp.count;
+    l.bp = m_bp;
+    return l;
+  }
   Backend& m_dev;
   RecordPipeline& m_pipe;
   RfBatchParams& m_bp;
+  bool m_morton;
   int m_max_depth;
   RenderStats& m_st;
   double& m_flag_wait;
@@ -58,7 +69,7 @@ class Passes final : public BatchPasses {
 
 }  // namespace
 
-RfBatchParams batch_params(const CompiledScene& scene, const RenderSettings& s, const Integrator& integ) {
+RfBatchParams batch_params(const CompiledScene& scene, const RenderSettings& s) {
   RfBatchParams bp{};
   bp.seed = s.seed;
   bp.max_depth = s.max_depth;
@@ -68,7 +79,7 @@ RfBatchParams batch_params(const CompiledScene& scene, const RenderSettings& s, 
   bp.num_lights = static_cast<int>(scene.lights.size());
   bp.scene_epsilon = scene.epsilon;
   bp.env_light = scene.env_light;
-  bp.mis = integ.mis() ? 1 : 0;
+  bp.mis = s.integrator->mis() ? 1 : 0;
   bp.hide_emitters = s.hide_emitters ? 1 : 0;
   return bp;
 }
@@ -80,20 +91,14 @@ PassSetup pass_setup(const RenderSettings& s, uint32_t batch) {
   setup.film = s.film;
   setup.transfer = s.transfer;
   setup.seed = s.seed;
+  setup.random_image = s.random_image;
   return setup;
 }
 
-namespace {
-RenderStats render_batches(Backend& dev, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
-                           Film& film, const Integrator& integ, std::string& step);
-}  // namespace
-
 RenderStats render(Backend& dev, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
                    Film& film) {
-  const Integrator* integ = find_integrator(s.integrator);
-  if (!integ)
-    throw std::invalid_argument("--integrator " + s.integrator +
-                                ": unknown integrator (available: " + integrator_names() + ")");
+  if (!s.integrator) throw std::invalid_argument("render: no integrator");
+  const Integrator& integ = *s.integrator;
   if (s.staging_buffers < 1 || s.staging_buffers > 8)
     throw std::invalid_argument("--staging-buffers must be between 1 and 8");
   if (s.max_depth < 1) throw std::invalid_argument("--max-depth must be at least 1");
@@ -101,26 +106,27 @@ RenderStats render(Backend& dev, const CompiledScene& scene, const RfCamera& cam
     throw std::invalid_argument("film and camera sizes differ");
   if ((s.checkpoint || s.resume) && s.film != FilmMode::Host)
     throw std::invalid_argument("checkpoints keep the host film: --film host");
-  if (s.resume && (s.resume->chains > 0) != (integ->chains() != ChainKind::None))
-    throw std::invalid_argument("the render to resume is not one of " + s.integrator);
-  if (integ->chains() == ChainKind::None && s.resume && s.resume->done > s.samples)
-    throw std::invalid_argument("the render to resume has done " + std::to_string(s.resume->done) +
-                                " samples, more than the " + std::to_string(s.samples) + " asked for");
+  if (s.resume && (s.resume->chains > 0) != integ.chains())
+    throw std::invalid_argument(std::string("the render to resume is not one of ") + integ.name());
   // A device that fails says which device and what the render was doing.
   std::string step = "setup (the scene's upload, kernels, buffers)";
+  RenderContext ctx{dev, scene, camera, s, film, step};
   try {
-    if (integ->chains() != ChainKind::None) return render_chains(dev, scene, camera, s, film, *integ, &step);
-    return render_batches(dev, scene, camera, s, film, *integ, step);
+    return integ.render(ctx);
   } catch (const DeviceError& e) {
     throw DeviceError(dev.desc().name + " failed in " + step + ": " + e.what());
   }
 }
 
-namespace {
-
-RenderStats render_batches(Backend& dev, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
-                           Film& film, const Integrator& integ_ref, std::string& step) {
-  const Integrator* integ = &integ_ref;
+// The batch driver: batches of sample indices, each the integrator's passes.
+RenderStats BatchIntegrator::render(RenderContext& ctx) const {
+  Backend& dev = ctx.dev;
+  const RenderSettings& s = ctx.s;
+  Film& film = ctx.film;
+  std::string& step = ctx.step;
+  if (s.resume && s.resume->done > s.samples)
+    throw std::invalid_argument("the render to resume has done " + std::to_string(s.resume->done) +
+                                " samples, more than the " + std::to_string(s.samples) + " asked for");
   RenderStats st;
   auto t0 = std::chrono::steady_clock::now();
   uint32_t batch = s.batch ? s.batch : dev.default_batch(s.staging_buffers);
@@ -131,29 +137,27 @@ RenderStats render_batches(Backend& dev, const CompiledScene& scene, const RfCam
   st.batch = batch;
 
   PassSetup setup = pass_setup(s, batch);
-  setup.camera_paths = integ->camera_paths();
-  setup.light_paths = integ->light_paths();
-  setup.morton = s.morton;
-  setup.random_image = s.random_image;
-  dev.begin(scene, camera, setup);
+  declare(setup);
+  setup.ordered = setup.ordered && s.morton;
+  dev.begin(ctx.scene, ctx.camera, setup);
   RecordPipeline pipe(dev, s.staging_buffers, s.film, &film);
 
-  RfBatchParams bp = batch_params(scene, s, *integ);
+  RfBatchParams bp = batch_params(ctx.scene, s);
 
   // progress counts samples: an IBPT sample is a camera and a light path
-  const uint64_t paths_per_sample = (integ->camera_paths() ? 1 : 0) + (integ->light_paths() ? 1 : 0);
+  const uint64_t per_sample = paths_per_sample(Estimator::Camera) + paths_per_sample(Estimator::Light);
   const uint64_t resumed = s.resume ? s.resume->done : 0;
-  Progress progress(s.samples, integ->unit(), s.quiet);
+  Progress progress(s.samples, unit(), s.quiet);
   progress.start_from(resumed);
   auto t_loop = std::chrono::steady_clock::now();
   double flag_wait = 0;  // the host waiting to learn whether light paths are alive
-  Passes passes(dev, pipe, bp, s.max_depth, st, flag_wait);
+  Passes passes(dev, pipe, bp, setup.ordered, s.max_depth, st, flag_wait);
   uint64_t done = resumed;
   RangeQueue own(s.first_index + resumed, s.first_index + s.samples);
   IndexSource& source = s.source ? *s.source : own;
   uint64_t reported = 0;  // samples added to *s.completed
   auto report = [&] {
-    const uint64_t now = pipe.paths_completed() / paths_per_sample;
+    const uint64_t now = pipe.paths_completed() / per_sample;
     progress.update(resumed + now);
     if (s.completed) s.completed->fetch_add(now - reported);
     reported = now;
@@ -183,7 +187,7 @@ RenderStats render_batches(Backend& dev, const CompiledScene& scene, const RfCam
            std::to_string(r.end - 1) + ")";
     bp.index_base = r.begin;
     bp.count = n;
-    integ->run_batch(passes);
+    run_batch(passes);
     done += n;
     st.batches += 1;
     report();
@@ -192,11 +196,7 @@ RenderStats render_batches(Backend& dev, const CompiledScene& scene, const RfCam
   pipe.drain();
   if (s.checkpoint) save();
   step = "finishing the render";
-  dev.end(film);
-  if (s.film != FilmMode::Host) {
-    film.add_paths(Estimator::Camera, pipe.paths_submitted(Estimator::Camera));
-    film.add_paths(Estimator::Light, pipe.paths_submitted(Estimator::Light));
-  }
+  pipe.finish();
   report();
   progress.finish();
   st.pipeline = pipe.stats();
@@ -210,7 +210,5 @@ RenderStats render_batches(Backend& dev, const CompiledScene& scene, const RfCam
   st.setup_seconds = seconds_since(t0) - st.seconds;
   return st;
 }
-
-}  // namespace
 
 }  // namespace rf

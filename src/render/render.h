@@ -8,7 +8,9 @@
 
 #include "device/backend.h"
 #include "film/film.h"
+#include "render/chain_state.h"
 #include "render/index_source.h"
+#include "render/integrator.h"
 #include "render/record_pipeline.h"
 #include "scene/scene.h"
 
@@ -42,7 +44,7 @@ struct ResumeState {
 };
 
 struct RenderSettings {
-  std::string integrator = "pt";
+  const Integrator* integrator = &integrator_named("pt");
   uint64_t samples = 0;      // camera samples (paths) over the whole image
   uint64_t first_index = 0;  // global index of the first sample (resume / split by range)
   int max_depth = 6;
@@ -116,16 +118,15 @@ struct RenderStats {
   std::vector<DeviceShare> shares;  // several devices: each one's part (empty for one device)
 };
 
-class Integrator;
 // The kernels' per-batch parameters for these settings (index_base, count, bounce left 0).
-RfBatchParams batch_params(const CompiledScene& scene, const RenderSettings& s, const Integrator& integ);
+RfBatchParams batch_params(const CompiledScene& scene, const RenderSettings& s);
 
 // What every render asks of a device: the batch (records per staging slot), the ring, the film
-// and transfer modes, the seed; the caller adds what its integrator traces.
+// and transfer modes, the seed; the integrator adds its state and passes.
 PassSetup pass_setup(const RenderSettings& s, uint32_t batch);
 
-// Renders settings.samples paths into `film` (adds to what it holds), or as many whole batches
-// of them as run before settings.stop says to stop.
+// Renders settings.samples samples of settings.integrator into `film` (adds to what it
+// holds), or as many whole batches of them as run before settings.stop says to stop.
 // Throws std::invalid_argument for settings that cannot work on this device.
 RenderStats render(Backend& device, const CompiledScene& scene, const RfCamera& camera, const RenderSettings& s,
                    Film& film);

@@ -21,12 +21,9 @@ ResolvedRender resolve_render(Scene& scene, const RenderOptions& o) {
   RenderSettings& s = out.settings;
   // The scene file's integrator, depth, seed and sample count, unless the options say otherwise.
   const std::string integrator = o.integrator ? *o.integrator : hint.integrator.empty() ? "pt" : hint.integrator;
-  const Integrator* chosen = find_integrator(integrator);
-  if (!chosen)
-    bad(o.name("--integrator") + " " + integrator + ": unknown integrator (available: " + integrator_names() + ")");
-  out.integrator = chosen;
-  const bool chains = chosen->chains() != ChainKind::None;
-  if (!chosen->camera_paths()) {
+  const Integrator* chosen = &integrator_named(integrator, o.name("--integrator"));
+  const bool chains = chosen->chains();
+  if (chains || chosen->paths_per_sample(Estimator::Camera) == 0) {
     // Light paths never sample the image plane, Markov chains choose their own image positions:
     // the camera-sample options cannot apply.
     const char* why = chains ? " (Markov chains choose their image positions)" : " (no camera samples)";
@@ -54,7 +51,7 @@ ResolvedRender resolve_render(Scene& scene, const RenderOptions& o) {
   if (max_depth == -1) max_depth = kUnlimitedDepth;
   if (max_depth < 1) bad(o.name("--max-depth") + " must be at least 1, or -1 (unlimited)");
   const int rr_depth = o.rr_depth ? *o.rr_depth : hint.rr_depth;
-  s.integrator = integrator;
+  s.integrator = chosen;
   s.samples = samples;
   s.max_depth = max_depth;
   s.rr_depth = rr_depth < 0 ? (1 << 30) : rr_depth;
@@ -90,7 +87,7 @@ ResolvedRender resolve_render(Scene& scene, const RenderOptions& o) {
   s.large_step = o.large_step ? *o.large_step : (hint.large_step < 0 ? 0.3f : hint.large_step);
   s.bootstrap = o.bootstrap ? *o.bootstrap : hint.bootstrap;
   s.chains = o.chains ? *o.chains : hint.chains;
-  if (chains) plan_chains(s, *chosen);  // throws for sizes that cannot work
+  if (auto* c = dynamic_cast<const ChainIntegrator*>(chosen)) plan_chains(s, *c);  // throws for sizes that cannot work
   if (!o.filter.empty()) {
     static const std::map<std::string, FilterType> filters = {
         {"box", FilterType::Box}, {"tent", FilterType::Tent}, {"gaussian", FilterType::Gaussian}};
@@ -126,9 +123,9 @@ std::vector<DeviceDesc> choose_devices(const RenderOptions& o, const ResolvedRen
   if (natives == descs.size() && o.transfer)
     throw std::invalid_argument(o.name("--transfer") +
                                 " applies to OpenCL devices: the native device writes records in host memory");
-  if (descs.size() > 1 && rr.integrator->chains() != ChainKind::None)
-    throw std::invalid_argument(o.name("--device") + " " + o.device + ": Markov chains (" + rr.settings.integrator +
-                                ") run on one device");
+  if (descs.size() > 1 && rr.settings.integrator->chains())
+    throw std::invalid_argument(o.name("--device") + " " + o.device + ": Markov chains (" +
+                                rr.settings.integrator->name() + ") run on one device");
   return descs;
 }
 
@@ -172,12 +169,12 @@ std::vector<std::pair<std::string, std::string>> render_identity(const Scene& sc
                             : devices.other                      ? *devices.other
                                                                  : compile_scene(scene, false);
   std::vector<std::pair<std::string, std::string>> id = {
-      {"scene", scene_hash(cs, camera)},          {"integrator", s.integrator},
+      {"scene", scene_hash(cs, camera)},          {"integrator", s.integrator->name()},
       {"width", std::to_string(width)},           {"height", std::to_string(height)},
       {"max_depth", std::to_string(s.max_depth)}, {"rr_depth", std::to_string(s.rr_depth)},
       {"seed", std::to_string(s.seed)},           {"image_sampler", s.random_image ? "random" : "sobol"},
       {"morton", s.morton ? "on" : "off"},        {"hide_emitters", s.hide_emitters ? "on" : "off"}};
-  if (find_integrator(s.integrator)->chains() != ChainKind::None) {
+  if (s.integrator->chains()) {
     char exact[64];  // the float exactly, as %a writes it
     std::snprintf(exact, sizeof exact, "%a", static_cast<double>(s.large_step));
     id.insert(id.end(), {{"large_step", exact}, {"bootstrap", std::to_string(s.bootstrap)}});

@@ -16,8 +16,6 @@
 
 namespace rf {
 
-class Integrator;
-
 // Every optional field: unset means the scene file's value where it gives one, else rayfilm's
 // default (the README's table). Messages name an option as name_of("--spp") says: the command
 // line's own spelling unless a caller (Python: "spp") says otherwise.
@@ -52,7 +50,6 @@ struct ResolvedRender {
   RenderSettings settings;  // samples: the whole render's (a part narrows it afterwards)
   int width = 0, height = 0;
   double time_budget = 0;  // seconds; 0: none
-  const Integrator* integrator = nullptr;
 };
 
 // Resolves and checks everything that can be checked before any work; throws

@@ -1,4 +1,4 @@
-#include "app/summary.h"
+#include "job/summary.h"
 
 #include <sys/resource.h>
 
@@ -23,7 +23,7 @@ void print_summary(FILE* out, const DeviceDesc& device, const RenderSettings& s,
     std::fprintf(out, "  device          %s (%s)\n", device.name.c_str(), device.platform.c_str());
   const std::string depth = s.max_depth >= kUnlimitedDepth ? "unlimited" : std::to_string(s.max_depth);
   const ChainStats& c = st.chains;
-  std::fprintf(out, "  integrator      %s, max depth %s, %dx%d, film %s, transfer %s", s.integrator.c_str(),
+  std::fprintf(out, "  integrator      %s, max depth %s, %dx%d, film %s, transfer %s", s.integrator->name(),
                depth.c_str(), width, height, film_mode_name(s.film),
                is_native ? "none" : transfer_mode_name(d.transfer));
   if (c.chains > 0)  // the chains choose their image positions: no Morton order, no image sampler

@@ -1,4 +1,4 @@
-#include "app/image_tools.h"
+#include "film/image_tools.h"
 
 #include <algorithm>
 #include <cmath>
