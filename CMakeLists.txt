@@ -97,7 +97,7 @@ add_library(rayfilm_core STATIC
   src/render/record_pipeline.cpp
   src/render/render.cpp
   src/render/checkpoint.cpp
-  src/render/index_range.cpp
+  src/util/index_range.cpp
   src/render/index_source.cpp
   src/render/multi_device.cpp
   src/render/render_options.cpp
@@ -105,9 +105,10 @@ add_library(rayfilm_core STATIC
   src/app/merge.cpp
   src/film/image_tools.cpp
   src/film/image_file.cpp
-  src/film/exr_header.cpp
+  src/scene/exr_header.cpp
   src/util/progress.cpp
   src/util/paths.cpp
+  src/util/host_memory.cpp
   src/util/cpus.cpp
   ${RF_EMBEDDED})
 target_include_directories(rayfilm_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
@@ -117,7 +118,7 @@ target_link_libraries(rayfilm_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXR OpenEX
 
 # Image decoding (OpenImageIO and its ~250 libraries) is a module loaded on first use, so that
 # they cost nothing at start-up (src/scene/image_decoder.h); beside the program in the build.
-add_library(rayfilm_images MODULE src/scene/image_decoder.cpp src/film/exr_header.cpp)
+add_library(rayfilm_images MODULE src/scene/image_decoder.cpp src/scene/exr_header.cpp)
 target_include_directories(rayfilm_images PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(rayfilm_images PRIVATE PkgConfig::OpenImageIO OpenEXR::OpenEXRCore)
 set_target_properties(rayfilm_images PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

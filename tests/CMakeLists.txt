@@ -19,7 +19,8 @@ add_executable(rayfilm_tests
   test_checkpoint.cpp
   test_distributed.cpp
   test_image_tools.cpp
-  test_equivalence.cpp)
+  test_equivalence.cpp
+  test_seams.cpp)
 target_link_libraries(rayfilm_tests PRIVATE rayfilm_job rayfilm_world_single GTest::gtest_main OpenEXR::OpenEXR)
 target_include_directories(rayfilm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rayfilm_tests PRIVATE RF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -422,7 +422,7 @@ void write_tiled_exr(const std::string& path, int w, int h, Imf::LevelMode mode,
 
 TEST(Assets, TiledAndTruncatedExrs) {
   // Every chunk of an EXR is checked against its offset table before OpenEXR's C++ library
-  // reads it (film/exr_header.cpp): tiled files of every level mode pass, ...
+  // reads it (scene/exr_header.cpp): tiled files of every level mode pass, ...
   for (Imf::LevelMode mode : {Imf::ONE_LEVEL, Imf::MIPMAP_LEVELS, Imf::RIPMAP_LEVELS}) {
     const std::string p = temp_path("tiled" + std::to_string(mode) + ".exr");
     write_tiled_exr(p, 37, 21, mode, 0.25f);

@@ -13,7 +13,7 @@
 #include "failing_backend.h"
 #include "film/film_file.h"
 #include "film/output.h"
-#include "render/index_range.h"
+#include "util/index_range.h"
 #include "render/index_source.h"
 #include "render/multi_device.h"
 #include "scene/builtin.h"
@@ -202,7 +202,7 @@ TEST(Split, FilmFilesRoundTripAndMerge) {
     put_provenance(prov, opt.metadata);
     paths.push_back(::testing::TempDir() + "/rf_split_part" + std::to_string(k) + ".exr");
     write_image(film, paths.back(), opt);
-    files.push_back(read_film_file(paths.back()));
+    files.push_back(read_film_file(paths.back(), merge_paths_per_sample));
     EXPECT_EQ(files.back().provenance.paths[0], prov.paths[0]);
     EXPECT_TRUE(files.back().provenance.ranges == prov.ranges);
     EXPECT_EQ(files.back().provenance.identity.size(), 6u);
@@ -253,7 +253,7 @@ TEST(Split, FilmFilesWhosePartsDisagreeAreRefused) {
   };
   auto refused = [&](const std::string& why) {
     try {
-      FilmFile f = read_film_file(path);
+      FilmFile f = read_film_file(path, merge_paths_per_sample);
       MemoryFilm into(8, 4, false);
       add_film_file(f, into);
       ADD_FAILURE() << why << ": accepted";
@@ -263,7 +263,7 @@ TEST(Split, FilmFilesWhosePartsDisagreeAreRefused) {
   };
   write(identity, 100, 0, {0, 100}, 0.5f);
   {
-    FilmFile f = read_film_file(path);
+    FilmFile f = read_film_file(path, merge_paths_per_sample);
     MemoryFilm into(8, 4, false);
     add_film_file(f, into);
     EXPECT_EQ(into.paths(Estimator::Camera), 100u);

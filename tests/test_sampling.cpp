@@ -42,7 +42,8 @@ TEST(Sobol, HostByteTablesEqualTheBitLoop) {
 // out of order (a blend reads a bounce's lobe number before its light sample).
 TEST(Sobol, HostSamplerBlocksEqualTheDevicesValues) {
   const uint seed = 1234u, light_seed = seed ^ 0x4c54u;
-  rf_sobol_prepare_seeds(seed, light_seed);
+  RfSobolSeeds prepared;
+  sobol_prepare_seeds(&prepared, seed, light_seed);
   auto device_value = [](rf_u64 index, uint dim, uint s) {
     const uint lo = static_cast<uint>(index), hi = static_cast<uint>(index >> 32);
     if (dim >= RF_SOBOL_DIMS) return u32_to_unit_float(hash_combine(hash_combine(hash_combine(s, dim), lo), hi));
@@ -69,6 +70,7 @@ TEST(Sobol, HostSamplerBlocksEqualTheDevicesValues) {
     for (rf_u64 i : idx)
       for (const auto& order : orders) {
         RfSampler smp = sampler_make(i, s, 0u);
+        smp.prepared = &prepared;
         for (uint d : order) {
           if (d & kExpect) {
             sampler_expect(&smp, d & ~kExpect, 7u);

@@ -33,7 +33,7 @@
 #include "job/summary.h"
 #include "mpi/world.h"
 #include "render/checkpoint.h"
-#include "render/index_range.h"
+#include "util/index_range.h"
 #include "render/integrator.h"
 #include "render/markov.h"
 #include "render/multi_device.h"

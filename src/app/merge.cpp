@@ -8,6 +8,7 @@
 #include "film/film_file.h"
 #include "film/output.h"
 #include "film/placement.h"
+#include "render/integrator.h"
 #include "util/paths.h"
 
 namespace rf {
@@ -34,7 +35,7 @@ int cmd_merge(const MergeArgs& m) {
     for (const FilmFile& f : files)
       if (std::filesystem::equivalent(f.path, in, ec))
         throw std::invalid_argument(in + " is given twice: its samples would count twice");
-    files.push_back(read_film_file(in));
+    files.push_back(read_film_file(in, merge_paths_per_sample));
   }
   const std::string conflict = merge_conflict(files);
   if (!conflict.empty()) throw std::invalid_argument("cannot merge: " + conflict);

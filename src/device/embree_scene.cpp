@@ -19,12 +19,12 @@
 // ignores them: there such a query carries a context filter that rejects geometry 1 instead,
 // and the scene is built to call filters (a flag that costs every query 1.8 % of pt's cycles,
 // so it is set only there).
-struct RfRayEngine {
+struct EmbreeEngine : RfRayEngine {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   bool masks = false;          // emitters skipped by ray masks, else by the context filter
   std::vector<int> tri_of[2];  // geometry id, primitive id -> index into CompiledScene::tris
-  ~RfRayEngine() {
+  ~EmbreeEngine() {
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
   }
@@ -43,7 +43,7 @@ void skip_emitters_filter(const RTCFilterFunctionNArguments* args) {
 
 unsigned ray_mask(bool skip_emitters) { return skip_emitters ? kSurfaceMask : kAllMask; }
 // The context of a query: the filter only where masks cannot skip the emitters.
-void init_context(const RfRayEngine* engine, bool skip_emitters, RTCIntersectContext* ctx) {
+void init_context(const EmbreeEngine* engine, bool skip_emitters, RTCIntersectContext* ctx) {
   rtcInitIntersectContext(ctx);
   if (skip_emitters && !engine->masks) ctx->filter = skip_emitters_filter;
 }
@@ -74,8 +74,10 @@ void check(RTCDevice dev, const char* what) {
 
 }  // namespace
 
-RfHit rf_engine_query(const RfRayEngine* engine, float3 o, float3 d, float tmin, float tmax, int any_hit,
-                      int skip_emitters) {
+// RfRayEngine::query for an EmbreeEngine.
+RfHit embree_query(const RfRayEngine* base, float3 o, float3 d, float tmin, float tmax, int any_hit,
+                   int skip_emitters) {
+  const EmbreeEngine* engine = static_cast<const EmbreeEngine*>(base);
   RTCIntersectContext ctx;
   init_context(engine, skip_emitters != 0, &ctx);
   const unsigned mask = ray_mask(skip_emitters != 0);
@@ -175,7 +177,8 @@ void EmbreeScene::query(size_t n, const float3* o, const float3* d, const float*
 
 EmbreeScene::EmbreeScene(const CompiledScene& cs, bool skip_by_masks) {
   auto t0 = std::chrono::steady_clock::now();
-  auto engine = std::make_unique<RfRayEngine>();
+  auto engine = std::make_unique<EmbreeEngine>();
+  engine->query = embree_query;
   // RAYFILM_EMBREE_CONFIG: Embree's own configuration string (e.g. "verbose=1", "isa=avx2")
   engine->device = rtcNewDevice(std::getenv("RAYFILM_EMBREE_CONFIG"));
   if (!engine->device) throw DeviceError("Embree: could not create a device: " + embree_error_text(rtcGetDeviceError(nullptr)));
@@ -228,6 +231,8 @@ EmbreeScene::EmbreeScene(const CompiledScene& cs, bool skip_by_masks) {
 EmbreeScene::~EmbreeScene() { delete m_engine; }
 
 RTCScene EmbreeScene::rtc_scene() const { return m_engine->scene; }
+
+const RfRayEngine* EmbreeScene::engine() const { return m_engine; }
 
 bool EmbreeScene::skips_by_masks() const { return m_engine->masks; }
 

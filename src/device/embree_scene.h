@@ -8,7 +8,8 @@
 #include "scene/scene.h"
 #include "shared/rf_bvh.h"
 
-struct RTCSceneTy;  // Embree's scene handle (RTCScene)
+struct RTCSceneTy;    // Embree's scene handle (RTCScene)
+struct EmbreeEngine;  // the RfRayEngine it injects into scene views (embree_scene.cpp)
 
 namespace rf {
 
@@ -25,7 +26,7 @@ class EmbreeScene {
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
   // What RfSceneView.engine points to.
-  const struct RfRayEngine* engine() const { return m_engine; }
+  const struct RfRayEngine* engine() const;
   // The Embree scene itself (benchmarks of Embree's packet queries); geometry 1 holds the
   // emitters.
   ::RTCSceneTy* rtc_scene() const;
@@ -42,7 +43,7 @@ class EmbreeScene {
   size_t bytes() const { return m_bytes; }
 
  private:
-  struct RfRayEngine* m_engine = nullptr;
+  struct EmbreeEngine* m_engine = nullptr;
   double m_build_seconds = 0;
   size_t m_bytes = 0;
 };

@@ -100,13 +100,14 @@ class NativeBackend final : public Backend {
     m_image.clear();
     m_rejected = 0;
     m_setup = setup;
-    // camera and light paths' scramble seeds; no pass of this device runs now (wait_all above)
-    rf_sobol_prepare_seeds(setup.seed, setup.seed ^ RF_LT_SEED_SALT);
+    // camera and light paths' scramble seeds, this render's own (no pass runs now: wait_all above)
+    sobol_prepare_seeds(m_sobol.get(), setup.seed, setup.seed ^ RF_LT_SEED_SALT);
     m_camera = camera;
     m_embree = std::make_unique<EmbreeScene>(scene);
     m_stats.build_seconds = m_embree->build_seconds();
     m_view = host_view(scene);
     m_view.engine = m_embree->engine();
+    m_view.sobol = m_sobol.get();
     m_stats.scene_bytes = scene.device_bytes() + m_embree->bytes();
     m_stats.transfer = TransferMode::Auto;  // records are written in host memory: nothing moves
     m_slots.resize(static_cast<size_t>(setup.slots));
@@ -338,6 +339,7 @@ class NativeBackend final : public Backend {
   bool m_morton = false;     // camera paths in the Morton order of their pixels
   ParallelRadixSort m_sort;  // that order, a batch at a time
   int m_key_bits = 2;
+  std::unique_ptr<RfSobolSeeds> m_sobol = std::make_unique<RfSobolSeeds>();  // ~ 8 KiB: on the heap
   std::map<std::string, std::vector<float4>> m_state;  // the declared state buffers
   std::vector<Pass> m_passes;                          // PassSetup::passes' bodies
   std::vector<Scratch> m_scratch;                      // one per worker thread

@@ -77,7 +77,7 @@ RF_FLATTEN void camera_wave(const NativePassArgs& a, CameraWave& wv, uint32_t b,
   uint32_t live = 0;
   for (uint32_t k = 0; k < n; ++k) {
     const uint32_t local = a.order ? a.order[b + k] : b + k;
-    wv.smp[k] = sampler_make(bp.index_base + local, bp.seed, RF_PT_FIRST_DIM);
+    wv.smp[k] = scene_sampler(a.view, bp.index_base + local, bp.seed, RF_PT_FIRST_DIM);
     const float2 pos = image_position_of(&wv.smp[k], bp.random_image, cam.width, cam.height);
     wv.ray[k] = pt_camera_ray(&cam, pos, &wv.smp[k]);
     wv.path[k] = pt_path_begin(wv.ray[k].o, wv.ray[k].d);
@@ -141,10 +141,10 @@ RF_FLATTEN bool light_wave(const NativePassArgs& a, LightWave& wv, bool start, u
   for (uint32_t i = 0; i < live; ++i) {
     const uint32_t j = wv.live[i];
     if (start) {
-      wv.smp[i] = lt_sampler(bp.index_base + j, bp.seed);
+      wv.smp[i] = lt_sampler(a.view, bp.index_base + j, bp.seed);
       lt_start_expect(&wv.smp[i]);
     } else {
-      wv.smp[i] = lt_sampler(paths[j].index, bp.seed);
+      wv.smp[i] = lt_sampler(a.view, paths[j].index, bp.seed);
       lt_vertex_expect(&paths[j], &wv.smp[i]);
     }
   }

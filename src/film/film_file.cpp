@@ -13,8 +13,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "film/exr_header.h"
-#include "render/integrator.h"
+#include "scene/exr_header.h"
 #include "util/paths.h"
 
 namespace rf {
@@ -42,20 +41,19 @@ uint64_t parse_count(const FilmFile& f, const char* key) {
 // one count, or of the identity, added films of two renders into one image): the identity
 // names an index integrator, this size and a scene; the path counts are the samples of the
 // ranges, per estimator the integrator feeds. "" when they agree.
-std::string provenance_problem(const FilmFile& f) {
+std::string provenance_problem(const FilmFile& f, PathsPerSample paths_per_sample) {
   std::map<std::string, std::string> id(f.provenance.identity.begin(), f.provenance.identity.end());
   for (const char* k : {"scene", "integrator", "width", "height", "max_depth", "seed"})
     if (!id.count(k)) return std::string("its identity has no ") + k;
-  const Integrator* integ = find_integrator(id["integrator"]);
-  if (!integ || integ->chains())
+  uint64_t per_sample[2] = {0, 0};
+  if (!paths_per_sample(id["integrator"], per_sample))
     return "its integrator '" + id["integrator"] + "' is not one whose films merge";
   if (id["width"] != std::to_string(f.width) || id["height"] != std::to_string(f.height))
     return "its identity says " + id["width"] + "x" + id["height"] + ", its pixels are " + std::to_string(f.width) +
            "x" + std::to_string(f.height);
   const uint64_t n = ranges_size(f.provenance.ranges);
   if (n == 0) return "it holds no samples";
-  const uint64_t camera = n * integ->paths_per_sample(Estimator::Camera),
-                 light = n * integ->paths_per_sample(Estimator::Light);
+  const uint64_t camera = n * per_sample[0], light = n * per_sample[1];
   if (f.provenance.paths[0] != camera || f.provenance.paths[1] != light)
     return "it counts " + std::to_string(f.provenance.paths[0]) + " camera and " +
            std::to_string(f.provenance.paths[1]) + " light paths for " + std::to_string(n) + " samples of " +
@@ -72,7 +70,7 @@ void put_provenance(const FilmProvenance& p, std::map<std::string, std::string>&
   metadata[kRanges] = format_ranges(p.ranges);
 }
 
-FilmFile read_film_file(const std::string& path) {
+FilmFile read_film_file(const std::string& path, PathsPerSample paths_per_sample) {
   FilmFile f;
   f.path = path;
   require_regular_file(path, "film");
@@ -111,7 +109,7 @@ FilmFile read_film_file(const std::string& path) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(path + ": " + e.what());
   }
-  const std::string problem = provenance_problem(f);
+  const std::string problem = provenance_problem(f, paths_per_sample);
   if (!problem.empty()) throw std::invalid_argument(path + ": not a film rayfilm wrote as it is (" + problem + ")");
   return f;
 }

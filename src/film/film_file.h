@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "film/film.h"
-#include "render/index_range.h"
+#include "util/index_range.h"
 
 namespace rf {
 
@@ -37,7 +37,12 @@ struct FilmFile {
 // Reads the header of a film written by rayfilm. Throws std::invalid_argument naming the file
 // when it is no OpenEXR file, has no float32 R, G, B channels (an --exr-half image cannot be
 // summed exactly), or lacks rayfilm's provenance (a Markov-chain render, another program's image).
-FilmFile read_film_file(const std::string& path);
+// What one sample of `integrator` adds to a film's counts, camera and light paths, into `out`;
+// false for a name that is no integrator whose films merge. The render layer gives it
+// (render/integrator.h, merge_paths_per_sample): the film layer knows no integrator.
+using PathsPerSample = bool (*)(const std::string& integrator, uint64_t out[2]);
+// ... and throws when its counts are not those of its ranges' samples by `paths_per_sample`.
+FilmFile read_film_file(const std::string& path, PathsPerSample paths_per_sample);
 
 // The first reason the files cannot be merged (sizes, identities, overlapping ranges), naming
 // the two files, or "" when they can.

@@ -17,7 +17,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "film/exr_header.h"
+#include "scene/exr_header.h"
 #include "film/film.h"
 #include "scene/scene_error.h"
 #include "util/paths.h"

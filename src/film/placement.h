@@ -7,14 +7,10 @@
 #include <string>
 
 #include "film/film.h"
+#include "util/host_memory.h"
 
 namespace rf {
 
-// Memory this process may still take: the kernel's MemAvailable, capped by the cgroup's
-// limit less its usage where one is set (cgroup v2, memory.max) and by the process's
-// address-space limit (ulimit -v, as batch systems set it) less what it maps now, and by
-// $RAYFILM_HOST_MEMORY (a size: 8G) where set. Throws std::invalid_argument for a bad size.
-uint64_t host_memory_available();
 
 struct DiskSpace {
   uint64_t free = 0;       // bytes an unprivileged writer may still use
@@ -24,9 +20,6 @@ struct DiskSpace {
 // not a writable directory.
 DiskSpace disk_space(const std::string& dir, const std::string& flag);
 
-// "512M", "20G", "1.5T", "4096" (bytes), binary units (K, M, G, T, optional B or iB);
-// throws std::invalid_argument naming `flag` on anything else.
-uint64_t parse_size(const std::string& text, const std::string& flag);
 // 1536 MiB -> "1.5 GiB"
 std::string format_bytes(uint64_t bytes);
 

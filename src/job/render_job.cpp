@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "film/placement.h"
-#include "render/index_range.h"
+#include "util/index_range.h"
 #include "util/cpus.h"
 #include "util/paths.h"
 
@@ -116,7 +116,7 @@ std::unique_ptr<RenderJob> RenderJob::plan(Scene& scene, const JobRequest& req) 
     }
   }
   // A film that holds samples is continued: the next samples of the same render.
-  if (req.continue_at >= 0 || !req.continue_identity.empty()) {
+  if (req.continues) {
     if (integ.chains())
       throw std::invalid_argument(std::string("film: Markov chains (") + integ.name() +
                                   ") do not continue a film; render into a new Film and add them with Film.add");

@@ -49,8 +49,9 @@ struct JobRequest {
   std::string film_dir;
   bool huge_pages = true;
   int film_threads = 0;  // 0: one on a CPU device, else every core but one
-  // A film that holds samples of this render already: its identity, and the index its next
-  // sample has (-1: a fresh render). Continuing: the next samples of the same render.
+  // `film` holds samples: the render continues it with the next samples of the same render,
+  // whose identity the film holds, from index continue_at (-1: it holds no single render's).
+  bool continues = false;
   Identity continue_identity;
   int64_t continue_at = -1;
   // Under MPI: the world of ranks (nullptr: this process alone) and how they share indices.

@@ -33,7 +33,7 @@
 #include "job/render_job.h"
 #include "job/summary.h"
 #include "render/checkpoint.h"
-#include "render/index_range.h"
+#include "util/index_range.h"
 #include "render/integrator.h"
 #include "render/multi_device.h"
 #include "render/render_options.h"
@@ -379,6 +379,7 @@ nb::tuple render(PyScene& py_scene, std::optional<std::string> integrator, std::
   if (film_in) {
     req.film = film_in->film.get();
     if (!film_in->empty()) {
+      req.continues = true;
       req.continue_identity = film_in->identity;
       req.continue_at = film_in->continues_at();
     }
@@ -725,7 +726,7 @@ NB_MODULE(_rayfilm, m) {
       .def_static(
           "read",
           [](nb::handle path) {
-            const rf::FilmFile file = rf::read_film_file(arg_path(path));
+            const rf::FilmFile file = rf::read_film_file(arg_path(path), rf::merge_paths_per_sample);
             auto f = std::make_unique<PyFilm>();
             f->film = new_film(file.width, file.height, 1);
             rf::add_film_file(file, *f->film);

@@ -6,7 +6,7 @@
 #include <atomic>
 #include <cstdint>
 
-#include "render/index_range.h"
+#include "util/index_range.h"
 
 namespace rf {
 

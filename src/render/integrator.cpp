@@ -94,6 +94,14 @@ const Integrator& integrator_named(const std::string& name, const std::string& f
   return *i;
 }
 
+bool merge_paths_per_sample(const std::string& name, uint64_t out[2]) {
+  const Integrator* i = find_integrator(name);
+  if (!i || i->chains()) return false;
+  out[0] = i->paths_per_sample(Estimator::Camera);
+  out[1] = i->paths_per_sample(Estimator::Light);
+  return true;
+}
+
 std::string integrator_names() {
   std::string s;
   for (const Integrator* i : registry()) s += std::string(s.empty() ? "" : ", ") + i->name();

@@ -85,5 +85,8 @@ const Integrator* find_integrator(const std::string& name);
 std::vector<const Integrator*> all_integrators();
 // "pt, lt, ibpt", for messages.
 std::string integrator_names();
+// film/film_file.h's PathsPerSample: the counts one sample of `name` adds (camera, light);
+// false unless it is an integrator whose films merge (not Markov chains).
+bool merge_paths_per_sample(const std::string& name, uint64_t out[2]);
 
 }  // namespace rf

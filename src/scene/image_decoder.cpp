@@ -16,7 +16,7 @@
 #include <new>
 #include <vector>
 
-#include "film/exr_header.h"
+#include "scene/exr_header.h"
 
 namespace {
 

@@ -48,11 +48,13 @@ RF_FN float3 safe_inverse(float3 d) {
 }
 
 #if !RF_DEVICE
-/* On the host, a scene view may carry another ray engine (the native device's Embree scene),
-   which then answers every query below with the same contract as bvh_traverse. */
-struct RfRayEngine;
-RfHit rf_engine_query(const struct RfRayEngine* engine, float3 o, float3 d, float tmin, float tmax, int any_hit,
-                      int skip_emitters);
+/* On the host, a scene view may carry another ray engine (the native device's Embree scene,
+   device/embree_scene.cpp), injected as this table: its query then answers every query below
+   with the same contract as bvh_traverse. The shared code calls it and knows nothing else. */
+struct RfRayEngine {
+  RfHit (*query)(const struct RfRayEngine* engine, float3 o, float3 d, float tmin, float tmax, int any_hit,
+                 int skip_emitters);
+};
 #endif
 
 /* Traversal shared by closest-hit (any_hit = 0) and occlusion (any_hit = 1) queries. Both
@@ -61,7 +63,7 @@ RfHit rf_engine_query(const struct RfRayEngine* engine, float3 o, float3 d, floa
 RF_FN RfHit bvh_traverse(const RfSceneView* sc, float3 o, float3 d, float tmin, float tmax, int any_hit,
                          int skip_emitters) {
 #if !RF_DEVICE
-  if (sc->engine) return rf_engine_query(sc->engine, o, d, tmin, tmax, any_hit, skip_emitters);
+  if (sc->engine) return sc->engine->query(sc->engine, o, d, tmin, tmax, any_hit, skip_emitters);
 #endif
   RfHit hit;
   hit.t = tmax;

@@ -38,7 +38,9 @@ RF_FN float shading_correction(float3 wl, float3 wout, float3 ng, float3 ns) {
 }
 
 /* The sampler of light path `index`. */
-RF_FN RfSampler lt_sampler(rf_u64 index, uint seed) { return sampler_make(index, seed ^ RF_LT_SEED_SALT, 0u); }
+RF_FN RfSampler lt_sampler(const RfSceneView* sc, rf_u64 index, uint seed) {
+  return scene_sampler(sc, index, seed ^ RF_LT_SEED_SALT, 0u);
+}
 
 /* A light path's start, or its next vertex, is about to read its dimensions, in an order of
    its own: on the host, the block that holds them is computed now (sampler_expect; a batch of
@@ -334,11 +336,11 @@ RF_FN float4 lt_bounce_with(const RfSceneView* sc, const RfCamera* cam, RfSample
 /* Light path `index` of the Sobol sequence (light tracing, IBPT's light pass). */
 RF_FN float4 lt_start(const RfSceneView* sc, const RfCamera* cam, rf_u64 index, uint seed, int mis, int max_depth,
                       int hide_emitters, RfLightPath* st) {
-  return lt_start_with(sc, cam, lt_sampler(index, seed), mis, max_depth, hide_emitters, 0, st);
+  return lt_start_with(sc, cam, lt_sampler(sc, index, seed), mis, max_depth, hide_emitters, 0, st);
 }
 RF_FN float4 lt_bounce(const RfSceneView* sc, const RfCamera* cam, uint seed, int mis, int max_depth, int rr_depth,
                        int hide_emitters, RfLightPath* st) {
-  return lt_bounce_with(sc, cam, lt_sampler(st->index, seed), mis, max_depth, rr_depth, hide_emitters, 0, st);
+  return lt_bounce_with(sc, cam, lt_sampler(sc, st->index, seed), mis, max_depth, rr_depth, hide_emitters, 0, st);
 }
 
 #endif

@@ -167,8 +167,8 @@ RF_FN float mlt_bootstrap_strategy(uint seed, rf_u64 index) {
 RF_FN float mlt_bootstrap_item(const RfSceneView* sc, const RfCamera* cam, RfChainRender r, uint seed,
                                const RfChainParams* cp, rf_u64 item, RF_GLOBAL float4* scratch) {
   rf_u64 index = mlt_bootstrap_index(cp, r.max_depth, item);
-  RfSampler cs = sampler_make(index, seed, RF_PT_FIRST_DIM);
-  RfSampler ls = lt_sampler(index, seed);
+  RfSampler cs = scene_sampler(sc, index, seed, RF_PT_FIRST_DIM);
+  RfSampler ls = lt_sampler(sc, index, seed);
   return mlt_evaluate(sc, cam, r, cs, ls, mlt_bootstrap_strategy(seed, index), cp->mmlt,
                       mlt_bootstrap_depth(cp, r.max_depth, item), scratch);
 }
@@ -180,7 +180,7 @@ RF_FN void mlt_start_chain(const RfSceneView* sc, const RfCamera* cam, RfChainRe
                            RF_GLOBAL float4* recs, RF_GLOBAL float* value, RF_GLOBAL uint* counters) {
   RF_GLOBAL float* u = pss + (rf_u64)c * cp->dims;
   uint nc = mlt_camera_dims(r.max_depth), nl = mlt_light_dims(r.max_depth);
-  RfSampler cs = sampler_make(index, seed, RF_PT_FIRST_DIM), ls = lt_sampler(index, seed);
+  RfSampler cs = scene_sampler(sc, index, seed, RF_PT_FIRST_DIM), ls = lt_sampler(sc, index, seed);
   for (uint d = 0u; d < nc; ++d) u[d] = sampler_get(&cs, d);
   for (uint d = 0u; d < nl; ++d) u[nc + d] = sampler_get(&ls, d);
   u[nc + nl] = mlt_bootstrap_strategy(seed, index);

@@ -517,7 +517,7 @@ RF_FN_HOT float4 pt_path_at(const RfSceneView* sc, const RfCamera* cam, float2 p
    call on the host): the image position is Sobol dimensions 0-1. */
 RF_FN float4 pt_sample(const RfSceneView* sc, const RfCamera* cam, rf_u64 index, uint seed, int random_image,
                        int max_depth, int rr_depth, int with_lt, int hide_emitters) {
-  RfSampler smp = sampler_make(index, seed, RF_PT_FIRST_DIM);
+  RfSampler smp = scene_sampler(sc, index, seed, RF_PT_FIRST_DIM);
   float2 pos = image_position_of(&smp, random_image, cam->width, cam->height);
   return pt_path_at(sc, cam, pos, &smp, max_depth, rr_depth, with_lt, hide_emitters, 0);
 }

@@ -2,6 +2,7 @@
    gathered into one private struct so that shared functions take a single argument. */
 #ifndef RF_SCENE_VIEW_H
 #define RF_SCENE_VIEW_H
+#include "rf_sobol.h"
 #include "rf_types.h"
 
 typedef struct {
@@ -19,8 +20,21 @@ typedef struct {
 #if !RF_DEVICE
   /* the native device's ray engine (Embree, src/device/embree_scene.h); null: the BVH above */
   const struct RfRayEngine* engine;
+  /* the render's prepared Sobol scramble seeds (rf_sobol.h); null: computed as the devices do */
+  const RfSobolSeeds* sobol;
 #endif
 } RfSceneView;
+
+/* The sampler of sample `index` (sampler_make), with the render's prepared seeds on the host. */
+RF_FN RfSampler scene_sampler(const RfSceneView* sc, rf_u64 index, uint seed, uint first_dim) {
+  RfSampler s = sampler_make(index, seed, first_dim);
+#if !RF_DEVICE
+  s.prepared = sc->sobol;
+#else
+  (void)sc;
+#endif
+  return s;
+}
 
 RF_FN int tri_material(RfTriangle t) { return as_int(t.v0.w); }
 RF_FN int tri_light(RfTriangle t) { return as_int(t.e1.w); }

@@ -69,22 +69,21 @@ RF_FN uint sobol_seed(uint seed, uint dim, uint index_hi) { return hash_combine(
 #if !RF_DEVICE
 /* Host: the scramble seeds of every table dimension for the first block of 2^32 indices and
    two render seeds (a render's camera paths and light paths salt it differently, rf_lt.h),
-   computed once per render (rf_sobol_prepare_seeds, called by the native device before its
-   passes, never while they run) instead of twice per sample value. A query for another seed
-   or index block computes its seed as the devices do. */
+   computed once per render (the native device's begin(), into the render's scene view)
+   instead of twice per sample value. Each render holds its own: two renders with different
+   seeds at once never see each other's. A query for another seed or index block, or a
+   sampler without them, computes its seed as the devices do. */
 #define RF_SOBOL_PREPARED_SEEDS 2
 typedef struct {
   uint seed[RF_SOBOL_PREPARED_SEEDS];
-  int valid;
   uint dims[RF_SOBOL_PREPARED_SEEDS][RF_SOBOL_DIMS];
 } RfSobolSeeds;
-extern RfSobolSeeds rf_sobol_seeds;
-void rf_sobol_prepare_seeds(uint camera_seed, uint light_seed);
-/* The prepared seeds of `seed` for index block `hi`, or 0 where there are none. */
-RF_FN const uint* sobol_prepared_seeds(uint seed, uint hi) {
-  if (!rf_sobol_seeds.valid || hi != 0u) return 0;
+void sobol_prepare_seeds(RfSobolSeeds* out, uint camera_seed, uint light_seed);
+/* The prepared seeds of `seed` for index block `hi` in `t`, or 0 where there are none. */
+RF_FN const uint* sobol_prepared_seeds(const RfSobolSeeds* t, uint seed, uint hi) {
+  if (!t || hi != 0u) return 0;
   for (int k = 0; k < RF_SOBOL_PREPARED_SEEDS; ++k)
-    if (rf_sobol_seeds.seed[k] == seed) return rf_sobol_seeds.dims[k];
+    if (t->seed[k] == seed) return t->dims[k];
   return 0;
 }
 #endif
@@ -94,12 +93,7 @@ RF_FN_HOT float sobol_sample(rf_u64 index, uint dim, uint seed) {
   uint lo = (uint)(index & 0xFFFFFFFFu);
   uint hi = (uint)(index >> 32);
   if (dim < RF_SOBOL_DIMS) {
-#if RF_DEVICE
     const uint scramble = sobol_seed(seed, dim, hi);
-#else
-    const uint* prepared = sobol_prepared_seeds(seed, hi);
-    const uint scramble = prepared ? prepared[dim] : sobol_seed(seed, dim, hi);
-#endif
     return u32_to_unit_float(owen_scramble_reversed(sobol_bits_reversed(lo, dim), scramble));
   }
   return u32_to_unit_float(hash_combine(hash_combine(hash_combine(seed, dim), lo), hi));
@@ -155,7 +149,8 @@ typedef struct {
   uint seed;
   RF_GLOBAL const float* pss;
 #if !RF_DEVICE
-  uint block_dim; /* the first dimension in block[], or RF_SAMPLER_NO_BLOCK */
+  const RfSobolSeeds* prepared; /* the render's prepared scramble seeds, or 0 */
+  uint block_dim;               /* the first dimension in block[], or RF_SAMPLER_NO_BLOCK */
   float block[RF_SOBOL_BLOCK];
 #endif
 } RfSampler;
@@ -167,6 +162,7 @@ RF_FN RfSampler sampler_make(rf_u64 index, uint seed, uint first_dim) {
   s.seed = seed;
   s.pss = 0;
 #if !RF_DEVICE
+  s.prepared = 0;
   s.block_dim = RF_SAMPLER_NO_BLOCK;
 #endif
   return s;
@@ -182,7 +178,7 @@ RF_FN RfSampler sampler_make_pss(RF_GLOBAL const float* pss, uint first_dim) {
    cover it; 0 where they do not (the values are then computed one at a time). */
 RF_FN int sampler_fill_block(RfSampler* s, uint dim) {
   if (dim + RF_SOBOL_BLOCK > RF_SOBOL_DIMS) return 0;
-  const uint* prepared = sobol_prepared_seeds(s->seed, (uint)(s->index >> 32));
+  const uint* prepared = sobol_prepared_seeds(s->prepared, s->seed, (uint)(s->index >> 32));
   if (!prepared) return 0;
   sobol_block((uint)s->index, dim, prepared, s->block);
   s->block_dim = dim;
@@ -197,6 +193,11 @@ RF_FN_HOT float sampler_get(RfSampler* s, uint dim) {
   const uint k = dim - s->block_dim;
   if (k < RF_SOBOL_BLOCK) return s->block[k];
   if (sampler_fill_block(s, dim)) return s->block[0];
+  if (dim < RF_SOBOL_DIMS) {  /* the last dimensions of the table, past a whole block */
+    const uint* prepared = sobol_prepared_seeds(s->prepared, s->seed, (uint)(s->index >> 32));
+    if (prepared)
+      return u32_to_unit_float(owen_scramble_reversed(sobol_bits_reversed((uint)s->index, dim), prepared[dim]));
+  }
 #endif
   return sobol_sample(s->index, dim, s->seed);
 }

@@ -1,21 +1,17 @@
 // rf_sobol_host.cpp: the host's byte tables for sobol_bits_reversed() (rf_sobol.h), built from
-// the Joe-Kuo matrix columns before main() runs, and its per-render scramble seeds. The OpenCL
-// devices keep the bit loop and hash the seeds.
+// the Joe-Kuo matrix columns before main() runs (constant: the same for every render), and the
+// preparation of a render's scramble seeds. The OpenCL devices keep the bit loop and hash the seeds.
 #include "shared/rf_sobol.h"
 
 static_assert(RF_SOBOL_BITS == 32, "four byte tables cover 32 index bits");
 
 uint rf_sobol_bytes[4 * 256 * RF_SOBOL_DIMS];
-RfSobolSeeds rf_sobol_seeds;
-
-void rf_sobol_prepare_seeds(uint camera_seed, uint light_seed) {
-  rf_sobol_seeds.valid = 0;
+void sobol_prepare_seeds(RfSobolSeeds* out, uint camera_seed, uint light_seed) {
   const uint seeds[RF_SOBOL_PREPARED_SEEDS] = {camera_seed, light_seed};
   for (int k = 0; k < RF_SOBOL_PREPARED_SEEDS; ++k) {
-    for (uint dim = 0; dim < RF_SOBOL_DIMS; ++dim) rf_sobol_seeds.dims[k][dim] = sobol_seed(seeds[k], dim, 0u);
-    rf_sobol_seeds.seed[k] = seeds[k];
+    for (uint dim = 0; dim < RF_SOBOL_DIMS; ++dim) out->dims[k][dim] = sobol_seed(seeds[k], dim, 0u);
+    out->seed[k] = seeds[k];
   }
-  rf_sobol_seeds.valid = 1;
 }
 
 namespace {

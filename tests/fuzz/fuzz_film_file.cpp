@@ -11,12 +11,13 @@
 #include "film/film.h"
 #include "film/film_file.h"
 #include "fuzz_common.h"
-#include "render/index_range.h"
+#include "render/integrator.h"
+#include "util/index_range.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = rf_fuzz::write_file("f.exr", data, size);
   try {
-    const rf::FilmFile f = rf::read_film_file(path);
+    const rf::FilmFile f = rf::read_film_file(path, rf::merge_paths_per_sample);
     const uint64_t n = rf::ranges_size(f.provenance.ranges);
     if (n == 0 || (f.provenance.paths[0] != n && f.provenance.paths[1] != n)) std::abort();
     if (static_cast<uint64_t>(f.width) * f.height <= 512 * 512) {

@@ -7,7 +7,7 @@
 #include <functional>
 #include <map>
 
-#include "film/placement.h"
+#include "util/host_memory.h"
 #include "scene/mesh_io.h"
 #include "scene/mitsuba/builder.h"
 #include "shared/rf_math.h"

@@ -1,4 +1,4 @@
-#include "film/exr_header.h"
+#include "scene/exr_header.h"
 
 #include <openexr.h>
 

@@ -1,4 +1,4 @@
-#include "render/index_range.h"
+#include "util/index_range.h"
 
 #include <algorithm>
 #include <cerrno>
