@@ -109,9 +109,12 @@ add_library(rayfilm_core STATIC
   src/util/progress.cpp
   src/util/paths.cpp
   src/util/host_memory.cpp
+  src/util/check.cpp
   src/util/cpus.cpp
   ${RF_EMBEDDED})
 target_include_directories(rayfilm_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
+# Invariant checks (RF_CHECK, shared/rf_platform.h): on in debug and sanitizer builds.
+target_compile_definitions(rayfilm_core PUBLIC $<$<OR:$<CONFIG:Debug>,$<BOOL:${RAYFILM_SANITIZE}>>:RF_CHECKS=1>)
 target_compile_definitions(rayfilm_core PUBLIC CL_TARGET_OPENCL_VERSION=120)
 target_link_libraries(rayfilm_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXR OpenEXR::OpenEXRCore PNG::PNG Threads::Threads tinyxml2::tinyxml2
                                           ZLIB::ZLIB embree ${CMAKE_DL_LIBS})

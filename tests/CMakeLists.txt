@@ -49,11 +49,12 @@ target_include_directories(sobol_dump PRIVATE ${CMAKE_SOURCE_DIR}/src)
 
 # `python3` from PATH: the interpreter scripts/install-deps.sh installed SciPy for.
 add_test(NAME Sobol.EqualsScipyJoeKuo COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_sobol_scipy.py $<TARGET_FILE:sobol_dump>)
+add_test(NAME Layers.ImportsGoOneWay COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${CMAKE_SOURCE_DIR}/src)
 add_test(NAME Cli.BadInputAndOutputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rayfilm>)
 set_tests_properties(Cli.BadInputAndOutputs PROPERTIES TIMEOUT 600 LABELS standard)
 add_test(NAME Cli.FullDiskDuringAnOutOfCoreRender COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh $<TARGET_FILE:rayfilm>)
 set_tests_properties(Cli.FullDiskDuringAnOutOfCoreRender PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS quick)
-set_tests_properties(Sobol.EqualsScipyJoeKuo PROPERTIES LABELS quick)
+set_tests_properties(Sobol.EqualsScipyJoeKuo Layers.ImportsGoOneWay PROPERTIES LABELS quick)
 
 # Writes the teapot mesh of the teapot parity scene (scripts/render_mitsuba_refs.py).
 add_executable(teapot_ply teapot_ply.cpp)

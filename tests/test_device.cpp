@@ -31,7 +31,7 @@ TEST(Device, StructLayoutMatchesHost) {
   cl_mem o = out.get();
   set_args(k.get(), o);
   test::run_kernel(k.get(), 1);
-  auto v = download<cl_uint>(o, 39);
+  auto v = download<cl_uint>(o, 42);
   const size_t expect[] = {sizeof(RfBvhNode),
                            offsetof(RfBvhNode, offset),
                            offsetof(RfBvhNode, count),
@@ -70,9 +70,12 @@ TEST(Device, StructLayoutMatchesHost) {
                            offsetof(RfMaterial, map_texture),
                            offsetof(RfMaterial, blend_texture),
                            offsetof(RfMaterial, blend_weight),
-                           offsetof(RfCamera, shift_x)};
-  static_assert(sizeof(expect) / sizeof(expect[0]) == 39);
-  for (size_t i = 0; i < 39; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
+                           offsetof(RfCamera, shift_x),
+                           offsetof(RfLight, type),
+                           sizeof(RfLightPath),
+                           offsetof(RfLightPath, light_flags)};
+  static_assert(sizeof(expect) / sizeof(expect[0]) == 42);
+  for (size_t i = 0; i < 42; ++i) EXPECT_EQ(v[i], expect[i]) << "field " << i;
 }
 
 TEST(Device, SobolMatchesHostBitForBit) {

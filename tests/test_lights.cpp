@@ -123,7 +123,7 @@ TEST(LightSamplers, EnvironmentSamplesOfNoDensityAreSamplesOfNothing) {
       env_sample_dir(cs.data.data(), l, u1, u2, &pdf);
       degenerate += !(pdf > 0.0f);
       const RfLightSample ls = light_sample(&sc, 0.5f, u1, u2);
-      ASSERT_TRUE(ls.env);
+      ASSERT_TRUE(light_is_env(ls.flags));
       EXPECT_TRUE(ls.pdf_area > 0.0f && std::isfinite(ls.pdf_area)) << u1 << " " << u2;
       const float3 w = ls.radiance * (1.0f / ls.pdf_area);  // what every estimator computes
       EXPECT_TRUE(std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z)) << u1 << " " << u2;
@@ -138,7 +138,7 @@ TEST(LightSamplers, SpotDirectionsAreUniformInTheCone) {
   float3 axis = normalize(make_float3(0.3f, -0.8f, 0.5f));
   const float cutoff = 35.0f * RF_PI / 180.0f;
   ls.spot_axis = f3_to_f4(axis, std::cos(cutoff));
-  ls.delta = 1;
+  ls.flags = light_flags(RF_LIGHT_POINT, -1);
   auto sampler = [&](float u1, float u2, float3& d) {
     d = light_sample_cone(ls, u1, u2);
     return true;

@@ -492,7 +492,7 @@ TEST(SceneFiles, BlackEnvironmentMapEmitsNothing) {
   s.textures[0].texels[7] = 1.0f;
   CompiledScene lit = test::compile_with_one_triangle(s);
   ASSERT_EQ(lit.env_light, 0);
-  EXPECT_EQ(lit.lights[0].tri, RF_LIGHT_ENV);
+  EXPECT_EQ(lit.lights[0].type, RF_LIGHT_ENV);
 }
 
 // Each parity scene renders in rayfilm (PT, IBPT, and LT where no specular surface is seen

@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include <CL/cl_ext.h>
+
 namespace rf {
 
 const char* cl_error_name(cl_int err) {
@@ -27,7 +29,7 @@ const char* cl_error_name(cl_int err) {
                                                         RF_E(CL_INVALID_GLOBAL_WORK_SIZE)
                                                             RF_E(CL_EXEC_STATUS_ERROR_FOR_EVENTS_IN_WAIT_LIST)
 #undef RF_E
-                                                                case -1001 : return "CL_PLATFORM_NOT_FOUND_KHR";
+                                                                case CL_PLATFORM_NOT_FOUND_KHR : return "CL_PLATFORM_NOT_FOUND_KHR";
     default:
       return "unknown OpenCL error";
   }

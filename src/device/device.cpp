@@ -4,6 +4,8 @@
 #include <cctype>
 #include <stdexcept>
 
+#include <CL/cl_ext.h>
+
 namespace rf {
 
 NoOpenCLError::NoOpenCLError()
@@ -30,7 +32,7 @@ static T device_value(cl_device_id d, cl_device_info what) {
 std::vector<DeviceInfo> list_devices() {
   cl_uint np = 0;
   cl_int err = clGetPlatformIDs(0, nullptr, &np);
-  if (err == -1001 /* CL_PLATFORM_NOT_FOUND_KHR */ || np == 0) throw NoOpenCLError();
+  if (err == CL_PLATFORM_NOT_FOUND_KHR || np == 0) throw NoOpenCLError();
   RF_CL_CHECK_ERR(err, "clGetPlatformIDs");
   std::vector<cl_platform_id> platforms(np);
   RF_CL_CHECK(clGetPlatformIDs(np, platforms.data(), nullptr));

@@ -15,8 +15,10 @@ static_assert(sizeof(RfMaterial) == 224 && offsetof(RfMaterial, map) == 124 &&
               offsetof(RfMaterial, type) == 64 && offsetof(RfMaterial, ior) == 68 &&
               offsetof(RfMaterial, two_sided) == 72 && offsetof(RfMaterial, texture) == 88 &&
               offsetof(RfMaterial, nonlinear) == 100);
-static_assert(sizeof(RfLight) == 144 && offsetof(RfLight, tri) == 112 && offsetof(RfLight, cdf) == 124 &&
-              offsetof(RfLight, env_height) == 140);
+static_assert(sizeof(RfLight) == 160 && offsetof(RfLight, tri) == 112 && offsetof(RfLight, cdf) == 124 &&
+              offsetof(RfLight, env_height) == 140 && offsetof(RfLight, type) == 144);
+static_assert(sizeof(RfLightPath) == 96 && offsetof(RfLightPath, index) == 64 &&
+              offsetof(RfLightPath, light_flags) == 80);
 static_assert(sizeof(RfTexture) == 96 && offsetof(RfTexture, type) == 64 && offsetof(RfTexture, bilinear) == 84);
 static_assert(sizeof(RfTriUV) == 32);
 static_assert(sizeof(RfCamera) == 128 && offsetof(RfCamera, tan_x) == 64 && offsetof(RfCamera, height) == 76 &&

@@ -106,6 +106,9 @@ class OpenCLBackend final : public Backend {
   }
 
   void launch(const Launch& l) override {
+    RF_CHECK(l.pass >= 0 && static_cast<size_t>(l.pass) < m_passes.size());
+    RF_CHECK(l.slot < 0 || (l.slot < static_cast<int>(m_slots.size()) && l.records <= m_setup.batch));
+    RF_CHECK(!l.ordered || l.items <= m_setup.batch);
     const PassDecl& decl = m_setup.passes.at(static_cast<size_t>(l.pass));
     cl_kernel k = m_passes[static_cast<size_t>(l.pass)].kernel.get();
     Slot* s = l.slot >= 0 ? &m_slots.at(static_cast<size_t>(l.slot)) : nullptr;

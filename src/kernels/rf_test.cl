@@ -54,6 +54,9 @@ __kernel void layout_probe(__global uint* out) {
   out[i++] = offsetof(RfMaterial, blend_texture);
   out[i++] = offsetof(RfMaterial, blend_weight);
   out[i++] = offsetof(RfCamera, shift_x);
+  out[i++] = offsetof(RfLight, type);
+  out[i++] = sizeof(RfLightPath);
+  out[i++] = offsetof(RfLightPath, light_flags);
 }
 
 __kernel void sobol_probe(__global const ulong* index, __global const uint* dim, uint seed, __global float* out,

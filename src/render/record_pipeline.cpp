@@ -18,6 +18,7 @@ int RecordPipeline::acquire() {
 }
 
 void RecordPipeline::submit(int slot, uint32_t count, Estimator est, uint64_t paths) {
+  RF_CHECK(slot >= 0 && static_cast<size_t>(slot) < m_busy.size() && !m_busy[static_cast<size_t>(slot)]);
   m_paths[static_cast<int>(est)] += paths;
   m_busy[static_cast<size_t>(slot)] = true;
   m_pending.push_back({slot, count, est, paths});

@@ -306,7 +306,7 @@ CompiledScene compile_scene(const Scene& scene, bool own_bvh) {
   CompiledScene cs;
   cs.nodes = std::move(bvh.nodes);
   cs.bvh_depth = bvh.depth;
-  cs.epsilon = 5e-5f;  // relative: offset_origin() scales it by the coordinates' magnitude
+  cs.epsilon = kSceneEpsilon;
   for (const TextureDesc& td : scene.textures) {
     RfTexture t{};
     t.type = td.type;
@@ -380,6 +380,7 @@ CompiledScene compile_scene(const Scene& scene, bool own_bvh) {
     if (!f3_is_zero(le)) {
       RfLight l{};
       l.radiance = f3_to_f4(le, 0.0f);
+      l.type = RF_LIGHT_AREA;
       l.tri = static_cast<int>(i);
       l.texture = m.emission_texture;
       l.area = 0.5f * length(cross(e1, e2));
@@ -399,6 +400,7 @@ CompiledScene compile_scene(const Scene& scene, bool own_bvh) {
     l.texture = -1;
     l.radiance = f3_to_f4(to_f3(pl.intensity), 0.0f);
     l.position = f3_to_f4(to_f3(pl.position), 0.0f);
+    l.type = RF_LIGHT_POINT;
     l.tri = -1;
     l.area = 0.0f;
     const float cut = pl.cutoff_degrees * RF_PI / 180.0f, beam = pl.beam_degrees * RF_PI / 180.0f;
@@ -427,7 +429,8 @@ CompiledScene compile_scene(const Scene& scene, bool own_bvh) {
       l.radiance = f3_to_f4(to_f3(dl.irradiance), 0.0f);
       l.position = f3_to_f4(normalize(to_f3(dl.direction)), 0.0f);
       l.spot_axis = f3_to_f4(c, R);
-      l.tri = -2;
+      l.type = RF_LIGHT_DIRECTIONAL;
+      l.tri = -1;
       float power = RF_PI * R * R * luminance(to_f3(dl.irradiance));  // the flux through the disk
       if (!(power > 0.0f)) continue;
       total_power += power;
@@ -437,7 +440,8 @@ CompiledScene compile_scene(const Scene& scene, bool own_bvh) {
     if (scene.environment.present) {
       const EnvironmentDesc& env = scene.environment;
       RfLight l{};
-      l.tri = RF_LIGHT_ENV;
+      l.type = RF_LIGHT_ENV;
+      l.tri = -1;
       l.radiance = f3_to_f4(to_f3(env.radiance), 0.0f);
       l.spot_axis = f3_to_f4(c, R);
       l.env_row0 = make_float4(env.to_local[0], env.to_local[1], env.to_local[2], 0.0f);

@@ -165,6 +165,10 @@ struct Scene {
   std::vector<Input> inputs;
 };
 
+// The ray origins' offset from a surface, relative: offset_origin() (rf_math.h) scales it by
+// the coordinates' magnitude.
+constexpr float kSceneEpsilon = 5e-5f;
+
 struct CompiledScene {
   std::vector<RfBvhNode> nodes;
   std::vector<RfTriangle> tris;
@@ -178,7 +182,7 @@ struct CompiledScene {
   // give them (not rebuilt from the edges), for ray engines that want shared vertices to match.
   std::vector<float> positions;
   int env_light = -1;
-  float epsilon = 1e-4f;
+  float epsilon = kSceneEpsilon;
   int bvh_depth = 0;
   size_t device_bytes() const;
 };

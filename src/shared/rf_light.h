@@ -12,13 +12,35 @@ typedef struct {
   float3 n;                    /* its geometric (front) normal (zero for a point light) */
   float3 radiance;             /* emitted radiance toward the front (a point light: its intensity) */
   float pdf_area;              /* selection probability / area (a point light: the selection probability) */
-  int delta;                   /* 1: a point, spot or directional light */
-  int directional;             /* 1: a directional light or the environment: n is the direction
-                                  of travel, p a point on the disk that light paths start from */
-  int env;                     /* 1: the environment (not a delta: pdf_area is per solid angle) */
+  uint flags;                  /* light_flags() of its type: at infinity (directional, the
+                                  environment), n is the direction of travel and p a point on the
+                                  disk that light paths start from; the environment's pdf_area is
+                                  per solid angle */
   float4 spot_axis, spot_beam; /* the cone of a point or spot light; a directional light's
                                   bounding sphere (RfLight) */
 } RfLightSample;
+
+/* What an emitter of type `type` (RF_LIGHT_*) is, as RF_LIGHT_* flags (rf_types.h): the one
+   place that says it; the integrators ask these, never the type. */
+RF_FN uint light_flags(int type, int texture) {
+  uint f = texture >= 0 ? RF_LIGHT_TEXTURED : 0u;
+  switch (type) {
+    case RF_LIGHT_POINT:
+      return f | RF_LIGHT_DELTA_POSITION;
+    case RF_LIGHT_DIRECTIONAL:
+      return f | RF_LIGHT_DELTA_DIRECTION | RF_LIGHT_INFINITE;
+    case RF_LIGHT_ENV:
+      return f | RF_LIGHT_INFINITE;
+    default:
+      return f;
+  }
+}
+/* No ray can meet it (a point, a spot, a direction of travel): strategies that hit it do not exist. */
+RF_FN int light_is_delta(uint flags) { return (flags & (RF_LIGHT_DELTA_POSITION | RF_LIGHT_DELTA_DIRECTION)) != 0u; }
+/* At infinity (directional, environment): light paths start on the disk of the scene's bounding sphere. */
+RF_FN int light_is_infinite(uint flags) { return (flags & RF_LIGHT_INFINITE) != 0u; }
+/* The environment: at infinity and not a delta, its density per solid angle. */
+RF_FN int light_is_env(uint flags) { return light_is_infinite(flags) && !light_is_delta(flags); }
 
 RF_FN float3 tri_geometric_normal(RfTriangle t) { return f3_normalize(cross(f4_xyz(t.e1), f4_xyz(t.e2))); }
 
@@ -31,8 +53,58 @@ RF_FN float3 light_disk_point(float4 sphere, float3 dir, float u1, float u2) {
   return f4_xyz(sphere) - dir * (1.01f * R) + frame_to_world(f, make_float3(dsk.x * R, dsk.y * R, 0.0f));
 }
 
-/* One emitter by power, then a point on it (u1, u2). The environment takes a direction with
-   (u1, u2); its start point on the disk is chosen by the light path itself. */
+/* The environment: a direction by the map (u1, u2); its start point on the disk is chosen by
+   the light path itself. */
+RF_FN RfLightSample light_sample_env(const RfSceneView* sc, RF_GLOBAL const RfLight* lp, RfLightSample ls, float u1,
+                                     float u2) {
+  RfLight l = *lp;
+  float pdf;
+  float3 w = env_sample_dir(sc->data, l, u1, u2, &pdf);
+  ls.radiance = env_radiance(sc->textures, sc->data, l, w);
+  ls.n = -w;
+  ls.p = f4_xyz(l.spot_axis) + w * (2.0f * l.spot_axis.w);
+  ls.pdf_area = l.pdf_select * pdf;
+  /* A direction of no density (a pole of the map, where sin(theta) = 0, or past the last
+     cell of mass where the CDF's float sum ends below u) has measure zero: it is a sample
+     of nothing, radiance 0 at density 1, never radiance / 0 (which made the NaN records of
+     Mitsuba's sensor_thinlens.xml: 2 of 11 M). */
+  if (!(ls.pdf_area > 0.0f)) {
+    ls.radiance = make_float3(0.0f, 0.0f, 0.0f);
+    ls.pdf_area = 1.0f;
+  }
+  return ls;
+}
+/* A directional light: a point on the disk its light crosses (u1, u2). */
+RF_FN RfLightSample light_sample_directional(RF_GLOBAL const RfLight* lp, RfLightSample ls, float u1, float u2) {
+  float3 dir = f4_xyz(lp->position);
+  ls.p = light_disk_point(lp->spot_axis, dir, u1, u2);
+  ls.n = dir;
+  ls.pdf_area = lp->pdf_select;
+  return ls;
+}
+/* A point or spot light: its position. */
+RF_FN RfLightSample light_sample_point(RF_GLOBAL const RfLight* lp, RfLightSample ls) {
+  ls.p = f4_xyz(lp->position);
+  ls.n = make_float3(0.0f, 0.0f, 0.0f);
+  ls.pdf_area = lp->pdf_select;
+  return ls;
+}
+/* An area emitter: a point uniform on its triangle (u1, u2). */
+RF_FN RfLightSample light_sample_area(const RfSceneView* sc, RF_GLOBAL const RfLight* lp, RfLightSample ls, float u1,
+                                      float u2) {
+  int tri = lp->tri;
+  RfTriangle t = sc->tris[tri];
+  float2 b = sample_triangle_barycentrics(u1, u2);
+  ls.p = f4_xyz(t.v0) + f4_xyz(t.e1) * b.x + f4_xyz(t.e2) * b.y;
+  /* the unit normal from the emitter's area (|e1 x e2| / 2): a division for normalize()'s
+     square root and division */
+  ls.n = cross(f4_xyz(t.e1), f4_xyz(t.e2)) * (0.5f / lp->area);
+  ls.pdf_area = lp->pdf_select / lp->area;
+  int tex = lp->texture;
+  if (tex >= 0) ls.radiance = ls.radiance * texture_eval(sc->textures, sc->data, tex, tri_uv(sc, tri, b.x, b.y));
+  return ls;
+}
+/* One emitter by power, then a point on it (u1, u2): the dispatcher over the light types. */
 RF_FN_HOT RfLightSample light_sample(const RfSceneView* sc, float u_select, float u1, float u2) {
   RfLightSample ls;
   int li = sample_cdf(&sc->lights[0].cdf, (int)(sizeof(RfLight) / sizeof(float)), sc->num_lights, u_select);
@@ -41,59 +113,20 @@ RF_FN_HOT RfLightSample light_sample(const RfSceneView* sc, float u_select, floa
   ls.radiance = f4_xyz(lp->radiance);
   ls.spot_axis = lp->spot_axis;
   ls.spot_beam = lp->spot_beam;
-  ls.directional = 0;
-  ls.env = 0;
-  int tri = lp->tri;
-  if (tri == RF_LIGHT_ENV) {
-    RfLight l = *lp;
-    float pdf;
-    float3 w = env_sample_dir(sc->data, l, u1, u2, &pdf);
-    ls.radiance = env_radiance(sc->textures, sc->data, l, w);
-    ls.n = -w;
-    ls.p = f4_xyz(l.spot_axis) + w * (2.0f * l.spot_axis.w);
-    ls.pdf_area = l.pdf_select * pdf;
-    /* A direction of no density (a pole of the map, where sin(theta) = 0, or past the last
-       cell of mass where the CDF's float sum ends below u) has measure zero: it is a sample
-       of nothing, radiance 0 at density 1, never radiance / 0 (which made the NaN records of
-       Mitsuba's sensor_thinlens.xml: 2 of 11 M). */
-    if (!(ls.pdf_area > 0.0f)) {
-      ls.radiance = make_float3(0.0f, 0.0f, 0.0f);
-      ls.pdf_area = 1.0f;
-    }
-    ls.delta = 0;
-    ls.directional = 1;
-    ls.env = 1;
-    return ls;
+  const int type = lp->type;
+  ls.flags = light_flags(type, lp->texture);
+  switch (type) {
+    case RF_LIGHT_ENV:
+      return light_sample_env(sc, lp, ls, u1, u2);
+    case RF_LIGHT_DIRECTIONAL:
+      return light_sample_directional(lp, ls, u1, u2);
+    case RF_LIGHT_POINT:
+      return light_sample_point(lp, ls);
+    default:
+      RF_CHECK(type == RF_LIGHT_AREA && lp->tri >= 0);
+      return light_sample_area(sc, lp, ls, u1, u2);
   }
-  if (tri == RF_LIGHT_DIRECTIONAL) {
-    float3 dir = f4_xyz(lp->position);
-    ls.p = light_disk_point(lp->spot_axis, dir, u1, u2);
-    ls.n = dir;
-    ls.pdf_area = lp->pdf_select;
-    ls.delta = 1;
-    ls.directional = 1;
-    return ls;
-  }
-  if (tri < 0) {
-    ls.p = f4_xyz(lp->position);
-    ls.n = make_float3(0.0f, 0.0f, 0.0f);
-    ls.pdf_area = lp->pdf_select;
-    ls.delta = 1;
-    return ls;
-  }
-  RfTriangle t = sc->tris[tri];
-  float2 b = sample_triangle_barycentrics(u1, u2);
-  ls.p = f4_xyz(t.v0) + f4_xyz(t.e1) * b.x + f4_xyz(t.e2) * b.y;
-  /* the unit normal from the emitter's area (|e1 x e2| / 2): a division for normalize()'s
-     square root and division */
-  ls.n = cross(f4_xyz(t.e1), f4_xyz(t.e2)) * (0.5f / lp->area);
-  ls.pdf_area = lp->pdf_select / lp->area;
-  ls.delta = 0;
-  int tex = lp->texture;
-  if (tex >= 0) ls.radiance = ls.radiance * texture_eval(sc->textures, sc->data, tex, tri_uv(sc, tri, b.x, b.y));
-  return ls;
 }
-
 /* The radiance an area emitter `li` sends from barycentrics (b1, b2) of triangle `tri`
    toward its front side. */
 RF_FN float3 light_emitted(const RfSceneView* sc, int li, int tri, float b1, float b2) {
@@ -128,8 +161,8 @@ RF_FN float spot_falloff(float4 axis, float4 beam, float3 w) {
 /* The factor toward direction w (unit, leaving the emitter) that weights emission and the
    geometry term: the front cosine for a triangle, the spot falloff for a point or spot light. */
 RF_FN_HOT float light_cos(RfLightSample ls, float3 w) {
-  if (ls.directional) return 1.0f;
-  return ls.delta ? spot_falloff(ls.spot_axis, ls.spot_beam, w) : dot(ls.n, w);
+  if (light_is_infinite(ls.flags)) return 1.0f;
+  return light_is_delta(ls.flags) ? spot_falloff(ls.spot_axis, ls.spot_beam, w) : dot(ls.n, w);
 }
 
 /* Solid-angle pdf with which a light path leaves the emitter in a direction whose factor
@@ -137,8 +170,8 @@ RF_FN_HOT float light_cos(RfLightSample ls, float3 w) {
 RF_FN float light_emission_pdf(RfLightSample ls, float cos_l) {
   /* directional and environment: the start point is uniform on the disk, a projected-area
      density */
-  if (ls.directional) return 1.0f / (RF_PI * ls.spot_axis.w * ls.spot_axis.w);
-  if (!ls.delta) return cos_l * RF_INV_PI;
+  if (light_is_infinite(ls.flags)) return 1.0f / (RF_PI * ls.spot_axis.w * ls.spot_axis.w);
+  if (!light_is_delta(ls.flags)) return cos_l * RF_INV_PI;
   return cos_l > 0.0f ? 1.0f / (2.0f * RF_PI * (1.0f - ls.spot_axis.w)) : 0.0f;
 }
 

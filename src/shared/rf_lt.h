@@ -102,6 +102,7 @@ RF_FN void lt_start_vertex(const RfSceneView* sc, const RfCamera* cam, RfSampler
   st->d = st->o;
   st->beta = st->o;
   st->mis = st->o;
+  st->light_flags = 0u;
   if (sc->num_lights <= 0) return;
   RfLightSample ls = light_sample(sc, sampler_get(&smp, 0u), sampler_get(&smp, 1u), sampler_get(&smp, 2u));
 
@@ -111,7 +112,7 @@ RF_FN void lt_start_vertex(const RfSceneView* sc, const RfCamera* cam, RfSampler
   float3 lens0 = camera_lens_point(cam, sampler_get(&smp, RF_LT_LENS_DIM), sampler_get(&smp, RF_LT_LENS_DIM + 1u));
   float u_filter = filter_needs_choice(cam) ? sampler_get(&smp, RF_LT_FILTER_DIM) : 0.5f;
   const int keep = strategy_kept(only, 1, RF_STRATEGY_LIGHT);
-  if (ls.env && !hide_emitters && keep) {
+  if (light_is_env(ls.flags) && !hide_emitters && keep) {
     /* The environment seen directly: its sampled direction, from the lens, as Mitsuba's
        particle tracer does; the camera ray along it must see nothing within its clip range. */
     float3 w = -ls.n;
@@ -125,8 +126,8 @@ RF_FN void lt_start_vertex(const RfSceneView* sc, const RfCamera* cam, RfSampler
   }
   RfCameraConnection cc = camera_connect(cam, ls.p, lens0, u_filter);
   float cos_l = light_cos(ls, cc.dir);
-  if (cc.valid && cos_l > 0.0f && !ls.delta && !ls.env && !hide_emitters && keep) {
-    float3 org = ls.delta ? ls.p : offset_origin(ls.p, ls.n, cc.dir, sc->epsilon);
+  if (cc.valid && cos_l > 0.0f && !light_is_delta(ls.flags) && !light_is_env(ls.flags) && !hide_emitters && keep) {
+    float3 org = light_is_delta(ls.flags) ? ls.p : offset_origin(ls.p, ls.n, cc.dir, sc->epsilon);
     float3 seg = lens0 - org;
     float len = f3_length(seg);
     float g = cos_l * cc.cos_cam / (cc.dist * cc.dist);
@@ -143,15 +144,15 @@ RF_FN void lt_start_vertex(const RfSceneView* sc, const RfCamera* cam, RfSampler
   /* Emission: cosine-weighted about a triangle's normal, uniform from a point light. */
   float3 dir;
   float cos_out, pdf_dir;
-  if (ls.env) {
+  if (light_is_env(ls.flags)) {
     /* from a point on the disk of the bounding sphere, uniform by area */
     dir = ls.n;
     ls.p = light_disk_point(ls.spot_axis, dir, sampler_get(&smp, 3u), sampler_get(&smp, 4u));
     cos_out = 1.0f;
-  } else if (ls.directional) {
+  } else if (light_is_infinite(ls.flags)) {
     dir = ls.n;
     cos_out = 1.0f;
-  } else if (ls.delta) {
+  } else if (light_is_delta(ls.flags)) {
     dir = light_sample_cone(ls, sampler_get(&smp, 3u), sampler_get(&smp, 4u));
     cos_out = light_cos(ls, dir);
     if (!(cos_out > 0.0f)) return;
@@ -163,10 +164,11 @@ RF_FN void lt_start_vertex(const RfSceneView* sc, const RfCamera* cam, RfSampler
   pdf_dir = light_emission_pdf(ls, cos_out);
   if (!(pdf_dir > 0.0f) || max_depth < 2) return;
   float3 beta = ls.radiance * (cos_out / (ls.pdf_area * pdf_dir));
-  st->o = f3_to_f4(ls.delta ? ls.p : offset_origin(ls.p, ls.n, dir, sc->epsilon), pdf_dir);
+  st->o = f3_to_f4(light_is_delta(ls.flags) ? ls.p : offset_origin(ls.p, ls.n, dir, sc->epsilon), pdf_dir);
   st->d = f3_to_f4(dir, cos_out);
   st->beta = f3_to_f4(beta, 1.0f);
-  st->mis = make_float4(0.0f, ls.pdf_area, 0.0f, ls.env ? 3.0f : (ls.directional ? 2.0f : (ls.delta ? 1.0f : 0.0f)));
+  st->mis = make_float4(0.0f, ls.pdf_area, 0.0f, 0.0f);
+  st->light_flags = ls.flags;
   st->alive = 1;
 }
 
@@ -199,13 +201,13 @@ RF_FN void lt_vertex(const RfSceneView* sc, const RfCamera* cam, RfSampler* smp_
   float3 beta = f4_xyz(st->beta);
   /* A_n: divide by the area pdf with which the light path reached this vertex (from a
      directional light's disk the density is per projected area: no distance term) */
-  float conv = (n == 1 && st->mis.w >= 2.0f) ? 1.0f : dist2;
+  float conv = (n == 1 && light_is_infinite(st->light_flags)) ? 1.0f : dist2;
   float A = st->beta.w / (st->o.w * cos_in / conv);
   float r1 = st->mis.x, p_l0 = st->mis.y;
   int spec1 = st->mis.z != 0.0f;
-  int point_light = st->mis.w == 1.0f || st->mis.w == 2.0f; /* strategy (a) cannot hit it */
+  int point_light = light_is_delta(st->light_flags); /* strategy (a) cannot hit it */
   /* area-measure conversion toward y_(n-1); the environment's y_0 is measured by direction */
-  float g_prev = (n == 1 && st->mis.w == 3.0f) ? 1.0f : cos_prev / dist2;
+  float g_prev = (n == 1 && light_is_env(st->light_flags)) ? 1.0f : cos_prev / dist2;
 
   uint dim = RF_LT_FIRST_BOUNCE_DIM + RF_LT_DIMS_PER_BOUNCE * (uint)(n - 1);
   lt_vertex_expect(st, &smp); /* read from dim + 4 on first */
@@ -317,7 +319,7 @@ RF_FN void lt_vertex(const RfSceneView* sc, const RfCamera* cam, RfSampler* smp_
   st->o = f3_to_f4(offset_origin(surf.p, surf.ng, wi_w, sc->epsilon), pdf_w);
   st->d = f3_to_f4(wi_w, fabs(dot(wi_w, surf.ng)));
   st->beta = f3_to_f4(beta, A);
-  st->mis = make_float4(r1, p_l0, spec1 ? 1.0f : 0.0f, st->mis.w);
+  st->mis = make_float4(r1, p_l0, spec1 ? 1.0f : 0.0f, 0.0f);
   st->depth = n;
 }
 

@@ -9,6 +9,7 @@
 #ifndef RF_MICROFACET_H
 #define RF_MICROFACET_H
 #include "rf_math.h"
+#include "rf_types.h"
 
 typedef struct {
   float ax, ay;
@@ -28,7 +29,7 @@ RF_FN float microfacet_d(RfMicrofacet d, float3 m) {
   float c2 = m.z * m.z;
   if (c2 <= 0.0f) return 0.0f;
   float sx = m.x / d.ax, sy = m.y / d.ay;
-  if (d.type == 1) { /* Beckmann: exp(-tan^2 (cos^2/ax^2 + sin^2/ay^2)) / (pi ax ay cos^4) */
+  if (d.type == RF_DIST_BECKMANN) { /* Beckmann: exp(-tan^2 (cos^2/ax^2 + sin^2/ay^2)) / (pi ax ay cos^4) */
     return exp(-(sx * sx + sy * sy) / c2) / (RF_PI * d.ax * d.ay * c2 * c2);
   }
   float t = sx * sx + sy * sy + c2; /* GGX: 1 / (pi ax ay ((x/ax)^2 + (y/ay)^2 + z^2)^2) */
@@ -42,7 +43,7 @@ RF_FN float microfacet_g1(RfMicrofacet d, float3 v, float3 m) {
   if (xy2 <= 0.0f) return 1.0f;
   /* roughness projected on the direction's azimuth, times tan(theta) */
   float a2t2 = (d.ax * d.ax * v.x * v.x + d.ay * d.ay * v.y * v.y) / (v.z * v.z);
-  if (d.type == 1) {
+  if (d.type == RF_DIST_BECKMANN) {
     float a = 1.0f / sqrt(a2t2);
     if (a >= 1.6f) return 1.0f;
     return (3.535f * a + 2.181f * a * a) / (1.0f + 2.276f * a + 2.577f * a * a);
@@ -56,7 +57,7 @@ RF_FN float microfacet_g(RfMicrofacet d, float3 wo, float3 wi, float3 m) {
 
 /* A normal for direction v (v.z > 0): a visible normal for GGX, D cos-distributed for Beckmann. */
 RF_FN float3 microfacet_sample(RfMicrofacet d, float3 v, float u1, float u2) {
-  if (d.type == 1) {
+  if (d.type == RF_DIST_BECKMANN) {
     /* Beckmann slopes are Gaussian: P22 = exp(-(x/ax)^2 - (y/ay)^2) / (pi ax ay) */
     float r = sqrt(-log(maxf(1.0f - u1, 1e-12f)));
     float c;
@@ -80,7 +81,7 @@ RF_FN float3 microfacet_sample(RfMicrofacet d, float3 v, float u1, float u2) {
 /* The density of microfacet_sample() choosing m for v (v.z > 0). */
 RF_FN float microfacet_pdf(RfMicrofacet d, float3 v, float3 m) {
   if (v.z <= 0.0f || m.z <= 0.0f) return 0.0f;
-  if (d.type == 1) return microfacet_d(d, m) * m.z;
+  if (d.type == RF_DIST_BECKMANN) return microfacet_d(d, m) * m.z;
   return microfacet_g1(d, v, m) * fabs(dot(v, m)) * microfacet_d(d, m) / v.z;
 }
 

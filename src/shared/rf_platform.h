@@ -142,6 +142,18 @@ inline int isfinite_f(float f) { return std::isfinite(f) ? 1 : 0; }
 RF_FN int isfinite_f(float f) { return isfinite(f) ? 1 : 0; }
 #endif
 
+/* RF_CHECK(cond): an invariant the code assumes where it crosses a boundary (a launch's sizes,
+   a light's type, a pipeline slot). In debug and sanitizer builds (RF_CHECKS, set by CMake) a
+   false one prints "rayfilm: check failed: FILE:LINE: cond" and aborts; in release builds, and
+   on the OpenCL devices, it costs nothing. Bad input is never left to a check: it is refused
+   with a message before. */
+#if !defined(__OPENCL_VERSION__) && defined(RF_CHECKS) && RF_CHECKS
+void rf_check_failed(const char* file, int line, const char* cond);
+#define RF_CHECK(cond) ((cond) ? (void)0 : rf_check_failed(__FILE__, __LINE__, #cond))
+#else
+#define RF_CHECK(cond) ((void)0)
+#endif
+
 /* min/max without IEEE NaN rules: one instruction on every target, where fmin/fmax are
    several (or a libm call on the host). For hot paths whose inputs are never NaN, or where a
    NaN may fall either way (the slab test). */

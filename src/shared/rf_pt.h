@@ -360,7 +360,7 @@ RF_FN void pt_path_vertex(const RfSceneView* sc, const RfCamera* cam, RfHit h, R
     float3 to = ls.p - surf.p;
     float dist2 = dot(to, to);
     float3 wi_w = to * (1.0f / sqrt(dist2));
-    if (ls.directional) {
+    if (light_is_infinite(ls.flags)) {
       wi_w = -ls.n;
       dist2 = 1.0f; /* irradiance does not fall off with distance */
     }
@@ -379,13 +379,13 @@ RF_FN void pt_path_vertex(const RfSceneView* sc, const RfCamera* cam, RfHit h, R
         float3 org = offset_origin(surf.p, surf.ng, wi_w, sc->epsilon);
         float3 sdir = wi_w;
         float seg_len = RF_INF; /* a directional light: unblocked to infinity */
-        if (!ls.directional) {
-          float3 tgt = ls.delta ? ls.p : offset_origin(ls.p, ls.n, -wi_w, sc->epsilon);
+        if (!light_is_infinite(ls.flags)) {
+          float3 tgt = light_is_delta(ls.flags) ? ls.p : offset_origin(ls.p, ls.n, -wi_w, sc->epsilon);
           float3 seg = tgt - org;
           seg_len = sqrt(dot(seg, seg));
           sdir = seg * (1.0f / seg_len);
         }
-        float pa_pb = ls.delta ? 0.0f : bsdf_pdf(&m, sc->data, wo, wi) / pdf_l; /* no ray hits a point */
+        float pa_pb = light_is_delta(ls.flags) ? 0.0f : bsdf_pdf(&m, sc->data, wo, wi) / pdf_l; /* no ray hits a point */
         float pc_pb = 0.0f;
         if (with_lt) {
           /* the light side's density toward wo (a mapped one: rf_bump.h, M.6) */

@@ -30,3 +30,4 @@ struct BuildTables {
 } build_tables;
 
 }  // namespace
+

@@ -134,15 +134,24 @@ typedef struct {
   float4 uv2;
 } RfTriUV;
 
-/* An emitter, chosen by power: an emitting triangle with radiance on its front side (tri >=
-   0; uniform, or `radiance` times a texture at the triangle's uv), a point or spot light at `position` (tri = -1,
-   radiance holds the intensity; a point light is a spot light whose cone is the whole sphere), a directional light (tri
-   = -2: position.xyz is the direction of travel, radiance the irradiance), or the environment (tri = -3: constant
-   radiance, or an importance-sampled map, see rf_env.h). For the last two spot_axis holds the scene's bounding sphere.
- */
-#define RF_LIGHT_POINT -1
-#define RF_LIGHT_DIRECTIONAL -2
-#define RF_LIGHT_ENV -3
+/* An emitter, chosen by power, of one of these types: an emitting triangle `tri` with radiance
+   on its front side (uniform, or `radiance` times a texture at the triangle's uv), a point or
+   spot light at `position` (radiance holds the intensity; a point light is a spot light whose
+   cone is the whole sphere), a directional light (position.xyz is the direction of travel,
+   radiance the irradiance), or the environment (constant radiance, or an importance-sampled
+   map, see rf_env.h). For the last two spot_axis holds the scene's bounding sphere; tri is -1
+   for all but area lights. What a type is, the integrators ask of light_flags() (rf_light.h). */
+#define RF_LIGHT_AREA 0
+#define RF_LIGHT_POINT 1
+#define RF_LIGHT_DIRECTIONAL 2
+#define RF_LIGHT_ENV 3
+/* light_flags(): a position no ray can hit (point, spot), a direction of travel no ray can
+   meet (directional), at infinity (directional, environment: light paths start on the scene's
+   disk), radiance from a texture. */
+#define RF_LIGHT_DELTA_POSITION 1u
+#define RF_LIGHT_DELTA_DIRECTION 2u
+#define RF_LIGHT_INFINITE 4u
+#define RF_LIGHT_TEXTURED 8u
 typedef struct {
   float4 radiance;
   float4 position;
@@ -159,6 +168,8 @@ typedef struct {
   int env_dist;     /* offset in the float data of the map's sampling distribution */
   int env_width;    /* the distribution's columns and rows */
   int env_height;
+  int type; /* RF_LIGHT_* */
+  int pad[3];
 } RfLight;
 
 /* Pinhole or thin-lens camera, with its clip planes and the film's reconstruction filter
@@ -237,11 +248,11 @@ typedef struct {
   float4 o;    /* xyz: origin of the next ray; w: solid-angle pdf (or delta lobe probability) of its direction */
   float4 d;    /* xyz: its direction; w: |cos| of that direction at y_n's geometric normal */
   float4 beta; /* xyz: throughput; w: MIS running ratio A_n (docs/estimators.md, "IBPT") */
-  float4 mis;  /* x: r(y_1); y: area pdf of light sampling at y_0; z: 1 if y_1 is specular; w: 1 point/spot, 2
-                  directional */
+  float4 mis;  /* x: r(y_1); y: area pdf of light sampling at y_0; z: 1 if y_1 is specular; w: unused */
   rf_u64 index;
   int depth;
   int alive;
+  uint light_flags; /* light_flags() of the emitter y_0 */
 } RfLightPath;
 
 #endif
