@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# End-to-end throughput of rayfilm against its baselines (DESIGN section 7), as medians of
+# End-to-end throughput of rayfilm against its baselines (docs/design.md section 7), as medians of
 # repeated runs interleaved in one session (the machine is shared and noisy: compare ratios).
 #   bench/run.sh baselines [REPEATS]    PT: host film vs copy queue, device film, discard, no Morton, ...
 #   bench/run.sh integrators [REPEATS]  PT, LT, IBPT, each with --film host, device, discard

@@ -239,7 +239,7 @@ TEST(Physics, DeviceMatchesTheHostReferenceIntegrator) {
   }
 }
 
-// DESIGN M2: quasi-random image positions give a lower error than pseudo-random ones at
+// docs/design.md M2: quasi-random image positions give a lower error than pseudo-random ones at
 // equal sample counts (the pixel counts no longer fluctuate).
 TEST(Sampling, SobolImagePositionsBeatRandomOnesAtEqualSamples) {
   Scene scene = builtin_scene("cornell-box");

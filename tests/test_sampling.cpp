@@ -99,7 +99,7 @@ TEST(Sobol, EachDimensionIsStratifiedBeforeAndAfterScrambling) {
 }
 
 // Dimensions 0 and 1 form a (0,2)-sequence: the first 2^m points are a (0,m,2)-net, one point
-// in every elementary interval of area 2^-m, and Owen scrambling keeps that (DESIGN M2).
+// in every elementary interval of area 2^-m, and Owen scrambling keeps that (docs/design.md M2).
 TEST(Sobol, ImagePlaneDimensionsAreAZeroMTwoNet) {
   const int m = 12;
   for (uint seed : {0u, 7u, 99u}) {

@@ -16,7 +16,7 @@
 
 namespace rf {
 
-// Where records are added (DESIGN section 4 and its baselines).
+// Where records are added (docs/design.md section 4 and its baselines).
 enum class FilmMode { Host, Device, Discard };
 // How records reach the host (an OpenCL device's choice; the native device writes host memory).
 enum class TransferMode { Auto, Copy, Map };

@@ -31,7 +31,7 @@ class EmbreeScene {
   // emitters.
   ::RTCSceneTy* rtc_scene() const;
   // n queries at once, as Embree's 8-wide packets (rtcIntersect8 / rtcOccluded8) of
-  // consecutive rays, with the contract of rf_engine_query for each: segments (tmin[i],
+  // consecutive rays, with the contract of RfRayEngine::query (rf_bvh.h) for each: segments (tmin[i],
   // tmax[i]) along d[i] from o[i]; any_hit: hits[i].tri >= 0 when the segment is blocked;
   // skip_emitters: emitters are passed through. The native device's wavefront of camera paths
   // traces each stage's rays this way (docs/devices.md, "Packets").

@@ -149,7 +149,7 @@ class NativeBackend final : public Backend {
     Slot* s = l.slot >= 0 ? &m_slots.at(static_cast<size_t>(l.slot)) : nullptr;
     const uint32_t* order = nullptr;
     if (l.ordered && m_morton) {
-      // the items' order: Morton codes of the samples' pixels, sorted (DESIGN M7)
+      // the items' order: Morton codes of the samples' pixels, sorted (docs/design.md M7)
       const RfBatchParams bp = l.bp;
       submit(l.items, "morton sort", [this, bp](uint32_t b, uint32_t e, int) {
         uint32_t *keys = m_sort.keys(), *vals = m_sort.vals();

@@ -1,5 +1,5 @@
 // opencl_sort.h: the Morton-order sort of a batch's camera samples on an OpenCL device
-// (DESIGN M7; the kernels are in src/kernels/rf_sort.cl, docs/pipeline.md describes them).
+// (docs/design.md M7; the kernels are in src/kernels/rf_sort.cl, docs/pipeline.md describes them).
 #pragma once
 #include <cstdint>
 #include <string>

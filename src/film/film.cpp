@@ -18,7 +18,7 @@ Film::Film(int width, int height) : m_width(width), m_height(height) {
 }
 
 double Film::scale() const {
-  // Camera and light records share one film and one factor (DESIGN section 4): a film holds
+  // Camera and light records share one film and one factor (docs/design.md section 4): a film holds
   // either kind alone, or both in equal numbers (IBPT traces one light path per camera path,
   // and its MIS weights split the work between them).
   uint64_t n = m_paths[0] > 0 ? m_paths[0] : m_paths[1];

@@ -1,4 +1,4 @@
-// film.h: where the records end up (DESIGN section 4). A film stores unnormalized sums of
+// film.h: where the records end up (docs/design.md section 4). A film stores unnormalized sums of
 // record colors per pixel and, for the whole image, the number of paths each estimator has
 // traced; pixel value = sum * W * H / N, computed once at output. Films merge by addition.
 //
@@ -30,7 +30,7 @@ class Film {
   int width() const { return m_width; }
   int height() const { return m_height; }
 
-  // Scatter-adds a record list (DESIGN M6, film/scatter.h for the rules and the counts).
+  // Scatter-adds a record list (docs/design.md M6, film/scatter.h for the rules and the counts).
   virtual ContributeStats contribute(const float4* records, size_t count) = 0;
   // Adds a dense image of W*H float4 sums (the device-film baseline's read-back).
   virtual void add_image(const float* rgba) = 0;
@@ -50,7 +50,7 @@ class Film {
   // package's Film.paths) points at.
   uint64_t* path_counts() { return m_paths; }
   // The scale that turns sums into radiance (camera and light estimators share one film,
-  // so IBPT, which traces equal counts, uses one factor; see DESIGN section 4).
+  // so IBPT, which traces equal counts, uses one factor; see docs/design.md section 4).
   double scale() const;
 
  protected:
@@ -63,7 +63,7 @@ class Film {
 // only the pages that are touched).
 class MemoryFilm final : public Film {
  public:
-  // huge_pages: back the image with 2 MB pages where the kernel allows (DESIGN M9).
+  // huge_pages: back the image with 2 MB pages where the kernel allows (docs/design.md M9).
   // threads: the contribution's threads, each owning interleaved blocks of rows (scatter.h).
   MemoryFilm(int width, int height, bool huge_pages = true, int threads = 1);
   ~MemoryFilm() override;

@@ -1,4 +1,4 @@
-// scatter.h: adding records into pixel sums (DESIGN M6, docs/film.md). Two loops over the
+// scatter.h: adding records into pixel sums (docs/design.md M6, docs/film.md). Two loops over the
 // same rules: the paper's plain loop (the reference, and the baseline `rayfilm bench film`
 // measures), and rayfilm's, which lets several threads share one record list without atomics
 // (each owns interleaved blocks of rows) and prefetches the pixels it is about to add to.

@@ -1,4 +1,4 @@
-/* rf_film_device.cl: the device-side film baseline (DESIGN section 7): records are added
+/* rf_film_device.cl: the device-side film baseline (docs/design.md section 7): records are added
    into an image in device memory with float adds emulated by 32-bit compare-exchange
    (OpenCL 1.2 has no float atomics). */
 #include "rf_record.h"

@@ -1,6 +1,6 @@
 /* rf_pt.cl: the path tracer's entry point (and IBPT's camera pass, bp.mis = 1): one camera
    path per work-item, in Morton order, one record per path written after its last bounce
-   (DESIGN section 6). */
+   (docs/design.md section 6). */
 #include "rf_camera.h"
 #include "rf_pt.h"
 #include "rf_record.h"

@@ -1,4 +1,4 @@
-/* rf_sort.cl: camera-sample generation and the Morton-order radix sort (DESIGN M7).
+/* rf_sort.cl: camera-sample generation and the Morton-order radix sort (docs/design.md M7).
  *
  * The sort is a least-significant-digit radix sort on 4-bit digits over only the key bits
  * that the image size needs. It uses no atomics: the keys are split into `num_blocks`

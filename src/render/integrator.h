@@ -40,8 +40,9 @@ class Integrator {
   // 0: each estimator alone.
   virtual bool mis() const { return false; }
   // The paths of estimator `e` one sample adds to the film's count (a film of several renders
-  // of it holds samples x this). The film divides every record by one count, the camera
-  // paths' where there are any (film/film.h, Film::scale; docs/estimators.md, "One film").
+  // of it holds samples x this). The film scales every record by one count, the camera
+  // paths' where there are any: one film holds one kind of path, or IBPT's camera and light
+  // path per sample, whose MIS weights sum to one (docs/design.md, equation D1).
   virtual uint64_t paths_per_sample(Estimator e) const = 0;
   // Whether its samples are the states of Markov chains: they run on one device, are not
   // split into parts or ranks, and resume from the chains' own state (render/markov.h).

@@ -1,4 +1,4 @@
-// record_pipeline.h: the record stream from a device to the film (DESIGN M4-M6), for any
+// record_pipeline.h: the record stream from a device to the film (docs/design.md M4-M6), for any
 // backend (src/device/backend.h).
 //
 // A ring of staging slots. The integrator acquires a slot, starts a pass that writes records

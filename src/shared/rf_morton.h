@@ -1,4 +1,4 @@
-/* rf_morton.h: 2-D Morton (Z-order) codes of pixel coordinates (DESIGN M7). */
+/* rf_morton.h: 2-D Morton (Z-order) codes of pixel coordinates (docs/design.md M7). */
 #ifndef RF_MORTON_H
 #define RF_MORTON_H
 #include "rf_platform.h"

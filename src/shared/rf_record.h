@@ -1,5 +1,5 @@
 /* rf_record.h: the sample record, the only contract between the device and the film
- * (DESIGN M8): float4, .xyz = linear RGB contribution, .w = the pixel as two 16-bit integers
+ * (docs/design.md M8): float4, .xyz = linear RGB contribution, .w = the pixel as two 16-bit integers
  * (x in the low half, y in the high half) whose 32 bits are reinterpreted as a float.
  * The largest image is therefore 65535 x 65535 (x, y <= 65534), and the coordinate pair
  * (65535, 65535) is free to mark an empty slot (a path that contributed nothing).

@@ -1,4 +1,4 @@
-/* rf_sobol.h: the scrambled Sobol sequence that drives every sample (DESIGN section 5).
+/* rf_sobol.h: the scrambled Sobol sequence that drives every sample (docs/design.md section 5).
  *
  * A sample has a 64-bit global index i. Its point in dimension d is the Joe-Kuo Sobol point
  * of the low 32 bits of i, Owen-scrambled with a seed derived from (render seed, d, high 32
@@ -219,7 +219,7 @@ RF_FN_HOT float sampler_next(RfSampler* s) {
   return v;
 }
 
-/* Image-plane position of the sample `smp` (its index and seed) over the whole image (DESIGN
+/* Image-plane position of the sample `smp` (its index and seed) over the whole image (docs/design.md
    M1, M2), in pixels: dimensions 0-1. random != 0 selects the pseudo-random baseline
    (--image-sampler random). A camera path reads them through its own sampler (on the host,
    the block that holds its first dimensions). */

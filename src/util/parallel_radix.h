@@ -1,5 +1,5 @@
 // parallel_radix.h: a stable sort of (key, value) pairs by key on a WorkQueue's threads, for the
-// native device's Morton order of a batch (DESIGN M7). Run as one job of one item, the sort
+// native device's Morton order of a batch (docs/design.md M7). Run as one job of one item, the sort
 // left the other worker idle: 1.5 % of pt's instructions on cornell.xml (cachegrind), so about
 // 3 % of a two-thread render's time.
 //
