@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Splitting a render (docs/distributed.md), measured as the README's "Splitting a render" table:
+# Splitting a render (docs/distributed.md), measured as docs/performance.md's "Splitting a render" table:
 #   bench/split.sh scaling [ROUNDS]   one process against mpirun -np 2 (dynamic, static) and
 #                                     device lists, pt and lt, interleaved rounds, medians
 #   bench/split.sh reduce             the films' reduction to rank 0 at 512^2, 4096^2, 16384^2

@@ -191,8 +191,9 @@ TEST(Mlt, ChainMemoryDoesNotGrowWithResolution) {
       s.chains = 4096;
       return plan_chains(s, test::chain_integrator(in));
     }();
+    // what a chain needs, counted here independently of its declaration (render/chain_state.cpp):
     // current and proposed primary samples and records, contribution, path length, 4 counters;
-    // the bootstrap's batch of records (and of contributions: OpenCL), the start samples (OpenCL)
+    // the bootstrap's batch of records (at most also its contributions and the start samples)
     const size_t per_chain = 2 * p.dims * sizeof(float) + 2 * p.records * sizeof(float4) + sizeof(float) +
                              sizeof(int32_t) + 4 * sizeof(uint32_t);
     const size_t batch = kBootstrapBatch;

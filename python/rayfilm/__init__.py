@@ -100,7 +100,7 @@ def _define(name: str, value: Any) -> str:
 
 
 def load_file(path: PathLike, **defaults: Any) -> Scene:
-    """Loads a scene file: Mitsuba 3 XML (the subset in rayfilm's README), or an OBJ or PLY mesh to
+    """Loads a scene file: Mitsuba 3 XML (the subset in rayfilm's docs/guide/scenes.md), or an OBJ or PLY mesh to
     look at. Keyword arguments set the file's ``<default>`` values, as ``mitsuba.load_file`` does::
 
         scene = rayfilm.load_file("cbox.xml", spp=64, res=256)

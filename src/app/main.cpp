@@ -220,6 +220,14 @@ void catch_interrupts() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
+// "pt (path tracing), lt (light tracing), ...": every registered integrator.
+std::string integrator_help() {
+  std::string out;
+  for (const rf::Integrator* i : rf::all_integrators())
+    out += std::string(out.empty() ? "" : ", ") + i->name() + " (" + i->description() + ")";
+  return out;
+}
+
 struct Resolution {
   int w = 0, h = 0;
 };
@@ -587,16 +595,14 @@ Cli::Cli() {
   // can override the arguments the checkpoint keeps.
   render->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   render->add_option("SCENE_FILE", a.scene_file,
-                     "Scene file: Mitsuba 3 XML (the subset in the README), or an OBJ/PLY mesh to look at");
+                     "Scene file: Mitsuba 3 XML (the subset in docs/guide/scenes.md), or an OBJ/PLY mesh to look at");
   render->add_option("-D", a.defines, "Define a scene variable, name=value (overrides the file's <default>)");
   std::string scene_help = "Built-in scene:";
   for (const auto& n : rf::builtin_scene_names()) scene_help += " " + n;
   scene_help += " (default cornell-teapot)";
   render->add_option("--scene", a.scene_name, scene_help);
   render
-      ->add_option("--integrator", a.integrator,
-                   "Integrator: pt (path tracing), lt (light tracing), ibpt (instant bidirectional path tracing), "
-                   "pssmlt (primary sample space Metropolis), mmlt (multiplexed Metropolis)")
+      ->add_option("--integrator", a.integrator, "Integrator: " + integrator_help())
       ->capture_default_str();
   const CLI::Validator u64 = whole_number(0, UINT64_MAX), u32 = whole_number(0, UINT32_MAX);
   render

@@ -184,7 +184,7 @@ size_t rows_per_chunk(int width) {
 
 // Bytes of the chain section for a state of these sizes.
 uint64_t chain_section_bytes(uint64_t chains, uint64_t dims, uint64_t records) {
-  return sizeof(RfChainParams) + chains * (dims * 4 + records * 16 + 4 + 4 + 16);
+  return sizeof(RfChainParams) + chain_snapshot_bytes(chains, dims, records);
 }
 
 char g_partial[4096];

@@ -17,7 +17,7 @@
 namespace rf {
 
 // Every optional field: unset means the scene file's value where it gives one, else rayfilm's
-// default (the README's table). Messages name an option as name_of("--spp") says: the command
+// default (docs/guide/cli.md). Messages name an option as name_of("--spp") says: the command
 // line's own spelling unless a caller (Python: "spp") says otherwise.
 struct RenderOptions {
   std::optional<std::string> integrator;     // default pt

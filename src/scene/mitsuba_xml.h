@@ -1,4 +1,4 @@
-// mitsuba_xml.h: Mitsuba 3's XML scene format (README, "Scenes"): the reader and its stages
+// mitsuba_xml.h: Mitsuba 3's XML scene format (docs/guide/scenes.md): the reader and its stages
 // are in scene/mitsuba/ (xml.h parses, builder.h builds).
 //
 // What Mitsuba reads and rayfilm can render loads as Mitsuba loads it; anything else is an
@@ -18,7 +18,7 @@ namespace rf {
 Scene load_mitsuba_xml(const std::string& path, const std::map<std::string, std::string>& defines = {});
 
 // An OBJ or PLY mesh rendered directly: a diffuse material, a camera framing the mesh from the
-// front, and an area light behind the camera (README, "Scenes").
+// front, and an area light behind the camera (docs/guide/scenes.md).
 Scene load_mesh_scene(const std::string& path);
 
 }  // namespace rf
