@@ -29,13 +29,17 @@ struct Job {
   uint32_t seed;
 };
 
-// A render on a native device of its own (one worker thread), with or without another at once.
-std::vector<float4> render_alone(const CompiledScene& cs, const RfCamera& cam, Backend& dev, const Job& j) {
+// A render on a native device of its own (one worker thread), with or without another at once:
+// several batches (or passes of chain steps), so that two renders interleave.
+std::vector<float4> render_on(Backend& dev, const CompiledScene& cs, const RfCamera& cam, const Job& j) {
   RenderSettings s;
   s.integrator = j.integrator;
   s.seed = j.seed;
   s.samples = static_cast<uint64_t>(cam.width) * cam.height * 8;
-  s.batch = 2048;  // several batches: the renders interleave
+  if (j.integrator->chains())
+    s.chains = 64;
+  else
+    s.batch = 2048;
   s.quiet = true;
   MemoryFilm film(cam.width, cam.height);
   render(dev, cs, cam, s, film);
@@ -51,37 +55,12 @@ TEST(Seams, ConcurrentRendersWithDifferentSeedsEachEqualTheirRenderAlone) {
   const RfCamera cam = make_camera(scene.camera, 40, 30, scene.filter);
   for (const char* name : {"pt", "lt", "ibpt", "pssmlt"}) {
     SCOPED_TRACE(name);
-    const Integrator* integ = &integrator_named(name);
-    const Job a{integ, 11u}, b{integ, 9001u};
+    const Job a{&integrator_named(name), 11u}, b{&integrator_named(name), 9001u};
     auto dev_a = open_backend(describe_native_device(1), 1), dev_b = open_backend(describe_native_device(1), 1);
-    if (integ->chains()) {
-      // chains: no batch size; 64 chains, several passes of steps
-      auto chain_render = [&](Backend& dev, const Job& j) {
-        RenderSettings s;
-        s.integrator = j.integrator;
-        s.seed = j.seed;
-        s.samples = static_cast<uint64_t>(cam.width) * cam.height * 8;
-        s.chains = 64;
-        s.quiet = true;
-        MemoryFilm film(cam.width, cam.height);
-        render(dev, cs, cam, s, film);
-        return sums_of(film);
-      };
-      const std::vector<float4> alone_a = chain_render(*dev_a, a), alone_b = chain_render(*dev_b, b);
-      std::vector<float4> both_a, both_b;
-      std::thread ta([&] { both_a = chain_render(*dev_a, a); });
-      std::thread tb([&] { both_b = chain_render(*dev_b, b); });
-      ta.join();
-      tb.join();
-      EXPECT_TRUE(same_bits(both_a, alone_a));
-      EXPECT_TRUE(same_bits(both_b, alone_b));
-      EXPECT_FALSE(same_bits(alone_a, alone_b));
-      continue;
-    }
-    const std::vector<float4> alone_a = render_alone(cs, cam, *dev_a, a), alone_b = render_alone(cs, cam, *dev_b, b);
+    const std::vector<float4> alone_a = render_on(*dev_a, cs, cam, a), alone_b = render_on(*dev_b, cs, cam, b);
     std::vector<float4> both_a, both_b;
-    std::thread ta([&] { both_a = render_alone(cs, cam, *dev_a, a); });
-    std::thread tb([&] { both_b = render_alone(cs, cam, *dev_b, b); });
+    std::thread ta([&] { both_a = render_on(*dev_a, cs, cam, a); });
+    std::thread tb([&] { both_b = render_on(*dev_b, cs, cam, b); });
     ta.join();
     tb.join();
     EXPECT_TRUE(same_bits(both_a, alone_a));

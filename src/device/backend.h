@@ -69,6 +69,9 @@ struct PassSetup {
   bool ordered = false;  // some pass visits its items in the Morton order of their pixels
   bool random_image = false;  // the image positions the order sorts (rf_sobol.h, image_position)
   uint32_t seed = 0;
+  // The seeds the passes' samplers use (at most RF_SOBOL_PREPARED_SEEDS), which a device may
+  // prepare for the render (the native device's Sobol scramble seeds).
+  std::vector<uint32_t> sampler_seeds;
   std::vector<StateBuffer> state;
   std::vector<PassDecl> passes;
 };

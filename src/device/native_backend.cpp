@@ -19,7 +19,7 @@
 
 #include "device/embree_scene.h"
 #include "device/native_passes.h"
-#include "shared/rf_lt.h"
+#include "shared/rf_scene_view.h"
 #include "shared/rf_morton.h"
 #include "shared/rf_record.h"
 #include "shared/rf_sobol.h"
@@ -100,8 +100,9 @@ class NativeBackend final : public Backend {
     m_image.clear();
     m_rejected = 0;
     m_setup = setup;
-    // camera and light paths' scramble seeds, this render's own (no pass runs now: wait_all above)
-    sobol_prepare_seeds(m_sobol.get(), setup.seed, setup.seed ^ RF_LT_SEED_SALT);
+    // the declared samplers' scramble seeds, this render's own (no pass runs now: wait_all above)
+    const uint32_t first = setup.sampler_seeds.empty() ? setup.seed : setup.sampler_seeds[0];
+    sobol_prepare_seeds(m_sobol.get(), first, setup.sampler_seeds.size() > 1 ? setup.sampler_seeds[1] : first);
     m_camera = camera;
     m_embree = std::make_unique<EmbreeScene>(scene);
     m_stats.build_seconds = m_embree->build_seconds();

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "render/integrator.h"
+#include "shared/rf_lt.h"
 #include "shared/rf_types.h"
 #include "util/progress.h"
 
@@ -92,6 +93,8 @@ PassSetup pass_setup(const RenderSettings& s, uint32_t batch) {
   setup.transfer = s.transfer;
   setup.seed = s.seed;
   setup.random_image = s.random_image;
+  // camera paths sample with the render's seed, light paths with it salted (rf_lt.h)
+  setup.sampler_seeds = {s.seed, lt_sampler_seed(s.seed)};
   return setup;
 }
 

@@ -37,9 +37,11 @@ RF_FN float shading_correction(float3 wl, float3 wout, float3 ng, float3 ns) {
   return den > 0.0f ? fabs(dot(wl, ns)) * fabs(dot(wout, ng)) / den : 0.0f;
 }
 
+/* The seed of a render's light paths' samplers, from the render's seed. */
+RF_FN uint lt_sampler_seed(uint seed) { return seed ^ RF_LT_SEED_SALT; }
 /* The sampler of light path `index`. */
 RF_FN RfSampler lt_sampler(const RfSceneView* sc, rf_u64 index, uint seed) {
-  return scene_sampler(sc, index, seed ^ RF_LT_SEED_SALT, 0u);
+  return scene_sampler(sc, index, lt_sampler_seed(seed), 0u);
 }
 
 /* A light path's start, or its next vertex, is about to read its dimensions, in an order of
