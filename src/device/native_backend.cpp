@@ -155,8 +155,9 @@ class NativeBackend final : public Backend {
       submit(l.items, "morton sort", [this, bp](uint32_t b, uint32_t e, int) {
         uint32_t *keys = m_sort.keys(), *vals = m_sort.vals();
         for (uint32_t j = b; j < e; ++j) {
-          float2 pos =
-              image_position(bp.index_base + j, m_setup.seed, bp.random_image, m_camera.width, m_camera.height);
+          // the image position as image_position() gives it, with the render's prepared seeds
+          RfSampler smp = scene_sampler(&m_view, bp.index_base + j, m_setup.seed, 0u);
+          const float2 pos = image_position_of(&smp, bp.random_image, m_camera.width, m_camera.height);
           keys[j] = morton_encode(image_pixel(pos.x, m_camera.width), image_pixel(pos.y, m_camera.height));
           vals[j] = j;
         }
