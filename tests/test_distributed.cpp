@@ -13,10 +13,10 @@
 #include "failing_backend.h"
 #include "film/film_file.h"
 #include "film/output.h"
-#include "util/index_range.h"
 #include "render/index_source.h"
 #include "render/multi_device.h"
 #include "scene/builtin.h"
+#include "util/index_range.h"
 #include "test_util.h"
 
 namespace rf {

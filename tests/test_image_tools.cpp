@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <string>
 
-#include "film/image_tools.h"
 #include "film/image_file.h"
+#include "film/image_tools.h"
 
 namespace rf {
 namespace {

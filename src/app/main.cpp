@@ -33,7 +33,6 @@
 #include "job/summary.h"
 #include "mpi/world.h"
 #include "render/checkpoint.h"
-#include "util/index_range.h"
 #include "render/integrator.h"
 #include "render/markov.h"
 #include "render/multi_device.h"
@@ -43,6 +42,7 @@
 #include "scene/mitsuba_xml.h"
 #include "scene/scene_file.h"
 #include "util/cpus.h"
+#include "util/index_range.h"
 #include "util/paths.h"
 #include "util/threads.h"
 

@@ -17,8 +17,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "scene/exr_header.h"
 #include "film/film.h"
+#include "scene/exr_header.h"
 #include "scene/scene_error.h"
 #include "util/paths.h"
 

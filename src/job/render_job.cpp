@@ -8,8 +8,8 @@
 #include <stdexcept>
 
 #include "film/placement.h"
-#include "util/index_range.h"
 #include "util/cpus.h"
+#include "util/index_range.h"
 #include "util/paths.h"
 
 namespace rf {

@@ -33,7 +33,6 @@
 #include "job/render_job.h"
 #include "job/summary.h"
 #include "render/checkpoint.h"
-#include "util/index_range.h"
 #include "render/integrator.h"
 #include "render/multi_device.h"
 #include "render/render_options.h"
@@ -41,6 +40,7 @@
 #include "scene/scene_error.h"
 #include "scene/scene_file.h"
 #include "util/cpus.h"
+#include "util/index_range.h"
 #include "util/paths.h"
 #include "util/threads.h"
 

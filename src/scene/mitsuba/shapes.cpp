@@ -7,10 +7,10 @@
 #include <functional>
 #include <map>
 
-#include "util/host_memory.h"
 #include "scene/mesh_io.h"
 #include "scene/mitsuba/builder.h"
 #include "shared/rf_math.h"
+#include "util/host_memory.h"
 
 namespace rf::mitsuba {
 namespace {
