@@ -52,7 +52,7 @@ struct StateBuffer {
 // (device/native_passes.cpp); `stage` is what the statistics call its time. Its arguments
 // are, in this order, the scene, the camera, RfBatchParams, RfChainParams, the items' order,
 // the record slot, the alive flags, then `state`, the state buffers it binds
-// (docs/devices.md, "A pass's arguments").
+// (docs/devices.md, "Passes and state").
 struct PassDecl {
   std::string kernel;
   std::string stage;
