@@ -62,9 +62,8 @@ int hardware_threads() { return usable_cpus(); }
 
 class NativeBackend final : public Backend {
  public:
-  NativeBackend(const DeviceDesc& desc, int threads) : m_desc(desc), m_queue(threads, "the native device's workers") {
-    m_scratch.resize(static_cast<size_t>(m_queue.threads()));
-  }
+  NativeBackend(const DeviceDesc& desc, int threads)
+      : m_desc(desc), m_queue(threads, "the native device's workers"), m_scratch(m_queue.threads()) {}
   ~NativeBackend() override {
     try {
       m_queue.wait_all();
@@ -179,8 +178,7 @@ class NativeBackend final : public Backend {
     job->args.order = order;
     job->args.records = s ? s->records.data() : nullptr;
     job->args.state = &pass.state;
-    job->args.scratch = &NativeBackend::scratch;
-    job->args.backend = this;
+    job->args.scratch = &m_scratch;
     job->args.launch = &job->launch;
     const uint32_t records_per_item = s && l.items ? l.records / l.items : 0;
     const int flag = l.bp.bounce % RF_ALIVE_SLOTS;
@@ -263,26 +261,6 @@ class NativeBackend final : public Backend {
     Launch launch;
     NativePassArgs args;
   };
-  // A worker's scratch memory (NativePassArgs::scratch), aligned for any of the passes' types.
-  struct Scratch {
-    struct Free {
-      void operator()(std::byte* p) const { ::operator delete[](p, std::align_val_t{kScratchAlign}); }
-    };
-    std::unique_ptr<std::byte[], Free> data;
-    size_t bytes = 0;
-  };
-  static constexpr size_t kScratchAlign = 64;
-
-  static void* scratch(const NativePassArgs& a, int thread, size_t bytes) {
-    auto* self = static_cast<NativeBackend*>(a.backend);
-    Scratch& s = self->m_scratch[static_cast<size_t>(thread)];  // only `thread` touches it
-    if (s.bytes < bytes) {
-      s.data.reset(static_cast<std::byte*>(::operator new[](bytes, std::align_val_t{kScratchAlign})));
-      s.bytes = bytes;
-    }
-    return s.data.get();
-  }
-
   std::vector<float4>& state(const std::string& name) {
     auto it = m_state.find(name);
     if (it == m_state.end()) throw std::invalid_argument("no state buffer \"" + name + "\" was declared");
@@ -347,7 +325,7 @@ class NativeBackend final : public Backend {
   std::unique_ptr<RfSobolSeeds> m_sobol = std::make_unique<RfSobolSeeds>();  // ~ 8 KiB: on the heap
   std::map<std::string, std::vector<float4>> m_state;  // the declared state buffers
   std::vector<Pass> m_passes;                          // PassSetup::passes' bodies
-  std::vector<Scratch> m_scratch;                      // one per worker thread
+  NativeScratch m_scratch;                             // the workers' wavefront state
   std::atomic<uint64_t> m_alive[RF_ALIVE_SLOTS] = {};
   uint64_t m_job_of_flag[RF_ALIVE_SLOTS] = {};
   uint64_t m_last_ticket = 0;

@@ -229,6 +229,15 @@ Registry& registry() {
 
 }  // namespace
 
+void* NativeScratch::get(int thread, size_t bytes) {
+  Block& b = m_threads[static_cast<size_t>(thread)];
+  if (b.bytes < bytes) {
+    b.data.reset(static_cast<std::byte*>(::operator new[](bytes, std::align_val_t{kAlign})));
+    b.bytes = bytes;
+  }
+  return b.data.get();
+}
+
 NativePassFn find_native_pass(const std::string& kernel) {
   Registry& r = registry();
   std::lock_guard<std::mutex> lock(r.mutex);

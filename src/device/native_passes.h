@@ -5,6 +5,8 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -16,8 +18,28 @@ namespace rf {
 
 class EmbreeScene;
 
+// Per-thread scratch memory for the passes' wavefront state, kept between chunks and passes:
+// only worker `thread` touches its own, so it needs no lock.
+class NativeScratch {
+ public:
+  explicit NativeScratch(int threads) : m_threads(static_cast<size_t>(threads)) {}
+  // At least `bytes` for `thread`, aligned for any of the passes' types.
+  void* get(int thread, size_t bytes);
+
+ private:
+  static constexpr size_t kAlign = 64;
+  struct Free {
+    void operator()(std::byte* p) const { ::operator delete[](p, std::align_val_t{kAlign}); }
+  };
+  struct Block {
+    std::unique_ptr<std::byte[], Free> data;
+    size_t bytes = 0;
+  };
+  std::vector<Block> m_threads;
+};
+
 // What a pass's chunk sees: the arguments of RF_PASS_ARGS (rf_scene_args.cl) as host
-// pointers, and per-thread scratch memory for its wavefront state.
+// pointers, and the workers' scratch memory for its wavefront state.
 struct NativePassArgs {
   const RfSceneView* view = nullptr;
   const RfCamera* camera = nullptr;
@@ -26,9 +48,7 @@ struct NativePassArgs {
   const uint32_t* order = nullptr;  // launch->ordered: the items' Morton order; else nullptr
   float4* records = nullptr;        // the slot's records, or nullptr
   const std::vector<void*>* state = nullptr;  // the declared state buffers, in PassDecl order
-  // Scratch of at least `bytes` for `thread`, kept between chunks and passes.
-  void* (*scratch)(const NativePassArgs& a, int thread, size_t bytes) = nullptr;
-  void* backend = nullptr;  // the scratch's owner
+  NativeScratch* scratch = nullptr;
 
   template <typename T>
   T* buffer(size_t i) const {
@@ -37,7 +57,7 @@ struct NativePassArgs {
   // The thread's scratch as a T (a plain struct of arrays).
   template <typename T>
   T& scratch_as(int thread) const {
-    return *static_cast<T*>(scratch(*this, thread, sizeof(T)));
+    return *static_cast<T*>(scratch->get(thread, sizeof(T)));
   }
 };
 

@@ -13,13 +13,6 @@
 #include "util/paths.h"
 
 namespace rf {
-namespace {
-
-double seconds_from(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
 
 std::unique_ptr<RenderJob> RenderJob::plan(Scene& scene, const JobRequest& req) {
   std::unique_ptr<RenderJob> job(new RenderJob());
@@ -185,7 +178,7 @@ RenderStats RenderJob::run(const JobCallbacks& cb) {
   auto last_checkpoint = std::chrono::steady_clock::now();
   if (checkpoints()) {
     const double every = m_req.checkpoint_every;
-    s.checkpoint_due = [&last_checkpoint, every] { return seconds_from(last_checkpoint) >= every; };
+    s.checkpoint_due = [&last_checkpoint, every] { return seconds_since(last_checkpoint) >= every; };
     s.checkpoint = [&](const ResumeState& state) {
       Checkpoint ck;
       ck.identity = m_checkpoint_identity;
@@ -216,7 +209,7 @@ RenderStats RenderJob::run(const JobCallbacks& cb) {
   const auto t_render = std::chrono::steady_clock::now();
   s.stop = cb.stop;
   const double budget = m_budget;
-  if (budget > 0) s.out_of_time = [budget, t_render] { return seconds_from(t_render) >= budget; };
+  if (budget > 0) s.out_of_time = [budget, t_render] { return seconds_since(t_render) >= budget; };
   // MPI: the ranks share the indices (rank 0 hands them out, or each takes its interleave)
   std::unique_ptr<RankSource> rank_source;
   if (distributed) {
@@ -234,7 +227,7 @@ RenderStats RenderJob::run(const JobCallbacks& cb) {
       // a rank that stopped (rank 0 interrupted) hands out no more: every rank ends at its next batch
       if (st.stopped) rank_source->close();
       rank_source->finish();  // rank 0: until every rank has asked for its last piece
-      const double finish_wait = seconds_from(t_finish);
+      const double finish_wait = seconds_since(t_finish);
       RankShare mine;
       mine.host = world->host();
       mine.devices = static_cast<int>(m_devices.jobs.size());
